@@ -1,0 +1,104 @@
+cmake_minimum_required(VERSION 3.22)
+project(peel VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Curve reconstruction from planar point clouds (Peeling the Longest)")
+
+# ---- options (all prefixed PEEL_, echoed below) ------------------------------
+option(PEEL_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(PEEL_BUILD_BENCH "Build the benchmark drivers in bench/" ON)
+option(PEEL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS)
+  message(STATUS "${opt}: ${${opt}}")
+endforeach()
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+message(STATUS "CMAKE_BUILD_TYPE: ${CMAKE_BUILD_TYPE}")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# ---- dependencies (Debian 12 packages, see tools/setup.sh) -------------------
+find_package(CGAL REQUIRED)
+find_package(TBB REQUIRED)
+find_package(FastFloat REQUIRED)
+
+# ---- warnings live on a private interface target -----------------------------
+add_library(peel_warnings INTERFACE)
+target_compile_options(peel_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${PEEL_WARNINGS_AS_ERRORS}>:-Werror>)
+
+# ---- peel::engine : the algorithm ---------------------------------------------
+add_library(peel_engine STATIC
+  engine/points/dedup.cpp
+  engine/triangulate/global_dt.cpp
+  engine/peel/degree_constraint.cpp
+  engine/curves/assemble.cpp
+  engine/curves/nesting.cpp
+  engine/curves/measure.cpp
+  engine/geometry/orientation.cpp
+  engine/pipeline/reconstruct.cpp)
+add_library(peel::engine ALIAS peel_engine)
+set_target_properties(peel_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME peel_engine)
+target_include_directories(peel_engine
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The edge order must be bit-identical on every path: no fused multiply-add.
+target_compile_options(peel_engine PUBLIC -ffp-contract=off)
+target_link_libraries(peel_engine PRIVATE CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:peel_warnings>)
+
+# ---- peel::io : readers and writers ----------------------------------------------
+add_library(peel_io STATIC
+  io/read/text_reader.cpp
+  io/write/atomic_file.cpp
+  io/write/format.cpp
+  io/write/write_edges.cpp
+  io/write/write_geojson.cpp
+  io/write/write_wkt.cpp
+  io/write/write_csv.cpp
+  io/write/write_svg.cpp)
+add_library(peel::io ALIAS peel_io)
+set_target_properties(peel_io PROPERTIES EXPORT_NAME io OUTPUT_NAME peel_io)
+target_include_directories(peel_io
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
+target_link_libraries(peel_io PUBLIC peel::engine
+  PRIVATE $<BUILD_INTERFACE:FastFloat::fast_float> $<BUILD_INTERFACE:peel_warnings>)
+
+# ---- peel::generate : synthetic scenes with ground truth ---------------------------
+add_library(peel_generate STATIC tools/generate/scenes.cpp)
+add_library(peel::generate ALIAS peel_generate)
+set_target_properties(peel_generate PROPERTIES EXPORT_NAME generate OUTPUT_NAME peel_generate)
+target_include_directories(peel_generate
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/tools/generate/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(peel_generate PUBLIC peel::engine PRIVATE $<BUILD_INTERFACE:peel_warnings>)
+
+# ---- the peel command line program ------------------------------------------------
+add_executable(peel tools/peel/main.cpp tools/peel/options.cpp tools/peel/report.cpp)
+target_link_libraries(peel PRIVATE peel::engine peel::io peel::generate peel_warnings)
+target_compile_definitions(peel PRIVATE PEEL_VERSION="${PROJECT_VERSION}")
+
+# ---- tests and benchmarks ---------------------------------------------------------
+if(PEEL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PEEL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# ---- install(EXPORT): peel is a CMake package -----------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS peel_engine peel_io peel_generate EXPORT peelTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS peel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY engine/include/ io/include/ tools/generate/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT peelTargets NAMESPACE peel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/peel)
+configure_package_config_file(cmake/peelConfig.cmake.in ${CMAKE_BINARY_DIR}/peelConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/peel)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/peelConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/peelConfig.cmake ${CMAKE_BINARY_DIR}/peelConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/peel)

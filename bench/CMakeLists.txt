@@ -1,0 +1,1 @@
+# Benchmark drivers live here; see bench/README.md.

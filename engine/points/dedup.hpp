@@ -1,0 +1,20 @@
+// Duplicate removal: identical coordinates are one vertex with the smallest id (DESIGN 2.1).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "peel/types.hpp"
+
+namespace peel {
+
+// The distinct vertices of a point set and the ids that repeat an earlier point.
+struct UniquePoints {
+    std::vector<PointId> vertices;    // smallest id of each distinct coordinate pair, ascending
+    std::vector<PointId> duplicates;  // every other id, ascending
+};
+
+// Splits the ids of points into distinct vertices and duplicates.
+UniquePoints deduplicate(std::span<const Point> points);
+
+}  // namespace peel

@@ -1,0 +1,35 @@
+// Writers for reconstruction results, chosen by file extension or name.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "peel/reconstruct.hpp"
+
+namespace peel::io {
+
+// Output formats of `peel reconstruct`.
+enum class Format { edges, geojson, wkt, csv, svg };
+
+// The format named by s ("edges", "geojson", ...), if any.
+std::optional<Format> parse_format(std::string_view s);
+
+// The format implied by a path's extension, if any.
+std::optional<Format> format_from_path(std::string_view path);
+
+// The canonical name of a format.
+std::string_view format_name(Format f);
+
+// Writes result in format f to path atomically. Throws IoError.
+void write_result(const std::string& path, Format f, std::span<const Point> points,
+                  const Reconstruction& result);
+
+// Writes a plain edge list ("i j" per line) atomically; used for ground truth too.
+void write_edge_list(const std::string& path, std::span<const Edge> edges);
+
+// Writes points as "x y" lines atomically.
+void write_points(const std::string& path, std::span<const Point> points);
+
+}  // namespace peel::io

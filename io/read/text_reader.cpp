@@ -1,0 +1,330 @@
+// Reader for delimited text point files: x and y in the first two columns
+// (or in columns named x and y by a header line), one point per line.
+#include "peel/io/text_reader.hpp"
+
+#include <fast_float/fast_float.h>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <system_error>
+#include <utility>
+
+#include "peel/io/error.hpp"
+
+namespace peel::io {
+namespace {
+
+// Longest field quoted verbatim in an error message.
+constexpr std::size_t kShownFieldMax = 40;
+
+// Where a point's coordinates sit among a line's fields.
+struct Columns {
+    std::size_t x = 0;
+    std::size_t y = 1;
+};
+
+// Outcome of reading one field as a number.
+enum class NumberKind { finite, not_finite, not_number };
+
+// Throws the error for a line of the named input.
+[[noreturn]] void fail(const std::string& name, std::size_t line, const std::string& message) {
+    throw IoError(name, line, message);
+}
+
+// Quotes a field for an error message, shortening a long one.
+std::string quoted(std::string_view field) {
+    std::string text(1, '"');
+    text.append(field.substr(0, kShownFieldMax));
+    if (field.size() > kShownFieldMax) text.append("...");
+    text.push_back('"');
+    return text;
+}
+
+// True for the blanks that may surround and separate fields.
+bool is_blank(char c) { return c == ' ' || c == '\t'; }
+
+// True for the characters that separate fields explicitly.
+bool is_delimiter(char c) { return c == ',' || c == ';'; }
+
+// Reads a whole field as a double; a leading '+' is accepted.
+NumberKind read_number(std::string_view field, double& value) {
+    const char* first = field.data();
+    const char* last = first + field.size();
+    // fast_float follows std::from_chars, which rejects a leading '+'.
+    if (field.size() > 1 && field[0] == '+' && field[1] != '-') ++first;
+    const auto [ptr, ec] = fast_float::from_chars(first, last, value);
+    if (ptr != last || (ec != std::errc() && ec != std::errc::result_out_of_range)) {
+        return NumberKind::not_number;
+    }
+    // Newer fast_float flags overflow and underflow as out of range but still
+    // stores the rounded value (inf or 0), so the value decides.
+    return std::isfinite(value) ? NumberKind::finite : NumberKind::not_finite;
+}
+
+// Splits text into lines; LF, CRLF and CR alone each end one line.
+// The next CR and LF are found with memchr and kept until passed, so a
+// file that never holds one of them costs one search for it.
+class LineCursor {
+public:
+    explicit LineCursor(std::string_view data)
+        : data_(data), next_cr_(data.find('\r')), next_lf_(data.find('\n')) {}
+
+    // Moves to the next line (without its ending); false past the end.
+    bool next(std::string_view& line) {
+        if (pos_ >= data_.size()) return false;
+        if (next_cr_ < pos_) next_cr_ = data_.find('\r', pos_);
+        if (next_lf_ < pos_) next_lf_ = data_.find('\n', pos_);
+        const std::size_t stop = std::min({next_cr_, next_lf_, data_.size()});
+        line = data_.substr(pos_, stop - pos_);
+        const bool crlf = stop == next_cr_ && next_lf_ == stop + 1;
+        pos_ = stop + (crlf ? 2 : 1);
+        ++number_;
+        return true;
+    }
+
+    // 1-based number of the current line.
+    std::size_t number() const { return number_; }
+
+private:
+    std::string_view data_;
+    std::size_t pos_ = 0;
+    std::size_t next_cr_;
+    std::size_t next_lf_;
+    std::size_t number_ = 0;
+};
+
+// Splits one line into fields. A separator is a run of blanks holding at
+// most one ',' or ';', so "1,,2" has an empty middle field.
+class FieldCursor {
+public:
+    explicit FieldCursor(std::string_view line) : line_(line) { skip_blanks(); }
+
+    // Moves to the next field; false when the line has no more.
+    bool next(std::string_view& field) {
+        if (pos_ == line_.size() && !after_delimiter_) return false;
+        const std::size_t begin = pos_;
+        while (pos_ < line_.size() && !is_blank(line_[pos_]) && !is_delimiter(line_[pos_])) ++pos_;
+        field = line_.substr(begin, pos_ - begin);
+        skip_separator();
+        return true;
+    }
+
+private:
+    // Steps over blanks.
+    void skip_blanks() {
+        while (pos_ < line_.size() && is_blank(line_[pos_])) ++pos_;
+    }
+
+    // Steps over the separator after a field, noting an explicit delimiter.
+    void skip_separator() {
+        skip_blanks();
+        after_delimiter_ = pos_ < line_.size() && is_delimiter(line_[pos_]);
+        if (after_delimiter_) {
+            ++pos_;
+            skip_blanks();
+        }
+    }
+
+    std::string_view line_;
+    std::size_t pos_ = 0;
+    bool after_delimiter_ = false;
+};
+
+// Number of lines in the text, close enough to reserve room for the points
+// (exact unless one text mixes CR-only with other line endings).
+std::size_t estimated_lines(std::string_view data) {
+    std::size_t lf = 0;
+    std::size_t cr = 0;
+    for (const char c : data) {  // one pass the compiler vectorizes
+        lf += c == '\n';
+        cr += c == '\r';
+    }
+    return std::max(lf, cr) + 1;
+}
+
+// Drops a UTF-8 byte order mark from the start of the text.
+std::string_view skip_bom(std::string_view data) {
+    constexpr std::string_view bom = "\xEF\xBB\xBF";
+    return data.substr(0, bom.size()) == bom ? data.substr(bom.size()) : data;
+}
+
+// Cuts a '#' comment off the end of a line.
+std::string_view strip_comment(std::string_view line) {
+    return line.substr(0, line.find('#'));
+}
+
+// True when a line holds nothing but blanks.
+bool is_blank_line(std::string_view line) {
+    return std::all_of(line.begin(), line.end(), is_blank);
+}
+
+// True when the first content line is a header: one of its first two
+// fields is text rather than a number (an absent or empty field is neither).
+bool is_header(std::string_view line) {
+    FieldCursor fields(line);
+    std::string_view field;
+    double value = 0.0;
+    for (int i = 0; i < 2 && fields.next(field); ++i) {
+        if (!field.empty() && read_number(field, value) == NumberKind::not_number) return true;
+    }
+    return false;
+}
+
+// Strips optional double quotes from a header name.
+std::string_view unquote(std::string_view name) {
+    if (name.size() >= 2 && name.front() == '"' && name.back() == '"') {
+        return name.substr(1, name.size() - 2);
+    }
+    return name;
+}
+
+// True when a header name is the single letter given, in either case.
+bool names_column(std::string_view field, char lower) {
+    const std::string_view name = unquote(field);
+    return name.size() == 1 && (name[0] | 0x20) == lower;
+}
+
+// Columns named x and y in a header line; columns 0 and 1 unless both appear.
+Columns header_columns(std::string_view line) {
+    constexpr std::size_t none = static_cast<std::size_t>(-1);
+    std::size_t x = none;
+    std::size_t y = none;
+    FieldCursor fields(line);
+    std::string_view field;
+    for (std::size_t i = 0; fields.next(field); ++i) {
+        if (x == none && names_column(field, 'x')) x = i;
+        else if (y == none && names_column(field, 'y')) y = i;
+    }
+    return x != none && y != none ? Columns{x, y} : Columns{};
+}
+
+// Reads one coordinate field; throws unless it is a finite number.
+double coordinate(std::string_view field, const std::string& name, std::size_t line) {
+    double value = 0.0;
+    const NumberKind kind = read_number(field, value);
+    if (kind == NumberKind::finite) return value;
+    if (kind == NumberKind::not_finite) fail(name, line, "coordinate is not finite: " + quoted(field));
+    fail(name, line, "expected a number, got " + quoted(field));
+}
+
+// Reads the point on a data line; throws IoError when it is malformed.
+Point data_point(std::string_view text, Columns cols, const std::string& name, std::size_t line) {
+    const std::size_t last = std::max(cols.x, cols.y);
+    FieldCursor fields(text);
+    std::string_view field;
+    Point p;
+    std::size_t count = 0;
+    for (; count <= last && fields.next(field); ++count) {
+        if (count == cols.x) p.x = coordinate(field, name, line);
+        else if (count == cols.y) p.y = coordinate(field, name, line);
+    }
+    if (count <= last) {
+        const int found = int(cols.x < count) + int(cols.y < count);
+        fail(name, line, "expected 2 coordinates, got " + std::to_string(found));
+    }
+    return p;
+}
+
+// Builds the "cannot open" error for a path and an errno value.
+IoError open_error(const std::string& path, int error) {
+    return IoError(path, 0, std::string("cannot open: ") + std::strerror(error));
+}
+
+// An open read-only file descriptor, closed on scope exit.
+class FileHandle {
+public:
+    explicit FileHandle(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+        if (fd_ < 0) throw open_error(path, errno);
+    }
+    ~FileHandle() { ::close(fd_); }
+    FileHandle(const FileHandle&) = delete;
+    FileHandle& operator=(const FileHandle&) = delete;
+
+    int fd() const { return fd_; }
+
+private:
+    int fd_;
+};
+
+// A read-only private mapping of a whole file, unmapped on scope exit.
+class Mapping {
+public:
+    Mapping(int fd, std::size_t size)
+        : size_(size), addr_(::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0)) {
+        if (ok()) ::madvise(addr_, size_, MADV_SEQUENTIAL);
+    }
+    ~Mapping() {
+        if (ok()) ::munmap(addr_, size_);
+    }
+    Mapping(const Mapping&) = delete;
+    Mapping& operator=(const Mapping&) = delete;
+
+    bool ok() const { return addr_ != MAP_FAILED; }
+    std::string_view view() const { return {static_cast<const char*>(addr_), size_}; }
+
+private:
+    std::size_t size_;
+    void* addr_;
+};
+
+// Reads everything left in a descriptor (pipes, or where mmap fails).
+std::string read_all(int fd, const std::string& path) {
+    std::string data;
+    std::size_t used = 0;
+    for (;;) {
+        if (data.size() - used < 65536) data.resize(std::max<std::size_t>(2 * data.size(), 65536));
+        const ssize_t got = ::read(fd, data.data() + used, data.size() - used);
+        if (got == 0) break;
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0) throw IoError(path, 0, std::string("cannot read: ") + std::strerror(errno));
+        used += static_cast<std::size_t>(got);
+    }
+    data.resize(used);
+    return data;
+}
+
+}  // namespace
+
+// Parses text point data line by line; the first content line may be a header.
+std::vector<Point> parse_text_points(std::string_view data, const std::string& name) {
+    data = skip_bom(data);
+    LineCursor lines(data);
+    std::vector<Point> points;
+    // Growing by doubling costs more in page faults than parsing does.
+    points.reserve(estimated_lines(data));
+    Columns cols;
+    bool first_content = true;
+    std::string_view line;
+    while (lines.next(line)) {
+        line = strip_comment(line);
+        if (is_blank_line(line)) continue;
+        if (std::exchange(first_content, false) && is_header(line)) {
+            cols = header_columns(line);
+            continue;
+        }
+        points.push_back(data_point(line, cols, name, lines.number()));
+    }
+    return points;
+}
+
+// Maps a regular file whole (or reads other kinds) and parses it.
+std::vector<Point> read_text_points(const std::string& path) {
+    const FileHandle file(path);
+    struct stat info {};
+    if (::fstat(file.fd(), &info) != 0) throw open_error(path, errno);
+    if (S_ISDIR(info.st_mode)) throw open_error(path, EISDIR);
+    if (S_ISREG(info.st_mode) && info.st_size > 0) {
+        const Mapping map(file.fd(), static_cast<std::size_t>(info.st_size));
+        if (map.ok()) return parse_text_points(map.view(), path);
+    }
+    return parse_text_points(read_all(file.fd(), path), path);
+}
+
+}  // namespace peel::io

@@ -1,0 +1,141 @@
+// Output format names, the write_result dispatch, and helpers shared by the writers.
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <utility>
+
+#include "peel/io/error.hpp"
+#include "peel/io/writers.hpp"
+#include "write/writers_internal.hpp"
+
+namespace peel::io {
+
+namespace {
+
+// Every accepted format name with the format it selects; the first of each is canonical.
+constexpr std::array<std::pair<std::string_view, Format>, 6> kNames{{
+    {"edges", Format::edges},
+    {"geojson", Format::geojson},
+    {"json", Format::geojson},
+    {"wkt", Format::wkt},
+    {"csv", Format::csv},
+    {"svg", Format::svg},
+}};
+
+// s in lower case (format names and extensions match case-insensitively).
+std::string lower(std::string_view s) {
+    std::string out(s);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+}
+
+// Throws unless every point id the result mentions indexes points.
+void check_ids(const std::string& path, std::size_t point_count, const Reconstruction& result) {
+    auto bad = [&](PointId id) { return id >= point_count; };
+    const bool edges_bad = std::any_of(result.edges.begin(), result.edges.end(),
+                                       [&](const Edge& e) { return bad(e.a) || bad(e.b); });
+    if (edges_bad || std::any_of(result.curves.ids.begin(), result.curves.ids.end(), bad) ||
+        std::any_of(result.isolated.begin(), result.isolated.end(), bad))
+        throw IoError(path, 0, "result refers to a point id beyond the " + std::to_string(point_count) +
+                                   " input points");
+}
+
+}  // namespace
+
+// Looks s up among the format names.
+std::optional<Format> parse_format(std::string_view s) {
+    const std::string name = lower(s);
+    for (const auto& [text, format] : kNames)
+        if (name == text) return format;
+    return std::nullopt;
+}
+
+// The extension of the last path component, if it names a format (dot files have none).
+std::optional<Format> format_from_path(std::string_view path) {
+    const std::size_t slash = path.find_last_of('/');
+    const std::string_view name = slash == std::string_view::npos ? path : path.substr(slash + 1);
+    const std::size_t dot = name.find_last_of('.');
+    if (dot == std::string_view::npos || dot == 0) return std::nullopt;
+    return parse_format(name.substr(dot + 1));
+}
+
+// The first name listed for f.
+std::string_view format_name(Format f) {
+    for (const auto& [text, format] : kNames)
+        if (format == f) return text;
+    return "unknown";
+}
+
+// Checks the ids, then hands over to the format's writer.
+void write_result(const std::string& path, Format f, std::span<const Point> points,
+                  const Reconstruction& result) {
+    check_ids(path, points.size(), result);
+    switch (f) {
+        case Format::edges: return detail::write_edges_format(path, result);
+        case Format::geojson: return detail::write_geojson(path, points, result);
+        case Format::wkt: return detail::write_wkt(path, points, result);
+        case Format::csv: return detail::write_csv(path, points, result);
+        case Format::svg: return detail::write_svg(path, points, result);
+    }
+    throw IoError(path, 0, "unknown output format");
+}
+
+// "i j" lines through an AtomicFile.
+void write_edge_list(const std::string& path, std::span<const Edge> edges) {
+    AtomicFile out(path);
+    detail::write_edge_lines(out, edges);
+    out.commit();
+}
+
+// "x y" lines through an AtomicFile.
+void write_points(const std::string& path, std::span<const Point> points) {
+    AtomicFile out(path);
+    for (const Point& p : points) {
+        detail::write_xy(out, p, " ");
+        out.write("\n");
+    }
+    out.commit();
+}
+
+namespace detail {
+
+// x, sep, y.
+void write_xy(AtomicFile& out, const Point& p, std::string_view sep) {
+    out.write_number(p.x);
+    out.write(sep);
+    out.write_number(p.y);
+}
+
+// The list in style, index wrapping to repeat the first point of a closed ring.
+void write_coords(AtomicFile& out, std::span<const PointId> ids, std::span<const Point> points,
+                  const CoordStyle& style, bool closed) {
+    out.write(style.open);
+    const std::size_t count = ids.size() + (closed && !ids.empty() ? 1 : 0);
+    for (std::size_t i = 0; i < count; ++i) {
+        if (i > 0) out.write(style.point_sep);
+        out.write(style.point_open);
+        write_xy(out, points[ids[i % ids.size()]], style.coord_sep);
+        out.write(style.point_close);
+    }
+    out.write(style.close);
+}
+
+// Closed and at odd depth.
+bool is_hole(const Curves& curves, std::size_t c) {
+    const CurveInfo& info = curves.info[c];
+    return info.kind == CurveKind::closed && info.depth % 2 != 0;
+}
+
+// Polygons plus open curves, sorted by their first curve index.
+std::vector<Polygon> shapes_in_curve_order(const Curves& curves) {
+    std::vector<Polygon> shapes = polygons_of(curves);
+    for (std::size_t c = 0; c < curves.size(); ++c)
+        if (curves.info[c].kind == CurveKind::open) shapes.push_back(Polygon{c, {}});
+    std::sort(shapes.begin(), shapes.end(),
+              [](const Polygon& l, const Polygon& r) { return l.outer < r.outer; });
+    return shapes;
+}
+
+}  // namespace detail
+
+}  // namespace peel::io

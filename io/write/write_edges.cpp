@@ -1,0 +1,23 @@
+// The .edges format: one "i j" line per final edge, 0-based input ids.
+#include "write/writers_internal.hpp"
+
+namespace peel::io::detail {
+
+// "a b\n" per edge, as stored (a < b, sorted).
+void write_edge_lines(AtomicFile& out, std::span<const Edge> edges) {
+    for (const Edge& e : edges) {
+        out.write_number(static_cast<unsigned long long>(e.a));
+        out.write(" ");
+        out.write_number(static_cast<unsigned long long>(e.b));
+        out.write("\n");
+    }
+}
+
+// The final edges and nothing else.
+void write_edges_format(const std::string& path, const Reconstruction& result) {
+    AtomicFile out(path);
+    write_edge_lines(out, result.edges);
+    out.commit();
+}
+
+}  // namespace peel::io::detail

@@ -1,0 +1,51 @@
+// Pieces shared by the output writers, and one entry point per format.
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "peel/curves.hpp"
+#include "peel/io/atomic_file.hpp"
+#include "peel/reconstruct.hpp"
+#include "peel/types.hpp"
+
+namespace peel::io::detail {
+
+// How a coordinate list is spelled: the brackets around it and its points, and separators.
+struct CoordStyle {
+    std::string_view open;         // before the list
+    std::string_view point_open;   // before each point
+    std::string_view coord_sep;    // between x and y
+    std::string_view point_close;  // after each point
+    std::string_view point_sep;    // between points
+    std::string_view close;        // after the list
+};
+
+// Writes "x<sep>y" with both coordinates in shortest round-trip form.
+void write_xy(AtomicFile& out, const Point& p, std::string_view sep);
+
+// Writes the points of ids as one list; a closed ring repeats its first point at the end.
+void write_coords(AtomicFile& out, std::span<const PointId> ids, std::span<const Point> points,
+                  const CoordStyle& style, bool closed);
+
+// Writes one "i j" line per edge.
+void write_edge_lines(AtomicFile& out, std::span<const Edge> edges);
+
+// True when curve c is a closed curve at odd depth (a hole).
+bool is_hole(const Curves& curves, std::size_t c);
+
+// The output geometries in curve order: every outer boundary with its holes,
+// and every open curve (as a Polygon whose outer is the curve, with no holes).
+std::vector<Polygon> shapes_in_curve_order(const Curves& curves);
+
+// The format writers that write_result dispatches to; each writes path atomically.
+void write_edges_format(const std::string& path, const Reconstruction& result);
+void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+void write_wkt(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+void write_csv(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+void write_svg(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+
+}  // namespace peel::io::detail

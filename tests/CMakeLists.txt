@@ -1,0 +1,25 @@
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+# One test executable per area; each links only what it exercises.
+function(peel_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain peel_warnings ${PEEL_TEST_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    PEEL_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    PEEL_BINARY="$<TARGET_FILE:peel>"
+    PEEL_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  catch_discover_tests(${name} PROPERTIES TIMEOUT 900)
+endfunction()
+
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+set(PEEL_TEST_LIBS peel::io peel::engine peel::generate)
+peel_add_test(test_text_reader test_text_reader.cpp)
+peel_add_test(test_writers test_writers.cpp)
+peel_add_test(test_generate test_generate.cpp)
+peel_add_test(test_engine test_engine.cpp test_support.cpp)
+peel_add_test(test_reference test_reference.cpp test_support.cpp reference_peel.cpp)
+target_link_libraries(test_reference PRIVATE CGAL::CGAL)
+peel_add_test(test_cli test_cli.cpp test_support.cpp)
+add_dependencies(test_cli peel)

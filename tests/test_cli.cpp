@@ -1,0 +1,109 @@
+// The peel command: formats, exit codes, messages, reports, no partial output.
+#include <filesystem>
+
+#include <catch2/catch.hpp>
+
+#include "test_support.hpp"
+
+using peel::testing::read_file;
+using peel::testing::run_peel;
+using peel::testing::temp_path;
+using peel::testing::write_file;
+
+namespace {
+
+// Quotes a path for the shell.
+std::string q(const std::string& path) { return "'" + path + "'"; }
+
+// Generates a small scene and returns the .xy path.
+std::string small_scene(const std::string& name) {
+    const std::string prefix = temp_path(name);
+    const auto r = run_peel("generate mixed --points 3000 --seed 4 -q -o " + q(prefix));
+    REQUIRE(r.exit_code == 0);
+    return prefix + ".xy";
+}
+
+}  // namespace
+
+TEST_CASE("reconstruct writes every format and the edges match the truth", "[cli]") {
+    const std::string input = small_scene("cli_scene");
+    for (const char* ext : {"edges", "geojson", "wkt", "csv", "svg"}) {
+        const std::string out = temp_path(std::string("cli_out.") + ext);
+        std::filesystem::remove(out);
+        const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q");
+        INFO(r.output);
+        CHECK(r.exit_code == 0);
+        CHECK(r.output.empty());
+        CHECK(std::filesystem::file_size(out) > 0);
+    }
+    CHECK(read_file(temp_path("cli_out.edges")) == read_file(temp_path("cli_scene.edges")));
+}
+
+TEST_CASE("--format overrides the extension and --report writes JSON", "[cli]") {
+    const std::string input = small_scene("cli_fmt");
+    const std::string out = temp_path("cli_fmt_out.txt");
+    const std::string report = temp_path("cli_fmt_report.json");
+    const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " --format edges --report " + q(report));
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.output.find("output edges") != std::string::npos);
+    CHECK(read_file(out) == read_file(temp_path("cli_fmt.edges")));
+    const std::string json = read_file(report);
+    for (const char* key : {"\"points_read\": 3000", "\"duplicates\"", "\"vertices\"", "\"delaunay_edges\"",
+                            "\"step1_edges\"", "\"output_edges\"", "\"closed_curves\"", "\"open_curves\"",
+                            "\"holes\"", "\"isolated_points\"", "\"triangulate+step1\"", "\"read\"", "\"total\""})
+        CHECK(json.find(key) != std::string::npos);
+}
+
+TEST_CASE("usage errors exit with 2", "[cli][errors]") {
+    const std::string input = small_scene("cli_usage");
+    CHECK(run_peel("").exit_code == 2);
+    CHECK(run_peel("frobnicate").exit_code == 2);
+    CHECK(run_peel("reconstruct " + q(input)).exit_code == 2);
+    CHECK(run_peel("reconstruct " + q(input) + " -o x.unknown").exit_code == 2);
+    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --format nope").exit_code == 2);
+    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --bogus").exit_code == 2);
+    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --tiles abc").exit_code == 2);
+    CHECK(run_peel("generate nosuchscene -o " + q(temp_path("g"))).exit_code == 2);
+    CHECK(run_peel("generate mixed --points -5 -o " + q(temp_path("g"))).exit_code == 2);
+    const auto help = run_peel("reconstruct --help");
+    CHECK(help.exit_code == 0);
+    CHECK(help.output.find("--tiles") != std::string::npos);
+}
+
+TEST_CASE("bad input exits with 1, names file and line, and leaves no output", "[cli][errors]") {
+    const std::string bad = temp_path("cli_bad.xy");
+    write_file(bad, "1 2\n3 4\nfoo 5\n");
+    const std::string out = temp_path("cli_bad_out.edges");
+    std::filesystem::remove(out);
+    const auto r = run_peel("reconstruct " + q(bad) + " -o " + q(out));
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("cli_bad.xy:3: expected a number, got \"foo\"") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out));
+
+    write_file(bad, "1 2\nnan 4\n");
+    const auto nan = run_peel("reconstruct " + q(bad) + " -o " + q(out));
+    CHECK(nan.exit_code == 1);
+    CHECK(nan.output.find("cli_bad.xy:2:") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out));
+
+    const auto missing = run_peel("reconstruct " + q(temp_path("no_such_file.xy")) + " -o " + q(out));
+    CHECK(missing.exit_code == 1);
+    CHECK(missing.output.find("no_such_file.xy") != std::string::npos);
+}
+
+TEST_CASE("an unwritable output path is a clear error and an old file survives", "[cli][errors]") {
+    const std::string input = small_scene("cli_unwritable");
+    const auto r = run_peel("reconstruct " + q(input) + " -o /nonexistent-folder/out.edges");
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("/nonexistent-folder/out.edges") != std::string::npos);
+
+    const std::string bad = temp_path("cli_bad2.xy");
+    write_file(bad, "1 2\n3 x\n");
+    const std::string keep = temp_path("cli_keep.edges");
+    write_file(keep, "old\n");
+    CHECK(run_peel("reconstruct " + q(bad) + " -o " + q(keep)).exit_code == 1);
+    CHECK(read_file(keep) == "old\n");
+    for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(keep).parent_path()))
+        CHECK(entry.path().string().find(".peel-tmp-") == std::string::npos);
+}

@@ -1,0 +1,194 @@
+// Shared test helpers.
+#include "test_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include <catch2/catch.hpp>
+
+#include "peel/delaunay.hpp"
+
+namespace peel::testing {
+namespace {
+
+// Degree of every point in an edge list.
+std::vector<int> degrees(std::size_t n, std::span<const Edge> edges) {
+    std::vector<int> degree(n, 0);
+    for (const Edge& e : edges) ++degree[e.a], ++degree[e.b];
+    return degree;
+}
+
+// Even-odd point-in-polygon test (brute force, for checking nesting).
+bool inside(std::span<const Point> points, std::span<const PointId> ring, const Point& p) {
+    bool in = false;
+    for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+        const Point& a = points[ring[i]];
+        const Point& b = points[ring[j]];
+        if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
+    }
+    return in;
+}
+
+// The edges walked by the curves, each ordered, sorted.
+std::vector<Edge> curve_edges(const Curves& curves) {
+    std::vector<Edge> walked;
+    for (std::size_t c = 0; c < curves.size(); ++c) {
+        const auto ids = curves.vertices(c);
+        for (std::size_t i = 0; i + 1 < ids.size(); ++i) walked.push_back(make_edge(ids[i], ids[i + 1]));
+        if (curves.info[c].kind == CurveKind::closed) walked.push_back(make_edge(ids.back(), ids.front()));
+    }
+    std::sort(walked.begin(), walked.end());
+    return walked;
+}
+
+// Checks the edge list itself: sorted, unique, a<b, not touching duplicates, degree <= 2.
+void verify_edges(std::span<const Point> points, const Reconstruction& r) {
+    REQUIRE(std::is_sorted(r.edges.begin(), r.edges.end()));
+    REQUIRE(std::adjacent_find(r.edges.begin(), r.edges.end()) == r.edges.end());
+    std::vector<char> is_duplicate(points.size(), 0);
+    for (PointId d : r.duplicates) is_duplicate[d] = 1;
+    const auto bad_edge = [&](const Edge& e) {
+        return e.a >= e.b || e.b >= points.size() || is_duplicate[e.a] || is_duplicate[e.b];
+    };
+    REQUIRE(std::none_of(r.edges.begin(), r.edges.end(), bad_edge));
+    const auto degree = degrees(points.size(), r.edges);
+    REQUIRE(std::all_of(degree.begin(), degree.end(), [](int d) { return d <= 2; }));
+    if (points.size() <= 200000) {
+        const auto dt = delaunay_edges(points);
+        REQUIRE(std::includes(dt.begin(), dt.end(), r.edges.begin(), r.edges.end()));
+    }
+}
+
+// Checks the duplicate list: each repeats the coordinates of a smaller id.
+void verify_duplicates(std::span<const Point> points, const Reconstruction& r) {
+    std::map<std::pair<double, double>, PointId> first;
+    std::vector<PointId> expected;
+    for (PointId i = 0; i < points.size(); ++i)
+        if (!first.emplace(std::make_pair(points[i].x, points[i].y), i).second) expected.push_back(i);
+    REQUIRE(r.duplicates == expected);
+}
+
+// Checks curves against edges, isolated points, orientation and nesting.
+void verify_curves(std::span<const Point> points, const Reconstruction& r) {
+    REQUIRE(curve_edges(r.curves) == r.edges);
+    const auto degree = degrees(points.size(), r.edges);
+    std::vector<char> is_duplicate(points.size(), 0);
+    for (PointId d : r.duplicates) is_duplicate[d] = 1;
+    std::vector<PointId> isolated;
+    for (PointId i = 0; i < points.size(); ++i)
+        if (degree[i] == 0 && !is_duplicate[i]) isolated.push_back(i);
+    REQUIRE(r.isolated == isolated);
+    std::size_t closed_vertices = 0, bad_curves = 0, bad_orientation = 0;
+    for (std::size_t c = 0; c < r.curves.size(); ++c) {
+        const CurveInfo& info = r.curves.info[c];
+        if (info.kind == CurveKind::open) {
+            bad_curves += info.count < 2 || info.depth != -1;
+            continue;
+        }
+        const int parent_depth = info.parent >= 0 ? r.curves.info[info.parent].depth : -1;
+        bad_curves += info.count < 3 || info.depth < 0 || parent_depth != info.depth - 1;
+        const double area2 = signed_area2(r.curves, c, points);
+        if (std::isfinite(area2) && area2 != 0.0) bad_orientation += (area2 > 0) != (info.depth % 2 == 0);
+        closed_vertices += info.count;
+    }
+    REQUIRE(bad_curves == 0);
+    REQUIRE(bad_orientation == 0);
+    if (closed_vertices > 20000) return;
+    for (std::size_t c = 0; c < r.curves.size(); ++c) {
+        if (r.curves.info[c].kind != CurveKind::closed) continue;
+        const Point& probe = points[r.curves.vertices(c)[0]];
+        int containing = 0;
+        for (std::size_t d = 0; d < r.curves.size(); ++d)
+            if (d != c && r.curves.info[d].kind == CurveKind::closed && inside(points, r.curves.vertices(d), probe))
+                ++containing;
+        REQUIRE(containing == r.curves.info[c].depth);
+    }
+}
+
+// Checks the counts in the stats.
+void verify_stats(std::span<const Point> points, const Reconstruction& r) {
+    const Stats& s = r.stats;
+    REQUIRE(s.points == points.size());
+    REQUIRE(s.duplicates == r.duplicates.size());
+    REQUIRE(s.vertices + s.duplicates == s.points);
+    REQUIRE(s.output_edges == r.edges.size());
+    REQUIRE(s.step1_edges <= s.delaunay_edges);
+    REQUIRE(s.output_edges <= s.step1_edges);
+    REQUIRE(s.isolated_points == r.isolated.size());
+    REQUIRE(s.closed_curves + s.open_curves == r.curves.size());
+}
+
+}  // namespace
+
+void verify_reconstruction(std::span<const Point> points, const Reconstruction& r) {
+    verify_edges(points, r);
+    verify_duplicates(points, r);
+    verify_curves(points, r);
+    verify_stats(points, r);
+}
+
+std::vector<PointId> permutation(std::size_t n, std::uint64_t seed) {
+    std::vector<PointId> perm(n);
+    std::iota(perm.begin(), perm.end(), PointId{0});
+    std::mt19937_64 rng(seed);
+    for (std::size_t i = n; i > 1; --i) std::swap(perm[i - 1], perm[rng() % i]);
+    return perm;
+}
+
+std::vector<Point> permuted(std::span<const Point> points, std::span<const PointId> perm) {
+    std::vector<Point> out(points.size());
+    for (std::size_t i = 0; i < perm.size(); ++i) out[i] = points[perm[i]];
+    return out;
+}
+
+std::vector<std::pair<Point, Point>> edge_geometry(std::span<const Point> points, std::span<const Edge> edges) {
+    std::vector<std::pair<Point, Point>> geometry;
+    for (const Edge& e : edges) {
+        Point p = points[e.a], q = points[e.b];
+        if (lex_less(q, p)) std::swap(p, q);
+        geometry.emplace_back(p, q);
+    }
+    std::sort(geometry.begin(), geometry.end(), [](const auto& l, const auto& r) {
+        if (l.first != r.first) return lex_less(l.first, r.first);
+        return lex_less(l.second, r.second);
+    });
+    return geometry;
+}
+
+std::string temp_path(const std::string& name) {
+    std::filesystem::create_directories(PEEL_TEST_TMP);
+    return std::string(PEEL_TEST_TMP) + "/" + name;
+}
+
+ProcessResult run_peel(const std::string& arguments) {
+    const std::string command = std::string("'") + PEEL_BINARY + "' " + arguments + " 2>&1";
+    ProcessResult result;
+    FILE* pipe = popen(command.c_str(), "r");
+    REQUIRE(pipe != nullptr);
+    char buffer[4096];
+    std::size_t n;
+    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
+    const int status = pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream out;
+    out << in.rdbuf();
+    return out.str();
+}
+
+void write_file(const std::string& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+}  // namespace peel::testing

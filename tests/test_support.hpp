@@ -1,0 +1,45 @@
+// Shared test helpers: the reconstruction invariant check, shuffles, a process runner.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "peel/reconstruct.hpp"
+
+namespace peel::testing {
+
+// Checks every invariant of a reconstruction with Catch assertions: edges
+// sorted and valid, degree <= 2, every edge a Delaunay edge, curves that cover
+// exactly the edges, isolated points, orientation by depth, nesting, stats.
+void verify_reconstruction(std::span<const Point> points, const Reconstruction& r);
+
+// A random permutation of 0..n-1 (deterministic for a seed).
+std::vector<PointId> permutation(std::size_t n, std::uint64_t seed);
+
+// points[perm[i]] placed at position i.
+std::vector<Point> permuted(std::span<const Point> points, std::span<const PointId> perm);
+
+// Edges as coordinate pairs (lex-smaller end first), sorted: geometry without ids.
+std::vector<std::pair<Point, Point>> edge_geometry(std::span<const Point> points, std::span<const Edge> edges);
+
+// A fresh path under the test temp folder.
+std::string temp_path(const std::string& name);
+
+// Result of running a command.
+struct ProcessResult {
+    int exit_code = -1;
+    std::string output;  // stdout and stderr together
+};
+
+// Runs the peel binary with the given shell-quoted argument string.
+ProcessResult run_peel(const std::string& arguments);
+
+// Reads a whole file ("" when missing).
+std::string read_file(const std::string& path);
+
+// Writes a whole file.
+void write_file(const std::string& path, const std::string& text);
+
+}  // namespace peel::testing

@@ -1,0 +1,870 @@
+// Tests of the output writers and AtomicFile: exact bytes, structure, round trips, failures.
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "peel/io/atomic_file.hpp"
+#include "peel/io/error.hpp"
+#include "peel/io/writers.hpp"
+
+namespace fs = std::filesystem;
+using namespace peel;
+using io::Format;
+
+namespace {
+
+// A fresh path "<tmp>/writers/<name>/<name>": each name gets an emptied folder of its
+// own, so test cases run in parallel never see each other's temporaries.
+std::string tmp_path(const std::string& name) {
+    const fs::path dir = fs::path(PEEL_TEST_TMP) / "writers" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return (dir / name).string();
+}
+
+// The whole content of a file.
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    REQUIRE(in.good());
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// Writes text to path directly (not through AtomicFile).
+void plant(const std::string& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+// Number of AtomicFile temporaries left in a folder.
+std::size_t temporaries_in(const fs::path& dir) {
+    std::size_t n = 0;
+    for (const auto& entry : fs::directory_iterator(dir))
+        if (entry.path().filename().string().find(".peel-tmp-") != std::string::npos) ++n;
+    return n;
+}
+
+// The lines of a text (a trailing newline does not start a line).
+std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
+// Appends one curve (its ids and info) to curves.
+void add_curve(Curves& curves, CurveKind kind, std::vector<PointId> ids, int depth, int parent) {
+    curves.info.push_back(CurveInfo{kind, curves.ids.size(), ids.size(), depth, parent});
+    curves.ids.insert(curves.ids.end(), ids.begin(), ids.end());
+}
+
+// Points and a hand-built result: an open path (curve 0), a 4x4 square (1) with a
+// 2x2 square hole (2), a triangle (3), and two isolated points.
+struct Sample {
+    std::vector<Point> points{{5.1, 0.3}, {6.000000000000001, 1e-7}, {7, 0.5},      // open path
+                              {0, 0},     {4, 0},                   {4, 4},   {0, 4},  // outer, CCW
+                              {1, 1},     {1, 3},                   {3, 3},   {3, 1},  // hole, CW
+                              {10, 10},   {-1.5, 2.25},                               // isolated
+                              {20, 0},    {22, 0},                  {21, 1.5}};        // triangle, CCW
+    Reconstruction result;
+    Sample() {
+        add_curve(result.curves, CurveKind::open, {0, 1, 2}, -1, -1);
+        add_curve(result.curves, CurveKind::closed, {3, 4, 5, 6}, 0, -1);
+        add_curve(result.curves, CurveKind::closed, {7, 8, 9, 10}, 1, 1);
+        add_curve(result.curves, CurveKind::closed, {13, 14, 15}, 0, -1);
+        result.edges = {{0, 1}, {1, 2}, {3, 4}, {3, 6}, {4, 5}, {5, 6},  {7, 8},
+                        {7, 10}, {8, 9}, {9, 10}, {13, 14}, {13, 15}, {14, 15}};
+        result.isolated = {11, 12};
+    }
+};
+
+// ---- a tiny JSON reader, strict enough to reject unbalanced or malformed text ----
+
+struct Json {
+    enum class Type { null, boolean, number, string, array, object } type = Type::null;
+    double number = 0.0;
+    std::string text;
+    std::vector<Json> items;
+    std::vector<std::pair<std::string, Json>> members;
+
+    // The member named key; fails the test when absent.
+    const Json& operator[](const std::string& key) const {
+        for (const auto& [k, v] : members)
+            if (k == key) return v;
+        FAIL("missing JSON key " << key);
+        return *this;
+    }
+    bool has(const std::string& key) const {
+        for (const auto& m : members)
+            if (m.first == key) return true;
+        return false;
+    }
+};
+
+// Recursive-descent JSON parser; throws std::runtime_error on malformed input.
+class JsonParser {
+public:
+    explicit JsonParser(std::string_view s) : s_(s) {}
+    // Parses the whole text as one value.
+    Json parse() {
+        Json v = value();
+        skip_space();
+        if (i_ != s_.size()) fail("trailing characters");
+        return v;
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& why) {
+        throw std::runtime_error("JSON: " + why + " at offset " + std::to_string(i_));
+    }
+    void skip_space() {
+        while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
+    }
+    char peek() {
+        skip_space();
+        if (i_ >= s_.size()) fail("unexpected end");
+        return s_[i_];
+    }
+    void expect(char c) {
+        if (peek() != c) fail(std::string("expected ") + c);
+        ++i_;
+    }
+    Json value() {
+        const char c = peek();
+        if (c == '{') return object();
+        if (c == '[') return array();
+        if (c == '"') return Json{Json::Type::string, 0.0, string(), {}, {}};
+        if (s_.substr(i_, 4) == "null") return i_ += 4, Json{};
+        if (s_.substr(i_, 4) == "true") return i_ += 4, Json{Json::Type::boolean, 1.0, {}, {}, {}};
+        if (s_.substr(i_, 5) == "false") return i_ += 5, Json{Json::Type::boolean, 0.0, {}, {}, {}};
+        return number();
+    }
+    Json object() {
+        Json v{Json::Type::object, 0.0, {}, {}, {}};
+        expect('{');
+        if (peek() == '}') return ++i_, v;
+        do {
+            if (peek() != '"') fail("expected key");
+            std::string key = string();
+            expect(':');
+            v.members.emplace_back(std::move(key), value());
+        } while (peek() == ',' && ++i_);
+        expect('}');
+        return v;
+    }
+    Json array() {
+        Json v{Json::Type::array, 0.0, {}, {}, {}};
+        expect('[');
+        if (peek() == ']') return ++i_, v;
+        do v.items.push_back(value());
+        while (peek() == ',' && ++i_);
+        expect(']');
+        return v;
+    }
+    std::string string() {
+        expect('"');
+        const std::size_t end = s_.find('"', i_);
+        if (end == std::string_view::npos) fail("unterminated string");
+        std::string out(s_.substr(i_, end - i_));
+        if (out.find('\\') != std::string::npos) fail("escapes are not expected");
+        i_ = end + 1;
+        return out;
+    }
+    Json number() {
+        const std::size_t start = i_;
+        auto digits = [&] {
+            const std::size_t from = i_;
+            while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
+            if (i_ == from) fail("expected digits");
+        };
+        if (s_[i_] == '-') ++i_;
+        digits();
+        if (i_ < s_.size() && s_[i_] == '.') ++i_, digits();
+        if (i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
+            ++i_;
+            if (i_ < s_.size() && (s_[i_] == '+' || s_[i_] == '-')) ++i_;
+            digits();
+        }
+        const std::string token(s_.substr(start, i_ - start));
+        return Json{Json::Type::number, std::strtod(token.c_str(), nullptr), {}, {}, {}};
+    }
+    std::string_view s_;
+    std::size_t i_ = 0;
+};
+
+// A GeoJSON position as a point (exactly two numbers).
+Point position(const Json& j) {
+    REQUIRE(j.type == Json::Type::array);
+    REQUIRE(j.items.size() == 2);
+    return {j.items[0].number, j.items[1].number};
+}
+
+// Twice the signed area of a closed GeoJSON ring (last position repeats the first).
+double ring_area2(const Json& ring) {
+    double a = 0.0;
+    for (std::size_t i = 0; i + 1 < ring.items.size(); ++i) {
+        const Point p = position(ring.items[i]), q = position(ring.items[i + 1]);
+        a += p.x * q.y - q.x * p.y;
+    }
+    return a;
+}
+
+// Checks that a ring is closed and lists exactly the given points, closed.
+void check_ring(const Json& ring, const std::vector<Point>& points, const std::vector<PointId>& ids) {
+    REQUIRE(ring.items.size() == ids.size() + 1);
+    for (std::size_t i = 0; i <= ids.size(); ++i) CHECK(position(ring.items[i]) == points[ids[i % ids.size()]]);
+}
+
+// ---- a tiny XML checker: balanced tags, quoted unique attributes, one root ----
+
+struct XmlElement {
+    std::string name;
+    std::map<std::string, std::string> attrs;
+};
+
+struct XmlDoc {
+    std::vector<XmlElement> elements;  // in document order
+    std::map<std::string, std::size_t> counts;
+    std::string texts;  // all character data, concatenated
+};
+
+// Parses the attributes of one start tag body ("name a=\"1\" b=\"2\"").
+XmlElement parse_tag(const std::string& body) {
+    XmlElement e;
+    std::size_t i = body.find_first_of(" \t\n");
+    e.name = body.substr(0, i);
+    while (i != std::string::npos && i < body.size()) {
+        i = body.find_first_not_of(" \t\n", i);
+        if (i == std::string::npos) break;
+        const std::size_t eq = body.find('=', i);
+        if (eq == std::string::npos || eq + 1 >= body.size() || body[eq + 1] != '"')
+            throw std::runtime_error("XML: unquoted attribute in <" + e.name + ">");
+        const std::size_t close = body.find('"', eq + 2);
+        if (close == std::string::npos) throw std::runtime_error("XML: unterminated attribute");
+        if (!e.attrs.emplace(body.substr(i, eq - i), body.substr(eq + 2, close - eq - 2)).second)
+            throw std::runtime_error("XML: repeated attribute in <" + e.name + ">");
+        i = close + 1;
+    }
+    return e;
+}
+
+// Checks well-formedness of the (entity-free) XML our SVG writer produces.
+XmlDoc parse_xml(const std::string& s) {
+    XmlDoc doc;
+    std::vector<std::string> open;
+    std::size_t roots = 0, i = 0;
+    while (i < s.size()) {
+        const std::size_t lt = s.find('<', i);
+        const std::string text = s.substr(i, lt == std::string::npos ? std::string::npos : lt - i);
+        if (text.find_first_of(">&") != std::string::npos) throw std::runtime_error("XML: stray > or &");
+        if (open.empty() && text.find_first_not_of(" \n") != std::string::npos)
+            throw std::runtime_error("XML: text outside the root");
+        doc.texts += text;
+        if (lt == std::string::npos) break;
+        const std::size_t gt = s.find('>', lt);
+        if (gt == std::string::npos) throw std::runtime_error("XML: unterminated tag");
+        std::string body = s.substr(lt + 1, gt - lt - 1);
+        i = gt + 1;
+        if (body.front() == '?') continue;
+        if (body.front() == '/') {
+            if (open.empty() || open.back() != body.substr(1)) throw std::runtime_error("XML: mismatched </" + body);
+            open.pop_back();
+            continue;
+        }
+        const bool empty = body.back() == '/';
+        if (empty) body.pop_back();
+        if (open.empty()) ++roots;
+        XmlElement e = parse_tag(body);
+        ++doc.counts[e.name];
+        if (!empty) open.push_back(e.name);
+        doc.elements.push_back(std::move(e));
+    }
+    if (!open.empty() || roots != 1) throw std::runtime_error("XML: unbalanced or several roots");
+    return doc;
+}
+
+// Every number in an attribute value (path data, point lists, lengths).
+std::vector<double> numbers_in(const std::string& value) {
+    std::vector<double> out;
+    const char* p = value.c_str();
+    while (*p) {
+        if (std::isdigit(static_cast<unsigned char>(*p)) || *p == '-' || *p == '.') {
+            char* end = nullptr;
+            out.push_back(std::strtod(p, &end));
+            p = end > p ? end : p + 1;
+        } else {
+            ++p;
+        }
+    }
+    return out;
+}
+
+// Reads and checks an SVG file: well-formed, 1000 wide, all numbers finite and on the canvas.
+XmlDoc check_svg(const std::string& path) {
+    const std::string text = slurp(path);
+    const XmlDoc doc = parse_xml(text);
+    REQUIRE(doc.elements.front().name == "svg");
+    CHECK(doc.elements.front().attrs.at("width") == "1000");
+    const double height = std::strtod(doc.elements.front().attrs.at("height").c_str(), nullptr);
+    CHECK(height > 100.0);
+    CHECK(text.find("nan") == std::string::npos);
+    CHECK(text.find("inf") == std::string::npos);
+    std::string first_bad;  // the first attribute holding a non-finite or off-canvas number
+    for (const XmlElement& e : doc.elements)
+        for (const auto& [name, value] : e.attrs) {
+            if (name != "points" && name != "d" && name != "x" && name != "y" && name != "viewBox") continue;
+            for (double v : numbers_in(value))
+                if (first_bad.empty() && !(std::isfinite(v) && v >= -10.0 && v <= 1010.0 + height))
+                    first_bad = e.name + " " + name + "=" + value.substr(0, 80);
+        }
+    CHECK(first_bad.empty());
+    if (std::system("command -v xmllint >/dev/null 2>&1") == 0)
+        CHECK(std::system(("xmllint --noout --huge '" + path + "'").c_str()) == 0);
+    return doc;
+}
+
+// The (x, y) pixel pairs of the first element named name.
+std::vector<Point> pixel_points(const XmlDoc& doc, const std::string& name) {
+    for (const XmlElement& e : doc.elements)
+        if (e.name == name) {
+            const std::vector<double> v = numbers_in(e.attrs.at("points"));
+            std::vector<Point> out;
+            for (std::size_t i = 0; i + 1 < v.size(); i += 2) out.push_back({v[i], v[i + 1]});
+            return out;
+        }
+    FAIL("no <" << name << ">");
+    return {};
+}
+
+// A closed-square result over the given four corners (CCW), for extreme coordinates.
+Reconstruction square_result() {
+    Reconstruction r;
+    add_curve(r.curves, CurveKind::closed, {0, 1, 2, 3}, 0, -1);
+    r.edges = {{0, 1}, {0, 3}, {1, 2}, {2, 3}};
+    return r;
+}
+
+// Lowers RLIMIT_FSIZE for the process while it lives, so file writes fail like a full disk.
+class FileSizeLimit {
+public:
+    explicit FileSizeLimit(rlim_t bytes) {
+        ::getrlimit(RLIMIT_FSIZE, &old_);
+        old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+        rlimit lowered = old_;
+        lowered.rlim_cur = bytes;
+        ::setrlimit(RLIMIT_FSIZE, &lowered);
+    }
+    ~FileSizeLimit() {
+        ::setrlimit(RLIMIT_FSIZE, &old_);
+        std::signal(SIGXFSZ, old_handler_);
+    }
+
+private:
+    rlimit old_{};
+    void (*old_handler_)(int) = nullptr;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------- formats
+
+TEST_CASE("parse_format accepts the format names in any case", "[writers][format]") {
+    CHECK(io::parse_format("edges") == Format::edges);
+    CHECK(io::parse_format("geojson") == Format::geojson);
+    CHECK(io::parse_format("json") == Format::geojson);
+    CHECK(io::parse_format("wkt") == Format::wkt);
+    CHECK(io::parse_format("csv") == Format::csv);
+    CHECK(io::parse_format("SVG") == Format::svg);
+    CHECK_FALSE(io::parse_format("txt"));
+    CHECK_FALSE(io::parse_format(""));
+    CHECK_FALSE(io::parse_format(".svg"));
+}
+
+TEST_CASE("format_from_path reads the extension of the file name", "[writers][format]") {
+    CHECK(io::format_from_path("out.edges") == Format::edges);
+    CHECK(io::format_from_path("a/b.c/out.geojson") == Format::geojson);
+    CHECK(io::format_from_path("x.json") == Format::geojson);
+    CHECK(io::format_from_path("/tmp/OUT.WKT") == Format::wkt);
+    CHECK(io::format_from_path("r.csv") == Format::csv);
+    CHECK(io::format_from_path("pic.svg") == Format::svg);
+    CHECK_FALSE(io::format_from_path("dir.svg/file"));
+    CHECK_FALSE(io::format_from_path("file"));
+    CHECK_FALSE(io::format_from_path("dir/.svg"));
+    CHECK_FALSE(io::format_from_path("out.svg.bak"));
+}
+
+TEST_CASE("format_name is canonical and parses back", "[writers][format]") {
+    for (Format f : {Format::edges, Format::geojson, Format::wkt, Format::csv, Format::svg})
+        CHECK(io::parse_format(io::format_name(f)) == f);
+    CHECK(io::format_name(Format::geojson) == "geojson");
+}
+
+// ---------------------------------------------------------------- .edges, points
+
+TEST_CASE(".edges holds exactly one 'i j' line per edge", "[writers][edges]") {
+    const Sample s;
+    const std::string path = tmp_path("sample.edges");
+    io::write_result(path, Format::edges, s.points, s.result);
+    CHECK(slurp(path) ==
+          "0 1\n1 2\n3 4\n3 6\n4 5\n5 6\n7 8\n7 10\n8 9\n9 10\n13 14\n13 15\n14 15\n");
+    io::write_result(path, Format::edges, {}, Reconstruction{});
+    CHECK(slurp(path).empty());
+}
+
+TEST_CASE("write_edge_list writes large ids exactly", "[writers][edges]") {
+    const std::string path = tmp_path("list.edges");
+    const std::vector<Edge> edges{{0, 4294967295u}, {17, 18}};
+    io::write_edge_list(path, edges);
+    CHECK(slurp(path) == "0 4294967295\n17 18\n");
+}
+
+TEST_CASE("write_points round-trips every double exactly", "[writers][points]") {
+    const std::vector<Point> points{{0.1, -0.2}, {1e300, -1e-300}, {5e-324, 1.7976931348623157e308},
+                                    {123456.789, 3}, {-0.0, 2.5}};
+    const std::string path = tmp_path("points.txt");
+    io::write_points(path, points);
+    const auto lines = lines_of(slurp(path));
+    REQUIRE(lines.size() == points.size());
+    CHECK(lines[0] == "0.1 -0.2");
+    CHECK(lines[1] == "1e+300 -1e-300");
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        char* end = nullptr;
+        const double x = std::strtod(lines[i].c_str(), &end);
+        const double y = std::strtod(end, nullptr);
+        CHECK(x == points[i].x);
+        CHECK(y == points[i].y);
+    }
+}
+
+// ---------------------------------------------------------------- .wkt
+
+TEST_CASE(".wkt has one geometry per line, rings closed, in curve order", "[writers][wkt]") {
+    const Sample s;
+    const std::string path = tmp_path("sample.wkt");
+    io::write_result(path, Format::wkt, s.points, s.result);
+    CHECK(slurp(path) ==
+          "LINESTRING (5.1 0.3, 6.000000000000001 1e-07, 7 0.5)\n"
+          "POLYGON ((0 0, 4 0, 4 4, 0 4, 0 0), (1 1, 1 3, 3 3, 3 1, 1 1))\n"
+          "POLYGON ((20 0, 22 0, 21 1.5, 20 0))\n"
+          "MULTIPOINT ((10 10), (-1.5 2.25))\n");
+}
+
+TEST_CASE(".wkt of an empty result is empty", "[writers][wkt]") {
+    const std::string path = tmp_path("empty.wkt");
+    io::write_result(path, Format::wkt, {}, Reconstruction{});
+    CHECK(slurp(path).empty());
+}
+
+// ---------------------------------------------------------------- .geojson
+
+TEST_CASE(".geojson is a FeatureCollection of polygons, lines and isolated points", "[writers][geojson]") {
+    const Sample s;
+    const std::string path = tmp_path("sample.geojson");
+    io::write_result(path, Format::geojson, s.points, s.result);
+    const std::string text = slurp(path);
+    const Json doc = JsonParser(text).parse();
+    CHECK(doc["type"].text == "FeatureCollection");
+    const auto& features = doc["features"].items;
+    REQUIRE(features.size() == 4);
+    for (const Json& f : features) {
+        CHECK(f["type"].text == "Feature");
+        CHECK_FALSE(f["properties"].has("ids"));
+    }
+    CHECK(text.find("ids") == std::string::npos);
+
+    SECTION("the open curve comes first, as a LineString") {
+        const Json& f = features[0];
+        CHECK(f["geometry"]["type"].text == "LineString");
+        CHECK(f["properties"]["kind"].text == "open");
+        CHECK(f["properties"]["points"].number == 3);
+        CHECK(f["properties"]["area"].number == 0);
+        CHECK_FALSE(f["properties"].has("holes"));
+        const double length = std::hypot(6.000000000000001 - 5.1, 1e-7 - 0.3) +
+                              std::hypot(7 - 6.000000000000001, 0.5 - 1e-7);
+        CHECK(f["properties"]["length"].number == Approx(length).epsilon(1e-15));
+        const auto& coords = f["geometry"]["coordinates"].items;
+        REQUIRE(coords.size() == 3);
+        for (std::size_t i = 0; i < 3; ++i) CHECK(position(coords[i]) == s.points[i]);
+    }
+    SECTION("the square with its hole: closed rings, CCW outer, CW hole") {
+        const Json& f = features[1];
+        CHECK(f["geometry"]["type"].text == "Polygon");
+        CHECK(f["properties"]["kind"].text == "polygon");
+        CHECK(f["properties"]["points"].number == 8);
+        CHECK(f["properties"]["holes"].number == 1);
+        CHECK(f["properties"]["length"].number == 24);
+        CHECK(f["properties"]["area"].number == 12);
+        const auto& rings = f["geometry"]["coordinates"].items;
+        REQUIRE(rings.size() == 2);
+        check_ring(rings[0], s.points, {3, 4, 5, 6});
+        check_ring(rings[1], s.points, {7, 8, 9, 10});
+        CHECK(ring_area2(rings[0]) == 32);
+        CHECK(ring_area2(rings[1]) == -8);
+    }
+    SECTION("the triangle follows, then the isolated points") {
+        const Json& tri = features[2];
+        CHECK(tri["properties"]["holes"].number == 0);
+        CHECK(tri["properties"]["area"].number == 1.5);
+        REQUIRE(tri["geometry"]["coordinates"].items.size() == 1);
+        check_ring(tri["geometry"]["coordinates"].items[0], s.points, {13, 14, 15});
+        CHECK(ring_area2(tri["geometry"]["coordinates"].items[0]) > 0);
+        const Json& iso = features[3];
+        CHECK(iso["geometry"]["type"].text == "MultiPoint");
+        CHECK(iso["properties"]["kind"].text == "isolated");
+        CHECK(iso["properties"]["points"].number == 2);
+        const auto& coords = iso["geometry"]["coordinates"].items;
+        REQUIRE(coords.size() == 2);
+        CHECK(position(coords[0]) == s.points[11]);
+        CHECK(position(coords[1]) == s.points[12]);
+    }
+}
+
+TEST_CASE(".geojson of an empty result has no features and no MultiPoint", "[writers][geojson]") {
+    const std::string path = tmp_path("empty.geojson");
+    io::write_result(path, Format::geojson, {}, Reconstruction{});
+    const Json doc = JsonParser(slurp(path)).parse();
+    CHECK(doc["type"].text == "FeatureCollection");
+    CHECK(doc["features"].items.empty());
+}
+
+TEST_CASE(".geojson writes null, never inf, for an area that overflows", "[writers][geojson]") {
+    const std::vector<Point> points{{-1.7e308, -1.7e308}, {1.7e308, -1.7e308}, {1.7e308, 1.7e308},
+                                    {-1.7e308, 1.7e308}};
+    const std::string path = tmp_path("huge.geojson");
+    io::write_result(path, Format::geojson, points, square_result());
+    const Json doc = JsonParser(slurp(path)).parse();
+    CHECK(doc["features"].items[0]["properties"]["area"].type == Json::Type::null);
+    check_ring(doc["features"].items[0]["geometry"]["coordinates"].items[0], points, {0, 1, 2, 3});
+}
+
+TEST_CASE("the JSON checker itself rejects broken text", "[writers][geojson]") {
+    CHECK_THROWS(JsonParser("{\"a\":[1,2}").parse());
+    CHECK_THROWS(JsonParser("{\"a\":1").parse());
+    CHECK_THROWS(JsonParser("[1,2]]").parse());
+    CHECK_THROWS(JsonParser("[inf]").parse());
+    CHECK_NOTHROW(JsonParser("{\"a\":[1e+300,-0.5,null]}").parse());
+}
+
+// ---------------------------------------------------------------- .csv
+
+TEST_CASE(".csv rows parse back to the curves and exact coordinates", "[writers][csv]") {
+    const Sample s;
+    const std::string path = tmp_path("sample.csv");
+    io::write_result(path, Format::csv, s.points, s.result);
+    const auto lines = lines_of(slurp(path));
+    REQUIRE(lines.size() == 1 + 3 + 4 + 4 + 3 + 2);
+    CHECK(lines[0] == "curve,kind,order,point,x,y");
+    struct Row {
+        std::size_t curve;
+        std::string kind;
+        std::size_t order;
+        PointId id;
+    };
+    const std::vector<Row> expected{
+        {0, "open", 0, 0},   {0, "open", 1, 1},   {0, "open", 2, 2},   {1, "outer", 0, 3},
+        {1, "outer", 1, 4},  {1, "outer", 2, 5},  {1, "outer", 3, 6},  {2, "hole", 0, 7},
+        {2, "hole", 1, 8},   {2, "hole", 2, 9},   {2, "hole", 3, 10},  {3, "outer", 0, 13},
+        {3, "outer", 1, 14}, {3, "outer", 2, 15}, {4, "isolated", 0, 11}, {5, "isolated", 0, 12}};
+    for (std::size_t r = 0; r < expected.size(); ++r) {
+        INFO("row " << r + 1 << ": " << lines[r + 1]);
+        std::vector<std::string> cells;
+        std::istringstream in(lines[r + 1]);
+        for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
+        REQUIRE(cells.size() == 6);
+        CHECK(std::stoul(cells[0]) == expected[r].curve);
+        CHECK(cells[1] == expected[r].kind);
+        CHECK(std::stoul(cells[2]) == expected[r].order);
+        const PointId id = static_cast<PointId>(std::stoul(cells[3]));
+        CHECK(id == expected[r].id);
+        CHECK(std::strtod(cells[4].c_str(), nullptr) == s.points[id].x);
+        CHECK(std::strtod(cells[5].c_str(), nullptr) == s.points[id].y);
+    }
+    CHECK(lines[2] == "0,open,1,1,6.000000000000001,1e-07");
+}
+
+TEST_CASE(".csv of an empty result is the header only", "[writers][csv]") {
+    const std::string path = tmp_path("empty.csv");
+    io::write_result(path, Format::csv, {}, Reconstruction{});
+    CHECK(slurp(path) == "curve,kind,order,point,x,y\n");
+}
+
+// ---------------------------------------------------------------- .svg
+
+TEST_CASE(".svg is well-formed with one element per curve", "[writers][svg]") {
+    const Sample s;
+    const std::string path = tmp_path("sample.svg");
+    io::write_result(path, Format::svg, s.points, s.result);
+    const XmlDoc doc = check_svg(path);
+    CHECK(doc.counts.at("polygon") == 3);
+    CHECK(doc.counts.at("polyline") == 1);
+    CHECK(doc.counts.at("title") == 1);
+    CHECK(doc.texts.find("2 outer boundaries") != std::string::npos);
+    CHECK(doc.texts.find("1 hole") != std::string::npos);
+    CHECK(doc.texts.find("1 open curve") != std::string::npos);
+    CHECK(doc.texts.find("2 isolated points") != std::string::npos);
+    CHECK(doc.texts.find("16 input points") != std::string::npos);
+    // y points up: the square's first corner (0,0) is below its third (4,4).
+    const std::vector<Point> outer = pixel_points(doc, "polygon");
+    REQUIRE(outer.size() == 4);
+    CHECK(outer[0].y > outer[2].y);
+    CHECK(outer[0].x < outer[2].x);
+}
+
+TEST_CASE(".svg of an empty result is still a valid picture", "[writers][svg]") {
+    const std::string path = tmp_path("empty.svg");
+    io::write_result(path, Format::svg, {}, Reconstruction{});
+    const XmlDoc doc = check_svg(path);
+    CHECK(doc.counts.count("polygon") == 0);
+    CHECK(doc.counts.count("polyline") == 0);
+}
+
+TEST_CASE(".svg maps extreme coordinate ranges to finite, spread-out pixels", "[writers][svg]") {
+    const auto corners = [](double x0, double y0, double side) {
+        return std::vector<Point>{{x0, y0}, {x0 + side, y0}, {x0 + side, y0 + side}, {x0, y0 + side}};
+    };
+    std::vector<Point> points;
+    SECTION("the whole double range (its width overflows)") {
+        points = {{-1.7e308, -1.7e308}, {1.7e308, -1.7e308}, {1.7e308, 1.7e308}, {-1.7e308, 1.7e308}};
+    }
+    SECTION("side 1e290 around 1e300") { points = corners(1e300, 1e300, 1e290); }
+    SECTION("side 1e-300") { points = corners(1e-300, 0.0, 1e-300); }
+    SECTION("side of a few subnormals") { points = corners(0.0, 0.0, 4e-323); }
+    const std::string path = tmp_path("extreme.svg");
+    io::write_result(path, Format::svg, points, square_result());
+    const XmlDoc doc = check_svg(path);
+    const std::vector<Point> px = pixel_points(doc, "polygon");
+    REQUIRE(px.size() == 4);
+    CHECK(px[2].x - px[0].x > 500.0);  // a square fills the width ...
+    CHECK(px[0].y - px[2].y > 500.0);  // ... and as much height, y up
+    CHECK(std::abs((px[2].x - px[0].x) - (px[0].y - px[2].y)) < 1.0);
+}
+
+TEST_CASE(".svg handles a single point and a horizontal line", "[writers][svg]") {
+    Reconstruction r;
+    std::vector<Point> points;
+    SECTION("one point") {
+        points = {{3, 3}};
+        r.isolated = {0};
+    }
+    SECTION("a flat line") {
+        points = {{0, 1}, {1e6, 1}};
+        add_curve(r.curves, CurveKind::open, {0, 1}, -1, -1);
+        r.edges = {{0, 1}};
+    }
+    const std::string path = tmp_path("degenerate.svg");
+    io::write_result(path, Format::svg, points, r);
+    check_svg(path);
+}
+
+TEST_CASE(".svg draws an evenly strided subset of very many points and says so", "[writers][svg]") {
+    std::vector<Point> points(250001);
+    for (std::size_t i = 0; i < points.size(); ++i)
+        points[i] = {std::cos(static_cast<double>(i)) * 100.0, std::sin(static_cast<double>(i) * 1.3) * 50.0};
+    const std::string path = tmp_path("many.svg");
+    io::write_result(path, Format::svg, points, Reconstruction{});
+    const XmlDoc doc = check_svg(path);
+    const std::string text = slurp(path);
+    std::size_t dots = 0;
+    for (std::size_t at = text.find("h0"); at != std::string::npos; at = text.find("h0", at + 2)) ++dots;
+    CHECK(dots == 125001 + 1);  // every 2nd point, plus the legend's dot swatch
+    CHECK(doc.texts.find("1 in 2") != std::string::npos);
+    CHECK(doc.texts.find("250001 input points") != std::string::npos);
+}
+
+TEST_CASE("the XML checker itself rejects broken text", "[writers][svg]") {
+    CHECK_THROWS(parse_xml("<svg><g></svg>"));
+    CHECK_THROWS(parse_xml("<svg a=1/>"));
+    CHECK_THROWS(parse_xml("<svg/><svg/>"));
+    CHECK_THROWS(parse_xml("<svg a=\"1\" a=\"2\"/>"));
+    CHECK_NOTHROW(parse_xml("<?xml version=\"1.0\"?>\n<svg><g x=\"1\"/></svg>\n"));
+}
+
+// ---------------------------------------------------------------- AtomicFile
+
+TEST_CASE("AtomicFile writes nothing until commit", "[writers][atomic]") {
+    const std::string path = tmp_path("atomic.txt");
+    {
+        io::AtomicFile out(path);
+        out.write("hello");
+        CHECK_FALSE(fs::exists(path));
+        CHECK(temporaries_in(fs::path(path).parent_path()) == 1);
+    }
+    CHECK_FALSE(fs::exists(path));
+    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+}
+
+TEST_CASE("AtomicFile commits exact bytes, numbers and large content", "[writers][atomic]") {
+    const std::string path = tmp_path("atomic-big.txt");
+    std::string expected;
+    {
+        io::AtomicFile out(path);
+        out.write_number(0.1);
+        out.write(" ");
+        out.write_number(1e300);
+        out.write(" ");
+        out.write_number(-0.0);
+        out.write(" ");
+        out.write_number(5e-324);
+        out.write(" ");
+        out.write_number(18446744073709551615ull);
+        out.write("\n");
+        expected = "0.1 1e+300 -0 5e-324 18446744073709551615\n";
+        const std::string block(1000, 'x');
+        for (int i = 0; i < 3000; ++i) {  // 3 MB: several buffer flushes
+            out.write(block);
+            expected += block;
+        }
+        out.commit();
+        CHECK(out.path() == path);
+    }
+    CHECK(slurp(path) == expected);
+    CHECK((fs::status(path).permissions() & fs::perms::others_read) != fs::perms::none);
+    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+}
+
+TEST_CASE("AtomicFile leaves an existing file untouched when not committed", "[writers][atomic]") {
+    const std::string path = tmp_path("keep.txt");
+    plant(path, "old contents\n");
+    try {
+        io::AtomicFile out(path);
+        out.write("new contents that never land\n");
+        throw std::runtime_error("writer failed half way");
+    } catch (const std::runtime_error&) {
+    }
+    CHECK(slurp(path) == "old contents\n");
+    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+}
+
+TEST_CASE("AtomicFile replaces an existing file on commit", "[writers][atomic]") {
+    const std::string path = tmp_path("replace.txt");
+    plant(path, "old\n");
+    io::AtomicFile out(path);
+    out.write("new\n");
+    out.commit();
+    CHECK(slurp(path) == "new\n");
+}
+
+TEST_CASE("AtomicFile raises IoError naming the path when it cannot create the output",
+          "[writers][atomic]") {
+    SECTION("a missing folder") {
+        const std::string path = tmp_path("no-such-folder") + "/out.svg";
+        try {
+            io::AtomicFile out(path);
+            FAIL("no error");
+        } catch (const io::IoError& e) {
+            CHECK(e.file() == path);
+            CHECK(std::string(e.what()).find(path) != std::string::npos);
+            CHECK(std::string(e.what()).find("cannot create output: No such file or directory") != std::string::npos);
+        }
+    }
+    SECTION("a path under a regular file") {
+        const std::string file = tmp_path("plain-file");
+        plant(file, "x");
+        CHECK_THROWS_WITH(io::AtomicFile(file + "/out.svg"),
+                          Catch::Contains(file + "/out.svg") && Catch::Contains("cannot create output"));
+    }
+    SECTION("a read-only folder") {
+        const std::string dir = tmp_path("read-only");
+        fs::create_directories(dir);
+        fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
+        const bool enforced = !std::ofstream(dir + "/probe").good();
+        fs::remove(dir + "/probe");
+        if (enforced) {
+            CHECK_THROWS_WITH(io::write_result(dir + "/out.svg", Format::svg, {}, Reconstruction{}),
+                              Catch::Contains(dir + "/out.svg") && Catch::Contains("cannot create output"));
+        } else {
+            WARN("permissions are not enforced for this user (root): read-only case not checked here");
+        }
+        fs::permissions(dir, fs::perms::owner_all);
+        CHECK(temporaries_in(dir) == 0);
+    }
+}
+
+// A full disk cannot be arranged here; RLIMIT_FSIZE makes write(2) fail (EFBIG)
+// the same way, exercising the checks in flush_buffer and commit.
+TEST_CASE("AtomicFile turns a failing write into IoError and leaves no file", "[writers][atomic]") {
+    const std::string path = tmp_path("limited.txt");
+    plant(path, "old contents\n");
+    const std::size_t size = GENERATE(std::size_t{100000}, std::size_t{3000000});  // fails in commit / in write
+    try {
+        FileSizeLimit limit(65536);
+        io::AtomicFile out(path);
+        out.write(std::string(size, 'y'));
+        out.commit();
+        FAIL("no error");
+    } catch (const io::IoError& e) {
+        CHECK(e.file() == path);
+        CHECK(std::string(e.what()).find("write failed: File too large") != std::string::npos);
+    }
+    CHECK(slurp(path) == "old contents\n");
+    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+}
+
+TEST_CASE("AtomicFile raises IoError when the rename fails", "[writers][atomic]") {
+    const std::string path = tmp_path("a-folder");
+    fs::create_directories(path + "/inside");
+    {
+        io::AtomicFile out(path);
+        out.write("x");
+        CHECK_THROWS_WITH(out.commit(), Catch::Contains(path) && Catch::Contains("cannot replace output"));
+    }
+    CHECK(fs::is_directory(path + "/inside"));
+    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+}
+
+// ---------------------------------------------------------------- writers on failure
+
+TEST_CASE("every writer leaves no output file when it fails", "[writers][atomic]") {
+    const Sample s;
+    Reconstruction bad = s.result;
+    bad.curves.ids[1] = 99;  // beyond the 16 points
+    for (Format f : {Format::edges, Format::geojson, Format::wkt, Format::csv, Format::svg}) {
+        const std::string path = tmp_path("bad." + std::string(io::format_name(f)));
+        CHECK_THROWS_AS(io::write_result(path, f, s.points, bad), io::IoError);
+        CHECK_FALSE(fs::exists(path));
+        plant(path, "old\n");
+        CHECK_THROWS_AS(io::write_result(path, f, s.points, bad), io::IoError);
+        CHECK(slurp(path) == "old\n");
+        CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+    }
+}
+
+TEST_CASE("every writer fails cleanly when the disk fills half way", "[writers][atomic]") {
+    std::vector<Point> points(100000);
+    Reconstruction r;
+    std::vector<PointId> ids(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        points[i] = {static_cast<double>(i) * 0.1, std::sin(static_cast<double>(i))};
+        ids[i] = static_cast<PointId>(i);
+        if (i > 0) r.edges.push_back({static_cast<PointId>(i - 1), static_cast<PointId>(i)});
+    }
+    add_curve(r.curves, CurveKind::open, ids, -1, -1);
+    for (Format f : {Format::edges, Format::geojson, Format::wkt, Format::csv, Format::svg}) {
+        const std::string path = tmp_path("full." + std::string(io::format_name(f)));
+        {
+            FileSizeLimit limit(65536);
+            CHECK_THROWS_WITH(io::write_result(path, f, points, r), Catch::Contains("write failed"));
+        }
+        CHECK_FALSE(fs::exists(path));
+        CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+    }
+}
+
+TEST_CASE("every writer raises IoError for a missing folder", "[writers][atomic]") {
+    const Sample s;
+    for (Format f : {Format::edges, Format::geojson, Format::wkt, Format::csv, Format::svg}) {
+        const std::string path = tmp_path("missing") + "/out." + std::string(io::format_name(f));
+        CHECK_THROWS_WITH(io::write_result(path, f, s.points, s.result), Catch::Contains(path));
+    }
+}

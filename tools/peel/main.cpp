@@ -1,0 +1,154 @@
+// peel: reconstruct curves from planar point clouds.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "options.hpp"
+#include "peel/generate/scenes.hpp"
+#include "peel/io/atomic_file.hpp"
+#include "peel/io/error.hpp"
+#include "peel/io/text_reader.hpp"
+#include "peel/io/writers.hpp"
+#include "peel/reconstruct.hpp"
+#include "report.hpp"
+
+namespace {
+
+using namespace peel;
+
+constexpr int kExitOk = 0;
+constexpr int kExitIo = 1;
+constexpr int kExitUsage = 2;
+
+constexpr const char* kMainHelp =
+    "usage: peel COMMAND [options]\n\n"
+    "commands:\n"
+    "  reconstruct INPUT -o OUTPUT   reconstruct curves from a point file\n"
+    "  generate SCENE -o PREFIX      write a synthetic scene with ground truth\n"
+    "  help [COMMAND]                show help\n"
+    "  --version                     show the version\n\n"
+    "exit codes: 0 success, 1 input/output error, 2 usage error\n";
+
+// Seconds since t0.
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The output format: --format if given, else the extension of OUTPUT.
+io::Format output_format(const cli::ReconstructArgs& args) {
+    if (!args.format.empty()) {
+        if (auto f = io::parse_format(args.format)) return *f;
+        throw cli::UsageError("--format: unknown format \"" + args.format + "\" (edges, geojson, wkt, csv, svg)");
+    }
+    if (auto f = io::format_from_path(args.output)) return *f;
+    throw cli::UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");
+}
+
+// Fails early when a file cannot be created at path (nothing is left behind).
+void check_writable(const std::string& path) {
+    io::AtomicFile probe(path);
+}
+
+// Writes text to path atomically.
+void write_text_file(const std::string& path, const std::string& text) {
+    io::AtomicFile file(path);
+    file.write(text);
+    file.commit();
+}
+
+// `peel reconstruct`.
+int run_reconstruct(const std::vector<std::string_view>& argv) {
+    const cli::ReconstructArgs args = cli::parse_reconstruct(argv);
+    const io::Format format = output_format(args);
+    check_writable(args.output);
+    if (!args.report.empty()) check_writable(args.report);
+
+    auto t0 = std::chrono::steady_clock::now();
+    const std::vector<Point> points = io::read_text_points(args.input);
+    const double read_seconds = seconds_since(t0);
+
+    Options options;
+    options.tiles = args.tiles;
+    Reconstruction result = reconstruct(points, options);
+    result.stats.stages.insert(result.stats.stages.begin(), StageTime{"read", read_seconds});
+
+    t0 = std::chrono::steady_clock::now();
+    io::write_result(args.output, format, points, result);
+    result.stats.stages.push_back(StageTime{"write", seconds_since(t0)});
+
+    if (!args.report.empty()) write_text_file(args.report, cli::report_json(args, result.stats));
+    if (!args.quiet) std::cerr << cli::summary_text(args, result.stats);
+    return kExitOk;
+}
+
+// `peel generate`.
+int run_generate(const std::vector<std::string_view>& argv) {
+    const cli::GenerateArgs args = cli::parse_generate(argv);
+    generate::SceneSpec spec{args.scene, args.points, args.seed, args.noise, args.outliers};
+    generate::Scene scene;
+    try {
+        scene = generate::generate_scene(spec);
+    } catch (const std::invalid_argument& e) {
+        throw cli::UsageError(e.what());
+    }
+    io::write_points(args.prefix + ".xy", scene.points);
+    io::write_edge_list(args.prefix + ".edges", scene.truth);
+    if (!args.quiet)
+        std::cerr << "peel: wrote " << args.prefix << ".xy (" << scene.points.size() << " points) and "
+                  << args.prefix << ".edges (" << scene.truth.size() << " truth edges)\n";
+    return kExitOk;
+}
+
+// Prints help for a command, or the overview.
+int run_help(const std::vector<std::string_view>& argv) {
+    if (argv.empty()) std::cout << kMainHelp;
+    else if (argv[0] == "reconstruct") std::cout << cli::reconstruct_help();
+    else if (argv[0] == "generate") {
+        std::cout << cli::generate_help() << "\nscenes:";
+        for (auto kind : generate::scene_kinds()) std::cout << " " << kind;
+        std::cout << "\n";
+    } else throw cli::UsageError("no help for \"" + std::string(argv[0]) + "\"");
+    return kExitOk;
+}
+
+// True when the arguments ask for help.
+bool wants_help(const std::vector<std::string_view>& argv) {
+    for (auto a : argv)
+        if (a == "-h" || a == "--help") return true;
+    return false;
+}
+
+// Dispatches a command line.
+int run(const std::vector<std::string_view>& args) {
+    if (args.empty()) throw cli::UsageError("missing COMMAND (try: peel help)");
+    const std::string_view command = args[0];
+    const std::vector<std::string_view> rest(args.begin() + 1, args.end());
+    if (command == "--version") return std::cout << "peel " << PEEL_VERSION << "\n", kExitOk;
+    if (command == "help" || command == "-h" || command == "--help") return run_help(rest);
+    if (wants_help(rest)) return run_help({command});
+    if (command == "reconstruct") return run_reconstruct(rest);
+    if (command == "generate") return run_generate(rest);
+    throw cli::UsageError("unknown command \"" + std::string(command) + "\" (try: peel help)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run(std::vector<std::string_view>(argv + 1, argv + argc));
+    } catch (const cli::UsageError& e) {
+        std::cerr << "peel: " << e.what() << "\n";
+        return kExitUsage;
+    } catch (const io::IoError& e) {
+        std::cerr << "peel: " << e.what() << "\n";
+        return kExitIo;
+    } catch (const std::bad_alloc&) {
+        std::cerr << "peel: out of memory\n";
+        return kExitIo;
+    } catch (const std::exception& e) {
+        std::cerr << "peel: " << e.what() << "\n";
+        return kExitIo;
+    }
+}

@@ -1,0 +1,17 @@
+// The JSON run report and the short stderr summary of `peel reconstruct`.
+#pragma once
+
+#include <string>
+
+#include "options.hpp"
+#include "peel/reconstruct.hpp"
+
+namespace peel::cli {
+
+// The report as JSON text: options, counts and time per stage.
+std::string report_json(const ReconstructArgs& args, const Stats& stats);
+
+// A few human lines about a run, for stderr.
+std::string summary_text(const ReconstructArgs& args, const Stats& stats);
+
+}  // namespace peel::cli

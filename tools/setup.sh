@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs peel's build dependencies from Debian 12 packages. Safe to re-run.
+set -euo pipefail
+
+packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libtbb-dev libflann-dev
+          catch2 libfast-float-dev)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all dependencies present"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+sudo_cmd=()
+[ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+"${sudo_cmd[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
