@@ -39,7 +39,7 @@ TEST_CASE("reconstruct writes every format and the edges match the truth", "[cli
     CHECK(read_file(temp_path("cli_out.edges")) == read_file(temp_path("cli_scene.edges")));
 }
 
-TEST_CASE("--format overrides the extension and --report writes JSON", "[cli]") {
+TEST_CASE("the format option overrides the extension and the report is JSON", "[cli]") {
     const std::string input = small_scene("cli_fmt");
     const std::string out = temp_path("cli_fmt_out.txt");
     const std::string report = temp_path("cli_fmt_report.json");

@@ -9,22 +9,24 @@ namespace {
 
 // Incidence lists of the final graph, compressed (CSR) over point ids.
 struct Incidence {
-    std::vector<std::size_t> offset;   // size points+1
-    std::vector<PointId> neighbor;     // 2 per edge
-    std::vector<std::size_t> edge_of;  // edge index of each neighbor slot
+    // One incidence: the neighbour and the index of the edge leading to it.
+    struct Slot {
+        PointId neighbor;
+        std::uint32_t edge;
+    };
+    std::vector<std::uint32_t> offset;  // size points+1
+    std::vector<Slot> slots;            // 2 per edge
 
     Incidence(std::size_t point_count, std::span<const Edge> edges) : offset(point_count + 1, 0) {
         for (const Edge& e : edges) ++offset[e.a + 1], ++offset[e.b + 1];
         std::partial_sum(offset.begin(), offset.end(), offset.begin());
-        neighbor.resize(edges.size() * 2);
-        edge_of.resize(edges.size() * 2);
-        std::vector<std::size_t> fill(offset.begin(), offset.end() - 1);
-        for (std::size_t i = 0; i < edges.size(); ++i) {
-            place(fill[edges[i].a]++, edges[i].b, i);
-            place(fill[edges[i].b]++, edges[i].a, i);
+        slots.resize(edges.size() * 2);
+        std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+        for (std::uint32_t i = 0; i < edges.size(); ++i) {
+            slots[fill[edges[i].a]++] = Slot{edges[i].b, i};
+            slots[fill[edges[i].b]++] = Slot{edges[i].a, i};
         }
     }
-    void place(std::size_t slot, PointId q, std::size_t e) { neighbor[slot] = q, edge_of[slot] = e; }
     std::size_t degree(PointId p) const { return offset[p + 1] - offset[p]; }
 };
 
@@ -37,7 +39,7 @@ public:
     // Walks every unused edge at p, each until a vertex of degree != 2 (or back to p).
     void walk_all_from(PointId p, CurveKind kind) {
         for (std::size_t s = inc_.offset[p]; s < inc_.offset[p + 1]; ++s)
-            if (!used_[inc_.edge_of[s]]) walk(p, s, kind);
+            if (!used_[inc_.slots[s].edge]) walk(p, s, kind);
     }
 
 private:
@@ -47,8 +49,8 @@ private:
         curves_.ids.push_back(p);
         PointId at = p;
         while (true) {
-            used_[inc_.edge_of[s]] = 1;
-            at = inc_.neighbor[s];
+            used_[inc_.slots[s].edge] = 1;
+            at = inc_.slots[s].neighbor;
             if (at == p && kind == CurveKind::closed) break;
             curves_.ids.push_back(at);
             if (inc_.degree(at) != 2 || at == p) break;
@@ -61,7 +63,7 @@ private:
     // The incidence slot at p whose edge is not used yet.
     std::size_t unused_slot(PointId p) const {
         std::size_t s = inc_.offset[p];
-        while (used_[inc_.edge_of[s]]) ++s;
+        while (used_[inc_.slots[s].edge]) ++s;
         return s;
     }
 

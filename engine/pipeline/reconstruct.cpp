@@ -1,7 +1,8 @@
-// The global pipeline: deduplicate, triangulate + Step 1, Step 2, curves, nesting.
+// The global pipeline: triangulate + Step 1, deduplicate, Step 2, curves, nesting.
 #include "peel/reconstruct.hpp"
 
 #include <chrono>
+#include <numeric>
 #include <stdexcept>
 
 #include "engine/curves/assemble.hpp"
@@ -49,22 +50,29 @@ Reconstruction reconstruct(std::span<const Point> points, const Options& options
     r.stats.points = points.size();
     StageClock clock(r.stats);
 
-    UniquePoints unique = deduplicate(points);
-    r.duplicates = std::move(unique.duplicates);
-    r.stats.duplicates = r.duplicates.size();
-    r.stats.vertices = unique.vertices.size();
-    clock.lap("deduplicate");
-
-    PeeledTriangulation peeled = triangulate_and_peel(points, unique.vertices);
+    // Duplicates are rare: triangulate all ids and deduplicate only when CGAL merged some.
+    std::vector<PointId> vertices(points.size());
+    std::iota(vertices.begin(), vertices.end(), PointId{0});
+    PeeledTriangulation peeled = triangulate_and_peel(points, vertices);
     r.stats.delaunay_edges = peeled.delaunay_edges;
     r.stats.step1_edges = peeled.graph.size();
     clock.lap("triangulate+step1");
+
+    if (peeled.vertex_count != points.size()) {
+        UniquePoints unique = deduplicate(points);
+        for (Edge& e : peeled.graph) e = make_edge(unique.representative[e.a], unique.representative[e.b]);
+        vertices = std::move(unique.vertices);
+        r.duplicates = std::move(unique.duplicates);
+    }
+    r.stats.duplicates = r.duplicates.size();
+    r.stats.vertices = vertices.size();
+    clock.lap("deduplicate");
 
     r.edges = apply_degree_constraint(points, peeled.graph);
     peeled.graph = {};
     clock.lap("step2");
 
-    Assembled assembled = assemble_curves(points, unique.vertices, r.edges);
+    Assembled assembled = assemble_curves(points, vertices, r.edges);
     r.curves = std::move(assembled.curves);
     r.isolated = std::move(assembled.isolated);
     nest_closed_curves(r.curves, points);

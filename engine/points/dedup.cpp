@@ -28,15 +28,20 @@ UniquePoints deduplicate(std::span<const Point> points) {
         keyed[i] = Keyed{points[i].x, points[i].y, static_cast<PointId>(i)};
     tbb::parallel_sort(keyed.begin(), keyed.end(), keyed_less);
 
+    UniquePoints unique;
+    unique.representative.resize(points.size());
     std::vector<char> is_duplicate(points.size(), 0);
     std::size_t duplicate_count = 0;
-    for (std::size_t i = 1; i < keyed.size(); ++i) {
-        if (keyed[i].x == keyed[i - 1].x && keyed[i].y == keyed[i - 1].y) {
+    PointId group_first = keyed.empty() ? 0 : keyed[0].id;
+    for (std::size_t i = 0; i < keyed.size(); ++i) {
+        if (i > 0 && keyed[i].x == keyed[i - 1].x && keyed[i].y == keyed[i - 1].y) {
             is_duplicate[keyed[i].id] = 1;
             ++duplicate_count;
+        } else {
+            group_first = keyed[i].id;
         }
+        unique.representative[keyed[i].id] = group_first;
     }
-    UniquePoints unique;
     unique.vertices.reserve(points.size() - duplicate_count);
     unique.duplicates.reserve(duplicate_count);
     for (std::size_t i = 0; i < points.size(); ++i)

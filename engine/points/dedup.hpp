@@ -12,6 +12,7 @@ namespace peel {
 struct UniquePoints {
     std::vector<PointId> vertices;    // smallest id of each distinct coordinate pair, ascending
     std::vector<PointId> duplicates;  // every other id, ascending
+    std::vector<PointId> representative;  // for every id, the smallest id with its coordinates
 };
 
 // Splits the ids of points into distinct vertices and duplicates.

@@ -68,6 +68,7 @@ PeeledTriangulation triangulate_and_peel(std::span<const Point> points, std::spa
     Delaunay dt;
     build(dt, points, vertices);
     PeeledTriangulation result;
+    result.vertex_count = dt.number_of_vertices();
     if (dt.dimension() < 1) return result;
     // All points collinear (dimension 1): no triangles, Step 1 removes nothing.
     const bool has_triangles = dt.dimension() == 2;

@@ -11,11 +11,13 @@ namespace peel {
 
 // Delaunay edge count and the graph G left by Step 1.
 struct PeeledTriangulation {
+    std::size_t vertex_count = 0;  // distinct points in the triangulation
     std::size_t delaunay_edges = 0;
     std::vector<Edge> graph;  // Delaunay edges that are the longest edge of no finite triangle
 };
 
-// Triangulates the given distinct vertices and removes the longest edge of every triangle.
+// Triangulates the given points and removes the longest edge of every triangle. Where
+// several ids share coordinates, the graph names one of them (not necessarily the smallest).
 PeeledTriangulation triangulate_and_peel(std::span<const Point> points, std::span<const PointId> vertices);
 
 // All finite Delaunay edges of the given distinct vertices, sorted.

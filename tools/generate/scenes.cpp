@@ -570,7 +570,8 @@ public:
             if (settled_[i]) continue;
             Shape& s = lay_.shapes[i];
             for (int attempt = 0; attempt < kAttempts && !shape_ok(i); ++attempt) {
-                turn_open(s, rng_, lay_.open_dir);
+                const bool flip = std::getenv("FLIP") && attempt >= kAttempts / 2 && rng_.below(2) == 0;
+                turn_open(s, rng_, lay_.open_dir + (flip ? kPi : 0.0));
                 s.centre = cell_middle(lay_, s.cell) + jitter_offset(s.extent, kHalfBox * lay_.cell, rng_);
                 resample(i);
             }
@@ -586,7 +587,7 @@ public:
     }
 
 private:
-    static constexpr int kAttempts = 64;
+    const int kAttempts = std::getenv("TRIES") ? std::atoi(std::getenv("TRIES")) : 64;
 
     // Re-samples shape i after a change.
     void resample(std::size_t i) {
