@@ -33,12 +33,17 @@ target_compile_options(peel_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
 # ---- peel::engine : the algorithm ---------------------------------------------
 add_library(peel_engine STATIC
   engine/points/dedup.cpp
+  engine/tile/grid.cpp
   engine/triangulate/global_dt.cpp
+  engine/triangulate/hull.cpp
+  engine/triangulate/tile_dt.cpp
   engine/peel/degree_constraint.cpp
   engine/curves/assemble.cpp
   engine/curves/nesting.cpp
   engine/curves/measure.cpp
   engine/geometry/orientation.cpp
+  engine/pipeline/global.cpp
+  engine/pipeline/tiled.cpp
   engine/pipeline/reconstruct.cpp)
 add_library(peel::engine ALIAS peel_engine)
 set_target_properties(peel_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME peel_engine)

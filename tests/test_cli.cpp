@@ -51,8 +51,24 @@ TEST_CASE("the format option overrides the extension and the report is JSON", "[
     const std::string json = read_file(report);
     for (const char* key : {"\"points_read\": 3000", "\"duplicates\"", "\"vertices\"", "\"delaunay_edges\"",
                             "\"step1_edges\"", "\"output_edges\"", "\"closed_curves\"", "\"open_curves\"",
-                            "\"holes\"", "\"isolated_points\"", "\"triangulate+step1\"", "\"read\"", "\"total\""})
+                            "\"holes\"", "\"isolated_points\"", "\"tiles\"", "\"read\"", "\"total\""})
         CHECK(json.find(key) != std::string::npos);
+}
+
+TEST_CASE("the tiled default, the global path and any thread count write the same bytes", "[cli][tiled]") {
+    const std::string input = small_scene("cli_paths");
+    for (const char* options : {"--tiles 1", "", "--threads 1 --tile-points 200", "--threads 2 --tiles 7"}) {
+        for (const char* ext : {"edges", "geojson", "csv"}) {
+            const std::string out = temp_path(std::string("cli_paths_out.") + ext);
+            const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q " + options);
+            INFO(options << " " << r.output);
+            REQUIRE(r.exit_code == 0);
+            const std::string bytes = read_file(out);
+            const std::string golden = temp_path(std::string("cli_paths_golden.") + ext);
+            if (std::string(options) == "--tiles 1") write_file(golden, bytes);
+            CHECK(bytes == read_file(golden));
+        }
+    }
 }
 
 TEST_CASE("usage errors exit with 2", "[cli][errors]") {
@@ -64,6 +80,8 @@ TEST_CASE("usage errors exit with 2", "[cli][errors]") {
     CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --format nope").exit_code == 2);
     CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --bogus").exit_code == 2);
     CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --tiles abc").exit_code == 2);
+    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --tile-points 0").exit_code == 2);
+    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --threads").exit_code == 2);
     CHECK(run_peel("generate nosuchscene -o " + q(temp_path("g"))).exit_code == 2);
     CHECK(run_peel("generate mixed --points -5 -o " + q(temp_path("g"))).exit_code == 2);
     const auto help = run_peel("reconstruct --help");

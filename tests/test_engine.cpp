@@ -14,10 +14,22 @@ using peel::testing::verify_reconstruction;
 
 namespace {
 
-// Reconstructs and checks all invariants.
+// Reconstructs on the global path and on the tiled path at several tile
+// sizes and thread counts; checks all invariants and that every path agrees.
 Reconstruction checked(const std::vector<Point>& points) {
-    Reconstruction r = reconstruct(points);
+    Options global;
+    global.tiles = 1;
+    Reconstruction r = reconstruct(points, global);
     verify_reconstruction(points, r);
+    for (auto [tile_points, threads] : {std::pair<std::size_t, unsigned>{300, 1}, {2000, 2}, {8192, 0}}) {
+        Options tiled;
+        tiled.tile_points = tile_points;
+        tiled.threads = threads;
+        const Reconstruction t = reconstruct(points, tiled);
+        INFO("tiled path, " << tile_points << " points a tile, " << threads << " threads");
+        verify_reconstruction(points, t);
+        REQUIRE(testing::same_result(r, t));
+    }
     return r;
 }
 

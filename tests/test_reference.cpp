@@ -14,11 +14,18 @@ using namespace peel;
 
 namespace {
 
-// Engine edges equal reference edges, and the invariants hold.
-void check_against_reference(const std::vector<Point>& points) {
-    const Reconstruction r = reconstruct(points);
+// Engine edges (global and tiled path) equal reference edges, and the invariants hold.
+void check_against_reference(const std::vector<Point>& points, std::size_t tile_points = 500) {
+    Options global;
+    global.tiles = 1;
+    const Reconstruction r = reconstruct(points, global);
     testing::verify_reconstruction(points, r);
     REQUIRE(r.edges == testing::reference_edges(points));
+    Options tiled;
+    tiled.tile_points = tile_points;
+    const Reconstruction t = reconstruct(points, tiled);
+    testing::verify_reconstruction(points, t);
+    REQUIRE(testing::same_result(r, t));
 }
 
 // The point count of the big reference runs: PEEL_REFERENCE_POINTS or a default.
@@ -41,7 +48,7 @@ TEST_CASE("engine equals the reference on every public input", "[reference][publ
         if (!entry.is_regular_file() || (ext != ".txt" && ext != ".xy" && ext != ".p2d" && ext != ".xym")) continue;
         if (entry.path().filename().string().starts_with("LICENSE")) continue;
         INFO(entry.path().string());
-        check_against_reference(io::read_text_points(entry.path().string()));
+        check_against_reference(io::read_text_points(entry.path().string()), 64);
         ++files;
     }
     CHECK(files > 100);
@@ -61,6 +68,6 @@ TEST_CASE("engine equals the reference on large generated scenes", "[reference][
     struct Case { const char* kind; double noise, outliers; };
     for (const Case& c : {Case{"mixed", 0.0, 0.3}, Case{"mixed", 1.5, 0.05}, Case{"lattice", 0.0, 0.1}}) {
         INFO(c.kind << " noise " << c.noise << " outliers " << c.outliers << " n " << n);
-        check_against_reference(generate::generate_scene({c.kind, n, 7, c.noise, c.outliers}).points);
+        check_against_reference(generate::generate_scene({c.kind, n, 7, c.noise, c.outliers}).points, 8192);
     }
 }

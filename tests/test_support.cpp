@@ -134,6 +134,22 @@ void verify_reconstruction(std::span<const Point> points, const Reconstruction& 
     verify_stats(points, r);
 }
 
+bool same_result(const Reconstruction& a, const Reconstruction& b) {
+    const auto same_info = [](const CurveInfo& l, const CurveInfo& r) {
+        return l.kind == r.kind && l.first == r.first && l.count == r.count && l.depth == r.depth &&
+               l.parent == r.parent;
+    };
+    const Stats &s = a.stats, &t = b.stats;
+    return a.edges == b.edges && a.curves.ids == b.curves.ids &&
+           std::equal(a.curves.info.begin(), a.curves.info.end(), b.curves.info.begin(), b.curves.info.end(),
+                      same_info) &&
+           a.isolated == b.isolated && a.duplicates == b.duplicates && s.points == t.points &&
+           s.duplicates == t.duplicates && s.vertices == t.vertices && s.delaunay_edges == t.delaunay_edges &&
+           s.step1_edges == t.step1_edges && s.output_edges == t.output_edges &&
+           s.closed_curves == t.closed_curves && s.open_curves == t.open_curves && s.holes == t.holes &&
+           s.isolated_points == t.isolated_points;
+}
+
 std::vector<PointId> permutation(std::size_t n, std::uint64_t seed) {
     std::vector<PointId> perm(n);
     std::iota(perm.begin(), perm.end(), PointId{0});

@@ -15,6 +15,10 @@ namespace peel::testing {
 // exactly the edges, isolated points, orientation by depth, nesting, stats.
 void verify_reconstruction(std::span<const Point> points, const Reconstruction& r);
 
+// True when two reconstructions have the same edges, curves, isolated points,
+// duplicates and counts (times and tiling counts aside).
+bool same_result(const Reconstruction& a, const Reconstruction& b);
+
 // A random permutation of 0..n-1 (deterministic for a seed).
 std::vector<PointId> permutation(std::size_t n, std::uint64_t seed);
 

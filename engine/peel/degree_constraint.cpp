@@ -1,39 +1,43 @@
-// Step 2 in one pass: each vertex keeps its two shortest incident G-edges.
+// Step 2 as a join: every vertex names its two shortest G-neighbours, an edge
+// survives where both endpoints name each other.
 #include "engine/peel/degree_constraint.hpp"
 
 #include <algorithm>
-#include <limits>
 
-#include "peel/edge_order.hpp"
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 namespace peel {
 namespace {
 
-constexpr PointId kNone = std::numeric_limits<PointId>::max();
-
-// The two nearest G-neighbours of every vertex, by the edge order.
-struct ShortestTwo {
-    std::vector<PointId> first;
-    std::vector<PointId> second;
-
-    explicit ShortestTwo(std::size_t n) : first(n, kNone), second(n, kNone) {}
-
-    // Offers neighbour q to vertex p.
-    void offer(std::span<const Point> points, PointId p, PointId q) {
-        const EdgeKey key = edge_key(points[p], points[q]);
-        if (first[p] == kNone || shorter(key, edge_key(points[p], points[first[p]]))) {
-            second[p] = first[p];
-            first[p] = q;
-        } else if (second[p] == kNone || shorter(key, edge_key(points[p], points[second[p]]))) {
-            second[p] = q;
-        }
+// Appends, in order, the surviving edges (p, q) with p in [begin, end) and q > p.
+void mutual_edges_in(const ShortestTwo& s, PointId begin, PointId end, std::vector<Edge>& out) {
+    for (PointId p = begin; p < end; ++p) {
+        PointId a = s.first(p), b = s.second(p);
+        if (b < a) std::swap(a, b);
+        for (PointId q : {a, b})
+            if (q != ShortestTwo::kNone && q > p && s.keeps(q, p)) out.push_back(Edge{p, q});
     }
-
-    // True when q is one of p's two shortest.
-    bool keeps(PointId p, PointId q) const { return first[p] == q || second[p] == q; }
-};
+}
 
 }  // namespace
+
+std::vector<Edge> mutual_edges(const ShortestTwo& shortest) {
+    const std::size_t n = shortest.size();
+    const std::size_t chunk = 1 << 16;
+    const std::size_t chunks = (n + chunk - 1) / chunk;
+    std::vector<std::vector<Edge>> parts(chunks);
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+        mutual_edges_in(shortest, static_cast<PointId>(c * chunk), static_cast<PointId>(std::min(n, (c + 1) * chunk)),
+                        parts[c]);
+    });
+    std::vector<Edge> edges;
+    std::size_t total = 0;
+    for (const auto& part : parts) total += part.size();
+    edges.reserve(total);
+    for (const auto& part : parts) edges.insert(edges.end(), part.begin(), part.end());
+    return edges;
+}
 
 std::vector<Edge> apply_degree_constraint(std::span<const Point> points, std::span<const Edge> graph) {
     ShortestTwo shortest(points.size());
@@ -41,12 +45,7 @@ std::vector<Edge> apply_degree_constraint(std::span<const Point> points, std::sp
         shortest.offer(points, e.a, e.b);
         shortest.offer(points, e.b, e.a);
     }
-    std::vector<Edge> kept;
-    kept.reserve(points.size());
-    for (const Edge& e : graph)
-        if (shortest.keeps(e.a, e.b) && shortest.keeps(e.b, e.a)) kept.push_back(e);
-    std::sort(kept.begin(), kept.end());
-    return kept;
+    return mutual_edges(shortest);
 }
 
 }  // namespace peel

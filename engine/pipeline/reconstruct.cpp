@@ -1,38 +1,24 @@
-// The global pipeline: triangulate + Step 1, deduplicate, Step 2, curves, nesting.
+// Entry point: picks the global or the tiled path, then assembles curves.
 #include "peel/reconstruct.hpp"
 
-#include <chrono>
-#include <numeric>
 #include <stdexcept>
 
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
 #include "engine/curves/assemble.hpp"
+#include "engine/pipeline/stages.hpp"
+#include "engine/tile/grid.hpp"
 #include "peel/delaunay.hpp"
-#include "engine/peel/degree_constraint.hpp"
 #include "engine/points/dedup.hpp"
 #include "engine/triangulate/global_dt.hpp"
 
 namespace peel {
 namespace {
 
-// Measures the wall time of consecutive stages into Stats::stages.
-class StageClock {
-public:
-    explicit StageClock(Stats& stats) : stats_(stats), start_(now()) {}
-    // Ends the running stage under the given name and starts the next one.
-    void lap(const char* name) {
-        const auto t = now();
-        stats_.stages.push_back({name, std::chrono::duration<double>(t - start_).count()});
-        start_ = t;
-    }
-
-private:
-    static std::chrono::steady_clock::time_point now() { return std::chrono::steady_clock::now(); }
-    Stats& stats_;
-    std::chrono::steady_clock::time_point start_;
-};
-
 // Fills the curve counts of the stats from the assembled curves.
-void count_curves(const Reconstruction& r, Stats& stats) {
+void count_curves(Reconstruction& r) {
+    Stats& stats = r.stats;
     for (const CurveInfo& info : r.curves.info) {
         if (info.kind == CurveKind::open) ++stats.open_curves;
         else ++stats.closed_curves, stats.holes += info.depth % 2;
@@ -41,45 +27,54 @@ void count_curves(const Reconstruction& r, Stats& stats) {
     stats.output_edges = r.edges.size();
 }
 
-}  // namespace
-
-Reconstruction reconstruct(std::span<const Point> points, const Options& options) {
-    if (options.tiles != 1) throw std::invalid_argument("only the global path (tiles = 1) is available");
-    if (points.size() >= std::size_t{0xffffffffu}) throw std::invalid_argument("too many points for 32-bit ids");
+// Runs the chosen path inside the current arena.
+Reconstruction run(std::span<const Point> points, const Options& options) {
     Reconstruction r;
     r.stats.points = points.size();
     StageClock clock(r.stats);
-
-    // Duplicates are rare: triangulate all ids and deduplicate only when CGAL merged some.
-    std::vector<PointId> vertices(points.size());
-    std::iota(vertices.begin(), vertices.end(), PointId{0});
-    PeeledTriangulation peeled = triangulate_and_peel(points, vertices);
-    r.stats.delaunay_edges = peeled.delaunay_edges;
-    r.stats.step1_edges = peeled.graph.size();
-    clock.lap("triangulate+step1");
-
-    if (peeled.vertex_count != points.size()) {
-        UniquePoints unique = deduplicate(points);
-        for (Edge& e : peeled.graph) e = make_edge(unique.representative[e.a], unique.representative[e.b]);
-        vertices = std::move(unique.vertices);
-        r.duplicates = std::move(unique.duplicates);
+    bool done = false;
+    if (options.tiles != 1) {
+        try {
+            run_tiled(points, options, r, clock);
+            done = true;
+        } catch (const NotTileable&) {
+            r = Reconstruction{};  // degenerate input: the global path is exact for anything
+            r.stats.points = points.size();
+        }
     }
-    r.stats.duplicates = r.duplicates.size();
-    r.stats.vertices = vertices.size();
-    clock.lap("deduplicate");
+    if (!done) run_global(points, r, clock);
+    finish_curves(points, vertices_without(points.size(), r.duplicates), r, clock);
+    return r;
+}
 
-    r.edges = apply_degree_constraint(points, peeled.graph);
-    peeled.graph = {};
-    clock.lap("step2");
+}  // namespace
 
+void finish_curves(std::span<const Point> points, std::span<const PointId> vertices, Reconstruction& r,
+                   StageClock& clock) {
     Assembled assembled = assemble_curves(points, vertices, r.edges);
     r.curves = std::move(assembled.curves);
     r.isolated = std::move(assembled.isolated);
     nest_closed_curves(r.curves, points);
     clock.lap("curves");
+    count_curves(r);
+}
 
-    count_curves(r, r.stats);
-    return r;
+std::vector<PointId> vertices_without(std::size_t point_count, std::span<const PointId> duplicates) {
+    std::vector<PointId> vertices;
+    vertices.reserve(point_count - duplicates.size());
+    std::size_t d = 0;
+    for (PointId i = 0; i < point_count; ++i) {
+        if (d < duplicates.size() && duplicates[d] == i) ++d;
+        else vertices.push_back(i);
+    }
+    return vertices;
+}
+
+Reconstruction reconstruct(std::span<const Point> points, const Options& options) {
+    if (points.size() >= std::size_t{0xffffffffu}) throw std::invalid_argument("too many points for 32-bit ids");
+    if (options.threads == 0) return run(points, options);
+    tbb::task_arena arena(static_cast<int>(options.threads));
+    return arena.execute([&] { return run(points, options); });
 }
 
 std::vector<Edge> delaunay_edges(std::span<const Point> points) {

@@ -6,14 +6,14 @@
 // group per grid cell, inside the cell shrunk by 5 % on each side; the number of
 // cells is chosen so that the mean sample spacing is about 1/300 of a cell.
 // The lattice kind scales that layout by sigma = 1500 / cell (about 5 grid
-// units per sample spacing) and rounds to integers.
+// units per sample spacing; at least 0.2, so the integer box holds 4x the
+// points) and rounds to integers.
 #include "peel/generate/scenes.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -30,11 +30,13 @@ constexpr std::array<std::string_view, 6> kKindNames = {"circles", "nested", "ar
                                                         "mixed",   "lattice", "figure8"};
 enum class Kind { circles, nested, arcs, mixed, lattice, figure8 };
 
-constexpr int kTable = 1024;              // polyline segments per shape (arc length)
+constexpr int kTable = 512;               // polyline segments per shape when sampling
+constexpr int kMeasure = 128;             // polyline segments per shape when measuring
 constexpr int kWitness = 48;              // coarse points per shape (endpoint guard)
 constexpr double kCellSpacings = 300.0;   // target cell size, in sample spacings
 constexpr double kHalfBox = 0.45;         // shapes stay within +-0.45 cell of the centre
 constexpr double kGap = 0.06;             // gap between nested curves, in cells
+constexpr double kIslandGap = 0.055;      // gap around the island in a hole, in cells
 constexpr double kJitter = 0.25;          // along-curve jitter, in spacings
 constexpr double kLatticeCell = 1500.0;   // cell size in lattice units
 constexpr double kBlockFraction = 0.05;   // share of points in the lattice block
@@ -42,7 +44,7 @@ constexpr double kFarPair = 3.0;          // endpoint pairs this far apart (cell
 constexpr PointId kNone = std::numeric_limits<PointId>::max();
 
 // Mean curve length per cell (in cells) of each kind, measured; sizes the grid.
-constexpr std::array<double, 6> kLengthPerCell = {1.5, 4.4, 0.75, 2.1, 2.1, 2.0};
+constexpr std::array<double, 6> kLengthPerCell = {1.55, 5.2, 1.9, 2.45, 2.45, 2.0};
 
 // ---------------------------------------------------------------- random numbers
 
@@ -57,6 +59,7 @@ std::uint64_t splitmix64(std::uint64_t& state) {
 // xoshiro256**: small, fast and identical on every platform.
 class Rng {
 public:
+    // A generator for one stream of a seed.
     Rng(std::uint64_t seed, std::uint64_t stream) {
         std::uint64_t state = seed ^ (stream * 0xD1B54A32D192ED03ull);
         for (auto& word : s_) word = splitmix64(state);
@@ -81,22 +84,40 @@ public:
     // Uniform double in [lo, hi).
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
-    // Unbiased integer in [0, n), n > 0.
+    // Unbiased integer in [0, n), n > 0 (Lemire's multiply-and-reject).
     std::uint64_t below(std::uint64_t n) {
-        const std::uint64_t threshold = (0 - n) % n;
-        for (;;) {
-            const std::uint64_t r = next();
-            if (r >= threshold) return r % n;
+        std::uint64_t low = 0;
+        std::uint64_t high = mul_high(next(), n, low);
+        if (low < n) {
+            const std::uint64_t threshold = (0 - n) % n;
+            while (low < threshold) high = mul_high(next(), n, low);
         }
+        return high;
     }
 
 private:
+    // Rotates x left by k bits.
     static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
+    // The high 64 bits of x * y (the low ones into low), portably.
+    static std::uint64_t mul_high(std::uint64_t x, std::uint64_t y, std::uint64_t& low) {
+        const std::uint64_t x0 = x & 0xFFFFFFFFu, x1 = x >> 32, y0 = y & 0xFFFFFFFFu, y1 = y >> 32;
+        const std::uint64_t p00 = x0 * y0, p01 = x0 * y1, p10 = x1 * y0, p11 = x1 * y1;
+        const std::uint64_t mid = (p00 >> 32) + (p01 & 0xFFFFFFFFu) + (p10 & 0xFFFFFFFFu);
+        low = (mid << 32) | (p00 & 0xFFFFFFFFu);
+        return p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+    }
     std::array<std::uint64_t, 4> s_{};
 };
 
 // Independent random streams, so that e.g. noise does not move the layout.
-enum Stream : std::uint64_t { layout_stream = 1, jitter_stream, noise_stream, outlier_stream, shuffle_stream };
+enum Stream : std::uint64_t {
+    layout_stream = 1,
+    jitter_stream,
+    noise_stream,
+    outlier_stream,
+    shuffle_stream,
+};
 
 // ---------------------------------------------------------------- geometry
 
@@ -105,19 +126,23 @@ struct Vec {
     double x = 0.0;
     double y = 0.0;
 };
+
+// Vector sum, difference and scaling.
 Vec operator+(Vec p, Vec q) { return {p.x + q.x, p.y + q.y}; }
 Vec operator-(Vec p, Vec q) { return {p.x - q.x, p.y - q.y}; }
 Vec operator*(Vec p, double k) { return {p.x * k, p.y * k}; }
+
+// Squared length.
 double norm2(Vec p) { return p.x * p.x + p.y * p.y; }
 
 // The parametric curve families.
-enum class Form { circle, ellipse, blob, arc, figure8 };
+enum class Form { circle, ellipse, blob, arc, spiral, figure8 };
 
 // One curve: a form with its parameters, rotated and placed in the scene.
 struct Shape {
     Form form = Form::circle;
     double a = 0.0, b = 0.0, c = 0.0, d = 0.0;  // form parameters, see local_point
-    int k = 0;                                  // lobes (blob) or half-waves (arc)
+    int k = 0;                                  // lobes (blob), half-waves (arc), turn sign (spiral)
     double phase = 0.0;
     Vec centre;
     double cos_r = 1.0, sin_r = 0.0;   // rotation
@@ -125,10 +150,13 @@ struct Shape {
     double length = 0.0;               // arc length
     double extent = 0.0;               // largest distance of a curve point from the centre
     std::size_t samples = 0;
+    double face = 0.0;                 // open curves: local direction their exposed ends face
+    bool plugged = false;              // open curves: the next shape is the plug in their mouth
+    Vec plug_at;                       // the plug's centre, local to this shape (unrotated)
 };
 
 // Whether a form is a closed curve.
-bool is_closed(Form form) { return form != Form::arc; }
+bool is_closed(Form form) { return form != Form::arc && form != Form::spiral; }
 
 // The point of the curve at parameter t in [0, 1], before rotation and placement.
 Vec local_point(const Shape& s, double t) {
@@ -145,35 +173,40 @@ Vec local_point(const Shape& s, double t) {
         const double ang = (t - 0.5) * s.c;
         return {r * std::cos(ang) - s.b, r * std::sin(ang)};
     }
+    case Form::spiral: {  // from radius a to radius b over c radians, turning with sign k
+        const double r = s.a + (s.b - s.a) * t;
+        return {r * std::cos(s.c * t), s.k * r * std::sin(s.c * t)};
+    }
     case Form::figure8: return {s.a * std::sin(th), s.b * std::sin(th) * std::cos(th)};
     }
     return {};
 }
 
+// Rotates a local vector by the shape's rotation.
+Vec rotate(const Shape& s, Vec p) { return {s.cos_r * p.x - s.sin_r * p.y, s.sin_r * p.x + s.cos_r * p.y}; }
+
 // Rotates and translates a local point into the scene.
-Vec place(const Shape& s, Vec p) {
-    return {s.centre.x + s.cos_r * p.x - s.sin_r * p.y, s.centre.y + s.sin_r * p.x + s.cos_r * p.y};
-}
+Vec place(const Shape& s, Vec p) { return s.centre + rotate(s, p); }
 
 // The scene point of the curve at parameter t.
 Vec shape_point(const Shape& s, double t) { return place(s, local_point(s, t)); }
 
-// Fills the local polyline (kTable + 1 vertices) and its cumulative arc length.
-void trace(const Shape& s, std::vector<Vec>& verts, std::vector<double>& cum) {
-    verts.resize(kTable + 1);
-    cum.resize(kTable + 1);
+// Fills a local polyline of the given segments and its cumulative arc length.
+void trace(const Shape& s, int segments, std::vector<Vec>& verts, std::vector<double>& cum) {
+    verts.resize(segments + 1);
+    cum.resize(segments + 1);
     cum[0] = 0.0;
     verts[0] = local_point(s, 0.0);
-    for (int j = 1; j <= kTable; ++j) {
-        verts[j] = local_point(s, static_cast<double>(j) / kTable);
+    for (int j = 1; j <= segments; ++j) {
+        verts[j] = local_point(s, static_cast<double>(j) / segments);
         cum[j] = cum[j - 1] + std::sqrt(norm2(verts[j] - verts[j - 1]));
     }
 }
 
 // Sets the length and extent of a shape from its polyline.
 void measure(Shape& s, std::vector<Vec>& verts, std::vector<double>& cum) {
-    trace(s, verts, cum);
-    s.length = cum[kTable];
+    trace(s, kMeasure, verts, cum);
+    s.length = cum[kMeasure];
     double far2 = 0.0;
     for (const Vec& v : verts) far2 = std::max(far2, norm2(v));
     s.extent = std::sqrt(far2);
@@ -181,24 +214,34 @@ void measure(Shape& s, std::vector<Vec>& verts, std::vector<double>& cum) {
 
 // ---------------------------------------------------------------- cell contents
 
-// Open curves are C-shaped arcs whose openings all face one direction of the
-// scene (within kTurn): an end is exposed (no own points in the disk spanned
-// with a far point) only towards its opening side, so two ends can face each
-// other only across the opening axis; the end guard below settles those.
-constexpr double kArcMin = kPi * 150.0 / 180.0;  // opening angle range of arcs
-constexpr double kArcMax = kPi * 165.0 / 180.0;
-constexpr double kTurn = kPi * 15.0 / 180.0;     // spread of the opening direction
+// Open curves are laid out so that Peel cannot join two curve ends (see the end
+// guard below for the rule). An end is "exposed" towards directions in which a
+// far point would span an empty disk with it; each open shape is built so that
+// its exposed directions lie within about 75 degrees of one local direction
+// (face), and every open shape of a scene is turned so that its face points
+// the same way (open_dir, within kTurn). Two ends can then never be exposed
+// towards each other. The shapes:
+//  - a spiral (1.2 to 1.6 turns): the inner end is enclosed by the next turn,
+//    the outer end is exposed only outwards, ahead of itself;
+//  - a C-shaped circular arc (230 to 260 degrees, optionally with a sine wave
+//    along it) with a small closed "plug" circle in its mouth, which keeps the
+//    two ends of the C from seeing each other; the ends are exposed only
+//    towards the mouth.
+constexpr double kTurn = kPi * 10.0 / 180.0;  // spread of the facing direction
 
-// Turns an open curve (local opening towards -x) to open towards dir, within kTurn.
-void turn_open(Shape& s, Rng& rng, double dir) {
-    const double rot = dir - kPi + rng.uniform(-kTurn, kTurn);
+// Turns open shape i so that its face points along dir (within kTurn), carrying its plug.
+void turn_open(std::vector<Shape>& shapes, std::size_t i, Rng& rng, double dir) {
+    Shape& s = shapes[i];
+    const double rot = dir - s.face + rng.uniform(-kTurn, kTurn);
     s.cos_r = std::cos(rot);
     s.sin_r = std::sin(rot);
+    if (s.plugged) shapes[i + 1].centre = s.centre + rotate(s, s.plug_at);
 }
 
 // Makes shapes, in cell units around a cell-local origin, with random details.
 class ShapeMaker {
 public:
+    // A maker drawing from rng, facing open curves along open_dir.
     ShapeMaker(Rng& rng, double open_dir) : rng_(rng), open_dir_(open_dir) {}
 
     // A shape of a form with random rotation and phase, measured.
@@ -272,7 +315,7 @@ public:
             const Vec at{orbit * std::cos(ang), orbit * std::sin(ang)};
             if (h == 0) {
                 out.push_back(make(Form::circle, hole, 0.0, 0.0, 0, at));
-                out.push_back(make(Form::circle, hole - kGap + 0.005, 0.0, 0.0, 0, at));
+                out.push_back(make(Form::circle, hole - kIslandGap, 0.0, 0.0, 0, at));
             } else {
                 const double hd = rng_.uniform(0.0, 0.05);
                 out.push_back(ring(hole / (1.0 + hd), hd, at));
@@ -280,21 +323,42 @@ public:
         }
     }
 
-    // One open curve: a circular arc, or a sine wave along one, opening towards open_dir.
+    // One open curve (a spiral, or a plugged C-arc) facing open_dir.
     void open(std::vector<Shape>& out) {
-        const double angle = rng_.uniform(kArcMin, kArcMax);
-        const double half = angle / 2.0;
-        const double shift = (1.0 + std::cos(half)) / 2.0;
-        const double a = rng_.uniform(0.22, 0.38) / std::hypot(std::sin(half), 1.0 - shift);
-        const bool wavy = rng_.below(2) == 0;
-        const int half_waves = wavy ? 4 + static_cast<int>(rng_.below(5)) : 0;
-        const double omega = kPi * half_waves / angle;
-        const double amp = wavy ? std::min(0.04, 2.5 / (omega * omega)) * rng_.uniform(0.5, 1.0) : 0.0;
-        Shape s = make(Form::arc, a, a * shift, angle, half_waves);
-        s.d = amp;
-        measure(s, verts_, cum_);
-        turn_open(s, rng_, open_dir_);
+        if (rng_.below(2) == 0) {
+            spiral(out);
+        } else {
+            plugged_arc(out);
+        }
+    }
+
+    // An Archimedean spiral of 1.2 to 1.6 turns.
+    void spiral(std::vector<Shape>& out) {
+        const double turns = rng_.uniform(1.2, 1.6);
+        const int sign = rng_.below(2) == 0 ? 1 : -1;
+        const double inner = rng_.uniform(0.05, 0.07);
+        Shape s = make(Form::spiral, inner, rng_.uniform(0.30, 0.40), 2.0 * kPi * turns, sign);
+        s.face = sign * (s.c + kPi / 9.0);  // outwards at the outer end, 20 degrees ahead
         out.push_back(s);
+        turn_open(out, out.size() - 1, rng_, open_dir_);
+    }
+
+    // A C-shaped arc (maybe with a sine wave along it) with a plug circle in its mouth.
+    void plugged_arc(std::vector<Shape>& out) {
+        const double angle = rng_.uniform(kPi * 230.0 / 180.0, kPi * 260.0 / 180.0);
+        const double a = rng_.uniform(0.25, 0.36);
+        const int half_waves = rng_.below(2) == 0 ? 4 + static_cast<int>(rng_.below(5)) : 0;
+        const double omega = kPi * half_waves / angle;
+        Shape s = make(Form::arc, a, 0.0, angle, half_waves);
+        s.d = half_waves > 0 ? std::min(0.04, 2.5 / (omega * omega)) * rng_.uniform(0.5, 1.0) : 0.0;
+        measure(s, verts_, cum_);
+        s.face = kPi;
+        s.plugged = true;
+        s.plug_at = {a * std::cos(angle / 2.0), 0.0};
+        const double mouth = a * (1.0 - s.d) * std::sin(angle / 2.0) - kGap;
+        out.push_back(s);
+        out.push_back(make(Form::circle, std::max(0.045, mouth * rng_.uniform(0.35, 0.7)), 0.0, 0.0, 0));
+        turn_open(out, out.size() - 2, rng_, open_dir_);
     }
 
     // One figure-eight (lemniscate of Gerono), crossing itself once.
@@ -357,7 +421,8 @@ struct Layout {
     Block block;
     bool has_block = false;
     double spacing = 0.0;   // mean sample spacing
-    std::size_t closed_fallbacks = 0;  // open curves the end guard had to close
+    std::size_t closed_fallbacks = 0;  // diagnostics: open curves the end guard had to close,
+    std::size_t redraws = 0;           // and how often it re-drew one
 };
 
 // The centre of a grid cell.
@@ -385,6 +450,7 @@ void place_group(std::vector<Shape>& shapes, std::size_t first, std::size_t cell
         Shape& s = shapes[i];
         s.a *= c;
         s.b *= c;
+        s.plug_at = s.plug_at * c;
         s.centre = middle + (s.centre + offset) * c;
         s.length *= c;
         s.extent *= c;
@@ -394,7 +460,8 @@ void place_group(std::vector<Shape>& shapes, std::size_t first, std::size_t cell
 
 // Side of the lattice block for a scene of n points (0 if none), capped to fit its ring.
 std::int64_t block_side(std::size_t points, const Layout& lay) {
-    const auto wanted = static_cast<std::int64_t>(std::floor(std::sqrt(kBlockFraction * static_cast<double>(points))));
+    const double wanted_side = std::floor(std::sqrt(kBlockFraction * static_cast<double>(points)));
+    const auto wanted = static_cast<std::int64_t>(wanted_side);
     const auto cap = static_cast<std::int64_t>(std::floor(0.51 * lay.cell * lay.sigma));
     return std::min(wanted, cap);
 }
@@ -477,6 +544,8 @@ void allocate(Layout& lay, std::size_t n) {
         split_samples(lay.shapes, n);
         const auto starved = [](const Shape& s) { return s.samples < min_samples(s); };
         if (std::none_of(lay.shapes.begin(), lay.shapes.end(), starved)) break;
+        for (std::size_t i = 0; i + 1 < lay.shapes.size(); ++i)
+            if (lay.shapes[i].plugged && starved(lay.shapes[i + 1])) lay.shapes[i].plugged = false;
         std::erase_if(lay.shapes, starved);
     }
     double total = 0.0;
@@ -500,23 +569,31 @@ struct Scratch {
     std::vector<double> cum;
 };
 
+// Wraps (closed) or clamps (open) an arc-length position into [0, length].
+double fold(double at, double length, bool closed) {
+    return closed ? at - length * std::floor(at / length) : std::clamp(at, 0.0, length);
+}
+
 // Samples shape `index` uniformly in arc length with jitter (and perpendicular noise) into out.
-void sample_shape(const Shape& s, std::size_t index, std::uint64_t seed, double noise, Scratch& sc, Vec* out) {
-    trace(s, sc.verts, sc.cum);
+void sample_shape(const Shape& s, std::size_t index, std::uint64_t seed, double noise, Scratch& sc,
+                  Vec* out) {
+    trace(s, kTable, sc.verts, sc.cum);
     Rng jitter = shape_rng(seed, jitter_stream, index);
     Rng wobble = shape_rng(seed, noise_stream, index);
-    const double length = sc.cum[kTable];
+    const std::vector<double>& cum = sc.cum;
+    const double length = cum[kTable];
     const double step = length / static_cast<double>(s.samples);
     const bool closed = is_closed(s.form);
     const double start = closed ? jitter.uniform() : 0.5;
+    int seg = 0;  // walks forward; positions only fall back after a wrap
     for (std::size_t i = 0; i < s.samples; ++i) {
-        double at = (static_cast<double>(i) + start + jitter.uniform(-kJitter, kJitter)) * step;
-        at = closed ? at - length * std::floor(at / length) : std::clamp(at, 0.0, length);
-        const std::ptrdiff_t seg = std::clamp<std::ptrdiff_t>(
-            std::upper_bound(sc.cum.begin(), sc.cum.end(), at) - sc.cum.begin() - 1, 0, kTable - 1);
-        const double run = sc.cum[seg + 1] - sc.cum[seg];
-        const double frac = run > 0.0 ? (at - sc.cum[seg]) / run : 0.0;
-        Vec p = local_point(s, (static_cast<double>(seg) + frac) / kTable);
+        const double slot = static_cast<double>(i) + start + jitter.uniform(-kJitter, kJitter);
+        const double at = fold(slot * step, length, closed);
+        if (at < cum[seg]) seg = 0;
+        while (seg < kTable - 1 && cum[seg + 1] <= at) ++seg;
+        const double run = cum[seg + 1] - cum[seg];
+        const double frac = run > 0.0 ? std::min(1.0, (at - cum[seg]) / run) : 0.0;
+        Vec p = local_point(s, (seg + frac) / kTable);
         if (noise > 0.0) {
             const Vec d = sc.verts[seg + 1] - sc.verts[seg];
             const double len = std::sqrt(norm2(d));
@@ -526,23 +603,39 @@ void sample_shape(const Shape& s, std::size_t index, std::uint64_t seed, double 
     }
 }
 
-// The noise-free samples of every shape, in shape order.
-struct CurveSamples {
-    std::vector<Vec> pts;
-    std::vector<std::size_t> begin;  // samples of shape k: [begin[k], begin[k + 1])
+// Whether shape k is an open curve or the plug of one (the shapes the end guard moves).
+bool in_open_group(const std::vector<Shape>& shapes, std::size_t k) {
+    return !is_closed(shapes[k].form) || (k > 0 && shapes[k - 1].plugged);
+}
 
-    CurveSamples(const Layout& lay, std::uint64_t seed) : begin(lay.shapes.size() + 1, 0) {
-        for (std::size_t k = 0; k < lay.shapes.size(); ++k) begin[k + 1] = begin[k] + lay.shapes[k].samples;
-        pts.resize(begin.back());
+// The noise-free samples of the open curves and their plugs (the end guard's witnesses).
+struct CurveSamples {
+    static constexpr std::size_t kAbsent = std::numeric_limits<std::size_t>::max();
+    std::vector<Vec> pts;
+    std::vector<std::size_t> begin;  // samples of shape k start at begin[k], or kAbsent
+
+    CurveSamples() = default;
+
+    // Samples the open groups of a layout.
+    CurveSamples(const Layout& lay, std::uint64_t seed) : begin(lay.shapes.size(), kAbsent) {
+        std::size_t total = 0;
+        for (std::size_t k = 0; k < lay.shapes.size(); ++k) {
+            if (!in_open_group(lay.shapes, k)) continue;
+            begin[k] = total;
+            total += lay.shapes[k].samples;
+        }
+        pts.resize(total);
         Scratch sc;
-        for (std::size_t k = 0; k < lay.shapes.size(); ++k) sample_shape(lay.shapes[k], k, seed, 0.0, sc, &pts[begin[k]]);
+        for (std::size_t k = 0; k < lay.shapes.size(); ++k)
+            if (has(k)) sample_shape(lay.shapes[k], k, seed, 0.0, sc, &pts[begin[k]]);
     }
 
-    // First sample of shape k.
-    const Vec* first(std::size_t k) const { return pts.data() + begin[k]; }
+    // Whether shape k's samples are held.
+    bool has(std::size_t k) const { return begin[k] != kAbsent; }
 
-    // One past the last sample of shape k.
-    const Vec* last(std::size_t k) const { return pts.data() + begin[k + 1]; }
+    // The held samples of shape k.
+    Vec* data(std::size_t k) { return pts.data() + begin[k]; }
+    const Vec* data(std::size_t k) const { return pts.data() + begin[k]; }
 };
 
 // ---------------------------------------------------------------- open-curve guard
@@ -557,45 +650,75 @@ struct CurveSamples {
 // Re-draws open curves until no two curve ends see each other across an empty disk.
 class EndGuard {
 public:
+    // A guard over a layout and its held samples; closed shapes start settled.
     EndGuard(Layout& lay, CurveSamples& cs, std::uint64_t seed, Rng& rng)
-        : lay_(lay), cs_(cs), seed_(seed), rng_(rng), settled_(lay.shapes.size(), 0) {
-        margin_ = 0.25 * lay.spacing;  // covers lattice rounding
-        for (std::size_t i = 0; i < lay.shapes.size(); ++i) settled_[i] = is_closed(lay.shapes[i].form);
+        : lay_(lay), cs_(cs), seed_(seed), rng_(rng), settled_(lay.shapes.size(), 1) {
+        margin_ = 0.5 * lay.spacing;  // covers lattice rounding of the ends and the witness
+        for (std::size_t i = 0; i < lay.shapes.size(); ++i) {
+            if (is_closed(lay.shapes[i].form)) continue;
+            settled_[i] = 0;
+            if (lay.shapes[i].plugged) settled_[i + 1] = 0;
+        }
     }
 
     // Settles every open curve, re-drawing its turn and position; closes hopeless ones.
     void run() {
-        if (std::getenv("NOGUARD")) return;  // TEMP
         for (std::size_t i = 0; i < lay_.shapes.size(); ++i) {
             if (settled_[i]) continue;
-            Shape& s = lay_.shapes[i];
-            for (int attempt = 0; attempt < kAttempts && !shape_ok(i); ++attempt) {
-                const bool flip = std::getenv("FLIP") && attempt >= kAttempts / 2 && rng_.below(2) == 0;
-                turn_open(s, rng_, lay_.open_dir + (flip ? kPi : 0.0));
-                s.centre = cell_middle(lay_, s.cell) + jitter_offset(s.extent, kHalfBox * lay_.cell, rng_);
-                resample(i);
-            }
-            if (!std::getenv("NOFALL") && !shape_ok(i)) {  // never seen in practice; keeps the scene correct
-                s.form = Form::circle;
-                s.a = s.length / (2.0 * kPi);
-                s.extent = s.a;
-                resample(i);
-                ++lay_.closed_fallbacks;
-            }
+            for (int attempt = 0; attempt < kAttempts && !shape_ok(i); ++attempt) redraw(i);
+            if (!shape_ok(i)) close_group(i);  // not seen in practice; keeps the scene correct
             settled_[i] = 1;
+            if (lay_.shapes[i].plugged) settled_[i + 1] = 1;
         }
     }
 
 private:
-    const int kAttempts = std::getenv("TRIES") ? std::atoi(std::getenv("TRIES")) : 64;
+    static constexpr int kAttempts = 64;
+
+    // Distance from open shape i's centre to the farthest point of it and its plug.
+    double group_reach(std::size_t i) const {
+        const Shape& s = lay_.shapes[i];
+        if (!s.plugged) return s.extent;
+        return std::max(s.extent, std::sqrt(norm2(s.plug_at)) + lay_.shapes[i + 1].extent);
+    }
+
+    // Gives open shape i (and its plug) a new turn and position in its cell.
+    void redraw(std::size_t i) {
+        Shape& s = lay_.shapes[i];
+        ++lay_.redraws;
+        s.centre = cell_middle(lay_, s.cell) + jitter_offset(group_reach(i), kHalfBox * lay_.cell, rng_);
+        turn_open(lay_.shapes, i, rng_, lay_.open_dir);
+        resample(i);
+        if (s.plugged) resample(i + 1);
+    }
+
+    // Replaces open shape i by a circle of its length (its plug by a concentric one).
+    void close_group(std::size_t i) {
+        Shape& s = lay_.shapes[i];
+        s.form = Form::circle;
+        s.a = s.length / (2.0 * kPi);
+        s.extent = s.a;
+        resample(i);
+        if (s.plugged) {
+            Shape& plug = lay_.shapes[i + 1];
+            plug.centre = s.centre;
+            plug.a = std::min(plug.a, s.a - kGap * lay_.cell);
+            plug.extent = plug.a;
+            resample(i + 1);
+        }
+        s.plugged = false;
+        ++lay_.closed_fallbacks;
+    }
 
     // Re-samples shape i after a change.
     void resample(std::size_t i) {
-        sample_shape(lay_.shapes[i], i, seed_, 0.0, scratch_, cs_.pts.data() + cs_.begin[i]);
+        sample_shape(lay_.shapes[i], i, seed_, 0.0, scratch_, cs_.data(i));
     }
 
     // The two end samples of open shape k.
-    std::array<Vec, 2> ends(std::size_t k) const { return {*cs_.first(k), *(cs_.last(k) - 1)}; }
+    std::array<Vec, 2> ends(std::size_t k) const {
+        return {cs_.data(k)[0], cs_.data(k)[lay_.shapes[k].samples - 1]};
+    }
 
     // Whether the ends of shape i are safe against its own and settled neighbours' ends.
     bool shape_ok(std::size_t i) const {
@@ -634,19 +757,28 @@ private:
             for (std::size_t x = cell_of(m.x - r); x <= cell_of(m.x + r); ++x) {
                 const std::size_t cell = y * lay_.grid + x;
                 for (std::size_t k = lay_.cell_begin[cell]; k < lay_.cell_begin[cell + 1]; ++k)
-                    if ((settled_[k] || k == i) && reaches(k, m, r)) return true;
+                    if ((settled_[k] || k == i || (k == i + 1 && lay_.shapes[i].plugged)) && reaches(k, m, r))
+                        return true;
             }
         }
         return false;
     }
 
-    // Whether a sample of shape k lies within r of m.
+    // Whether a sample of shape k lies within r of m: exactly for held samples, else
+    // on a coarse polyline with a margin of 3 spacings (a sample lies within 3/4 spacing).
     bool reaches(std::size_t k, Vec m, double r) const {
         const Shape& s = lay_.shapes[k];
         const double reach = r + s.extent + 2.0 * lay_.spacing;
         if (norm2(s.centre - m) >= reach * reach) return false;
-        for (const Vec* v = cs_.first(k); v != cs_.last(k); ++v)
-            if (norm2(*v - m) < r * r) return true;
+        if (cs_.has(k)) {
+            const Vec* v = cs_.data(k);
+            for (std::size_t n = 0; n < s.samples; ++n)
+                if (norm2(v[n] - m) < r * r) return true;
+            return false;
+        }
+        const double inner = r - 3.0 * lay_.spacing;
+        for (int w = 0; w < kWitness && inner > 0.0; ++w)
+            if (norm2(shape_point(s, (w + 0.5) / kWitness) - m) < inner * inner) return true;
         return false;
     }
 
@@ -672,9 +804,10 @@ private:
 // An open-addressing set of integer points (lattice de-duplication).
 class IntPointSet {
 public:
+    // An empty set with room for the expected number of points.
     explicit IntPointSet(std::size_t expected) {
         std::size_t cap = 16;
-        while (cap < 2 * expected + 16) cap *= 2;
+        while (cap < expected + expected / 2 + 16) cap *= 2;  // load at most 2/3
         slots_.assign(cap, kEmpty);
         mask_ = cap - 1;
     }
@@ -702,6 +835,7 @@ private:
 // Writes points at their shuffled ids and collects the truth edges.
 class Sink {
 public:
+    // Room for n points, with a random permutation of their ids.
     Sink(std::size_t n, Rng& shuffle) : order_(n), links_(n, {kNone, kNone}) {
         scene_.points.resize(n);
         std::iota(order_.begin(), order_.end(), PointId{0});
@@ -790,13 +924,16 @@ void write_block(const Block& bl, Sink& sink, IntPointSet& taken) {
 }
 
 // Writes every curve: noise-free samples as they are, or re-sampled with noise; snapped for lattice.
-void write_curves(const Layout& lay, CurveSamples& cs, const SceneSpec& spec, IntPointSet* taken, Sink& sink) {
+void write_curves(const Layout& lay, CurveSamples& cs, const SceneSpec& spec, IntPointSet* taken,
+                  Sink& sink) {
     const double noise = spec.noise * lay.spacing;
     Scratch sc;
+    std::vector<Vec> own;
     for (std::size_t k = 0; k < lay.shapes.size(); ++k) {
-        Vec* pts = cs.pts.data() + cs.begin[k];
         std::size_t count = lay.shapes[k].samples;
-        if (noise > 0.0) sample_shape(lay.shapes[k], k, spec.seed, noise, sc, pts);
+        if (!cs.has(k)) own.resize(count);
+        Vec* pts = cs.has(k) ? cs.data(k) : own.data();
+        if (noise > 0.0 || !cs.has(k)) sample_shape(lay.shapes[k], k, spec.seed, noise, sc, pts);
         if (taken) count = snap_samples(pts, count, lay.sigma, *taken);
         commit_curve(lay.shapes[k], pts, count, sink);
     }
@@ -833,7 +970,8 @@ void check_spec(const SceneSpec& spec) {
         throw std::invalid_argument("scene points must be below " + std::to_string(kNone) + ", got " +
                                     std::to_string(spec.points));
     if (!(spec.outliers >= 0.0 && spec.outliers < 1.0))
-        throw std::invalid_argument("scene outlier fraction must be in [0, 1), got " + std::to_string(spec.outliers));
+        throw std::invalid_argument("scene outlier fraction must be in [0, 1), got " +
+                                    std::to_string(spec.outliers));
     if (!(spec.noise >= 0.0) || !std::isfinite(spec.noise))
         throw std::invalid_argument("scene noise must be finite and >= 0, got " + std::to_string(spec.noise));
 }
@@ -841,7 +979,8 @@ void check_spec(const SceneSpec& spec) {
 // The laid-out, allocated and guarded curves of a spec, with their noise-free samples.
 std::pair<Layout, CurveSamples> plan_scene(const SceneSpec& spec, Kind kind) {
     const std::size_t n = spec.points;
-    const auto outliers = std::min(n, static_cast<std::size_t>(std::llround(spec.outliers * static_cast<double>(n))));
+    const auto outliers =
+        std::min(n, static_cast<std::size_t>(std::llround(spec.outliers * static_cast<double>(n))));
     Rng rng(spec.seed, layout_stream);
     Layout lay = make_layout(kind, std::max<std::size_t>(n, 1), n - outliers, rng);
     const auto block_points = static_cast<std::size_t>(lay.block.k * lay.block.k);
@@ -868,6 +1007,7 @@ Scene generate_scene(const SceneSpec& spec) {
     IntPointSet taken(lattice ? spec.points : 0);
     if (lattice && lay.has_block) write_block(lay.block, sink, taken);
     write_curves(lay, cs, spec, lattice ? &taken : nullptr, sink);
+    cs = CurveSamples{};
     write_outliers(lay, outlier_rng, lattice ? &taken : nullptr, sink);
     return sink.finish();
 }

@@ -71,6 +71,8 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
 
     Options options;
     options.tiles = args.tiles;
+    options.threads = args.threads;
+    options.tile_points = args.tile_points;
     Reconstruction result = reconstruct(points, options);
     result.stats.stages.insert(result.stats.stages.begin(), StageTime{"read", read_seconds});
 

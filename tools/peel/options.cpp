@@ -103,12 +103,18 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
          [](A& a, std::string_view v) { a.output = v; }, [](const A& a) { return a.output; }},
         {"--format", "", "F", "output format: edges, geojson, wkt, csv, svg (overrides the extension)",
          [](A& a, std::string_view v) { a.format = v; }, [](const A& a) { return a.format; }},
-        {"--tiles", "", "N", "1 = the single global triangulation (the exact oracle path)",
-         [](A& a, std::string_view v) {
-             a.tiles = parse_unsigned<unsigned>("--tiles", v);
-             if (a.tiles != 1) throw UsageError("--tiles: only 1 (the global path) is available in this version");
-         },
+        {"--tiles", "", "N", "1: one global triangulation (the exact oracle); 0: tiles of --tile-points; N: about N tiles",
+         [](A& a, std::string_view v) { a.tiles = parse_unsigned<unsigned>("--tiles", v); },
          [](const A& a) { return std::to_string(a.tiles); }},
+        {"--threads", "", "N", "worker threads; 0 = all cores",
+         [](A& a, std::string_view v) { a.threads = parse_unsigned<unsigned>("--threads", v); },
+         [](const A& a) { return std::to_string(a.threads); }},
+        {"--tile-points", "", "N", "target points per tile of the tiled path",
+         [](A& a, std::string_view v) {
+             a.tile_points = parse_unsigned<std::size_t>("--tile-points", v);
+             if (a.tile_points == 0) throw UsageError("--tile-points: must be at least 1");
+         },
+         [](const A& a) { return std::to_string(a.tile_points); }},
         {"--report", "", "FILE", "write a JSON run report (counts and time per stage)",
          [](A& a, std::string_view v) { a.report = v; }, [](const A& a) { return a.report; }},
         {"--quiet", "-q", "", "no summary on stderr",

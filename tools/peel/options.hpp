@@ -21,7 +21,9 @@ struct ReconstructArgs {
     std::string input;
     std::string output;
     std::string format;
-    unsigned tiles = 1;
+    unsigned tiles = 0;
+    unsigned threads = 0;
+    std::size_t tile_points = 8192;
     std::string report;
     bool quiet = false;
 };

@@ -27,7 +27,8 @@ std::vector<std::pair<const char*, std::size_t>> counts(const Stats& s) {
             {"vertices", s.vertices},        {"delaunay_edges", s.delaunay_edges},
             {"step1_edges", s.step1_edges},  {"output_edges", s.output_edges},
             {"closed_curves", s.closed_curves}, {"open_curves", s.open_curves},
-            {"holes", s.holes},              {"isolated_points", s.isolated_points}};
+            {"holes", s.holes},              {"isolated_points", s.isolated_points},
+            {"tiles", s.tiles},              {"triangulated_points", s.triangulated_points}};
 }
 
 // Sum of all stage times.
@@ -66,7 +67,8 @@ std::string summary_text(const ReconstructArgs& args, const Stats& stats) {
         << stats.output_edges << " output edges\n"
         << "peel: " << stats.closed_curves << " closed curves (" << stats.holes << " holes), "
         << stats.open_curves << " open curves, " << stats.isolated_points << " isolated points\n"
-        << "peel: " << std::fixed << total_seconds(stats) << " s;";
+        << "peel: " << (stats.tiles ? std::to_string(stats.tiles) + " tiles, " : std::string("global path, "))
+        << std::fixed << total_seconds(stats) << " s;";
     for (const StageTime& t : stats.stages) out << " " << t.name << " " << t.seconds;
     out << "\npeel: wrote " << args.output << "\n";
     return out.str();

@@ -13,7 +13,10 @@ namespace peel {
 
 // How to run a reconstruction.
 struct Options {
-    unsigned tiles = 1;  // 1 selects the single global triangulation (the oracle)
+    unsigned tiles = 0;           // 1: the single global triangulation (the oracle); 0: tiles of
+                                  // about tile_points points; N > 1: about N tiles
+    unsigned threads = 0;         // 0: all cores
+    std::size_t tile_points = 8192;  // target points per tile of the tiled path
 };
 
 // Wall time of one pipeline stage.
@@ -34,6 +37,8 @@ struct Stats {
     std::size_t open_curves = 0;
     std::size_t holes = 0;           // closed curves at odd depth
     std::size_t isolated_points = 0;
+    std::size_t tiles = 0;                // tiles processed (0: the global path ran)
+    std::size_t triangulated_points = 0;  // points in all local triangulations (halo overhead included)
     std::vector<StageTime> stages;
 };
 

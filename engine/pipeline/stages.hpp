@@ -1,0 +1,42 @@
+// Pieces shared by the global and the tiled pipeline.
+#pragma once
+
+#include <chrono>
+#include <span>
+#include <vector>
+
+#include "peel/reconstruct.hpp"
+
+namespace peel {
+
+// Measures the wall time of consecutive stages into Stats::stages.
+class StageClock {
+public:
+    explicit StageClock(Stats& stats) : stats_(stats), start_(now()) {}
+    // Ends the running stage under the given name and starts the next one.
+    void lap(const char* name) {
+        const auto t = now();
+        stats_.stages.push_back({name, std::chrono::duration<double>(t - start_).count()});
+        start_ = t;
+    }
+
+private:
+    static std::chrono::steady_clock::time_point now() { return std::chrono::steady_clock::now(); }
+    Stats& stats_;
+    std::chrono::steady_clock::time_point start_;
+};
+
+// The global path: one Delaunay triangulation of all points (the oracle).
+void run_global(std::span<const Point> points, Reconstruction& r, StageClock& clock);
+
+// The tiled path; throws NotTileable where only the global path applies.
+void run_tiled(std::span<const Point> points, const Options& options, Reconstruction& r, StageClock& clock);
+
+// Assembles and nests the curves of r.edges and fills the counts.
+void finish_curves(std::span<const Point> points, std::span<const PointId> vertices, Reconstruction& r,
+                   StageClock& clock);
+
+// The ids that are not duplicates, ascending.
+std::vector<PointId> vertices_without(std::size_t point_count, std::span<const PointId> duplicates);
+
+}  // namespace peel

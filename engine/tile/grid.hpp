@@ -1,0 +1,54 @@
+// The cell grid of the tiled path: points binned into cells, duplicates folded per cell.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include "peel/types.hpp"
+
+namespace peel {
+
+// Raised when the input cannot be tiled (collinear, or extents that overflow);
+// the pipeline then runs the global path, which is exact for any input.
+struct NotTileable : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// A uniform grid of rectangular cells over the bounding box.
+struct Grid {
+    double min_x = 0, min_y = 0, cell_w = 1, cell_h = 1;
+    std::uint32_t nx = 1, ny = 1;
+
+    // Column of x (clamped); every point falls into exactly one cell.
+    std::uint32_t column(double x) const { return clamp_index((x - min_x) / cell_w, nx); }
+    // Row of y (clamped).
+    std::uint32_t row(double y) const { return clamp_index((y - min_y) / cell_h, ny); }
+    // Cell index of p.
+    std::uint32_t cell_of(const Point& p) const { return row(p.y) * nx + column(p.x); }
+    std::size_t cell_count() const { return std::size_t{nx} * ny; }
+
+    // Floor of t, clamped to [0, n-1] (t may be huge or negative).
+    static std::uint32_t clamp_index(double t, std::uint32_t n) {
+        if (!(t > 0)) return 0;
+        if (t >= static_cast<double>(n)) return n - 1;
+        return static_cast<std::uint32_t>(t);
+    }
+};
+
+// Points sorted by cell, without duplicates.
+struct CellBins {
+    Grid grid;
+    std::vector<std::uint32_t> start;  // cell c holds positions [start[c], start[c+1])
+    std::vector<Point> xy;             // coordinates in cell order
+    std::vector<PointId> id;           // input ids in cell order (smallest id of each duplicate group)
+    std::vector<PointId> duplicates;   // ids folded onto a smaller id, ascending
+
+    bool empty_cell(std::size_t c) const { return start[c] == start[c + 1]; }
+};
+
+// Bins points into about points/points_per_cell cells. Throws NotTileable.
+CellBins bin_points(std::span<const Point> points, double points_per_cell);
+
+}  // namespace peel

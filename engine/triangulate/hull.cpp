@@ -1,0 +1,92 @@
+// Global hull: an octagon of extreme points discards the interior (Akl-Toussaint),
+// CGAL triangulates the rest, and the edges facing the infinite vertex are the hull.
+#include "engine/triangulate/hull.hpp"
+
+#include <array>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include "engine/geometry/orientation.hpp"
+#include "engine/triangulate/cgal_types.hpp"
+
+namespace peel {
+namespace {
+
+// Extreme points in the 8 directions, in counter-clockwise order of their normals.
+using Octagon = std::array<Point, 8>;
+
+// Score of p in direction k: bottom, bottom-right, right, top-right, top, top-left, left, bottom-left.
+double direction_score(const Point& p, int k) {
+    switch (k) {
+        case 0: return -p.y;
+        case 1: return p.x - p.y;
+        case 2: return p.x;
+        case 3: return p.x + p.y;
+        case 4: return p.y;
+        case 5: return p.y - p.x;
+        case 6: return -p.x;
+        default: return -p.x - p.y;
+    }
+}
+
+// The octagon of a point set, in parallel.
+Octagon octagon_of(const std::vector<Point>& xy) {
+    const Octagon seed = {xy[0], xy[0], xy[0], xy[0], xy[0], xy[0], xy[0], xy[0]};
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, xy.size(), 1 << 16), seed,
+        [&](const tbb::blocked_range<std::size_t>& r, Octagon o) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i)
+                for (int k = 0; k < 8; ++k)
+                    if (direction_score(xy[i], k) > direction_score(o[k], k)) o[k] = xy[i];
+            return o;
+        },
+        [](Octagon a, const Octagon& b) {
+            for (int k = 0; k < 8; ++k)
+                if (direction_score(b[k], k) > direction_score(a[k], k)) a[k] = b[k];
+            return a;
+        });
+}
+
+// True when p lies strictly inside the convex polygon ring (counter-clockwise).
+bool strictly_inside(const std::vector<Point>& ring, const Point& p) {
+    for (std::size_t i = 0; i < ring.size(); ++i)
+        if (orientation(ring[i], ring[(i + 1) % ring.size()], p) <= 0) return false;
+    return true;
+}
+
+// The octagon without repeated vertices; empty when it has no interior.
+std::vector<Point> filter_ring(const Octagon& o) {
+    std::vector<Point> ring;
+    for (const Point& p : o)
+        if (ring.empty() || !(p == ring.back())) ring.push_back(p);
+    while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+    if (ring.size() < 3) return {};
+    for (std::size_t i = 0; i < ring.size(); ++i)
+        if (orientation(ring[i], ring[(i + 1) % ring.size()], ring[(i + 2) % ring.size()]) < 0) return {};
+    return ring;
+}
+
+}  // namespace
+
+HullEdges global_hull(const CellBins& bins) {
+    if (bins.xy.size() < 3) throw NotTileable("fewer than three distinct points");
+    const std::vector<Point> ring = filter_ring(octagon_of(bins.xy));
+    std::vector<std::pair<cgal::Kernel::Point_2, PointId>> candidates;
+    for (std::size_t i = 0; i < bins.xy.size(); ++i)
+        if (ring.empty() || !strictly_inside(ring, bins.xy[i]))
+            candidates.emplace_back(cgal::Kernel::Point_2(bins.xy[i].x, bins.xy[i].y), static_cast<std::uint32_t>(i));
+    cgal::Delaunay dt;
+    dt.insert(candidates.begin(), candidates.end());
+    if (dt.dimension() < 2) throw NotTileable("all points are collinear");
+    // Vertex infos are bin positions here.
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    auto f = dt.incident_faces(dt.infinite_vertex()), done = f;
+    do {
+        const int i = f->index(dt.infinite_vertex());
+        edges.emplace_back(f->vertex(cgal::Delaunay::cw(i))->info(), f->vertex(cgal::Delaunay::ccw(i))->info());
+    } while (++f != done);
+    return HullEdges(bins, edges);
+}
+
+}  // namespace peel

@@ -1,0 +1,337 @@
+// Local triangulation, certification by circumdisk cells, and per-vertex Step 1/2.
+//
+// A local triangle is a global Delaunay triangle when no input point lies in
+// its circumdisk (under CGAL's symbolic perturbation). Points in inserted
+// cells cannot (the local triangulation is Delaunay); the points of the other
+// cells the disk reaches are tested one by one with the same exact,
+// perturbed in-circle predicate, and the violators are inserted. An infinite
+// face is global when its edge is on the global hull; otherwise the points
+// beyond it are inserted (the hull neighbours of its ends, or the nearest ring
+// of cells that has such points). Certified faces stay certified: a later
+// insertion cannot fall inside an empty circumdisk.
+#include "engine/triangulate/tile_dt.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "engine/geometry/orientation.hpp"
+#include "engine/triangulate/cgal_types.hpp"
+
+namespace peel {
+namespace {
+
+using cgal::Delaunay;
+using Face = Delaunay::Face_handle;
+using Vertex = Delaunay::Vertex_handle;
+constexpr std::uint8_t kCertified = 1;
+
+// A conservative bounding square of a circumdisk: centre and padded radius.
+struct Disk {
+    double cx, cy, r;
+};
+
+// The circumdisk of a finite face, padded by a bound on its rounding error.
+// Coordinates are taken relative to one vertex and scaled by a power of two,
+// so the products neither underflow nor overflow for any finite input.
+Disk padded_circumdisk(Face f) {
+    const auto& p = f->vertex(0)->point();
+    double bx = f->vertex(1)->point().x() - p.x(), by = f->vertex(1)->point().y() - p.y();
+    double qx = f->vertex(2)->point().x() - p.x(), qy = f->vertex(2)->point().y() - p.y();
+    const double extent = std::max({std::fabs(bx), std::fabs(by), std::fabs(qx), std::fabs(qy)});
+    const int scale = std::ilogb(extent);
+    bx = std::scalbn(bx, -scale), by = std::scalbn(by, -scale), qx = std::scalbn(qx, -scale), qy = std::scalbn(qy, -scale);
+    const double b2 = bx * bx + by * by, q2 = qx * qx + qy * qy;
+    const double d = 2 * (bx * qy - by * qx);
+    const double ux = (qy * b2 - by * q2) / d, uy = (bx * q2 - qx * b2) / d;
+    const double r = std::sqrt(ux * ux + uy * uy);
+    // Condition of d times the size of the numerators bounds the error of u.
+    const double condition = 2 * (std::fabs(bx * qy) + std::fabs(by * qx)) / std::fabs(d);
+    const double numerators = (std::fabs(qy) + std::fabs(qx)) * b2 + (std::fabs(by) + std::fabs(bx)) * q2;
+    const double error = 1e-12 * condition * numerators / std::fabs(d) + 1e-12 * r;
+    const double cx = p.x() + std::scalbn(ux, scale), cy = p.y() + std::scalbn(uy, scale);
+    const double padding = std::scalbn(error, scale) + 1e-15 * (std::fabs(cx) + std::fabs(cy) + std::fabs(p.x()) + std::fabs(p.y()));
+    const Disk disk{cx, cy, std::scalbn(r, scale) + padding};
+    if (!std::isfinite(disk.cx) || !std::isfinite(disk.cy) || !std::isfinite(disk.r))
+        throw NotTileable("circumcircle not representable in doubles");
+    return disk;
+}
+
+// True when s would change the hull edge pq of a local triangulation: s lies
+// strictly outside it (left of p->q, p = ccw(i), q = cw(i) of the infinite face)
+// or on the segment between p and q.
+bool beyond_hull_edge(const Point& p, const Point& q, const Point& s) {
+    const int side = orientation(p, q, s);
+    if (side != 0) return side > 0;
+    return lex_less(p, q) ? lex_less(p, s) && lex_less(s, q) : lex_less(q, s) && lex_less(s, p);
+}
+
+// A local hull edge that is not on the global hull: points lie beyond it.
+struct HullGap {
+    Point p, q;
+};
+
+// Grows and certifies one tile's local triangulation.
+class TilePeeler {
+public:
+    TilePeeler(const CellBins& bins, const HullEdges& hull, std::span<const Point> points, TileRect tile,
+               TileScratch& scratch)
+        : bins_(bins), grid_(bins.grid), hull_(hull), points_(points), tile_(tile), scratch_(scratch) {}
+
+    // Triangulates, certifies and offers the owned vertices' G-edges.
+    TileCounts run(ShortestTwo& shortest) {
+        scratch_.next_tile();
+        insert_cells(ring_cells(0));
+        insert_cells(ring_cells(1));
+        collect_owned();
+        if (owned_.empty()) return counts_;
+        grow_to_two_dimensions();
+        certify();
+        offer_edges(shortest);
+        counts_.owned = owned_.size();
+        counts_.triangulated = dt_.number_of_vertices();
+        return counts_;
+    }
+
+private:
+    // The cells at Chebyshev distance k from the tile (k = 0: the tile itself), inside the grid.
+    std::vector<std::uint32_t> ring_cells(std::uint32_t k) const {
+        std::vector<std::uint32_t> cells;
+        const long x0 = long(tile_.x0) - long(k), x1 = long(tile_.x1) - 1 + long(k);
+        const long y0 = long(tile_.y0) - long(k), y1 = long(tile_.y1) - 1 + long(k);
+        const auto add = [&](long x, long y) {
+            if (x >= 0 && x < long(grid_.nx) && y >= 0 && y < long(grid_.ny))
+                cells.push_back(std::uint32_t(y) * grid_.nx + std::uint32_t(x));
+        };
+        for (long y = y0; y <= y1; ++y) {
+            if (k == 0 || y == y0 || y == y1) {
+                for (long x = x0; x <= x1; ++x) add(x, y);
+            } else {
+                add(x0, y);
+                add(x1, y);
+            }
+        }
+        return cells;
+    }
+
+    // True when every grid cell is within Chebyshev distance k of the tile.
+    bool covers_grid(std::uint32_t k) const {
+        return tile_.x0 <= k && tile_.y0 <= k && tile_.x1 + k >= grid_.nx && tile_.y1 + k >= grid_.ny;
+    }
+
+    // Inserts every point of the given cells.
+    void insert_cells(const std::vector<std::uint32_t>& cells) {
+        std::vector<std::uint32_t> positions;
+        for (std::uint32_t c : cells) {
+            if (scratch_.cell_inserted(c)) continue;
+            scratch_.mark_cell(c);
+            for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) positions.push_back(k);
+        }
+        insert_positions(positions);
+    }
+
+    // Inserts the points at the given bin positions (those not inserted yet).
+    void insert_positions(const std::vector<std::uint32_t>& positions) {
+        std::vector<std::pair<cgal::Kernel::Point_2, PointId>> batch;
+        for (std::uint32_t k : positions) {
+            if (scratch_.point_inserted(k)) continue;
+            scratch_.mark_point(k);
+            batch.emplace_back(cgal::Kernel::Point_2(bins_.xy[k].x, bins_.xy[k].y), bins_.id[k]);
+        }
+        dt_.insert(batch.begin(), batch.end());
+    }
+
+    // True when the point at bin position k is in the local triangulation.
+    bool inserted(std::uint32_t k, std::uint32_t cell) const {
+        return scratch_.cell_inserted(cell) || scratch_.point_inserted(k);
+    }
+
+    // True when point p lies in one of the tile's own cells.
+    bool owns(const cgal::Kernel::Point_2& p) const {
+        const std::uint32_t col = grid_.column(p.x()), row = grid_.row(p.y());
+        return col >= tile_.x0 && col < tile_.x1 && row >= tile_.y0 && row < tile_.y1;
+    }
+
+    // Finds the local vertices the tile owns.
+    void collect_owned() {
+        for (Vertex v : dt_.finite_vertex_handles())
+            if (owns(v->point())) owned_.push_back(v);
+    }
+
+    // Adds rings until the local points are not all collinear (the global set is not).
+    void grow_to_two_dimensions() {
+        while (dt_.dimension() < 2) {
+            if (covers_grid(ring_)) throw std::logic_error("collinear tile in a non-collinear input");
+            insert_cells(ring_cells(++ring_));
+        }
+    }
+
+    // Inserts points until every owned vertex has a certified star.
+    void certify() {
+        std::vector<Vertex> pending = owned_, next;
+        while (!pending.empty()) {
+            std::vector<std::uint32_t> violators;
+            std::vector<HullGap> gaps;
+            next.clear();
+            for (Vertex v : pending)
+                if (!star_certified(v, violators, gaps)) next.push_back(v);
+            if (next.empty()) break;
+            if (violators.empty()) violators = points_beyond(gaps);
+            else violators = nearest_violators(violators);
+            if (violators.empty()) throw std::logic_error("tile certification cannot make progress");
+            insert_positions(violators);
+            ++counts_.rounds;
+            pending.swap(next);
+        }
+    }
+
+    // Chebyshev distance, in cells, from the tile to cell (col, row).
+    std::uint32_t ring_of_cell(long col, long row) const {
+        const long dx = std::max({0L, long(tile_.x0) - col, col - long(tile_.x1) + 1});
+        const long dy = std::max({0L, long(tile_.y0) - row, row - long(tile_.y1) + 1});
+        return static_cast<std::uint32_t>(std::max(dx, dy));
+    }
+
+    // Chebyshev distance, in cells, from the tile to the cell of bin position k.
+    std::uint32_t ring_of(std::uint32_t k) const {
+        return ring_of_cell(grid_.column(bins_.xy[k].x), grid_.row(bins_.xy[k].y));
+    }
+
+    // The violators in the ring nearest to the tile. Far violators mostly come
+    // from huge circumdisks of faces along the local hull; inserting the near
+    // ones first destroys those faces at a fraction of the cost.
+    std::vector<std::uint32_t> nearest_violators(const std::vector<std::uint32_t>& violators) const {
+        std::uint32_t nearest = ~0u;
+        for (std::uint32_t k : violators) nearest = std::min(nearest, ring_of(k));
+        std::vector<std::uint32_t> kept;
+        for (std::uint32_t k : violators)
+            if (ring_of(k) == nearest) kept.push_back(k);
+        return kept;
+    }
+
+    // Checks every face around v; collects violating points and hull gaps.
+    bool star_certified(Vertex v, std::vector<std::uint32_t>& violators, std::vector<HullGap>& gaps) {
+        bool certified = true;
+        auto f = dt_.incident_faces(v), done = f;
+        do {
+            if (dt_.is_infinite(f)) {
+                if (!hull_face_certified(f, violators, gaps)) certified = false;
+            } else if (!(f->info().bits & kCertified)) {
+                if (face_certified(f, violators)) f->info().bits |= kCertified;
+                else certified = false;
+            }
+        } while (++f != done);
+        return certified;
+    }
+
+    // True when the infinite face's edge is a global hull edge. Otherwise the
+    // global hull neighbours of its ends are violators, or it is a gap to search.
+    bool hull_face_certified(Face f, std::vector<std::uint32_t>& violators, std::vector<HullGap>& gaps) const {
+        const int i = f->index(dt_.infinite_vertex());
+        const Vertex p = f->vertex(Delaunay::ccw(i)), q = f->vertex(Delaunay::cw(i));
+        if (hull_.contains(p->info(), q->info())) return true;
+        const Point pp = points_[p->info()], qq = points_[q->info()];
+        bool found = false;
+        for (Vertex end : {p, q}) {
+            hull_.for_each_neighbor(end->info(), [&](std::uint32_t k) {
+                const std::uint32_t cell = grid_.cell_of(bins_.xy[k]);
+                if (!inserted(k, cell) && beyond_hull_edge(pp, qq, bins_.xy[k])) violators.push_back(k), found = true;
+            });
+        }
+        if (!found) gaps.push_back(HullGap{pp, qq});
+        return false;
+    }
+
+    // The points beyond any gap edge in the nearest ring of cells that has some.
+    std::vector<std::uint32_t> points_beyond(const std::vector<HullGap>& gaps) {
+        std::vector<std::uint32_t> found;
+        for (std::uint32_t k = ring_ + 1; found.empty(); ++k) {
+            if (covers_grid(k - 1)) break;
+            for (std::uint32_t c : ring_cells(k)) {
+                if (bins_.empty_cell(c) || scratch_.cell_inserted(c)) continue;
+                for (std::uint32_t pos = bins_.start[c]; pos < bins_.start[c + 1]; ++pos) {
+                    if (scratch_.point_inserted(pos)) continue;
+                    for (const HullGap& g : gaps)
+                        if (beyond_hull_edge(g.p, g.q, bins_.xy[pos])) {
+                            found.push_back(pos);
+                            break;
+                        }
+                }
+            }
+        }
+        return found;
+    }
+
+    // True when no point outside the triangulation lies in f's circumdisk.
+    // Otherwise one violator, from the cell nearest to the tile, is collected.
+    bool face_certified(Face f, std::vector<std::uint32_t>& violators) const {
+        const Disk d = padded_circumdisk(f);
+        const std::uint32_t c0 = grid_.column(d.cx - d.r), c1 = grid_.column(d.cx + d.r);
+        const std::uint32_t r0 = grid_.row(d.cy - d.r), r1 = grid_.row(d.cy + d.r);
+        std::vector<std::pair<std::uint32_t, std::uint32_t>> cells;  // (ring, cell) to test
+        for (std::uint32_t row = r0; row <= r1; ++row) {
+            for (std::uint32_t col = c0; col <= c1; ++col) {
+                const std::uint32_t c = row * grid_.nx + col;
+                if (!scratch_.cell_inserted(c) && !bins_.empty_cell(c)) cells.emplace_back(ring_of_cell(col, row), c);
+            }
+        }
+        std::sort(cells.begin(), cells.end());
+        for (auto [ring, c] : cells) {
+            for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
+                if (!scratch_.point_inserted(k) && inside_circumcircle(f, bins_.xy[k])) {
+                    violators.push_back(k);
+                    return false;
+                }
+            }
+        }
+        return true;
+    }
+
+    // Exact, perturbed in-circle test (CGAL's, as used by the triangulation itself).
+    bool inside_circumcircle(Face f, const Point& s) const {
+        return dt_.side_of_oriented_circle(f, cgal::Kernel::Point_2(s.x, s.y), true) == CGAL::ON_POSITIVE_SIDE;
+    }
+
+    // True when Step 1 removes edge (f, i): it is the longest edge of finite face f.
+    bool longest_in(Face f, int i) const {
+        return !dt_.is_infinite(f) && cgal::longest_edge_index(f, points_) == i;
+    }
+
+    // Offers each owned vertex its G-edges; counts the edges whose smaller id it owns.
+    void offer_edges(ShortestTwo& shortest) {
+        for (Vertex v : owned_) {
+            auto e = dt_.incident_edges(v), done = e;
+            do {
+                if (dt_.is_infinite(*e)) continue;
+                const Face f = e->first;
+                const int i = e->second;
+                const Vertex w = f->vertex(Delaunay::cw(i)) == v ? f->vertex(Delaunay::ccw(i)) : f->vertex(Delaunay::cw(i));
+                const bool removed = longest_in(f, i) || longest_in(f->neighbor(i), dt_.mirror_index(f, i));
+                const bool counted_here = v->info() < w->info();
+                counts_.delaunay_edges += counted_here;
+                counts_.step1_edges += counted_here && !removed;
+                if (!removed) shortest.offer(points_, v->info(), w->info());
+            } while (++e != done);
+        }
+    }
+
+    const CellBins& bins_;
+    const Grid& grid_;
+    const HullEdges& hull_;
+    std::span<const Point> points_;
+    TileRect tile_;
+    TileScratch& scratch_;
+    Delaunay dt_;
+    std::vector<Vertex> owned_;
+    std::uint32_t ring_ = 1;  // rings around the tile that are wholly inserted
+    TileCounts counts_;
+};
+
+}  // namespace
+
+TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, std::span<const Point> points, TileRect tile,
+                     TileScratch& scratch, ShortestTwo& shortest) {
+    return TilePeeler(bins, hull, points, tile, scratch).run(shortest);
+}
+
+}  // namespace peel

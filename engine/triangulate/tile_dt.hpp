@@ -1,0 +1,59 @@
+// One tile of the tiled path: a local triangulation grown until the star of
+// every vertex the tile owns is certified global, then Step 1 and the
+// two-shortest choice of Step 2 for those vertices (DESIGN section 3).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/peel/degree_constraint.hpp"
+#include "engine/tile/grid.hpp"
+#include "engine/triangulate/hull.hpp"
+
+namespace peel {
+
+// A block of cells [x0, x1) x [y0, y1); the tile owns the points in them.
+struct TileRect {
+    std::uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+// Per-thread scratch: which cells (wholly) and which points the current tile has inserted.
+class TileScratch {
+public:
+    TileScratch(std::size_t cell_count, std::size_t point_count) : cell_(cell_count, 0), point_(point_count, 0) {}
+    // Starts a new tile: forgets all insertions in O(1).
+    void next_tile() {
+        if (++epoch_ == 0) {
+            std::fill(cell_.begin(), cell_.end(), 0), std::fill(point_.begin(), point_.end(), 0);
+            epoch_ = 1;
+        }
+    }
+    bool cell_inserted(std::size_t c) const { return cell_[c] == epoch_; }
+    void mark_cell(std::size_t c) { cell_[c] = epoch_; }
+    bool point_inserted(std::size_t position) const { return point_[position] == epoch_; }
+    void mark_point(std::size_t position) { point_[position] = epoch_; }
+
+private:
+    std::vector<std::uint32_t> cell_;
+    std::vector<std::uint32_t> point_;  // by position in the cell bins
+    std::uint32_t epoch_ = 0;
+};
+
+// What one tile did, summed into the run statistics.
+struct TileCounts {
+    std::size_t owned = 0;             // vertices the tile decided
+    std::size_t triangulated = 0;      // points in its local triangulation
+    std::size_t delaunay_edges = 0;    // global Delaunay edges whose smaller id it owns
+    std::size_t step1_edges = 0;       // of those, the ones Step 1 keeps
+    std::size_t rounds = 0;            // certification rounds that inserted cells
+};
+
+// Decides the owned vertices of a tile, writing their two shortest G-neighbours
+// into shortest (each vertex is owned by exactly one tile, so tiles never
+// write the same entry). Throws NotTileable when geometry overflows doubles.
+TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, std::span<const Point> points, TileRect tile,
+                     TileScratch& scratch, ShortestTwo& shortest);
+
+}  // namespace peel
