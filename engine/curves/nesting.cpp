@@ -9,17 +9,27 @@
 #include <numeric>
 #include <set>
 
+#include <tbb/parallel_sort.h>
+
 #include "engine/curves/assemble.hpp"
 #include "engine/geometry/orientation.hpp"
 
 namespace peel {
 namespace {
 
-// One curve edge, stored by its lex-smaller (lo) and lex-larger (hi) end.
+// One curve edge, stored by its lex-smaller (lo) and lex-larger (hi) end; the
+// coordinates are copied so the sweep does not chase ids through the input.
 struct SweepEdge {
-    PointId lo, hi;
+    Point lo, hi;
+    PointId lo_id, hi_id;
     std::uint32_t curve;
     bool interior_above;
+};
+
+// A sweep event: a closed-curve vertex and its flat position in Curves::ids.
+struct Event {
+    Point at;
+    std::uint32_t position;
 };
 
 // Orders active edges bottom to top at the sweep position; also compares an
@@ -27,24 +37,22 @@ struct SweepEdge {
 struct BelowOrder {
     using is_transparent = void;
     const std::vector<SweepEdge>* edges;
-    std::span<const Point> points;
 
     bool operator()(std::uint32_t l, std::uint32_t r) const {
         if (l == r) return false;
         const SweepEdge& a = (*edges)[l];
         const SweepEdge& b = (*edges)[r];
-        const Point &alo = points[a.lo], &blo = points[b.lo];
-        if (a.lo == b.lo) return orientation(alo, points[a.hi], points[b.hi]) > 0;
-        if (lex_less(blo, alo)) return orientation(blo, points[b.hi], alo) < 0;
-        return orientation(alo, points[a.hi], blo) > 0;
+        if (a.lo_id == b.lo_id) return orientation(a.lo, a.hi, b.hi) > 0;
+        if (lex_less(b.lo, a.lo)) return orientation(b.lo, b.hi, a.lo) < 0;
+        return orientation(a.lo, a.hi, b.lo) > 0;
     }
     bool operator()(std::uint32_t l, const Point& probe) const {
         const SweepEdge& a = (*edges)[l];
-        return orientation(points[a.lo], points[a.hi], probe) > 0;
+        return orientation(a.lo, a.hi, probe) > 0;
     }
     bool operator()(const Point& probe, std::uint32_t r) const {
         const SweepEdge& b = (*edges)[r];
-        return orientation(points[b.lo], points[b.hi], probe) < 0;
+        return orientation(b.lo, b.hi, probe) < 0;
     }
 };
 
@@ -64,7 +72,7 @@ void reverse_closed(Curves& curves, std::size_t c) {
 class NestingSweep {
 public:
     NestingSweep(Curves& curves, std::span<const Point> points)
-        : curves_(curves), points_(points), active_(BelowOrder{&edges_, points}) {
+        : curves_(curves), points_(points), active_(BelowOrder{&edges_}) {
         edges_.resize(curves.ids.size());
         handles_.resize(curves.ids.size(), active_.end());
         curve_of_position_.resize(curves.ids.size(), kNotClosed);
@@ -74,13 +82,13 @@ public:
 
     // Visits all closed-curve vertices in lex order, assigning depth and parent.
     void run() {
-        std::vector<std::size_t> positions;
+        std::vector<Event> events;
         for (std::size_t j = 0; j < curve_of_position_.size(); ++j)
-            if (curve_of_position_[j] != kNotClosed) positions.push_back(j);
-        std::sort(positions.begin(), positions.end(), [&](std::size_t l, std::size_t r) {
-            return lex_less(points_[curves_.ids[l]], points_[curves_.ids[r]]);
-        });
-        for (std::size_t j : positions) visit(j);
+            if (curve_of_position_[j] != kNotClosed)
+                events.push_back(Event{points_[curves_.ids[j]], static_cast<std::uint32_t>(j)});
+        tbb::parallel_sort(events.begin(), events.end(),
+                           [](const Event& l, const Event& r) { return lex_less(l.at, r.at); });
+        for (const Event& e : events) visit(e.position, e.at);
     }
 
 private:
@@ -94,22 +102,24 @@ private:
             const PointId from = curves_.ids[info.first + i];
             const PointId to = curves_.ids[info.first + (i + 1) % info.count];
             const bool rightward = lex_less(points_[from], points_[to]);
-            edges_[info.first + i] = SweepEdge{rightward ? from : to, rightward ? to : from,
-                                               static_cast<std::uint32_t>(c), rightward == ccw};
+            const PointId lo = rightward ? from : to, hi = rightward ? to : from;
+            edges_[info.first + i] =
+                SweepEdge{points_[lo], points_[hi], lo, hi, static_cast<std::uint32_t>(c), rightward == ccw};
             curve_of_position_[info.first + i] = static_cast<std::uint32_t>(c);
         }
     }
 
     // Sweep event at the vertex in flat position j: close edges, query, open edges.
-    void visit(std::size_t j) {
+    void visit(std::size_t j, const Point& at) {
         const std::uint32_t c = curve_of_position_[j];
         const CurveInfo& info = curves_.info[c];
         const std::size_t prev = j == info.first ? info.first + info.count - 1 : j - 1;
+        const PointId id = curves_.ids[j];
         for (std::size_t e : {prev, j})
-            if (edges_[e].hi == curves_.ids[j]) active_.erase(handles_[e]);
-        if (j == info.first) assign_parent(c, points_[curves_.ids[j]]);
+            if (edges_[e].hi_id == id) active_.erase(handles_[e]);
+        if (j == info.first) assign_parent(c, at);
         for (std::size_t e : {prev, j})
-            if (edges_[e].lo == curves_.ids[j]) handles_[e] = active_.insert(static_cast<std::uint32_t>(e)).first;
+            if (edges_[e].lo_id == id) handles_[e] = active_.insert(static_cast<std::uint32_t>(e)).first;
     }
 
     // Sets the parent and depth of curve c from the edge directly below its first vertex.

@@ -54,8 +54,9 @@ void finish_curves(std::span<const Point> points, std::span<const PointId> verti
     Assembled assembled = assemble_curves(points, vertices, r.edges);
     r.curves = std::move(assembled.curves);
     r.isolated = std::move(assembled.isolated);
-    nest_closed_curves(r.curves, points);
     clock.lap("curves");
+    nest_closed_curves(r.curves, points);
+    clock.lap("nesting");
     count_curves(r);
 }
 

@@ -39,8 +39,9 @@ Disk padded_circumdisk(Face f) {
     double bx = f->vertex(1)->point().x() - p.x(), by = f->vertex(1)->point().y() - p.y();
     double qx = f->vertex(2)->point().x() - p.x(), qy = f->vertex(2)->point().y() - p.y();
     const double extent = std::max({std::fabs(bx), std::fabs(by), std::fabs(qx), std::fabs(qy)});
-    const int scale = std::ilogb(extent);
-    bx = std::scalbn(bx, -scale), by = std::scalbn(by, -scale), qx = std::scalbn(qx, -scale), qy = std::scalbn(qy, -scale);
+    const int scale = extent > 1e-60 && extent < 1e60 ? 0 : std::ilogb(extent);
+    if (scale != 0)
+        bx = std::scalbn(bx, -scale), by = std::scalbn(by, -scale), qx = std::scalbn(qx, -scale), qy = std::scalbn(qy, -scale);
     const double b2 = bx * bx + by * by, q2 = qx * qx + qy * qy;
     const double d = 2 * (bx * qy - by * qx);
     const double ux = (qy * b2 - by * q2) / d, uy = (bx * q2 - qx * b2) / d;
@@ -49,9 +50,10 @@ Disk padded_circumdisk(Face f) {
     const double condition = 2 * (std::fabs(bx * qy) + std::fabs(by * qx)) / std::fabs(d);
     const double numerators = (std::fabs(qy) + std::fabs(qx)) * b2 + (std::fabs(by) + std::fabs(bx)) * q2;
     const double error = 1e-12 * condition * numerators / std::fabs(d) + 1e-12 * r;
-    const double cx = p.x() + std::scalbn(ux, scale), cy = p.y() + std::scalbn(uy, scale);
-    const double padding = std::scalbn(error, scale) + 1e-15 * (std::fabs(cx) + std::fabs(cy) + std::fabs(p.x()) + std::fabs(p.y()));
-    const Disk disk{cx, cy, std::scalbn(r, scale) + padding};
+    const auto unscale = [scale](double v) { return scale == 0 ? v : std::scalbn(v, scale); };
+    const double cx = p.x() + unscale(ux), cy = p.y() + unscale(uy);
+    const double padding = unscale(error) + 1e-15 * (std::fabs(cx) + std::fabs(cy) + std::fabs(p.x()) + std::fabs(p.y()));
+    const Disk disk{cx, cy, unscale(r) + padding};
     if (!std::isfinite(disk.cx) || !std::isfinite(disk.cy) || !std::isfinite(disk.r))
         throw NotTileable("circumcircle not representable in doubles");
     return disk;
@@ -264,19 +266,20 @@ private:
 
     // True when no point outside the triangulation lies in f's circumdisk.
     // Otherwise one violator, from the cell nearest to the tile, is collected.
-    bool face_certified(Face f, std::vector<std::uint32_t>& violators) const {
+    bool face_certified(Face f, std::vector<std::uint32_t>& violators) {
         const Disk d = padded_circumdisk(f);
         const std::uint32_t c0 = grid_.column(d.cx - d.r), c1 = grid_.column(d.cx + d.r);
         const std::uint32_t r0 = grid_.row(d.cy - d.r), r1 = grid_.row(d.cy + d.r);
-        std::vector<std::pair<std::uint32_t, std::uint32_t>> cells;  // (ring, cell) to test
+        if (within_inserted_rings(c0, r0) && within_inserted_rings(c1, r1)) return true;
+        cells_.clear();
         for (std::uint32_t row = r0; row <= r1; ++row) {
             for (std::uint32_t col = c0; col <= c1; ++col) {
                 const std::uint32_t c = row * grid_.nx + col;
-                if (!scratch_.cell_inserted(c) && !bins_.empty_cell(c)) cells.emplace_back(ring_of_cell(col, row), c);
+                if (!scratch_.cell_inserted(c) && !bins_.empty_cell(c)) cells_.emplace_back(ring_of_cell(col, row), c);
             }
         }
-        std::sort(cells.begin(), cells.end());
-        for (auto [ring, c] : cells) {
+        std::sort(cells_.begin(), cells_.end());
+        for (auto [ring, c] : cells_) {
             for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
                 if (!scratch_.point_inserted(k) && inside_circumcircle(f, bins_.xy[k])) {
                     violators.push_back(k);
@@ -285,6 +288,11 @@ private:
             }
         }
         return true;
+    }
+
+    // True when cell (col, row) lies in the rings around the tile that are wholly inserted.
+    bool within_inserted_rings(std::uint32_t col, std::uint32_t row) const {
+        return ring_of_cell(col, row) <= ring_;
     }
 
     // Exact, perturbed in-circle test (CGAL's, as used by the triangulation itself).
@@ -324,6 +332,7 @@ private:
     Delaunay dt_;
     std::vector<Vertex> owned_;
     std::uint32_t ring_ = 1;  // rings around the tile that are wholly inserted
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> cells_;  // (ring, cell) scratch of face_certified
     TileCounts counts_;
 };
 
