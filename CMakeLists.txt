@@ -70,7 +70,7 @@ target_include_directories(peel_io
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/io)
 target_link_libraries(peel_io PUBLIC peel::engine
-  PRIVATE $<BUILD_INTERFACE:FastFloat::fast_float> $<BUILD_INTERFACE:peel_warnings>)
+  PRIVATE TBB::tbb $<BUILD_INTERFACE:FastFloat::fast_float> $<BUILD_INTERFACE:peel_warnings>)
 
 # ---- peel::generate : synthetic scenes with ground truth ---------------------------
 add_library(peel_generate STATIC tools/generate/scenes.cpp)

@@ -1,15 +1,21 @@
-// Nesting of closed curves by one plane sweep in (x, y) order.
+// Nesting of closed curves by vertical ray shooting over column buckets.
 //
-// At the lex-smallest vertex v of each closed curve C, the sweep finds the
-// curve edge directly below v. If that edge has its curve's interior above
-// it, v (and so all of C) lies inside that curve; otherwise C shares that
-// curve's parent. The curve owning that edge started earlier in the sweep, so
-// its parent is already known. All tests use the exact orientation predicate.
+// Think of a sweep in (x, y) order. At the lex-smallest vertex v of each
+// closed curve C, the curve edge directly below v decides: if that edge has
+// its curve's interior above it, v (and so all of C) lies inside that curve;
+// otherwise C shares that curve's parent. The owner of that edge starts
+// earlier in (x, y) order, so parents are assigned in that order.
+//
+// The edge below v is found without a sweep: edges are bucketed by the
+// vertical columns they span, and each query scans v's column for the edges
+// active at v in the sweep (lo < v < hi in (x, y) order) and below it,
+// keeping the topmost. Queries are independent and run in parallel. All
+// tests use the exact orientation predicate.
 #include <algorithm>
+#include <cmath>
 #include <numeric>
-#include <set>
 
-#include <tbb/parallel_sort.h>
+#include <tbb/parallel_for.h>
 
 #include "engine/curves/assemble.hpp"
 #include "engine/geometry/orientation.hpp"
@@ -17,44 +23,23 @@
 namespace peel {
 namespace {
 
-// One curve edge, stored by its lex-smaller (lo) and lex-larger (hi) end; the
-// coordinates are copied so the sweep does not chase ids through the input.
-struct SweepEdge {
-    Point lo, hi;
-    PointId lo_id, hi_id;
+constexpr std::uint32_t kNoEdge = ~std::uint32_t{0};
+
+// One closed-curve edge, by its lex-smaller (lo) and lex-larger (hi) end.
+struct CurveEdge {
+    PointId lo, hi;
     std::uint32_t curve;
     bool interior_above;
 };
 
-// A sweep event: a closed-curve vertex and its flat position in Curves::ids.
-struct Event {
-    Point at;
-    std::uint32_t position;
-};
-
-// Orders active edges bottom to top at the sweep position; also compares an
-// edge with a probe point (edge below the point).
-struct BelowOrder {
-    using is_transparent = void;
-    const std::vector<SweepEdge>* edges;
-
-    bool operator()(std::uint32_t l, std::uint32_t r) const {
-        if (l == r) return false;
-        const SweepEdge& a = (*edges)[l];
-        const SweepEdge& b = (*edges)[r];
-        if (a.lo_id == b.lo_id) return orientation(a.lo, a.hi, b.hi) > 0;
-        if (lex_less(b.lo, a.lo)) return orientation(b.lo, b.hi, a.lo) < 0;
-        return orientation(a.lo, a.hi, b.lo) > 0;
-    }
-    bool operator()(std::uint32_t l, const Point& probe) const {
-        const SweepEdge& a = (*edges)[l];
-        return orientation(a.lo, a.hi, probe) > 0;
-    }
-    bool operator()(const Point& probe, std::uint32_t r) const {
-        const SweepEdge& b = (*edges)[r];
-        return orientation(b.lo, b.hi, probe) < 0;
-    }
-};
+// True when edge a lies below edge b where both are active (their (x, y)
+// ranges overlap and they do not cross).
+bool below(const CurveEdge& a, const CurveEdge& b, std::span<const Point> points) {
+    const Point &alo = points[a.lo], &blo = points[b.lo];
+    if (a.lo == b.lo) return orientation(alo, points[a.hi], points[b.hi]) > 0;
+    if (lex_less(blo, alo)) return orientation(blo, points[b.hi], alo) < 0;
+    return orientation(alo, points[a.hi], blo) > 0;
+}
 
 // True when closed curve c runs counter-clockwise (exact: decided at its lex-smallest vertex).
 bool is_ccw(const Curves& curves, std::size_t c, std::span<const Point> points) {
@@ -68,91 +53,105 @@ void reverse_closed(Curves& curves, std::size_t c) {
     std::reverse(first + 1, first + static_cast<std::ptrdiff_t>(curves.info[c].count));
 }
 
-// The sweep state: edges indexed by their flat position in Curves::ids.
-class NestingSweep {
+// All closed-curve edges with the side their curve's interior is on.
+std::vector<CurveEdge> closed_curve_edges(const Curves& curves, std::span<const Point> points) {
+    std::vector<CurveEdge> edges;
+    for (std::size_t c = 0; c < curves.size(); ++c) {
+        const CurveInfo& info = curves.info[c];
+        if (info.kind != CurveKind::closed) continue;
+        const bool ccw = is_ccw(curves, c, points);
+        for (std::size_t i = 0; i < info.count; ++i) {
+            const PointId from = curves.ids[info.first + i];
+            const PointId to = curves.ids[info.first + (i + 1) % info.count];
+            const bool rightward = lex_less(points[from], points[to]);
+            edges.push_back(CurveEdge{rightward ? from : to, rightward ? to : from, static_cast<std::uint32_t>(c),
+                                      rightward == ccw});
+        }
+    }
+    return edges;
+}
+
+// Edges bucketed by the vertical columns of a uniform division of the x range.
+class Columns {
 public:
-    NestingSweep(Curves& curves, std::span<const Point> points)
-        : curves_(curves), points_(points), active_(BelowOrder{&edges_}) {
-        edges_.resize(curves.ids.size());
-        handles_.resize(curves.ids.size(), active_.end());
-        curve_of_position_.resize(curves.ids.size(), kNotClosed);
-        for (std::size_t c = 0; c < curves.size(); ++c)
-            if (curves.info[c].kind == CurveKind::closed) add_curve_edges(c);
+    Columns(const std::vector<CurveEdge>& edges, std::span<const Point> points) : points_(points) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (const CurveEdge& e : edges) lo = std::min(lo, points[e.lo].x), hi = std::max(hi, points[e.hi].x);
+        min_x_ = lo;
+        count_ = static_cast<std::uint32_t>(std::clamp<std::size_t>(edges.size() / 64, 1, 1 << 20));
+        width_ = (hi - lo) / count_;
+        if (!(width_ > 0) || !std::isfinite(width_)) count_ = 1, width_ = 1;
+        fill(edges);
     }
 
-    // Visits all closed-curve vertices in lex order, assigning depth and parent.
-    void run() {
-        std::vector<Event> events;
-        for (std::size_t j = 0; j < curve_of_position_.size(); ++j)
-            if (curve_of_position_[j] != kNotClosed)
-                events.push_back(Event{points_[curves_.ids[j]], static_cast<std::uint32_t>(j)});
-        tbb::parallel_sort(events.begin(), events.end(),
-                           [](const Event& l, const Event& r) { return lex_less(l.at, r.at); });
-        for (const Event& e : events) visit(e.position, e.at);
+    // The edges of the column holding x.
+    std::span<const std::uint32_t> at(double x) const {
+        const std::uint32_t c = column(x);
+        return {edge_.data() + start_[c], start_[c + 1] - start_[c]};
     }
 
 private:
-    static constexpr std::uint32_t kNotClosed = ~std::uint32_t{0};
-
-    // Records the edges of closed curve c with their interior side.
-    void add_curve_edges(std::size_t c) {
-        const CurveInfo& info = curves_.info[c];
-        const bool ccw = is_ccw(curves_, c, points_);
-        for (std::size_t i = 0; i < info.count; ++i) {
-            const PointId from = curves_.ids[info.first + i];
-            const PointId to = curves_.ids[info.first + (i + 1) % info.count];
-            const bool rightward = lex_less(points_[from], points_[to]);
-            const PointId lo = rightward ? from : to, hi = rightward ? to : from;
-            edges_[info.first + i] =
-                SweepEdge{points_[lo], points_[hi], lo, hi, static_cast<std::uint32_t>(c), rightward == ccw};
-            curve_of_position_[info.first + i] = static_cast<std::uint32_t>(c);
-        }
+    // Column of x, clamped; monotone in x, so a span [lo, hi] covers columns column(lo)..column(hi).
+    std::uint32_t column(double x) const {
+        const double t = (x - min_x_) / width_;
+        if (!(t > 0)) return 0;
+        return t >= count_ ? count_ - 1 : static_cast<std::uint32_t>(t);
     }
 
-    // Sweep event at the vertex in flat position j: close edges, query, open edges.
-    void visit(std::size_t j, const Point& at) {
-        const std::uint32_t c = curve_of_position_[j];
-        const CurveInfo& info = curves_.info[c];
-        const std::size_t prev = j == info.first ? info.first + info.count - 1 : j - 1;
-        const PointId id = curves_.ids[j];
-        for (std::size_t e : {prev, j})
-            if (edges_[e].hi_id == id) active_.erase(handles_[e]);
-        if (j == info.first) assign_parent(c, at);
-        for (std::size_t e : {prev, j})
-            if (edges_[e].lo_id == id) handles_[e] = active_.insert(static_cast<std::uint32_t>(e)).first;
+    // Counting sort of edge indices into every column their x range touches.
+    void fill(const std::vector<CurveEdge>& edges) {
+        start_.assign(count_ + 1, 0);
+        for (const CurveEdge& e : edges)
+            for (std::uint32_t c = column(points_[e.lo].x); c <= column(points_[e.hi].x); ++c) ++start_[c + 1];
+        std::partial_sum(start_.begin(), start_.end(), start_.begin());
+        edge_.resize(start_.back());
+        std::vector<std::size_t> next(start_.begin(), start_.end() - 1);
+        for (std::uint32_t i = 0; i < edges.size(); ++i)
+            for (std::uint32_t c = column(points_[edges[i].lo].x); c <= column(points_[edges[i].hi].x); ++c)
+                edge_[next[c]++] = i;
     }
 
-    // Sets the parent and depth of curve c from the edge directly below its first vertex.
-    void assign_parent(std::uint32_t c, const Point& first_vertex) {
-        CurveInfo& info = curves_.info[c];
-        auto above = active_.lower_bound(first_vertex);
-        if (above == active_.begin()) {
-            info.parent = -1;
-        } else {
-            const SweepEdge& below = edges_[*std::prev(above)];
-            const CurveInfo& owner = curves_.info[below.curve];
-            info.parent = below.interior_above ? static_cast<int>(below.curve) : owner.parent;
-        }
-        info.depth = info.parent < 0 ? 0 : curves_.info[static_cast<std::size_t>(info.parent)].depth + 1;
-    }
-
-    Curves& curves_;
     std::span<const Point> points_;
-    std::vector<SweepEdge> edges_;
-    std::set<std::uint32_t, BelowOrder> active_;
-    std::vector<std::set<std::uint32_t, BelowOrder>::iterator> handles_;
-    std::vector<std::uint32_t> curve_of_position_;
+    double min_x_ = 0, width_ = 1;
+    std::uint32_t count_ = 1;
+    std::vector<std::size_t> start_;
+    std::vector<std::uint32_t> edge_;
 };
+
+// The edge directly below v among those active at v in the (x, y) sweep, or kNoEdge.
+std::uint32_t edge_below(const Point& v, const Columns& columns, const std::vector<CurveEdge>& edges,
+                         std::span<const Point> points) {
+    std::uint32_t best = kNoEdge;
+    for (std::uint32_t i : columns.at(v.x)) {
+        const CurveEdge& e = edges[i];
+        const Point &lo = points[e.lo], &hi = points[e.hi];
+        if (!lex_less(lo, v) || !lex_less(v, hi) || orientation(lo, hi, v) <= 0) continue;
+        if (best == kNoEdge || below(edges[best], e, points)) best = i;
+    }
+    return best;
+}
 
 }  // namespace
 
 void nest_closed_curves(Curves& curves, std::span<const Point> points) {
-    NestingSweep(curves, points).run();
-    for (std::size_t c = 0; c < curves.size(); ++c) {
-        if (curves.info[c].kind != CurveKind::closed) continue;
-        const bool want_ccw = curves.info[c].depth % 2 == 0;
-        if (is_ccw(curves, c, points) != want_ccw) reverse_closed(curves, c);
+    const std::vector<CurveEdge> edges = closed_curve_edges(curves, points);
+    if (edges.empty()) return;
+    const Columns columns(edges, points);
+    std::vector<std::uint32_t> closed, below_first(curves.size(), kNoEdge);
+    for (std::uint32_t c = 0; c < curves.size(); ++c)
+        if (curves.info[c].kind == CurveKind::closed) closed.push_back(c);
+    tbb::parallel_for(std::size_t{0}, closed.size(), [&](std::size_t k) {
+        below_first[closed[k]] = edge_below(points[curves.vertices(closed[k])[0]], columns, edges, points);
+    });
+    // Curves are in canonical order, closed ones first by their first vertex: parents come first.
+    for (std::uint32_t c : closed) {
+        CurveInfo& info = curves.info[c];
+        const std::uint32_t e = below_first[c];
+        info.parent = e == kNoEdge ? -1 : edges[e].interior_above ? int(edges[e].curve) : curves.info[edges[e].curve].parent;
+        info.depth = info.parent < 0 ? 0 : curves.info[static_cast<std::size_t>(info.parent)].depth + 1;
     }
+    for (std::uint32_t c : closed)
+        if (is_ccw(curves, c, points) != (curves.info[c].depth % 2 == 0)) reverse_closed(curves, c);
 }
 
 }  // namespace peel

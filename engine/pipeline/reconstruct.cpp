@@ -1,6 +1,7 @@
 // Entry point: picks the global or the tiled path, then assembles curves.
 #include "peel/reconstruct.hpp"
 
+#include <optional>
 #include <stdexcept>
 
 #include <tbb/global_control.h>
@@ -43,7 +44,6 @@ Reconstruction run(std::span<const Point> points, const Options& options) {
         }
     }
     if (!done) run_global(points, r, clock);
-    finish_curves(points, vertices_without(points.size(), r.duplicates), r, clock);
     return r;
 }
 
@@ -74,7 +74,12 @@ std::vector<PointId> vertices_without(std::size_t point_count, std::span<const P
 Reconstruction reconstruct(std::span<const Point> points, const Options& options) {
     if (points.size() >= std::size_t{0xffffffffu}) throw std::invalid_argument("too many points for 32-bit ids");
     if (options.threads == 0) return run(points, options);
-    tbb::task_arena arena(static_cast<int>(options.threads));
+    const int threads = static_cast<int>(options.threads);
+    // More threads than cores is allowed (oversubscription), as in the oneTBB examples.
+    std::optional<tbb::global_control> allow;
+    if (threads > tbb::this_task_arena::max_concurrency())
+        allow.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
     return arena.execute([&] { return run(points, options); });
 }
 

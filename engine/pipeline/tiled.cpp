@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <numeric>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include "engine/peel/degree_constraint.hpp"
 #include "engine/pipeline/stages.hpp"
@@ -42,33 +44,58 @@ struct Totals {
     }
 };
 
+// Final edges as input ids, sorted.
+std::vector<Edge> edges_as_ids(std::span<const Edge> by_position, std::span<const PointId> id) {
+    std::vector<Edge> edges(by_position.size());
+    tbb::parallel_for(std::size_t{0}, edges.size(),
+                      [&](std::size_t i) { edges[i] = make_edge(id[by_position[i].a], id[by_position[i].b]); });
+    tbb::parallel_sort(edges.begin(), edges.end());
+    return edges;
+}
+
+// Rewrites curve vertices and isolated points from bin positions to input ids.
+void curves_as_ids(Reconstruction& r, std::span<const PointId> id) {
+    tbb::parallel_for(std::size_t{0}, r.curves.ids.size(), [&](std::size_t k) { r.curves.ids[k] = id[r.curves.ids[k]]; });
+    for (PointId& p : r.isolated) p = id[p];
+    tbb::parallel_sort(r.isolated.begin(), r.isolated.end());
+}
+
 }  // namespace
 
 void run_tiled(std::span<const Point> points, const Options& options, Reconstruction& r, StageClock& clock) {
     if (points.size() < 3) throw NotTileable("too few points");
     const CellBins bins = bin_points(points, kPointsPerCell);
-    r.duplicates = bins.duplicates;
-    r.stats.duplicates = r.duplicates.size();
-    r.stats.vertices = bins.xy.size();
     const HullEdges hull = global_hull(bins);
     clock.lap("bin+hull");
 
     const std::vector<TileRect> tiles = make_tiles(bins.grid, tile_points_of(options, points.size()));
-    ShortestTwo shortest(points.size());
+    ShortestTwo shortest(bins.xy.size());
     tbb::enumerable_thread_specific<TileScratch> scratch(
         [&] { return TileScratch(bins.grid.cell_count(), bins.xy.size()); });
     Totals totals;
     tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t t) {
-        totals.add(peel_tile(bins, hull, points, tiles[t], scratch.local(), shortest));
+        totals.add(peel_tile(bins, hull, tiles[t], scratch.local(), shortest));
     });
+    clock.lap("tiles");
+
+    // Everything up to the curves runs on bin positions; ids come back at the end.
+    r.edges = mutual_edges(shortest);
+    clock.lap("join");
+    std::vector<PointId> positions(bins.xy.size());
+    std::iota(positions.begin(), positions.end(), PointId{0});
+    finish_curves(bins.xy, positions, r, clock);
+    r.edges = edges_as_ids(r.edges, bins.id);
+    curves_as_ids(r, bins.id);
+    clock.lap("ids");
+
+    r.duplicates = bins.duplicates;
+    r.stats.points = points.size();
+    r.stats.duplicates = r.duplicates.size();
+    r.stats.vertices = bins.xy.size();
     r.stats.tiles = tiles.size();
     r.stats.delaunay_edges = totals.delaunay_edges;
     r.stats.step1_edges = totals.step1_edges;
     r.stats.triangulated_points = totals.triangulated;
-    clock.lap("tiles");
-
-    r.edges = mutual_edges(shortest);
-    clock.lap("join");
 }
 
 }  // namespace peel

@@ -79,14 +79,12 @@ HullEdges global_hull(const CellBins& bins) {
     cgal::Delaunay dt;
     dt.insert(candidates.begin(), candidates.end());
     if (dt.dimension() < 2) throw NotTileable("all points are collinear");
-    // Vertex infos are bin positions here.
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    std::vector<Edge> edges;  // vertex infos are bin positions here
     auto f = dt.incident_faces(dt.infinite_vertex()), done = f;
     do {
-        const int i = f->index(dt.infinite_vertex());
-        edges.emplace_back(f->vertex(cgal::Delaunay::cw(i))->info(), f->vertex(cgal::Delaunay::ccw(i))->info());
+        edges.push_back(cgal::edge_of(f, f->index(dt.infinite_vertex())));
     } while (++f != done);
-    return HullEdges(bins, edges);
+    return HullEdges(std::move(edges));
 }
 
 }  // namespace peel

@@ -76,9 +76,8 @@ struct HullGap {
 // Grows and certifies one tile's local triangulation.
 class TilePeeler {
 public:
-    TilePeeler(const CellBins& bins, const HullEdges& hull, std::span<const Point> points, TileRect tile,
-               TileScratch& scratch)
-        : bins_(bins), grid_(bins.grid), hull_(hull), points_(points), tile_(tile), scratch_(scratch) {}
+    TilePeeler(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch)
+        : bins_(bins), grid_(bins.grid), hull_(hull), points_(bins.xy), tile_(tile), scratch_(scratch) {}
 
     // Triangulates, certifies and offers the owned vertices' G-edges.
     TileCounts run(ShortestTwo& shortest) {
@@ -138,7 +137,7 @@ private:
         for (std::uint32_t k : positions) {
             if (scratch_.point_inserted(k)) continue;
             scratch_.mark_point(k);
-            batch.emplace_back(cgal::Kernel::Point_2(bins_.xy[k].x, bins_.xy[k].y), bins_.id[k]);
+            batch.emplace_back(cgal::Kernel::Point_2(bins_.xy[k].x, bins_.xy[k].y), k);
         }
         dt_.insert(batch.begin(), batch.end());
     }
@@ -326,7 +325,7 @@ private:
     const CellBins& bins_;
     const Grid& grid_;
     const HullEdges& hull_;
-    std::span<const Point> points_;
+    std::span<const Point> points_;  // coordinates by bin position (the vertex info)
     TileRect tile_;
     TileScratch& scratch_;
     Delaunay dt_;
@@ -338,9 +337,9 @@ private:
 
 }  // namespace
 
-TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, std::span<const Point> points, TileRect tile,
-                     TileScratch& scratch, ShortestTwo& shortest) {
-    return TilePeeler(bins, hull, points, tile, scratch).run(shortest);
+TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch,
+                     ShortestTwo& shortest) {
+    return TilePeeler(bins, hull, tile, scratch).run(shortest);
 }
 
 }  // namespace peel

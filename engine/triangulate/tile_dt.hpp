@@ -45,15 +45,16 @@ private:
 struct TileCounts {
     std::size_t owned = 0;             // vertices the tile decided
     std::size_t triangulated = 0;      // points in its local triangulation
-    std::size_t delaunay_edges = 0;    // global Delaunay edges whose smaller id it owns
+    std::size_t delaunay_edges = 0;    // global Delaunay edges whose smaller end it owns
     std::size_t step1_edges = 0;       // of those, the ones Step 1 keeps
     std::size_t rounds = 0;            // certification rounds that inserted cells
 };
 
 // Decides the owned vertices of a tile, writing their two shortest G-neighbours
-// into shortest (each vertex is owned by exactly one tile, so tiles never
-// write the same entry). Throws NotTileable when geometry overflows doubles.
-TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, std::span<const Point> points, TileRect tile,
-                     TileScratch& scratch, ShortestTwo& shortest);
+// into shortest. Vertices are bin positions (spatially coherent memory); each
+// is owned by exactly one tile, so tiles never write the same entry. Throws
+// NotTileable when geometry overflows doubles.
+TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch,
+                     ShortestTwo& shortest);
 
 }  // namespace peel

@@ -3,6 +3,7 @@
 #include "peel/io/text_reader.hpp"
 
 #include <fast_float/fast_float.h>
+#include <tbb/parallel_for.h>
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -10,11 +11,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <system_error>
-#include <utility>
 
 #include "peel/io/error.hpp"
 
@@ -23,6 +25,12 @@ namespace {
 
 // Longest field quoted verbatim in an error message.
 constexpr std::size_t kShownFieldMax = 40;
+
+// Inputs at least this long are parsed in chunks in parallel.
+constexpr std::size_t kParallelMin = std::size_t{1} << 20;
+
+// Chunks are cut at the first line boundary at or after each multiple of this.
+constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 
 // Where a point's coordinates sit among a line's fields.
 struct Columns {
@@ -73,8 +81,9 @@ NumberKind read_number(std::string_view field, double& value) {
 // file that never holds one of them costs one search for it.
 class LineCursor {
 public:
-    explicit LineCursor(std::string_view data)
-        : data_(data), next_cr_(data.find('\r')), next_lf_(data.find('\n')) {}
+    // Starts at the beginning of data, numbering on from lines_before.
+    explicit LineCursor(std::string_view data, std::size_t lines_before = 0)
+        : data_(data), next_cr_(data.find('\r')), next_lf_(data.find('\n')), number_(lines_before) {}
 
     // Moves to the next line (without its ending); false past the end.
     bool next(std::string_view& line) {
@@ -92,12 +101,15 @@ public:
     // 1-based number of the current line.
     std::size_t number() const { return number_; }
 
+    // Offset of the next line (the size once past the end).
+    std::size_t offset() const { return std::min(pos_, data_.size()); }
+
 private:
     std::string_view data_;
     std::size_t pos_ = 0;
     std::size_t next_cr_;
     std::size_t next_lf_;
-    std::size_t number_ = 0;
+    std::size_t number_;
 };
 
 // Splits one line into fields. A separator is a run of blanks holding at
@@ -232,6 +244,132 @@ Point data_point(std::string_view text, Columns cols, const std::string& name, s
     return p;
 }
 
+// Text that starts at a line boundary, and how many lines come before it.
+struct Span {
+    std::string_view text;
+    std::size_t lines_before = 0;
+};
+
+// Where the data lines start, after an optional header, and the columns to read.
+struct Body {
+    std::size_t begin = 0;
+    std::size_t lines_before = 0;
+    Columns cols;
+};
+
+// Finds the first content line; a header there is consumed and names the columns.
+Body find_body(std::string_view data) {
+    LineCursor lines(data);
+    std::string_view line;
+    for (std::size_t start = 0; lines.next(line); start = lines.offset()) {
+        line = strip_comment(line);
+        if (is_blank_line(line)) continue;
+        if (!is_header(line)) return {start, lines.number() - 1, Columns{}};
+        return {lines.offset(), lines.number(), header_columns(line)};
+    }
+    return {data.size(), lines.number(), Columns{}};
+}
+
+// Appends the points of a span's data lines; returns the number of its last line.
+std::size_t parse_span(Span span, Columns cols, const std::string& name, std::vector<Point>& points) {
+    // Growing by doubling costs more in page faults than parsing does.
+    points.reserve(points.size() + estimated_lines(span.text));
+    LineCursor lines(span.text, span.lines_before);
+    std::string_view line;
+    while (lines.next(line)) {
+        line = strip_comment(line);
+        if (!is_blank_line(line)) points.push_back(data_point(line, cols, name, lines.number()));
+    }
+    return lines.number();
+}
+
+// Offset just past the first line break that ends at or after pos (the size if none).
+std::size_t boundary_at(std::string_view data, std::size_t pos) {
+    const std::size_t stop = data.find_first_of("\r\n", pos - 1);
+    if (stop == std::string_view::npos) return data.size();
+    const bool crlf = data[stop] == '\r' && stop + 1 < data.size() && data[stop + 1] == '\n';
+    return stop + (crlf ? 2 : 1);
+}
+
+// Cuts data from begin into chunks ending at the first line boundary at or
+// after each multiple of kChunkBytes, so no chunk starts inside a CRLF.
+std::vector<std::string_view> cut_chunks(std::string_view data, std::size_t begin) {
+    std::vector<std::string_view> chunks;
+    for (std::size_t target = kChunkBytes; begin < data.size(); target += kChunkBytes) {
+        if (target <= begin) continue;
+        const std::size_t end = target < data.size() ? boundary_at(data, target) : data.size();
+        chunks.push_back(data.substr(begin, end - begin));
+        begin = end;
+    }
+    return chunks;
+}
+
+// What parsing one chunk gave: its points and line count, or its error.
+struct ChunkResult {
+    std::vector<Point> points;
+    std::size_t lines = 0;
+    std::exception_ptr error;
+};
+
+// Lowers an atomic index to value unless it is already lower.
+void lower_to(std::atomic<std::size_t>& index, std::size_t value) {
+    std::size_t seen = index.load();
+    while (value < seen && !index.compare_exchange_weak(seen, value)) {}
+}
+
+// Parses the chunks in parallel, numbering each one's lines from 1; chunks
+// after a failed one are skipped, as their points and lines are not needed.
+std::vector<ChunkResult> parse_chunks(const std::vector<std::string_view>& chunks, Columns cols,
+                                      const std::string& name) {
+    std::vector<ChunkResult> results(chunks.size());
+    std::atomic<std::size_t> first_failed{chunks.size()};
+    tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t i) {
+        if (i > first_failed.load(std::memory_order_relaxed)) return;
+        try {
+            results[i].lines = parse_span({chunks[i], 0}, cols, name, results[i].points);
+        } catch (...) {
+            results[i].error = std::current_exception();
+            lower_to(first_failed, i);
+        }
+    });
+    return results;
+}
+
+// Throws the error of the first failed chunk, if any, with its line number
+// in the file: the chunk is parsed again after the lines of those before it.
+void throw_first_error(const std::vector<std::string_view>& chunks, const std::vector<ChunkResult>& results,
+                       const Body& body, const std::string& name) {
+    std::size_t lines_before = body.lines_before;
+    for (std::size_t i = 0; i < chunks.size(); lines_before += results[i++].lines) {
+        if (!results[i].error) continue;
+        std::vector<Point> unused;
+        parse_span({chunks[i], lines_before}, body.cols, name, unused);
+        std::rethrow_exception(results[i].error);  // only if the failure was not in the text
+    }
+}
+
+// Joins the chunks' points in file order, freeing each chunk's once copied.
+std::vector<Point> concatenate(std::vector<ChunkResult>& results) {
+    std::size_t total = 0;
+    for (const ChunkResult& result : results) total += result.points.size();
+    std::vector<Point> points;
+    points.reserve(total);
+    for (ChunkResult& result : results) {
+        points.insert(points.end(), result.points.begin(), result.points.end());
+        std::vector<Point>().swap(result.points);
+    }
+    return points;
+}
+
+// Parses the data lines in chunks in parallel; the points and any error are
+// those of the sequential parse.
+std::vector<Point> parse_chunked(std::string_view data, const Body& body, const std::string& name) {
+    const std::vector<std::string_view> chunks = cut_chunks(data, body.begin);
+    std::vector<ChunkResult> results = parse_chunks(chunks, body.cols, name);
+    throw_first_error(chunks, results, body, name);
+    return concatenate(results);
+}
+
 // Builds the "cannot open" error for a path and an errno value.
 IoError open_error(const std::string& path, int error) {
     return IoError(path, 0, std::string("cannot open: ") + std::strerror(error));
@@ -292,25 +430,14 @@ std::string read_all(int fd, const std::string& path) {
 
 }  // namespace
 
-// Parses text point data line by line; the first content line may be a header.
+// Parses text point data line by line; the first content line may be a
+// header. Large inputs are parsed in chunks in parallel.
 std::vector<Point> parse_text_points(std::string_view data, const std::string& name) {
     data = skip_bom(data);
-    LineCursor lines(data);
+    const Body body = find_body(data);
+    if (data.size() - body.begin >= kParallelMin) return parse_chunked(data, body, name);
     std::vector<Point> points;
-    // Growing by doubling costs more in page faults than parsing does.
-    points.reserve(estimated_lines(data));
-    Columns cols;
-    bool first_content = true;
-    std::string_view line;
-    while (lines.next(line)) {
-        line = strip_comment(line);
-        if (is_blank_line(line)) continue;
-        if (std::exchange(first_content, false) && is_header(line)) {
-            cols = header_columns(line);
-            continue;
-        }
-        points.push_back(data_point(line, cols, name, lines.number()));
-    }
+    parse_span({data.substr(body.begin), body.lines_before}, body.cols, name, points);
     return points;
 }
 
