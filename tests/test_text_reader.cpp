@@ -2,6 +2,7 @@
 // endings, number forms, and the exact error messages.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -258,4 +259,215 @@ TEST_CASE("the authors' input files parse, one point per non-blank line", "[text
         ++files;
     }
     CHECK(files > 0);
+}
+
+// ---- large inputs, parsed in chunks in parallel -------------------------------------
+// The reader parses an input of 1 MiB or more (after any BOM) in chunks that
+// end at the first line start at or after each multiple of 1 MiB; the tests
+// below put line breaks and bad lines right at those places.
+
+namespace {
+
+constexpr std::size_t kMiB = std::size_t{1} << 20;
+
+// A generated point file: its text, where each line starts and how long its
+// content is, and the points the reader should give.
+struct Generated {
+    std::string text;
+    std::vector<std::size_t> starts;
+    std::vector<std::size_t> lengths;
+    std::vector<Point> points;
+};
+
+// Appends one line (content, then ending) to a generated file.
+void add_line(Generated& g, const std::string& content, const std::string& eol) {
+    g.starts.push_back(g.text.size());
+    g.lengths.push_back(content.size());
+    g.text += content;
+    g.text += eol;
+}
+
+// The text of generated point i; separators and trailing comments vary.
+std::string point_content(std::size_t i) {
+    const char* separator = i % 3 == 0 ? " " : i % 3 == 1 ? "," : " ;\t";
+    std::string content = std::to_string(i) + ".5" + separator + std::to_string(i * 7919 % 100003) + ".75";
+    if (i % 7 == 0) content += " # c";
+    return content;
+}
+
+// Generated point i: exact in binary, and different on each line.
+Point point_value(std::size_t i) { return {double(i) + 0.5, double(i * 7919 % 100003) + 0.75}; }
+
+// Appends a line holding the next point, with pad trailing blanks.
+void add_point(Generated& g, const std::string& eol, std::size_t pad = 0) {
+    add_line(g, point_content(g.points.size()) + std::string(pad, ' '), eol);
+    g.points.push_back(point_value(g.points.size()));
+}
+
+// Appends the next line of the pattern: mostly points, now and then a
+// comment or a blank (never empty) line; the line ending cycles through eols.
+void add_next(Generated& g, const std::vector<std::string>& eols) {
+    const std::string& eol = eols[g.starts.size() % eols.size()];
+    const std::size_t n = g.starts.size() % 41;
+    if (n == 17) add_line(g, "# a comment line", eol);
+    else if (n == 29) add_line(g, " \t ", eol);
+    else add_point(g, eol);
+}
+
+// Appends lines until the text is at least size bytes long.
+void add_until(Generated& g, std::size_t size, const std::vector<std::string>& eols) {
+    while (g.text.size() < size) add_next(g, eols);
+}
+
+// Appends lines so that the next line break starts exactly at offset.
+void add_break_at(Generated& g, std::size_t offset, const std::vector<std::string>& eols) {
+    while (g.text.size() + 64 < offset) add_next(g, eols);
+    const std::size_t length = point_content(g.points.size()).size();
+    add_point(g, eols[g.starts.size() % eols.size()], offset - g.text.size() - length);
+}
+
+// A file of about size bytes with the given line endings.
+Generated generate(std::size_t size, const std::vector<std::string>& eols) {
+    Generated g;
+    add_until(g, size, eols);
+    return g;
+}
+
+// 1-based number of the first line that starts at or after offset.
+std::size_t first_line_from(const Generated& g, std::size_t offset) {
+    return std::size_t(std::lower_bound(g.starts.begin(), g.starts.end(), offset) - g.starts.begin()) + 1;
+}
+
+// Overwrites a line's content with letters and returns the error it makes.
+std::string spoil(std::string& text, const Generated& g, std::size_t line) {
+    const std::string field(g.lengths.at(line - 1), 'z');
+    text.replace(g.starts.at(line - 1), field.size(), field);
+    const std::string shown = field.size() > 40 ? field.substr(0, 40) + "..." : field;
+    return "pts.xy:" + std::to_string(line) + ": expected a number, got \"" + shown + "\"";
+}
+
+// The error message parsing text gives, or "" when it parses.
+std::string parse_error(const std::string& text) {
+    try {
+        parse(text);
+    } catch (const IoError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("large LF, CRLF, CR-only and mixed inputs parse as line by line", "[text_reader][chunked]") {
+    const std::vector<std::vector<std::string>> endings{{"\n"}, {"\r\n"}, {"\r"}, {"\n", "\r\n", "\r", "\r\n"}};
+    for (const auto& eols : endings) {
+        INFO("first line ending " << int(eols[0].back()) << ", " << eols.size() << " kinds");
+        const Generated g = generate(5 * kMiB + 12345, eols);
+        REQUIRE(g.points.size() > 200000);
+        CHECK(parse(g.text) == g.points);
+        CHECK(parse(g.text.substr(0, g.starts.back() + g.lengths.back())) == g.points);  // no last break
+    }
+}
+
+TEST_CASE("a large file read from disk parses as line by line", "[text_reader][chunked]") {
+    const Generated g = generate(3 * kMiB, {"\r\n"});
+    CHECK(read_text_points(write_temp("large.xy", g.text)) == g.points);
+}
+
+TEST_CASE("a large input keeps its header, BOM and leading comments", "[text_reader][chunked]") {
+    Generated g;
+    g.text = "\xEF\xBB\xBF";
+    add_line(g, "# made by a test", "\r\n");
+    add_line(g, "", "\r\n");
+    add_line(g, "\"Y\" \"X\"", "\r\n");
+    add_until(g, 4 * kMiB, {"\r\n"});
+    std::vector<Point> swapped;
+    for (const Point& p : g.points) swapped.push_back({p.y, p.x});
+    CHECK(parse(g.text) == swapped);
+    std::string text = g.text;
+    const std::size_t line = first_line_from(g, 2 * kMiB + 3);  // chunks are cut after the BOM
+    const std::string expected = spoil(text, g, line);
+    CHECK(parse_error(text) == expected);
+}
+
+TEST_CASE("a bad line next to a chunk boundary reports its own line", "[text_reader][chunked]") {
+    for (const auto& eols : std::vector<std::vector<std::string>>{{"\n"}, {"\r\n"}, {"\r"}, {"\r", "\n", "\r\n"}}) {
+        const Generated g = generate(5 * kMiB, eols);
+        for (std::size_t k = 1; k <= 4; ++k) {
+            const std::size_t first = first_line_from(g, k * kMiB);
+            for (const std::size_t line : {first - 2, first - 1, first, first + 1}) {
+                INFO("boundary " << k << ", line " << line << ", " << eols.size() << " endings");
+                std::string text = g.text;
+                const std::string expected = spoil(text, g, line);
+                CHECK(parse_error(text) == expected);
+            }
+        }
+    }
+}
+
+TEST_CASE("a bad line in the last chunk reports its own line", "[text_reader][chunked]") {
+    const Generated g = generate(3 * kMiB + 500, {"\r\n"});
+    std::string text = g.text;
+    const std::string expected = spoil(text, g, g.starts.size());
+    CHECK(parse_error(text) == expected);
+    const std::string missing = g.text + "7";  // a last line without a line break
+    CHECK(parse_error(missing) ==
+          "pts.xy:" + std::to_string(g.starts.size() + 1) + ": expected 2 coordinates, got 1");
+}
+
+TEST_CASE("with bad lines in several chunks the first one is reported", "[text_reader][chunked]") {
+    const Generated g = generate(6 * kMiB, {"\n"});
+    const std::size_t early = first_line_from(g, kMiB + 1000);
+    const std::size_t late = first_line_from(g, 4 * kMiB + 1000);
+    std::string text = g.text;
+    spoil(text, g, late);
+    const std::string expected = spoil(text, g, early);
+    spoil(text, g, first_line_from(g, 5 * kMiB));
+    spoil(text, g, early + 3);
+    CHECK(parse_error(text) == expected);
+    std::string adjacent = g.text;  // the later chunk may well fail first
+    const std::string adjacent_expected = spoil(adjacent, g, first_line_from(g, 3 * kMiB) - 1);
+    spoil(adjacent, g, first_line_from(g, 3 * kMiB));
+    CHECK(parse_error(adjacent) == adjacent_expected);
+    std::string first_and_last = g.text;
+    const std::string first_expected = spoil(first_and_last, g, 5);
+    spoil(first_and_last, g, g.starts.size());
+    CHECK(parse_error(first_and_last) == first_expected);
+}
+
+TEST_CASE("a CRLF across a chunk boundary makes no extra line", "[text_reader][chunked]") {
+    Generated g;
+    add_break_at(g, kMiB - 1, {"\r\n"});
+    add_break_at(g, 2 * kMiB - 1, {"\r\n"});
+    add_break_at(g, 3 * kMiB, {"\r\n"});  // and one just after a boundary
+    add_until(g, 4 * kMiB, {"\r\n"});
+    REQUIRE(g.text.substr(kMiB - 1, 2) == "\r\n");
+    REQUIRE(g.text.substr(2 * kMiB - 1, 2) == "\r\n");
+    REQUIRE(g.text.substr(3 * kMiB, 2) == "\r\n");
+    CHECK(parse(g.text) == g.points);
+    for (const std::size_t offset : {kMiB + 1, 2 * kMiB + 1, 3 * kMiB + 2}) {
+        const std::size_t first = first_line_from(g, offset);
+        REQUIRE(g.starts[first - 1] == offset);
+        for (const std::size_t line : {first - 1, first, first + 5}) {
+            INFO("line " << line);
+            std::string text = g.text;
+            const std::string expected = spoil(text, g, line);
+            CHECK(parse_error(text) == expected);
+        }
+    }
+    std::string late = g.text;
+    const std::string expected = spoil(late, g, g.starts.size() - 1);
+    CHECK(parse_error(late) == expected);
+}
+
+TEST_CASE("a lone CR at a chunk boundary ends its line", "[text_reader][chunked]") {
+    Generated g;
+    add_break_at(g, kMiB - 1, {"\r"});
+    add_break_at(g, 2 * kMiB - 1, {"\n", "\r"});
+    add_until(g, 3 * kMiB, {"\r"});
+    REQUIRE(g.text[kMiB - 1] == '\r');
+    CHECK(parse(g.text) == g.points);
+    std::string text = g.text;
+    const std::string expected = spoil(text, g, first_line_from(g, kMiB));
+    CHECK(parse_error(text) == expected);
 }

@@ -14,8 +14,11 @@
 #include <atomic>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <exception>
+#include <iterator>
+#include <optional>
 #include <system_error>
 
 #include "peel/io/error.hpp"
@@ -28,6 +31,9 @@ constexpr std::size_t kShownFieldMax = 40;
 
 // Inputs at least this long are parsed in chunks in parallel.
 constexpr std::size_t kParallelMin = std::size_t{1} << 20;
+
+// The first lines are looked for in a prefix of the data this long at first.
+constexpr std::size_t kHeaderWindow = std::size_t{1} << 16;
 
 // Chunks are cut at the first line boundary at or after each multiple of this.
 constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
@@ -257,31 +263,71 @@ struct Body {
     Columns cols;
 };
 
-// Finds the first content line; a header there is consumed and names the columns.
-Body find_body(std::string_view data) {
-    LineCursor lines(data);
+// Finds the first content line of text; a header there is consumed and
+// names the columns. Unless text is whole, none when that line or the lines
+// before it may go on past the end of text.
+std::optional<Body> find_body_in(std::string_view text, bool whole) {
+    LineCursor lines(text);
     std::string_view line;
     for (std::size_t start = 0; lines.next(line); start = lines.offset()) {
         line = strip_comment(line);
         if (is_blank_line(line)) continue;
-        if (!is_header(line)) return {start, lines.number() - 1, Columns{}};
-        return {lines.offset(), lines.number(), header_columns(line)};
+        if (!whole && lines.offset() == text.size()) return std::nullopt;
+        if (!is_header(line)) return Body{start, lines.number() - 1, Columns{}};
+        return Body{lines.offset(), lines.number(), header_columns(line)};
     }
-    return {data.size(), lines.number(), Columns{}};
+    if (!whole) return std::nullopt;
+    return Body{text.size(), lines.number(), Columns{}};
 }
 
-// Appends the points of a span's data lines; returns the number of its last line.
-std::size_t parse_span(Span span, Columns cols, const std::string& name, std::vector<Point>& points) {
-    // Growing by doubling costs more in page faults than parsing does.
-    points.reserve(points.size() + estimated_lines(span.text));
+// Finds the body in growing prefixes of the data, so that a large file is
+// not read through (serially) just to find its first line.
+Body find_body(std::string_view data) {
+    for (std::size_t size = kHeaderWindow;; size *= 2) {
+        if (auto body = find_body_in(data.substr(0, size), size >= data.size())) return *body;
+    }
+}
+
+// Calls on_line(line, number) for each data line of a span, with its
+// comment cut off; blank lines are skipped. Returns the last line's number.
+template <class OnLine>
+std::size_t for_each_data_line(Span span, OnLine&& on_line) {
     LineCursor lines(span.text, span.lines_before);
     std::string_view line;
     while (lines.next(line)) {
         line = strip_comment(line);
-        if (!is_blank_line(line)) points.push_back(data_point(line, cols, name, lines.number()));
+        if (!is_blank_line(line)) on_line(line, lines.number());
     }
     return lines.number();
 }
+
+// Writes the points of a span's data lines to out; throws IoError at the
+// first malformed line.
+template <class Out>
+void parse_span(Span span, Columns cols, const std::string& name, Out out) {
+    for_each_data_line(span, [&](std::string_view line, std::size_t number) {
+        *out++ = data_point(line, cols, name, number);
+    });
+}
+
+// Parses the body in one go, into a vector reserved by its line count.
+std::vector<Point> parse_sequential(std::string_view data, const Body& body, const std::string& name) {
+    const std::string_view text = data.substr(body.begin);
+    std::vector<Point> points;
+    // Growing by doubling costs more in page faults than parsing does.
+    points.reserve(estimated_lines(text));
+    parse_span({text, body.lines_before}, body.cols, name, std::back_inserter(points));
+    return points;
+}
+
+// A piece of the body, parsed on its own: its text with the lines before
+// it, its own line and point counts, and the points before it.
+struct Chunk {
+    Span span;
+    std::size_t lines = 0;
+    std::size_t points = 0;
+    std::size_t points_before = 0;
+};
 
 // Offset just past the first line break that ends at or after pos (the size if none).
 std::size_t boundary_at(std::string_view data, std::size_t pos) {
@@ -293,23 +339,56 @@ std::size_t boundary_at(std::string_view data, std::size_t pos) {
 
 // Cuts data from begin into chunks ending at the first line boundary at or
 // after each multiple of kChunkBytes, so no chunk starts inside a CRLF.
-std::vector<std::string_view> cut_chunks(std::string_view data, std::size_t begin) {
-    std::vector<std::string_view> chunks;
+std::vector<Chunk> cut_chunks(std::string_view data, std::size_t begin) {
+    std::vector<Chunk> chunks;
     for (std::size_t target = kChunkBytes; begin < data.size(); target += kChunkBytes) {
         if (target <= begin) continue;
         const std::size_t end = target < data.size() ? boundary_at(data, target) : data.size();
-        chunks.push_back(data.substr(begin, end - begin));
+        chunks.push_back({{data.substr(begin, end - begin)}});
         begin = end;
     }
     return chunks;
 }
 
-// What parsing one chunk gave: its points and line count, or its error.
-struct ChunkResult {
+// Counts the lines and data lines of each chunk, in parallel.
+void count_chunks(std::vector<Chunk>& chunks) {
+    tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t i) {
+        Chunk& chunk = chunks[i];
+        const auto count = [&chunk](std::string_view, std::size_t) { ++chunk.points; };
+        chunk.lines = for_each_data_line({chunk.span.text}, count);
+    });
+}
+
+// Sums up the counts, so each chunk knows the lines and points before it.
+void place_chunks(std::vector<Chunk>& chunks, std::size_t lines_before) {
+    std::size_t points_before = 0;
+    for (Chunk& chunk : chunks) {
+        chunk.span.lines_before = lines_before;
+        chunk.points_before = points_before;
+        lines_before += chunk.lines;
+        points_before += chunk.points;
+    }
+}
+
+// Asks for transparent huge pages under the whole 2 MiB pages of a buffer:
+// touching a large buffer 4 KiB at a time costs a good part of a parse.
+void advise_huge_pages([[maybe_unused]] void* data, [[maybe_unused]] std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+    constexpr std::uintptr_t huge = std::uintptr_t{1} << 21;
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
+    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+}
+
+// A vector of n points for the chunks to fill in place.
+std::vector<Point> point_buffer(std::size_t n) {
     std::vector<Point> points;
-    std::size_t lines = 0;
-    std::exception_ptr error;
-};
+    points.reserve(n);
+    advise_huge_pages(points.data(), n * sizeof(Point));
+    points.resize(n);
+    return points;
+}
 
 // Lowers an atomic index to value unless it is already lower.
 void lower_to(std::atomic<std::size_t>& index, std::size_t value) {
@@ -317,57 +396,35 @@ void lower_to(std::atomic<std::size_t>& index, std::size_t value) {
     while (value < seen && !index.compare_exchange_weak(seen, value)) {}
 }
 
-// Parses the chunks in parallel, numbering each one's lines from 1; chunks
-// after a failed one are skipped, as their points and lines are not needed.
-std::vector<ChunkResult> parse_chunks(const std::vector<std::string_view>& chunks, Columns cols,
-                                      const std::string& name) {
-    std::vector<ChunkResult> results(chunks.size());
+// Parses the chunks in parallel into their places in points; returns the
+// error of the first chunk that fails (chunks after it are skipped), if any.
+std::exception_ptr parse_chunks(const std::vector<Chunk>& chunks, Columns cols, const std::string& name,
+                                std::vector<Point>& points) {
+    std::vector<std::exception_ptr> errors(chunks.size());
     std::atomic<std::size_t> first_failed{chunks.size()};
     tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t i) {
         if (i > first_failed.load(std::memory_order_relaxed)) return;
         try {
-            results[i].lines = parse_span({chunks[i], 0}, cols, name, results[i].points);
+            parse_span(chunks[i].span, cols, name, points.data() + chunks[i].points_before);
         } catch (...) {
-            results[i].error = std::current_exception();
+            errors[i] = std::current_exception();
             lower_to(first_failed, i);
         }
     });
-    return results;
+    return first_failed < chunks.size() ? errors[first_failed] : nullptr;
 }
 
-// Throws the error of the first failed chunk, if any, with its line number
-// in the file: the chunk is parsed again after the lines of those before it.
-void throw_first_error(const std::vector<std::string_view>& chunks, const std::vector<ChunkResult>& results,
-                       const Body& body, const std::string& name) {
-    std::size_t lines_before = body.lines_before;
-    for (std::size_t i = 0; i < chunks.size(); lines_before += results[i++].lines) {
-        if (!results[i].error) continue;
-        std::vector<Point> unused;
-        parse_span({chunks[i], lines_before}, body.cols, name, unused);
-        std::rethrow_exception(results[i].error);  // only if the failure was not in the text
-    }
-}
-
-// Joins the chunks' points in file order, freeing each chunk's once copied.
-std::vector<Point> concatenate(std::vector<ChunkResult>& results) {
-    std::size_t total = 0;
-    for (const ChunkResult& result : results) total += result.points.size();
-    std::vector<Point> points;
-    points.reserve(total);
-    for (ChunkResult& result : results) {
-        points.insert(points.end(), result.points.begin(), result.points.end());
-        std::vector<Point>().swap(result.points);
+// Parses the body in chunks in parallel; the points, and the error with its
+// line number, are those of the sequential parse.
+std::vector<Point> parse_chunked(std::string_view data, const Body& body, const std::string& name) {
+    std::vector<Chunk> chunks = cut_chunks(data, body.begin);
+    count_chunks(chunks);
+    place_chunks(chunks, body.lines_before);
+    std::vector<Point> points = point_buffer(chunks.back().points_before + chunks.back().points);
+    if (const std::exception_ptr error = parse_chunks(chunks, body.cols, name, points)) {
+        std::rethrow_exception(error);
     }
     return points;
-}
-
-// Parses the data lines in chunks in parallel; the points and any error are
-// those of the sequential parse.
-std::vector<Point> parse_chunked(std::string_view data, const Body& body, const std::string& name) {
-    const std::vector<std::string_view> chunks = cut_chunks(data, body.begin);
-    std::vector<ChunkResult> results = parse_chunks(chunks, body.cols, name);
-    throw_first_error(chunks, results, body, name);
-    return concatenate(results);
 }
 
 // Builds the "cannot open" error for a path and an errno value.
@@ -435,10 +492,8 @@ std::string read_all(int fd, const std::string& path) {
 std::vector<Point> parse_text_points(std::string_view data, const std::string& name) {
     data = skip_bom(data);
     const Body body = find_body(data);
-    if (data.size() - body.begin >= kParallelMin) return parse_chunked(data, body, name);
-    std::vector<Point> points;
-    parse_span({data.substr(body.begin), body.lines_before}, body.cols, name, points);
-    return points;
+    if (data.size() - body.begin < kParallelMin) return parse_sequential(data, body, name);
+    return parse_chunked(data, body, name);
 }
 
 // Maps a regular file whole (or reads other kinds) and parses it.
