@@ -24,7 +24,9 @@ namespace {
 using cgal::Delaunay;
 using Face = Delaunay::Face_handle;
 using Vertex = Delaunay::Vertex_handle;
-constexpr std::uint8_t kCertified = 1;
+constexpr std::uint8_t kCertified = 1;     // face flags: circumdisk certified empty
+constexpr std::uint8_t kLongestKnown = 2;  // the longest edge index is stored in bits 2-3
+constexpr int kLongestShift = 2;
 
 // A conservative bounding square of a circumdisk: centre and padded radius.
 struct Disk {
@@ -280,7 +282,7 @@ private:
         std::sort(cells_.begin(), cells_.end());
         for (auto [ring, c] : cells_) {
             for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
-                if (!scratch_.point_inserted(k) && inside_circumcircle(f, bins_.xy[k])) {
+                if (!scratch_.point_inserted(k) && within(d, bins_.xy[k]) && inside_circumcircle(f, bins_.xy[k])) {
                     violators.push_back(k);
                     return false;
                 }
@@ -294,19 +296,34 @@ private:
         return ring_of_cell(col, row) <= ring_;
     }
 
+    // False when s is surely outside the padded disk (a cheap filter before the
+    // exact test); it abstains where squares could underflow or overflow.
+    static bool within(const Disk& d, const Point& s) {
+        if (!(d.r > 1e-140 && d.r < 1e140)) return true;
+        const double dx = s.x - d.cx, dy = s.y - d.cy;
+        return dx * dx + dy * dy <= d.r * d.r * (1 + 1e-9);
+    }
+
     // Exact, perturbed in-circle test (CGAL's, as used by the triangulation itself).
     bool inside_circumcircle(Face f, const Point& s) const {
         return dt_.side_of_oriented_circle(f, cgal::Kernel::Point_2(s.x, s.y), true) == CGAL::ON_POSITIVE_SIDE;
     }
 
     // True when Step 1 removes edge (f, i): it is the longest edge of finite face f.
+    // The longest edge of a face is cached in its flags: each face serves up to six edge queries.
     bool longest_in(Face f, int i) const {
-        return !dt_.is_infinite(f) && cgal::longest_edge_index(f, points_) == i;
+        if (dt_.is_infinite(f)) return false;
+        std::uint8_t& bits = f->info().bits;
+        if (!(bits & kLongestKnown))
+            bits = static_cast<std::uint8_t>(bits | kLongestKnown | (cgal::longest_edge_index(f, points_) << kLongestShift));
+        return ((bits >> kLongestShift) & 3) == i;
     }
 
-    // Offers each owned vertex its G-edges; counts the edges whose smaller id it owns.
+    // Offers each owned vertex its G-edges; counts the edges whose smaller end it owns.
     void offer_edges(ShortestTwo& shortest) {
         for (Vertex v : owned_) {
+            const PointId p = v->info();
+            LocalShortestTwo best;
             auto e = dt_.incident_edges(v), done = e;
             do {
                 if (dt_.is_infinite(*e)) continue;
@@ -314,11 +331,12 @@ private:
                 const int i = e->second;
                 const Vertex w = f->vertex(Delaunay::cw(i)) == v ? f->vertex(Delaunay::ccw(i)) : f->vertex(Delaunay::cw(i));
                 const bool removed = longest_in(f, i) || longest_in(f->neighbor(i), dt_.mirror_index(f, i));
-                const bool counted_here = v->info() < w->info();
+                const bool counted_here = p < w->info();
                 counts_.delaunay_edges += counted_here;
                 counts_.step1_edges += counted_here && !removed;
-                if (!removed) shortest.offer(points_, v->info(), w->info());
+                if (!removed) best.offer(points_[p], w->info(), points_[w->info()]);
             } while (++e != done);
+            shortest.set(p, best.first(), best.second());
         }
     }
 
