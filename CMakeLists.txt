@@ -81,7 +81,7 @@ target_include_directories(peel_generate
 target_link_libraries(peel_generate PUBLIC peel::engine PRIVATE $<BUILD_INTERFACE:peel_warnings>)
 
 # ---- the peel command line program ------------------------------------------------
-add_executable(peel tools/peel/main.cpp tools/peel/options.cpp tools/peel/report.cpp)
+add_executable(peel tools/peel/main.cpp tools/peel/options.cpp tools/peel/report.cpp tools/peel/huge_pages.cpp)
 target_link_libraries(peel PRIVATE peel::engine peel::io peel::generate peel_warnings)
 target_compile_definitions(peel PRIVATE PEEL_VERSION="${PROJECT_VERSION}")
 

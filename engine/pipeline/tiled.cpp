@@ -65,8 +65,9 @@ void curves_as_ids(Reconstruction& r, std::span<const PointId> id) {
 void run_tiled(std::span<const Point> points, const Options& options, Reconstruction& r, StageClock& clock) {
     if (points.size() < 3) throw NotTileable("too few points");
     const CellBins bins = bin_points(points, kPointsPerCell);
+    clock.lap("bin");
     const HullEdges hull = global_hull(bins);
-    clock.lap("bin+hull");
+    clock.lap("hull");
 
     const std::vector<TileRect> tiles = make_tiles(bins.grid, tile_points_of(options, points.size()));
     ShortestTwo shortest(bins.xy.size());

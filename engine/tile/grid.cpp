@@ -54,37 +54,62 @@ Grid make_grid(const Bounds& b, double target_cells) {
     return g;
 }
 
-// Counting sort of ids by cell into bins.xy / bins.id.
+// Counting sort of ids by cell into bins.xy / bins.id, in parallel over
+// fixed chunks of the input; within a cell, ids stay in input order.
 void scatter_by_cell(std::span<const Point> points, CellBins& bins) {
-    std::vector<std::uint32_t> cell(points.size());
-    tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) { cell[i] = bins.grid.cell_of(points[i]); });
-    bins.start.assign(bins.grid.cell_count() + 1, 0);
-    for (std::uint32_t c : cell) ++bins.start[c + 1];
-    std::partial_sum(bins.start.begin(), bins.start.end(), bins.start.begin());
-    std::vector<std::uint32_t> fill(bins.start.begin(), bins.start.end() - 1);
-    bins.xy.resize(points.size());
-    bins.id.resize(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        const std::uint32_t at = fill[cell[i]]++;
-        bins.xy[at] = points[i];
-        bins.id[at] = static_cast<PointId>(i);
+    const std::size_t n = points.size(), cells = bins.grid.cell_count();
+    const std::size_t chunks = std::clamp<std::size_t>(n / (1 << 18), 1, 16);
+    const auto chunk_begin = [&](std::size_t k) { return n * k / chunks; };
+    std::vector<std::uint32_t> cell(n);
+    std::vector<std::vector<std::uint32_t>> count(chunks, std::vector<std::uint32_t>(cells, 0));
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t k) {
+        for (std::size_t i = chunk_begin(k); i < chunk_begin(k + 1); ++i) ++count[k][cell[i] = bins.grid.cell_of(points[i])];
+    });
+    bins.start.assign(cells + 1, 0);
+    std::uint32_t total = 0;
+    for (std::size_t c = 0; c < cells; ++c) {
+        bins.start[c] = total;
+        for (std::size_t k = 0; k < chunks; ++k) {
+            const std::uint32_t here = count[k][c];
+            count[k][c] = total;  // becomes the chunk's next write position in cell c
+            total += here;
+        }
     }
+    bins.start[cells] = total;
+    bins.xy.resize(n);
+    bins.id.resize(n);
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t k) {
+        for (std::size_t i = chunk_begin(k); i < chunk_begin(k + 1); ++i) {
+            const std::uint32_t at = count[k][cell[i]]++;
+            bins.xy[at] = points[i];
+            bins.id[at] = static_cast<PointId>(i);
+        }
+    });
 }
 
-// Sorts one cell by (x, y, id) and marks repeated coordinates with kFolded.
+// Marks repeated coordinates in one cell with kFolded, keeping the smallest id
+// of each group (ids in a cell are ascending, so the first seen is the smallest).
 constexpr PointId kFolded = ~PointId{0};
 bool fold_cell(CellBins& bins, std::size_t c) {
     const std::uint32_t b = bins.start[c], e = bins.start[c + 1];
-    if (e - b < 2) return false;
+    bool folded = false;
+    if (e - b <= 48) {
+        for (std::uint32_t i = b + 1; i < e; ++i)
+            for (std::uint32_t j = b; j < i; ++j)
+                if (bins.id[j] != kFolded && bins.xy[i] == bins.xy[j]) {
+                    bins.id[i] = kFolded, folded = true;
+                    break;
+                }
+        return folded;
+    }
     std::vector<std::uint32_t> order(e - b);
     std::iota(order.begin(), order.end(), b);
     std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) {
         const Point &p = bins.xy[l], &q = bins.xy[r];
         if (p.x != q.x) return p.x < q.x;
         if (p.y != q.y) return p.y < q.y;
-        return bins.id[l] < bins.id[r];
+        return l < r;
     });
-    bool folded = false;
     for (std::size_t k = 1; k < order.size(); ++k)
         if (bins.xy[order[k]] == bins.xy[order[k - 1]]) bins.id[order[k]] = kFolded, folded = true;
     return folded;

@@ -1,6 +1,4 @@
 // peel: reconstruct curves from planar point clouds.
-#include <malloc.h>
-
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -140,10 +138,6 @@ int run(const std::vector<std::string_view>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    // Keep freed memory in the process: the pipeline allocates and frees large
-    // arrays stage after stage, and fresh pages from the kernel cost a fault each.
-    mallopt(M_MMAP_THRESHOLD, 1 << 30);
-    mallopt(M_TRIM_THRESHOLD, -1);
     try {
         return run(std::vector<std::string_view>(argv + 1, argv + argc));
     } catch (const cli::UsageError& e) {
