@@ -143,7 +143,9 @@ def markdown(rows):
                      f"{r['mpts_per_s']:.2f} | {r.get('speedup_vs_global', '')} | {r.get('parallel_efficiency', '')} | "
                      f"{r['rss_mib']:.0f} | {r['bytes_per_point']:.0f} | {'yes' if r['identical_to_global'] else 'NO'} |")
     stage_rows = [r for r in rows if r["points"] == max(x["points"] for x in rows) and "tile_points" not in r]
-    stages = [k for k in stage_rows[-1] if k.endswith("_s") and k not in ("wall_s", "total_s")]
+    stages = []
+    for r in stage_rows:
+        stages += [k for k in r if k.endswith("_s") and k not in ("wall_s", "total_s", "mpts_per_s") and k not in stages]
     lines += ["", f"Seconds per stage at {stage_rows[-1]['points']:,} points:", "",
               "| path | " + " | ".join(s[:-2] for s in stages) + " |", "|---|" + "---:|" * len(stages)]
     for r in stage_rows:

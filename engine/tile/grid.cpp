@@ -49,7 +49,8 @@ Grid make_grid(const Bounds& b, double target_cells) {
     g.nx = static_cast<std::uint32_t>(std::clamp(std::round(w / cell), 1.0, max_side));
     g.ny = static_cast<std::uint32_t>(std::clamp(std::round(h / cell), 1.0, max_side));
     g.cell_w = w / g.nx, g.cell_h = h / g.ny;
-    if (!(g.cell_w > 1e-300) || !(g.cell_h > 1e-300) || !std::isfinite(g.cell_w) || !std::isfinite(g.cell_h))
+    g.per_w = 1 / g.cell_w, g.per_h = 1 / g.cell_h;
+    if (!(g.cell_w > 1e-300) || !(g.cell_h > 1e-300) || !std::isfinite(g.per_w) || !std::isfinite(g.per_h))
         throw NotTileable("cells too small to compute with");
     return g;
 }

@@ -19,12 +19,14 @@ struct NotTileable : std::runtime_error {
 // A uniform grid of rectangular cells over the bounding box.
 struct Grid {
     double min_x = 0, min_y = 0, cell_w = 1, cell_h = 1;
+    double per_w = 1, per_h = 1;  // 1 / cell_w, 1 / cell_h: cells are defined by this product
     std::uint32_t nx = 1, ny = 1;
 
-    // Column of x (clamped); every point falls into exactly one cell.
-    std::uint32_t column(double x) const { return clamp_index((x - min_x) / cell_w, nx); }
+    // Column of x (clamped); every point falls into exactly one cell. Monotone
+    // in x, so the columns of an interval are the columns of its ends and between.
+    std::uint32_t column(double x) const { return clamp_index((x - min_x) * per_w, nx); }
     // Row of y (clamped).
-    std::uint32_t row(double y) const { return clamp_index((y - min_y) / cell_h, ny); }
+    std::uint32_t row(double y) const { return clamp_index((y - min_y) * per_h, ny); }
     // Cell index of p.
     std::uint32_t cell_of(const Point& p) const { return row(p.y) * nx + column(p.x); }
     std::size_t cell_count() const { return std::size_t{nx} * ny; }

@@ -150,8 +150,9 @@ private:
     }
 
     // True when point p lies in one of the tile's own cells.
-    bool owns(const cgal::Kernel::Point_2& p) const {
-        const std::uint32_t col = grid_.column(p.x()), row = grid_.row(p.y());
+    bool owns(const cgal::Kernel::Point_2& p) const { return owns(Point{p.x(), p.y()}); }
+    bool owns(const Point& p) const {
+        const std::uint32_t col = grid_.column(p.x), row = grid_.row(p.y);
         return col >= tile_.x0 && col < tile_.x1 && row >= tile_.y0 && row < tile_.y1;
     }
 
@@ -309,36 +310,31 @@ private:
         return dt_.side_of_oriented_circle(f, cgal::Kernel::Point_2(s.x, s.y), true) == CGAL::ON_POSITIVE_SIDE;
     }
 
-    // True when Step 1 removes edge (f, i): it is the longest edge of finite face f.
-    // The longest edge of a face is cached in its flags: each face serves up to six edge queries.
-    bool longest_in(Face f, int i) const {
-        if (dt_.is_infinite(f)) return false;
-        std::uint8_t& bits = f->info().bits;
-        if (!(bits & kLongestKnown))
-            bits = static_cast<std::uint8_t>(bits | kLongestKnown | (cgal::longest_edge_index(f, points_) << kLongestShift));
-        return ((bits >> kLongestShift) & 3) == i;
-    }
-
-    // Offers each owned vertex its G-edges; counts the edges whose smaller end it owns.
+    // Step 1 on every local face, then each Delaunay edge once: a surviving
+    // edge is offered to its owned ends. Counts the edges whose smaller end it owns.
     void offer_edges(ShortestTwo& shortest) {
-        for (Vertex v : owned_) {
-            const PointId p = v->info();
-            LocalShortestTwo best;
-            auto e = dt_.incident_edges(v), done = e;
-            do {
-                if (dt_.is_infinite(*e)) continue;
-                const Face f = e->first;
-                const int i = e->second;
-                const Vertex w = f->vertex(Delaunay::cw(i)) == v ? f->vertex(Delaunay::ccw(i)) : f->vertex(Delaunay::cw(i));
-                const bool removed = longest_in(f, i) || longest_in(f->neighbor(i), dt_.mirror_index(f, i));
-                const bool counted_here = p < w->info();
-                counts_.delaunay_edges += counted_here;
-                counts_.step1_edges += counted_here && !removed;
-                if (!removed) best.offer(points_[p], w->info(), points_[w->info()]);
-            } while (++e != done);
-            shortest.set(p, best.first(), best.second());
+        for (Face f : dt_.finite_face_handles())
+            f->info().bits = static_cast<std::uint8_t>((f->info().bits & kCertified) | kLongestKnown |
+                                                       (cgal::longest_edge_index(f, points_) << kLongestShift));
+        for (Face f : dt_.finite_face_handles()) {
+            for (int i = 0; i < 3; ++i) {
+                const Face g = f->neighbor(i);
+                const bool g_finite = !dt_.is_infinite(g);
+                if (g_finite && &*g < &*f) continue;  // the edge is visited from g
+                const PointId a = f->vertex(Delaunay::cw(i))->info(), b = f->vertex(Delaunay::ccw(i))->info();
+                const bool owns_a = owns(points_[a]), owns_b = owns(points_[b]);
+                if (!owns_a && !owns_b) continue;
+                const bool removed = longest_of(f) == i || (g_finite && longest_of(g) == dt_.mirror_index(f, i));
+                if (owns_a ? a < b : b < a) counts_.delaunay_edges++, counts_.step1_edges += !removed;
+                if (removed) continue;
+                if (owns_a) shortest.offer(points_, a, b);
+                if (owns_b) shortest.offer(points_, b, a);
+            }
         }
     }
+
+    // The longest edge index of a finite face stored by offer_edges.
+    static int longest_of(Face f) { return (f->info().bits >> kLongestShift) & 3; }
 
     const CellBins& bins_;
     const Grid& grid_;
