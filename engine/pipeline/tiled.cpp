@@ -60,6 +60,22 @@ void curves_as_ids(Reconstruction& r, std::span<const PointId> id) {
     tbb::parallel_sort(r.isolated.begin(), r.isolated.end());
 }
 
+// Runs every tile in parallel and joins their choices into edges between bin positions.
+// The per-thread scratch and the choices are freed before the curves are built.
+std::vector<Edge> peel_tiles(const CellBins& bins, const HullEdges& hull, const std::vector<TileRect>& tiles,
+                             Totals& totals, StageClock& clock) {
+    ShortestTwo shortest(bins.xy.size());
+    {
+        tbb::enumerable_thread_specific<TileScratch> scratch(
+            [&] { return TileScratch(bins.grid.cell_count(), bins.xy.size()); });
+        tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t t) {
+            totals.add(peel_tile(bins, hull, tiles[t], scratch.local(), shortest));
+        });
+    }
+    clock.lap("tiles");
+    return mutual_edges(shortest);
+}
+
 }  // namespace
 
 void run_tiled(std::span<const Point> points, const Options& options, Reconstruction& r, StageClock& clock) {
@@ -70,17 +86,8 @@ void run_tiled(std::span<const Point> points, const Options& options, Reconstruc
     clock.lap("hull");
 
     const std::vector<TileRect> tiles = make_tiles(bins.grid, tile_points_of(options, points.size()));
-    ShortestTwo shortest(bins.xy.size());
-    tbb::enumerable_thread_specific<TileScratch> scratch(
-        [&] { return TileScratch(bins.grid.cell_count(), bins.xy.size()); });
     Totals totals;
-    tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t t) {
-        totals.add(peel_tile(bins, hull, tiles[t], scratch.local(), shortest));
-    });
-    clock.lap("tiles");
-
-    // Everything up to the curves runs on bin positions; ids come back at the end.
-    r.edges = mutual_edges(shortest);
+    r.edges = peel_tiles(bins, hull, tiles, totals, clock);  // on bin positions; ids come back at the end
     clock.lap("join");
     std::vector<PointId> positions(bins.xy.size());
     std::iota(positions.begin(), positions.end(), PointId{0});
