@@ -325,7 +325,7 @@ private:
                 const bool owns_a = owns(points_[a]), owns_b = owns(points_[b]);
                 if (!owns_a && !owns_b) continue;
                 const bool removed = longest_of(f) == i || (g_finite && longest_of(g) == dt_.mirror_index(f, i));
-                if (owns_a ? a < b : b < a) counts_.delaunay_edges++, counts_.step1_edges += !removed;
+                if (a < b ? owns_a : owns_b) counts_.delaunay_edges++, counts_.step1_edges += !removed;
                 if (removed) continue;
                 if (owns_a) shortest.offer(points_, a, b);
                 if (owns_b) shortest.offer(points_, b, a);
