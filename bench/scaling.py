@@ -54,7 +54,9 @@ def sizes_up_to(n):
     while s < n:
         out.append(s)
         s *= 4
-    return out + [n]
+    if n > 1_000_000:
+        out.append(1_000_000)  # the figure the README quotes
+    return sorted(set(out + [n]))
 
 
 class Bench:

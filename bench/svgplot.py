@@ -11,8 +11,14 @@ def _ticks(lo, hi, log):
     step = 10 ** math.floor(math.log10(max(hi - lo, 1e-12)))
     while (hi - lo) / step > 8:
         step *= 2
+    while (hi - lo) / step < 4:
+        step /= 2
     start = math.floor(lo / step) * step
     return [start + i * step for i in range(int((hi - start) / step) + 2)]
+
+
+def _label(t):
+    return f"{t:,.0f}" if t >= 1000 and float(t).is_integer() else f"{t:g}"
 
 
 def line_plot(path, title, xlabel, ylabel, series, logx=False, logy=False):
@@ -41,11 +47,11 @@ def line_plot(path, title, xlabel, ylabel, series, logx=False, logy=False):
     for t in _ticks(xlo, xhi, logx):
         if xlo <= t <= xhi:
             out.append(f'<line x1="{fx(t):.1f}" y1="{top}" x2="{fx(t):.1f}" y2="{h - bottom}" stroke="#ddd"/>')
-            out.append(f'<text x="{fx(t):.1f}" y="{h - bottom + 16}" text-anchor="middle">{t:g}</text>')
+            out.append(f'<text x="{fx(t):.1f}" y="{h - bottom + 16}" text-anchor="middle">{_label(t)}</text>')
     for t in _ticks(ylo, yhi, logy):
         if ylo <= t <= yhi:
             out.append(f'<line x1="{left}" y1="{fy(t):.1f}" x2="{w - right}" y2="{fy(t):.1f}" stroke="#ddd"/>')
-            out.append(f'<text x="{left - 6}" y="{fy(t) + 4:.1f}" text-anchor="end">{t:g}</text>')
+            out.append(f'<text x="{left - 6}" y="{fy(t) + 4:.1f}" text-anchor="end">{_label(t)}</text>')
     out.append(f'<rect x="{left}" y="{top}" width="{w - left - right}" height="{h - top - bottom}" fill="none" stroke="#333"/>')
     out.append(f'<text x="{(left + w - right) / 2}" y="{h - 18}" text-anchor="middle">{xlabel}</text>')
     out.append(f'<text transform="translate(18 {(top + h - bottom) / 2}) rotate(-90)" text-anchor="middle">{ylabel}</text>')
