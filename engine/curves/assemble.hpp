@@ -18,7 +18,8 @@ struct Assembled {
 // Splits the graph at vertices of degree != 2 into open curves; the remaining
 // cycles are closed curves. Curves come in a canonical order that depends on
 // coordinates only: closed curves, then open ones, each by their coordinates.
-Assembled assemble_curves(std::span<const Point> points, std::span<const PointId> vertices,
+// Every point is a vertex except the ids in `skipped` (ascending: the duplicates).
+Assembled assemble_curves(std::span<const Point> points, std::span<const PointId> skipped,
                           std::span<const Edge> edges);
 
 // Sets depth and parent of every closed curve and orients it: counter-clockwise

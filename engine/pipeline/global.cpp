@@ -29,7 +29,7 @@ void run_global(std::span<const Point> points, Reconstruction& r, StageClock& cl
 
     r.edges = apply_degree_constraint(points, peeled.graph);
     clock.lap("step2");
-    finish_curves(points, vertices_without(points.size(), r.duplicates), r, clock);
+    finish_curves(points, r.duplicates, r, clock);
 }
 
 }  // namespace peel

@@ -49,26 +49,15 @@ Reconstruction run(std::span<const Point> points, const Options& options) {
 
 }  // namespace
 
-void finish_curves(std::span<const Point> points, std::span<const PointId> vertices, Reconstruction& r,
+void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, Reconstruction& r,
                    StageClock& clock) {
-    Assembled assembled = assemble_curves(points, vertices, r.edges);
+    Assembled assembled = assemble_curves(points, skipped, r.edges);
     r.curves = std::move(assembled.curves);
     r.isolated = std::move(assembled.isolated);
     clock.lap("curves");
     nest_closed_curves(r.curves, points);
     clock.lap("nesting");
     count_curves(r);
-}
-
-std::vector<PointId> vertices_without(std::size_t point_count, std::span<const PointId> duplicates) {
-    std::vector<PointId> vertices;
-    vertices.reserve(point_count - duplicates.size());
-    std::size_t d = 0;
-    for (PointId i = 0; i < point_count; ++i) {
-        if (d < duplicates.size() && duplicates[d] == i) ++d;
-        else vertices.push_back(i);
-    }
-    return vertices;
 }
 
 Reconstruction reconstruct(std::span<const Point> points, const Options& options) {

@@ -32,11 +32,9 @@ void run_global(std::span<const Point> points, Reconstruction& r, StageClock& cl
 // The tiled path; throws NotTileable where only the global path applies.
 void run_tiled(std::span<const Point> points, const Options& options, Reconstruction& r, StageClock& clock);
 
-// Assembles and nests the curves of r.edges and fills the counts.
-void finish_curves(std::span<const Point> points, std::span<const PointId> vertices, Reconstruction& r,
+// Assembles and nests the curves of r.edges and fills the counts; the ids in
+// `skipped` (ascending) are not vertices.
+void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, Reconstruction& r,
                    StageClock& clock);
-
-// The ids that are not duplicates, ascending.
-std::vector<PointId> vertices_without(std::size_t point_count, std::span<const PointId> duplicates);
 
 }  // namespace peel

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <numeric>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -89,9 +88,7 @@ void run_tiled(std::span<const Point> points, const Options& options, Reconstruc
     Totals totals;
     r.edges = peel_tiles(bins, hull, tiles, totals, clock);  // on bin positions; ids come back at the end
     clock.lap("join");
-    std::vector<PointId> positions(bins.xy.size());
-    std::iota(positions.begin(), positions.end(), PointId{0});
-    finish_curves(bins.xy, positions, r, clock);
+    finish_curves(bins.xy, {}, r, clock);
     r.edges = edges_as_ids(r.edges, bins.id);
     curves_as_ids(r, bins.id);
     clock.lap("ids");
