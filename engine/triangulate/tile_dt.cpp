@@ -84,8 +84,7 @@ public:
     // Triangulates, certifies and offers the owned vertices' G-edges.
     TileCounts run(ShortestTwo& shortest) {
         scratch_.next_tile();
-        insert_cells(ring_cells(0));
-        insert_cells(ring_cells(1));
+        insert_block();
         collect_owned();
         if (owned_.empty()) return counts_;
         grow_to_two_dimensions();
@@ -131,6 +130,28 @@ private:
             for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) positions.push_back(k);
         }
         insert_positions(positions);
+    }
+
+    // Inserts the tile and its first ring cell by cell in serpentine order, each
+    // point located from the previous one: the bins are spatially sorted
+    // already, so CGAL's own spatial sort is not needed.
+    void insert_block() {
+        const std::uint32_t x0 = tile_.x0 ? tile_.x0 - 1 : 0, y0 = tile_.y0 ? tile_.y0 - 1 : 0;
+        const std::uint32_t x1 = std::min(grid_.nx, tile_.x1 + 1), y1 = std::min(grid_.ny, tile_.y1 + 1);
+        Delaunay::Face_handle hint;
+        for (std::uint32_t y = y0; y < y1; ++y) {
+            for (std::uint32_t i = 0; i < x1 - x0; ++i) {
+                const std::uint32_t x = (y - y0) % 2 == 0 ? x0 + i : x1 - 1 - i;
+                const std::uint32_t c = y * grid_.nx + x;
+                scratch_.mark_cell(c);
+                for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
+                    scratch_.mark_point(k);
+                    const Vertex v = dt_.insert(cgal::Kernel::Point_2(bins_.xy[k].x, bins_.xy[k].y), hint);
+                    v->info() = k;
+                    hint = v->face();
+                }
+            }
+        }
     }
 
     // Inserts the points at the given bin positions (those not inserted yet).
