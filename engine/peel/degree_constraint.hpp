@@ -29,9 +29,6 @@ public:
         }
     }
 
-    // Sets p's two shortest G-neighbours at once (kNone where p has fewer).
-    void set(PointId p, PointId first, PointId second) { first_[p] = first, second_[p] = second; }
-
     // True when q is one of p's two shortest.
     bool keeps(PointId p, PointId q) const { return first_[p] == q || second_[p] == q; }
 
@@ -42,29 +39,6 @@ public:
 private:
     std::vector<PointId> first_;
     std::vector<PointId> second_;
-};
-
-// The two shortest of a stream of edges at one vertex, by the edge order.
-class LocalShortestTwo {
-public:
-    // Offers the edge from the vertex at `at` to neighbour q at `to`.
-    void offer(const Point& at, PointId q, const Point& to) {
-        const EdgeKey key = edge_key(at, to);
-        if (count_ == 0 || shorter(key, key_[0])) {
-            key_[1] = key_[0], id_[1] = id_[0];
-            key_[0] = key, id_[0] = q;
-        } else if (count_ == 1 || shorter(key, key_[1])) {
-            key_[1] = key, id_[1] = q;
-        }
-        count_ = count_ < 2 ? count_ + 1 : 2;
-    }
-    PointId first() const { return count_ > 0 ? id_[0] : ShortestTwo::kNone; }
-    PointId second() const { return count_ > 1 ? id_[1] : ShortestTwo::kNone; }
-
-private:
-    EdgeKey key_[2]{};
-    PointId id_[2]{ShortestTwo::kNone, ShortestTwo::kNone};
-    int count_ = 0;
 };
 
 // The edges kept at both endpoints, sorted.

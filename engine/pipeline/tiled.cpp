@@ -37,9 +37,10 @@ double tile_points_of(const Options& options, std::size_t point_count) {
 
 // Sums tile counts across threads.
 struct Totals {
-    std::atomic<std::size_t> delaunay_edges{0}, step1_edges{0}, triangulated{0};
+    std::atomic<std::size_t> delaunay_edges{0}, step1_edges{0}, triangulated{0}, rounds{0};
     void add(const TileCounts& c) {
         delaunay_edges += c.delaunay_edges, step1_edges += c.step1_edges, triangulated += c.triangulated;
+        rounds += c.rounds;
     }
 };
 
@@ -101,6 +102,7 @@ void run_tiled(std::span<const Point> points, const Options& options, Reconstruc
     r.stats.delaunay_edges = totals.delaunay_edges;
     r.stats.step1_edges = totals.step1_edges;
     r.stats.triangulated_points = totals.triangulated;
+    r.stats.certification_rounds = totals.rounds;
 }
 
 }  // namespace peel

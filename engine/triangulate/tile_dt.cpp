@@ -90,7 +90,6 @@ public:
         grow_to_two_dimensions();
         certify();
         offer_edges(shortest);
-        counts_.owned = owned_.size();
         counts_.triangulated = dt_.number_of_vertices();
         return counts_;
     }

@@ -43,11 +43,10 @@ private:
 
 // What one tile did, summed into the run statistics.
 struct TileCounts {
-    std::size_t owned = 0;             // vertices the tile decided
     std::size_t triangulated = 0;      // points in its local triangulation
     std::size_t delaunay_edges = 0;    // global Delaunay edges whose smaller end it owns
     std::size_t step1_edges = 0;       // of those, the ones Step 1 keeps
-    std::size_t rounds = 0;            // certification rounds that inserted cells
+    std::size_t rounds = 0;            // certification rounds that inserted points
 };
 
 // Decides the owned vertices of a tile, writing their two shortest G-neighbours

@@ -28,7 +28,8 @@ std::vector<std::pair<const char*, std::size_t>> counts(const Stats& s) {
             {"step1_edges", s.step1_edges},  {"output_edges", s.output_edges},
             {"closed_curves", s.closed_curves}, {"open_curves", s.open_curves},
             {"holes", s.holes},              {"isolated_points", s.isolated_points},
-            {"tiles", s.tiles},              {"triangulated_points", s.triangulated_points}};
+            {"tiles", s.tiles},              {"triangulated_points", s.triangulated_points},
+            {"certification_rounds", s.certification_rounds}};
 }
 
 // Sum of all stage times.

@@ -39,6 +39,7 @@ struct Stats {
     std::size_t isolated_points = 0;
     std::size_t tiles = 0;                // tiles processed (0: the global path ran)
     std::size_t triangulated_points = 0;  // points in all local triangulations (halo overhead included)
+    std::size_t certification_rounds = 0;  // tile rounds that inserted points to certify stars
     std::vector<StageTime> stages;
 };
 
