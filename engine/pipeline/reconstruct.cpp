@@ -1,4 +1,4 @@
-// Entry point: picks the global or the tiled path, then assembles curves.
+// Entry point: picks the global or the tiled path (each assembles its curves with finish_curves).
 #include "peel/reconstruct.hpp"
 
 #include <optional>

@@ -25,8 +25,7 @@ using cgal::Delaunay;
 using Face = Delaunay::Face_handle;
 using Vertex = Delaunay::Vertex_handle;
 constexpr std::uint8_t kCertified = 1;     // face flags: circumdisk certified empty
-constexpr std::uint8_t kLongestKnown = 2;  // the longest edge index is stored in bits 2-3
-constexpr int kLongestShift = 2;
+constexpr int kLongestShift = 1;          // bits 1-2: index of the longest edge (set by offer_edges)
 
 // A conservative bounding square of a circumdisk: centre and padded radius.
 struct Disk {
@@ -334,7 +333,7 @@ private:
     // edge is offered to its owned ends. Counts the edges whose smaller end it owns.
     void offer_edges(ShortestTwo& shortest) {
         for (Face f : dt_.finite_face_handles())
-            f->info().bits = static_cast<std::uint8_t>((f->info().bits & kCertified) | kLongestKnown |
+            f->info().bits = static_cast<std::uint8_t>((f->info().bits & kCertified) |
                                                        (cgal::longest_edge_index(f, points_) << kLongestShift));
         for (Face f : dt_.finite_face_handles()) {
             for (int i = 0; i < 3; ++i) {

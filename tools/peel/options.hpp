@@ -9,7 +9,11 @@
 #include <string_view>
 #include <vector>
 
+#include "peel/reconstruct.hpp"
+
 namespace peel::cli {
+
+using peel::Options;
 
 // A command line the user got wrong (exit code 2).
 struct UsageError : std::runtime_error {
@@ -21,9 +25,9 @@ struct ReconstructArgs {
     std::string input;
     std::string output;
     std::string format;
-    unsigned tiles = 0;
-    unsigned threads = 0;
-    std::size_t tile_points = 8192;
+    unsigned tiles = Options{}.tiles;  // the engine's defaults, declared once in peel::Options
+    unsigned threads = Options{}.threads;
+    std::size_t tile_points = Options{}.tile_points;
     std::string report;
     bool quiet = false;
 };
