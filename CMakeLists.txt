@@ -24,6 +24,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 find_package(CGAL REQUIRED)
 find_package(TBB REQUIRED)
 find_package(FastFloat REQUIRED)
+find_package(flann REQUIRED)
+# FLANN's headers call LZ4 (index serialisation) but its CMake targets do not say so.
+find_library(PEEL_LZ4_LIBRARY lz4 REQUIRED)
 
 # ---- warnings live on a private interface target -----------------------------
 add_library(peel_warnings INTERFACE)
@@ -38,6 +41,9 @@ add_library(peel_engine STATIC
   engine/triangulate/hull.cpp
   engine/triangulate/tile_dt.cpp
   engine/peel/degree_constraint.cpp
+  engine/noise/point_index.cpp
+  engine/noise/centres.cpp
+  engine/crossings/restore.cpp
   engine/curves/assemble.cpp
   engine/curves/nesting.cpp
   engine/curves/measure.cpp
@@ -52,7 +58,8 @@ target_include_directories(peel_engine
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The edge order must be bit-identical on every path: no fused multiply-add.
 target_compile_options(peel_engine PUBLIC -ffp-contract=off)
-target_link_libraries(peel_engine PRIVATE CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:peel_warnings>)
+target_link_libraries(peel_engine PRIVATE CGAL::CGAL TBB::tbb flann::flann_cpp ${PEEL_LZ4_LIBRARY}
+  $<BUILD_INTERFACE:peel_warnings>)
 
 # ---- peel::io : readers and writers ----------------------------------------------
 add_library(peel_io STATIC
@@ -63,7 +70,8 @@ add_library(peel_io STATIC
   io/write/write_geojson.cpp
   io/write/write_wkt.cpp
   io/write/write_csv.cpp
-  io/write/write_svg.cpp)
+  io/write/write_svg.cpp
+  io/write/write_simplified.cpp)
 add_library(peel::io ALIAS peel_io)
 set_target_properties(peel_io PROPERTIES EXPORT_NAME io OUTPUT_NAME peel_io)
 target_include_directories(peel_io

@@ -22,5 +22,8 @@ peel_add_test(test_engine test_engine.cpp test_support.cpp)
 peel_add_test(test_tiled test_tiled.cpp test_support.cpp)
 peel_add_test(test_reference test_reference.cpp test_support.cpp reference_peel.cpp)
 target_link_libraries(test_reference PRIVATE CGAL::CGAL)
+peel_add_test(test_noise test_noise.cpp test_support.cpp)
+# test_noise checks the greedy order itself, so it reads the engine's internal header.
+target_include_directories(test_noise PRIVATE ${CMAKE_SOURCE_DIR})
 peel_add_test(test_cli test_cli.cpp test_support.cpp)
 add_dependencies(test_cli peel)

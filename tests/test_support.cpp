@@ -48,20 +48,41 @@ std::vector<Edge> curve_edges(const Curves& curves) {
     return walked;
 }
 
-// Checks the edge list itself: sorted, unique, a<b, not touching duplicates, degree <= 2.
+// Marks the ids that are not vertices of the final graph: duplicates and, with μ, the removed points.
+std::vector<char> skipped_ids(std::size_t n, const Reconstruction& r) {
+    std::vector<char> skipped(n, 0);
+    for (PointId d : r.duplicates) skipped[d] = 1;
+    for (PointId d : r.removed) skipped[d] = 1;
+    return skipped;
+}
+
+// The Delaunay edges of the vertices the final graph was built on (all, or μ's retained set).
+std::vector<Edge> retained_delaunay_edges(std::span<const Point> points, const Reconstruction& r) {
+    if (r.removed.empty()) return delaunay_edges(points);
+    const auto skipped = skipped_ids(points.size(), r);
+    std::vector<PointId> ids;
+    std::vector<Point> kept;
+    for (PointId i = 0; i < points.size(); ++i)
+        if (!skipped[i]) ids.push_back(i), kept.push_back(points[i]);
+    std::vector<Edge> edges = delaunay_edges(kept);
+    for (Edge& e : edges) e = Edge{ids[e.a], ids[e.b]};
+    return edges;
+}
+
+// Checks the edge list itself: sorted, unique, a<b, not touching duplicates or
+// removed points, degree <= 2 (without ϑ), Delaunay edges of the retained set.
 void verify_edges(std::span<const Point> points, const Reconstruction& r) {
     REQUIRE(std::is_sorted(r.edges.begin(), r.edges.end()));
     REQUIRE(std::adjacent_find(r.edges.begin(), r.edges.end()) == r.edges.end());
-    std::vector<char> is_duplicate(points.size(), 0);
-    for (PointId d : r.duplicates) is_duplicate[d] = 1;
+    const auto skipped = skipped_ids(points.size(), r);
     const auto bad_edge = [&](const Edge& e) {
-        return e.a >= e.b || e.b >= points.size() || is_duplicate[e.a] || is_duplicate[e.b];
+        return e.a >= e.b || e.b >= points.size() || skipped[e.a] || skipped[e.b];
     };
     REQUIRE(std::none_of(r.edges.begin(), r.edges.end(), bad_edge));
     const auto degree = degrees(points.size(), r.edges);
-    REQUIRE(std::all_of(degree.begin(), degree.end(), [](int d) { return d <= 2; }));
+    if (r.stats.theta == 0.0) REQUIRE(std::all_of(degree.begin(), degree.end(), [](int d) { return d <= 2; }));
     if (points.size() <= 200000) {
-        const auto dt = delaunay_edges(points);
+        const auto dt = retained_delaunay_edges(points, r);
         REQUIRE(std::includes(dt.begin(), dt.end(), r.edges.begin(), r.edges.end()));
     }
 }
@@ -79,11 +100,10 @@ void verify_duplicates(std::span<const Point> points, const Reconstruction& r) {
 void verify_curves(std::span<const Point> points, const Reconstruction& r) {
     REQUIRE(curve_edges(r.curves) == r.edges);
     const auto degree = degrees(points.size(), r.edges);
-    std::vector<char> is_duplicate(points.size(), 0);
-    for (PointId d : r.duplicates) is_duplicate[d] = 1;
+    const auto skipped = skipped_ids(points.size(), r);
     std::vector<PointId> isolated;
     for (PointId i = 0; i < points.size(); ++i)
-        if (degree[i] == 0 && !is_duplicate[i]) isolated.push_back(i);
+        if (degree[i] == 0 && !skipped[i]) isolated.push_back(i);
     REQUIRE(r.isolated == isolated);
     std::size_t closed_vertices = 0, bad_curves = 0, bad_orientation = 0;
     for (std::size_t c = 0; c < r.curves.size(); ++c) {
@@ -120,7 +140,13 @@ void verify_stats(std::span<const Point> points, const Reconstruction& r) {
     REQUIRE(s.vertices + s.duplicates == s.points);
     REQUIRE(s.output_edges == r.edges.size());
     REQUIRE(s.step1_edges <= s.delaunay_edges);
-    REQUIRE(s.output_edges <= s.step1_edges);
+    REQUIRE(s.output_edges - s.crossing_edges <= s.step1_edges);
+    REQUIRE(s.simplified_away == r.removed.size());
+    REQUIRE(s.centres == r.centres.size());
+    REQUIRE(std::is_sorted(r.removed.begin(), r.removed.end()));
+    REQUIRE(std::is_sorted(r.centres.begin(), r.centres.end()));
+    REQUIRE(s.flower_vertices <= s.vertices);
+    REQUIRE(s.dense_flower_vertices <= s.dense_vertices);
     REQUIRE(s.isolated_points == r.isolated.size());
     REQUIRE(s.closed_curves + s.open_curves == r.curves.size());
 }
@@ -147,7 +173,12 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
            s.duplicates == t.duplicates && s.vertices == t.vertices && s.delaunay_edges == t.delaunay_edges &&
            s.step1_edges == t.step1_edges && s.output_edges == t.output_edges &&
            s.closed_curves == t.closed_curves && s.open_curves == t.open_curves && s.holes == t.holes &&
-           s.isolated_points == t.isolated_points;
+           s.isolated_points == t.isolated_points && a.centres == b.centres && a.removed == b.removed &&
+           s.flower_vertices == t.flower_vertices && s.dense_vertices == t.dense_vertices &&
+           s.dense_flower_vertices == t.dense_flower_vertices && s.noise_detected == t.noise_detected &&
+           s.mu == t.mu && s.median_spacing == t.median_spacing && s.theta == t.theta &&
+           s.curve_ends == t.curve_ends && s.crossing_edges == t.crossing_edges && s.junctions == t.junctions &&
+           s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices;
 }
 
 std::vector<PointId> permutation(std::size_t n, std::uint64_t seed) {

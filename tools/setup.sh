@@ -2,7 +2,7 @@
 # Installs peel's build dependencies from Debian 12 packages. Safe to re-run.
 set -euo pipefail
 
-packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libtbb-dev libflann-dev
+packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libtbb-dev libflann-dev liblz4-dev
           catch2 libfast-float-dev)
 
 missing=()

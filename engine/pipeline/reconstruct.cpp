@@ -1,21 +1,41 @@
-// Entry point: picks the global or the tiled path (each assembles its curves with finish_curves).
+// Entry point: the μ stage around the chosen path (global or tiled), which
+// runs Steps 1-2, the ϑ stage and the curves.
 #include "peel/reconstruct.hpp"
 
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <string>
+#include <utility>
 #include <optional>
 #include <stdexcept>
 
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "engine/crossings/restore.hpp"
 #include "engine/curves/assemble.hpp"
+#include "engine/noise/centres.hpp"
 #include "engine/pipeline/stages.hpp"
-#include "engine/tile/grid.hpp"
-#include "peel/delaunay.hpp"
 #include "engine/points/dedup.hpp"
+#include "engine/tile/grid.hpp"
 #include "engine/triangulate/global_dt.hpp"
+#include "peel/delaunay.hpp"
 
 namespace peel {
 namespace {
+
+// Noise is detected when at least this fraction of the dense vertices has a
+// valid flower (bench/noise.py measures the fraction on clean and noisy scenes).
+constexpr double kNoiseFlowerFraction = 0.025;
+
+// `--mu auto` tries these multiples of the median spacing, smallest first, and
+// keeps the first whose simplified set has flowers at the level of clean
+// curve samples: below kCleanFlowerFraction of its vertices (clean generated
+// scenes measure 0.02-0.5 %, noise bands 3-11 %; see bench/noise.py).
+constexpr double kAutoMuMultiples[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
+constexpr double kCleanFlowerFraction = 0.01;
 
 // Fills the curve counts of the stats from the assembled curves.
 void count_curves(Reconstruction& r) {
@@ -28,26 +48,220 @@ void count_curves(Reconstruction& r) {
     stats.output_edges = r.edges.size();
 }
 
-// Runs the chosen path inside the current arena.
-Reconstruction run(std::span<const Point> points, const Options& options) {
+// Runs the chosen path inside the current arena; summary comes back by id.
+Reconstruction run_path(std::span<const Point> points, const Options& options, const PathPlan& plan,
+                        StarSummary& summary) {
     Reconstruction r;
     r.stats.points = points.size();
     StageClock clock(r.stats);
-    bool done = false;
     if (options.tiles != 1) {
         try {
-            run_tiled(points, options, r, clock);
-            done = true;
+            run_tiled(points, options, plan, r, clock, summary);
+            return r;
         } catch (const NotTileable&) {
             r = Reconstruction{};  // degenerate input: the global path is exact for anything
             r.stats.points = points.size();
         }
     }
-    if (!done) run_global(points, r, clock);
+    run_global(points, plan, r, clock, summary);
     return r;
 }
 
+// The ids in [0, n) that are not in `skipped` (ascending).
+std::vector<PointId> ids_except(std::size_t n, std::span<const PointId> skipped) {
+    std::vector<PointId> ids;
+    ids.reserve(n - skipped.size());
+    std::size_t next = 0;
+    for (PointId p = 0; p < n; ++p) {
+        if (next < skipped.size() && skipped[next] == p) ++next;
+        else ids.push_back(p);
+    }
+    return ids;
+}
+
+// The points with the given ids, in that order.
+std::vector<Point> gather(std::span<const Point> points, std::span<const PointId> ids) {
+    std::vector<Point> out(ids.size());
+    tbb::parallel_for(std::size_t{0}, ids.size(), [&](std::size_t i) { out[i] = points[ids[i]]; });
+    return out;
+}
+
+// Renames a reconstruction of gathered points to the original ids. The map is
+// increasing, so sorted edges and isolated points stay sorted.
+void rename_to(Reconstruction& r, std::span<const PointId> ids) {
+    tbb::parallel_for(std::size_t{0}, r.edges.size(), [&](std::size_t i) {
+        r.edges[i] = Edge{ids[r.edges[i].a], ids[r.edges[i].b]};
+    });
+    tbb::parallel_for(std::size_t{0}, r.curves.ids.size(), [&](std::size_t i) { r.curves.ids[i] = ids[r.curves.ids[i]]; });
+    for (PointId& p : r.isolated) p = ids[p];
+}
+
+// The first pass of the μ stage: the input's stars, without Steps 1-2.
+struct Stars {
+    Reconstruction base;   // duplicates, vertex and flower counts, stage times
+    StarSummary summary;   // by id
+    std::vector<PointId> vertices;
+};
+
+// Triangulates the input for its flowers (and spacing when μ needs it).
+Stars read_stars(std::span<const Point> points, const Options& options) {
+    PathPlan plan;
+    plan.needs.flowers = true;
+    plan.needs.nearest = options.mu.mode != StageParameter::Mode::value;
+    plan.curves = false;
+    Stars stars;
+    stars.base = run_path(points, options, plan, stars.summary);
+    stars.vertices = ids_except(points.size(), stars.base.duplicates);
+    stars.base.stats.noise_detected = noise_verdict(stars.base.stats);
+    return stars;
+}
+
+// The selected centres and the vertices they cover, for one μ.
+struct Selection {
+    double mu = 0.0;
+    std::vector<PointId> centres;   // ascending
+    std::vector<PointId> removed;   // ascending
+    std::vector<PointId> retained;  // ascending: centres and uncovered vertices
+};
+
+// Runs the greedy selection and splits the vertices (DESIGN 2.7).
+Selection select(std::span<const Point> points, const Stars& stars, double mu) {
+    Selection s;
+    s.mu = mu;
+    std::vector<PointId> candidates;
+    for (PointId p : stars.vertices)
+        if (stars.summary.flower[p]) candidates.push_back(p);
+    s.centres = select_centres(points, candidates, mu);
+    const std::vector<std::uint8_t> covered = covered_by_centres(points, stars.vertices, s.centres, mu);
+    for (PointId p : stars.vertices) (covered[p] ? s.removed : s.retained).push_back(p);
+    return s;
+}
+
+// Copies the facts of the μ stage into a result.
+void record_selection(const Stars& stars, const Selection& s, Reconstruction& r) {
+    r.duplicates = stars.base.duplicates;
+    r.centres = s.centres;
+    r.removed = s.removed;
+    Stats& st = r.stats;
+    const Stats& in = stars.base.stats;
+    st.points = in.points, st.duplicates = in.duplicates, st.vertices = in.vertices;
+    st.flower_vertices = in.flower_vertices, st.noise_detected = in.noise_detected;
+    st.dense_vertices = in.dense_vertices, st.dense_flower_vertices = in.dense_flower_vertices;
+    st.median_spacing = in.median_spacing;
+    st.mu = s.mu, st.centres = s.centres.size(), st.simplified_away = s.removed.size();
+}
+
+// Steps 1-2, ϑ and curves on the retained vertices, renamed to input ids.
+Reconstruction reconstruct_retained(std::span<const Point> points, const Options& options, const Selection& s) {
+    Options inner = options;
+    inner.mu = {};
+    const std::vector<Point> retained_points = gather(points, s.retained);
+    PathPlan plan;
+    plan.theta = options.theta;
+    StarSummary unused;
+    Reconstruction r = run_path(retained_points, inner, plan, unused);
+    rename_to(r, s.retained);
+    return r;
+}
+
+// The μ distance a value or spacing multiple asks for.
+double mu_distance(const StageParameter& mu, double spacing) {
+    return mu.mode == StageParameter::Mode::spacing_multiple ? mu.value * spacing : mu.value;
+}
+
+// The μ values to try: one, or for `--mu auto` the multiples of the spacing
+// (none on input that does not read as noisy: nothing to simplify).
+std::vector<double> mu_tries(const StageParameter& mu, const Stats& input) {
+    if (mu.mode != StageParameter::Mode::automatic) return {mu_distance(mu, input.median_spacing)};
+    if (!input.noise_detected || input.median_spacing <= 0.0) return {0.0};
+    std::vector<double> tries;
+    for (double m : kAutoMuMultiples) tries.push_back(m * input.median_spacing);
+    return tries;
+}
+
+// Selects and reconstructs for each μ to try until the simplified set reads as
+// clean (or the tries run out); the last selection and result come back.
+std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Point> points, const Options& options,
+                                                              const Stars& stars) {
+    Selection s;
+    Reconstruction r;
+    for (double mu : mu_tries(options.mu, stars.base.stats)) {
+        const auto t0 = std::chrono::steady_clock::now();
+        s = mu > 0.0 ? select(points, stars, mu) : Selection{0.0, {}, {}, stars.vertices};
+        const double select_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        r = reconstruct_retained(points, options, s);
+        std::vector<StageTime> stages = stars.base.stats.stages;
+        stages.push_back({"mu-select", select_seconds});
+        stages.insert(stages.end(), r.stats.stages.begin(), r.stats.stages.end());
+        r.stats.stages = std::move(stages);
+        r.stats.triangulated_points += stars.base.stats.triangulated_points;
+        const bool clean = double(r.stats.flower_vertices) < kCleanFlowerFraction * double(r.stats.vertices);
+        r.stats.retained_flower_vertices = r.stats.flower_vertices;
+        record_selection(stars, s, r);
+        if (clean) break;
+    }
+    return {std::move(s), std::move(r)};
+}
+
+// Reads the input's stars and its spacing when μ needs it.
+Stars read_stars_and_spacing(std::span<const Point> points, const Options& options) {
+    Stars stars = read_stars(points, options);
+    if (!stars.summary.nearest.empty())
+        stars.base.stats.median_spacing = median_spacing(points, stars.vertices, stars.summary.nearest);
+    return stars;
+}
+
+// The pipeline without μ; with the flower count of the input.
+Reconstruction run_plain(std::span<const Point> points, const Options& options) {
+    PathPlan plan;
+    plan.theta = options.theta;
+    StarSummary unused;
+    Reconstruction r = run_path(points, options, plan, unused);
+    r.stats.noise_detected = noise_verdict(r.stats);
+    return r;
+}
+
+// Runs f inside an arena of the requested thread count.
+template <class F>
+Reconstruction in_arena(const Options& options, F f) {
+    if (options.threads == 0) return f();
+    const int threads = static_cast<int>(options.threads);
+    // More threads than cores is allowed (oversubscription), as in the oneTBB examples.
+    std::optional<tbb::global_control> allow;
+    if (threads > tbb::this_task_arena::max_concurrency())
+        allow.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
+    return arena.execute(f);
+}
+
+// Rejects inputs and parameters the engine cannot take.
+void check_request(std::span<const Point> points, const Options& options) {
+    if (points.size() >= std::size_t{0xffffffffu}) throw std::invalid_argument("too many points for 32-bit ids");
+    const auto check = [](const StageParameter& p, const char* name) {
+        if (p.mode != StageParameter::Mode::off && p.mode != StageParameter::Mode::automatic &&
+            !(p.value > 0.0 && p.value < std::numeric_limits<double>::infinity()))
+            throw std::invalid_argument(std::string(name) + " must be a positive finite number");
+    };
+    check(options.mu, "mu");
+    check(options.theta, "theta");
+    if (options.theta.mode == StageParameter::Mode::spacing_multiple)
+        throw std::invalid_argument("theta is a ratio of edge lengths, not a multiple of the spacing");
+}
+
 }  // namespace
+
+void restore_stage(std::span<const Point> points, const StageParameter& theta, const StarSummary& summary,
+                   Reconstruction& r, StageClock& clock) {
+    if (!theta.on()) return;
+    const std::vector<CurveEnd> ends = curve_ends(points.size(), r.edges, summary);
+    const double used = theta.mode == StageParameter::Mode::automatic ? automatic_theta(points, ends) : theta.value;
+    r.stats.theta = used;
+    r.stats.curve_ends = ends.size();
+    if (used > 0.0) r.edges = restore_crossings(points, r.edges, ends, used, r.stats.crossing_edges);
+    const DegreeCounts degrees = count_degrees(points.size(), r.edges);
+    r.stats.junctions = degrees.junctions, r.stats.loose_ends = degrees.ends;
+    clock.lap("theta");
+}
 
 void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, Reconstruction& r,
                    StageClock& clock) {
@@ -60,16 +274,35 @@ void finish_curves(std::span<const Point> points, std::span<const PointId> skipp
     count_curves(r);
 }
 
+bool noise_verdict(const Stats& stats) {
+    return stats.dense_vertices > 0 &&
+           double(stats.dense_flower_vertices) >= kNoiseFlowerFraction * double(stats.dense_vertices);
+}
+
 Reconstruction reconstruct(std::span<const Point> points, const Options& options) {
-    if (points.size() >= std::size_t{0xffffffffu}) throw std::invalid_argument("too many points for 32-bit ids");
-    if (options.threads == 0) return run(points, options);
-    const int threads = static_cast<int>(options.threads);
-    // More threads than cores is allowed (oversubscription), as in the oneTBB examples.
-    std::optional<tbb::global_control> allow;
-    if (threads > tbb::this_task_arena::max_concurrency())
-        allow.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    tbb::task_arena arena(threads);
-    return arena.execute([&] { return run(points, options); });
+    check_request(points, options);
+    return in_arena(options, [&] {
+        if (!options.mu.on()) return run_plain(points, options);
+        return simplify_and_reconstruct(points, options, read_stars_and_spacing(points, options)).second;
+    });
+}
+
+Reconstruction simplify(std::span<const Point> points, const Options& options) {
+    check_request(points, options);
+    if (!options.mu.on()) throw std::invalid_argument("simplify needs mu");
+    return in_arena(options, [&] {
+        const Stars stars = read_stars_and_spacing(points, options);
+        if (options.mu.mode == StageParameter::Mode::automatic) {
+            Reconstruction r = simplify_and_reconstruct(points, options, stars).second;
+            r.edges.clear(), r.curves = {}, r.isolated.clear();
+            return r;
+        }
+        const double mu = mu_distance(options.mu, stars.base.stats.median_spacing);
+        Reconstruction r;
+        r.stats.stages = stars.base.stats.stages;
+        record_selection(stars, select(points, stars, mu), r);
+        return r;
+    });
 }
 
 std::vector<Edge> delaunay_edges(std::span<const Point> points) {

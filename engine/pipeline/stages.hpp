@@ -5,6 +5,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/triangulate/star_summary.hpp"
 #include "peel/reconstruct.hpp"
 
 namespace peel {
@@ -26,11 +27,24 @@ private:
     std::chrono::steady_clock::time_point start_;
 };
 
+// What a path computes besides Steps 1-2 (the flower count always).
+struct PathPlan {
+    StarNeeds needs;        // star facts to hand back, indexed by id
+    StageParameter theta;   // ϑ: off, a value or automatic
+    bool curves = true;     // false: stop after the stars (the μ stage's first pass)
+};
+
 // The global path: one Delaunay triangulation of all points (the oracle).
-void run_global(std::span<const Point> points, Reconstruction& r, StageClock& clock);
+void run_global(std::span<const Point> points, const PathPlan& plan, Reconstruction& r, StageClock& clock,
+                StarSummary& summary);
 
 // The tiled path; throws NotTileable where only the global path applies.
-void run_tiled(std::span<const Point> points, const Options& options, Reconstruction& r, StageClock& clock);
+void run_tiled(std::span<const Point> points, const Options& options, const PathPlan& plan, Reconstruction& r,
+               StageClock& clock, StarSummary& summary);
+
+// Runs the ϑ stage on r.edges (vertices indexed like points and summary).
+void restore_stage(std::span<const Point> points, const StageParameter& theta, const StarSummary& summary,
+                   Reconstruction& r, StageClock& clock);
 
 // Assembles and nests the curves of r.edges and fills the counts; the ids in
 // `skipped` (ascending) are not vertices.

@@ -37,10 +37,10 @@ double tile_points_of(const Options& options, std::size_t point_count) {
 
 // Sums tile counts across threads.
 struct Totals {
-    std::atomic<std::size_t> delaunay_edges{0}, step1_edges{0}, triangulated{0}, rounds{0};
+    std::atomic<std::size_t> delaunay_edges{0}, step1_edges{0}, triangulated{0}, rounds{0}, flowers{0};
     void add(const TileCounts& c) {
         delaunay_edges += c.delaunay_edges, step1_edges += c.step1_edges, triangulated += c.triangulated;
-        rounds += c.rounds;
+        rounds += c.rounds, flowers += c.flowers;
     }
 };
 
@@ -63,22 +63,40 @@ void curves_as_ids(Reconstruction& r, std::span<const PointId> id) {
 // Runs every tile in parallel and joins their choices into edges between bin positions.
 // The per-thread scratch and the choices are freed before the curves are built.
 std::vector<Edge> peel_tiles(const CellBins& bins, const HullEdges& hull, const std::vector<TileRect>& tiles,
-                             Totals& totals, StageClock& clock) {
+                             Totals& totals, StageClock& clock, StarSummary& summary, SpacingHistogram& spacing) {
     ShortestTwo shortest(bins.xy.size());
     {
         tbb::enumerable_thread_specific<TileScratch> scratch(
             [&] { return TileScratch(bins.grid.cell_count(), bins.xy.size()); });
         tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t t) {
-            totals.add(peel_tile(bins, hull, tiles[t], scratch.local(), shortest));
+            totals.add(peel_tile(bins, hull, tiles[t], scratch.local(), shortest, summary));
         });
+        for (const TileScratch& s : scratch) spacing.merge(s.spacing);
     }
     clock.lap("tiles");
     return mutual_edges(shortest);
 }
 
+// Rewrites star facts from bin positions to input ids (duplicates get none).
+StarSummary summary_as_ids(const StarSummary& by_position, std::span<const PointId> id, std::size_t point_count) {
+    StarSummary by_id;
+    if (!by_position.flower.empty()) {
+        by_id.flower.assign(point_count, 0);
+        for (std::size_t k = 0; k < id.size(); ++k) by_id.flower[id[k]] = by_position.flower[k];
+    }
+    if (!by_position.nearest.empty()) {
+        by_id.nearest.assign(point_count, ShortestTwo::kNone), by_id.second.assign(point_count, ShortestTwo::kNone);
+        const auto rename = [&](PointId q) { return q == ShortestTwo::kNone ? q : id[q]; };
+        for (std::size_t k = 0; k < id.size(); ++k)
+            by_id.nearest[id[k]] = rename(by_position.nearest[k]), by_id.second[id[k]] = rename(by_position.second[k]);
+    }
+    return by_id;
+}
+
 }  // namespace
 
-void run_tiled(std::span<const Point> points, const Options& options, Reconstruction& r, StageClock& clock) {
+void run_tiled(std::span<const Point> points, const Options& options, const PathPlan& plan, Reconstruction& r,
+               StageClock& clock, StarSummary& summary) {
     if (points.size() < 3) throw NotTileable("too few points");
     const CellBins bins = bin_points(points, kPointsPerCell);
     clock.lap("bin");
@@ -87,11 +105,22 @@ void run_tiled(std::span<const Point> points, const Options& options, Reconstruc
 
     const std::vector<TileRect> tiles = make_tiles(bins.grid, tile_points_of(options, points.size()));
     Totals totals;
-    r.edges = peel_tiles(bins, hull, tiles, totals, clock);  // on bin positions; ids come back at the end
+    StarSummary by_position;
+    StarNeeds needs = plan.needs;
+    needs.nearest |= plan.theta.on();
+    by_position.prepare(needs, bins.xy.size());
+    SpacingHistogram spacing;
+    r.edges = peel_tiles(bins, hull, tiles, totals, clock, by_position, spacing);  // on bin positions; ids come back at the end
     clock.lap("join");
-    finish_curves(bins.xy, {}, r, clock);
-    r.edges = edges_as_ids(r.edges, bins.id);
-    curves_as_ids(r, bins.id);
+    if (plan.curves) {
+        restore_stage(bins.xy, plan.theta, by_position, r, clock);
+        finish_curves(bins.xy, {}, r, clock);
+        r.edges = edges_as_ids(r.edges, bins.id);
+        curves_as_ids(r, bins.id);
+    } else {
+        r.edges.clear();
+    }
+    if (plan.needs.flowers || plan.needs.nearest) summary = summary_as_ids(by_position, bins.id, points.size());
     clock.lap("ids");
 
     r.duplicates = bins.duplicates;
@@ -103,6 +132,9 @@ void run_tiled(std::span<const Point> points, const Options& options, Reconstruc
     r.stats.step1_edges = totals.step1_edges;
     r.stats.triangulated_points = totals.triangulated;
     r.stats.certification_rounds = totals.rounds;
+    r.stats.flower_vertices = totals.flowers;
+    const FlowerCensus flowers = census(spacing);
+    r.stats.dense_vertices = flowers.dense, r.stats.dense_flower_vertices = flowers.dense_flowers;
 }
 
 }  // namespace peel

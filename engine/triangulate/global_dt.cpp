@@ -32,14 +32,33 @@ void mark_longest_edges(Delaunay& dt, std::span<const Point> points) {
     }
 }
 
+// Scans the star of every vertex into summary and histogram; returns the number of flower vertices.
+std::size_t summarize_stars(const Delaunay& dt, std::span<const Point> points, StarSummary& summary,
+                            SpacingHistogram& histogram) {
+    std::size_t flowers = 0;
+    for (auto v : dt.finite_vertex_handles()) {
+        StarScan scan(points, v->info());
+        auto n = dt.incident_vertices(v), done = n;
+        if (n != nullptr) {
+            do {
+                if (!dt.is_infinite(n)) scan.add(n->info());
+            } while (++n != done);
+        }
+        flowers += scan.store(summary, v->info(), histogram);
+    }
+    return flowers;
+}
+
 }  // namespace
 
-PeeledTriangulation triangulate_and_peel(std::span<const Point> points, std::span<const PointId> vertices) {
+PeeledTriangulation triangulate_and_peel(std::span<const Point> points, std::span<const PointId> vertices,
+                                         StarSummary& summary) {
     Delaunay dt;
     build(dt, points, vertices);
     PeeledTriangulation result;
     result.vertex_count = dt.number_of_vertices();
     if (dt.dimension() < 1) return result;
+    result.flower_vertices = summarize_stars(dt, points, summary, result.spacing);
     // All points collinear (dimension 1): no triangles, Step 1 removes nothing.
     const bool has_triangles = dt.dimension() == 2;
     if (has_triangles) mark_longest_edges(dt, points);

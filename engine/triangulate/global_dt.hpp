@@ -5,6 +5,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/triangulate/star_summary.hpp"
 #include "peel/types.hpp"
 
 namespace peel {
@@ -13,12 +14,17 @@ namespace peel {
 struct PeeledTriangulation {
     std::size_t vertex_count = 0;  // distinct points in the triangulation
     std::size_t delaunay_edges = 0;
+    std::size_t flower_vertices = 0;  // vertices whose star passes the flower test
+    SpacingHistogram spacing;         // shortest-edge lengths, for the noise verdict
     std::vector<Edge> graph;  // Delaunay edges that are the longest edge of no finite triangle
 };
 
-// Triangulates the given points and removes the longest edge of every triangle. Where
-// several ids share coordinates, the graph names one of them (not necessarily the smallest).
-PeeledTriangulation triangulate_and_peel(std::span<const Point> points, std::span<const PointId> vertices);
+// Triangulates the given points, removes the longest edge of every triangle and
+// summarises every star into summary (indexed by id, prepared by the caller).
+// Where several ids share coordinates, the graph and the summary name one of
+// them (not necessarily the smallest).
+PeeledTriangulation triangulate_and_peel(std::span<const Point> points, std::span<const PointId> vertices,
+                                         StarSummary& summary);
 
 // All finite Delaunay edges of the given distinct vertices, sorted.
 std::vector<Edge> triangulate_edges(std::span<const Point> points, std::span<const PointId> vertices);

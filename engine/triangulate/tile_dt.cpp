@@ -81,7 +81,7 @@ public:
         : bins_(bins), grid_(bins.grid), hull_(hull), points_(bins.xy), tile_(tile), scratch_(scratch) {}
 
     // Triangulates, certifies and offers the owned vertices' G-edges.
-    TileCounts run(ShortestTwo& shortest) {
+    TileCounts run(ShortestTwo& shortest, StarSummary& summary) {
         scratch_.next_tile();
         insert_block();
         collect_owned();
@@ -89,6 +89,7 @@ public:
         grow_to_two_dimensions();
         certify();
         offer_edges(shortest);
+        summarize_owned(summary);
         counts_.triangulated = dt_.number_of_vertices();
         return counts_;
     }
@@ -352,6 +353,18 @@ private:
         }
     }
 
+    // Scans the certified star of every owned vertex into summary.
+    void summarize_owned(StarSummary& summary) {
+        for (Vertex v : owned_) {
+            StarScan scan(points_, v->info());
+            auto n = dt_.incident_vertices(v), done = n;
+            do {
+                if (!dt_.is_infinite(n)) scan.add(n->info());
+            } while (++n != done);
+            counts_.flowers += scan.store(summary, v->info(), scratch_.spacing);
+        }
+    }
+
     // The longest edge index of a finite face stored by offer_edges.
     static int longest_of(Face f) { return (f->info().bits >> kLongestShift) & 3; }
 
@@ -371,8 +384,8 @@ private:
 }  // namespace
 
 TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch,
-                     ShortestTwo& shortest) {
-    return TilePeeler(bins, hull, tile, scratch).run(shortest);
+                     ShortestTwo& shortest, StarSummary& summary) {
+    return TilePeeler(bins, hull, tile, scratch).run(shortest, summary);
 }
 
 }  // namespace peel

@@ -11,6 +11,7 @@
 #include "engine/peel/degree_constraint.hpp"
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
+#include "engine/triangulate/star_summary.hpp"
 
 namespace peel {
 
@@ -33,6 +34,7 @@ public:
     bool cell_inserted(std::size_t c) const { return cell_[c] == epoch_; }
     void mark_cell(std::size_t c) { cell_[c] = epoch_; }
     bool point_inserted(std::size_t position) const { return point_[position] == epoch_; }
+    SpacingHistogram spacing;  // this thread's shortest-edge histogram, merged after the tiles
     void mark_point(std::size_t position) { point_[position] = epoch_; }
 
 private:
@@ -47,13 +49,14 @@ struct TileCounts {
     std::size_t delaunay_edges = 0;    // global Delaunay edges whose smaller end it owns
     std::size_t step1_edges = 0;       // of those, the ones Step 1 keeps
     std::size_t rounds = 0;            // certification rounds that inserted points
+    std::size_t flowers = 0;           // owned vertices whose star passes the flower test
 };
 
 // Decides the owned vertices of a tile, writing their two shortest G-neighbours
-// into shortest. Vertices are bin positions (spatially coherent memory); each
+// into shortest and their star facts into summary. Vertices are bin positions (spatially coherent memory); each
 // is owned by exactly one tile, so tiles never write the same entry. Throws
 // NotTileable when geometry overflows doubles.
 TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch,
-                     ShortestTwo& shortest);
+                     ShortestTwo& shortest, StarSummary& summary);
 
 }  // namespace peel

@@ -26,6 +26,7 @@ constexpr const char* kMainHelp =
     "usage: peel COMMAND [options]\n\n"
     "commands:\n"
     "  reconstruct INPUT -o OUTPUT   reconstruct curves from a point file\n"
+    "  simplify INPUT -o OUTPUT      keep the points the noise stage (--mu) retains\n"
     "  generate SCENE -o PREFIX      write a synthetic scene with ground truth\n"
     "  help [COMMAND]                show help\n"
     "  --version                     show the version\n\n"
@@ -73,6 +74,8 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.tiles = args.tiles;
     options.threads = args.threads;
     options.tile_points = args.tile_points;
+    options.mu = args.mu;
+    options.theta = args.theta;
     Reconstruction result = reconstruct(points, options);
     result.stats.stages.insert(result.stats.stages.begin(), StageTime{"read", read_seconds});
 
@@ -82,6 +85,22 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
 
     if (!args.report.empty()) write_text_file(args.report, cli::report_json(args, result.stats));
     if (!args.quiet) std::cerr << cli::summary_text(args, result.stats);
+    return kExitOk;
+}
+
+// `peel simplify`.
+int run_simplify(const std::vector<std::string_view>& argv) {
+    const cli::SimplifyArgs args = cli::parse_simplify(argv);
+    check_writable(args.output);
+    const std::vector<Point> points = io::read_text_points(args.input);
+    Options options;
+    options.tiles = args.tiles;
+    options.threads = args.threads;
+    options.tile_points = args.tile_points;
+    options.mu = args.mu;
+    const Reconstruction simplified = simplify(points, options);
+    io::write_simplified(args.output, points, simplified);
+    if (!args.quiet) std::cerr << cli::noise_text(simplified.stats) << "peel: wrote " << args.output << "\n";
     return kExitOk;
 }
 
@@ -107,6 +126,7 @@ int run_generate(const std::vector<std::string_view>& argv) {
 int run_help(const std::vector<std::string_view>& argv) {
     if (argv.empty()) std::cout << kMainHelp;
     else if (argv[0] == "reconstruct") std::cout << cli::reconstruct_help();
+    else if (argv[0] == "simplify") std::cout << cli::simplify_help();
     else if (argv[0] == "generate") {
         std::cout << cli::generate_help() << "\nscenes:";
         for (auto kind : generate::scene_kinds()) std::cout << " " << kind;
@@ -131,6 +151,7 @@ int run(const std::vector<std::string_view>& args) {
     if (command == "help" || command == "-h" || command == "--help") return run_help(rest);
     if (wants_help(rest)) return run_help({command});
     if (command == "reconstruct") return run_reconstruct(rest);
+    if (command == "simplify") return run_simplify(rest);
     if (command == "generate") return run_generate(rest);
     throw cli::UsageError("unknown command \"" + std::string(command) + "\" (try: peel help)");
 }
@@ -146,6 +167,9 @@ int main(int argc, char** argv) {
     } catch (const io::IoError& e) {
         std::cerr << "peel: " << e.what() << "\n";
         return kExitIo;
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "peel: " << e.what() << "\n";
+        return kExitUsage;
     } catch (const std::bad_alloc&) {
         std::cerr << "peel: out of memory\n";
         return kExitIo;

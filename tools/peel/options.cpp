@@ -83,9 +83,9 @@ std::string options_help(const std::vector<OptionSpec<Args>>& table) {
     out << "options:\n";
     for (const auto& spec : table) {
         std::string left = "  ";
-        if (!spec.short_name.empty()) left += std::string(spec.short_name) + ", ";
-        left += std::string(spec.name);
-        if (!spec.value_name.empty()) left += " " + std::string(spec.value_name);
+        if (!spec.short_name.empty()) left.append(spec.short_name).append(", ");
+        left.append(spec.name);
+        if (!spec.value_name.empty()) left.append(" ").append(spec.value_name);
         out << left << std::string(left.size() < 26 ? 26 - left.size() : 1, ' ') << spec.help;
         const std::string shown = spec.show(defaults);
         if (!spec.value_name.empty() && !shown.empty()) out << " (default: " << shown << ")";
@@ -94,7 +94,72 @@ std::string options_help(const std::vector<OptionSpec<Args>>& table) {
     return out.str();
 }
 
+// The options several commands share, each declared once here.
+template <class A>
+OptionSpec<A> tiles_option() {
+    return {"--tiles", "", "N", "1: one global triangulation (the exact oracle); 0: tiles of --tile-points; N: about N tiles",
+            [](A& a, std::string_view v) { a.tiles = parse_unsigned<unsigned>("--tiles", v); },
+            [](const A& a) { return std::to_string(a.tiles); }};
+}
+
+template <class A>
+OptionSpec<A> threads_option() {
+    return {"--threads", "", "N", "worker threads; 0 = all cores",
+            [](A& a, std::string_view v) { a.threads = parse_unsigned<unsigned>("--threads", v); },
+            [](const A& a) { return std::to_string(a.threads); }};
+}
+
+template <class A>
+OptionSpec<A> tile_points_option() {
+    return {"--tile-points", "", "N", "target points per tile of the tiled path",
+            [](A& a, std::string_view v) {
+                a.tile_points = parse_unsigned<std::size_t>("--tile-points", v);
+                if (a.tile_points == 0) throw UsageError("--tile-points: must be at least 1");
+            },
+            [](const A& a) { return std::to_string(a.tile_points); }};
+}
+
+template <class A>
+OptionSpec<A> mu_option() {
+    return {"--mu", "", "X|Nx|auto",
+            "simplify noise: discs of radius X around flower centres; Nx: N times the median spacing; "
+            "auto: chosen from the data",
+            [](A& a, std::string_view v) { a.mu = parse_stage_parameter("--mu", v, true); },
+            [](const A& a) { return show_stage_parameter(a.mu); }};
+}
+
+template <class A>
+OptionSpec<A> quiet_option(std::string_view help) {
+    return {"--quiet", "-q", "", help, [](A& a, std::string_view) { a.quiet = true; },
+            [](const A& a) { return a.quiet ? "true" : "false"; }};
+}
+
 }  // namespace
+
+StageParameter parse_stage_parameter(std::string_view name, std::string_view text, bool spacing_allowed) {
+    using Mode = StageParameter::Mode;
+    if (text == "auto") return {Mode::automatic, 0.0};
+    if (text == "off" || text == "0") return {};
+    const bool multiple = spacing_allowed && text.size() > 1 && (text.back() == 'x' || text.back() == 'X');
+    const std::string_view number = multiple ? text.substr(0, text.size() - 1) : text;
+    double value = 0.0;
+    const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), value);
+    if (ec != std::errc() || end != number.data() + number.size() || !std::isfinite(value) || value < 0.0)
+        throw UsageError(std::string(name) + ": expected a non-negative number" + (spacing_allowed ? ", Nx" : "") +
+                         " or auto, got \"" + std::string(text) + "\"");
+    if (value == 0.0) return {};
+    return {multiple ? Mode::spacing_multiple : Mode::value, value};
+}
+
+std::string show_stage_parameter(const StageParameter& p) {
+    switch (p.mode) {
+    case StageParameter::Mode::off: return "off";
+    case StageParameter::Mode::automatic: return "auto";
+    case StageParameter::Mode::spacing_multiple: return show_double(p.value) + "x";
+    case StageParameter::Mode::value: break;
+    }
+    return show_double(p.value);
+}
 
 const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
     using A = ReconstructArgs;
@@ -103,22 +168,32 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
          [](A& a, std::string_view v) { a.output = v; }, [](const A& a) { return a.output; }},
         {"--format", "", "F", "output format: edges, geojson, wkt, csv, svg (overrides the extension)",
          [](A& a, std::string_view v) { a.format = v; }, [](const A& a) { return a.format; }},
-        {"--tiles", "", "N", "1: one global triangulation (the exact oracle); 0: tiles of --tile-points; N: about N tiles",
-         [](A& a, std::string_view v) { a.tiles = parse_unsigned<unsigned>("--tiles", v); },
-         [](const A& a) { return std::to_string(a.tiles); }},
-        {"--threads", "", "N", "worker threads; 0 = all cores",
-         [](A& a, std::string_view v) { a.threads = parse_unsigned<unsigned>("--threads", v); },
-         [](const A& a) { return std::to_string(a.threads); }},
-        {"--tile-points", "", "N", "target points per tile of the tiled path",
-         [](A& a, std::string_view v) {
-             a.tile_points = parse_unsigned<std::size_t>("--tile-points", v);
-             if (a.tile_points == 0) throw UsageError("--tile-points: must be at least 1");
-         },
-         [](const A& a) { return std::to_string(a.tile_points); }},
+        tiles_option<A>(),
+        threads_option<A>(),
+        tile_points_option<A>(),
+        mu_option<A>(),
+        {"--theta", "", "Y|auto",
+         "restore self-intersections: a curve end joins its nearest Delaunay neighbour closer than Y times its "
+         "edge; auto: chosen from facing curve ends",
+         [](A& a, std::string_view v) { a.theta = parse_stage_parameter("--theta", v, false); },
+         [](const A& a) { return show_stage_parameter(a.theta); }},
         {"--report", "", "FILE", "write a JSON run report (counts and time per stage)",
          [](A& a, std::string_view v) { a.report = v; }, [](const A& a) { return a.report; }},
-        {"--quiet", "-q", "", "no summary on stderr",
-         [](A& a, std::string_view) { a.quiet = true; }, [](const A& a) { return a.quiet ? "true" : "false"; }},
+        quiet_option<A>("no summary on stderr"),
+    };
+    return table;
+}
+
+const std::vector<OptionSpec<SimplifyArgs>>& simplify_options() {
+    using A = SimplifyArgs;
+    static const std::vector<OptionSpec<A>> table = {
+        {"--output", "-o", "OUTPUT", "output file: \"x y id role\" lines (role: centre or kept)",
+         [](A& a, std::string_view v) { a.output = v; }, [](const A& a) { return a.output; }},
+        mu_option<A>(),
+        tiles_option<A>(),
+        threads_option<A>(),
+        tile_points_option<A>(),
+        quiet_option<A>("no summary on stderr"),
     };
     return table;
 }
@@ -162,6 +237,24 @@ GenerateArgs parse_generate(const std::vector<std::string_view>& argv) {
     args.scene = positional[0];
     if (args.prefix.empty()) throw UsageError("generate needs -o PREFIX");
     return args;
+}
+
+SimplifyArgs parse_simplify(const std::vector<std::string_view>& argv) {
+    SimplifyArgs args;
+    const auto positional = parse_options(simplify_options(), argv, args);
+    if (positional.size() != 1) throw UsageError("simplify needs exactly one INPUT file");
+    args.input = positional[0];
+    if (args.output.empty()) throw UsageError("simplify needs -o OUTPUT");
+    if (!args.mu.on()) throw UsageError("simplify needs --mu X, --mu Nx or --mu auto");
+    return args;
+}
+
+std::string simplify_help() {
+    return "usage: peel simplify INPUT -o OUTPUT --mu X|Nx|auto [options]\n\n"
+           "Finds the flower vertices of INPUT (noise), selects centres greedily at least\n"
+           "mu apart, and writes the retained points: the centres and every point within\n"
+           "mu of no centre, as \"x y id role\" lines with the original ids.\n\n" +
+           options_help(simplify_options());
 }
 
 std::string reconstruct_help() {

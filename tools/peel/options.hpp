@@ -28,7 +28,20 @@ struct ReconstructArgs {
     unsigned tiles = Options{}.tiles;  // the engine's defaults, declared once in peel::Options
     unsigned threads = Options{}.threads;
     std::size_t tile_points = Options{}.tile_points;
+    StageParameter mu;
+    StageParameter theta;
     std::string report;
+    bool quiet = false;
+};
+
+// Arguments of `peel simplify`.
+struct SimplifyArgs {
+    std::string input;
+    std::string output;
+    unsigned tiles = Options{}.tiles;
+    unsigned threads = Options{}.threads;
+    std::size_t tile_points = Options{}.tile_points;
+    StageParameter mu;
     bool quiet = false;
 };
 
@@ -57,13 +70,22 @@ struct OptionSpec {
 // The option tables.
 const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options();
 const std::vector<OptionSpec<GenerateArgs>>& generate_options();
+const std::vector<OptionSpec<SimplifyArgs>>& simplify_options();
 
 // Parses the arguments after the subcommand name. Throws UsageError.
 ReconstructArgs parse_reconstruct(const std::vector<std::string_view>& argv);
 GenerateArgs parse_generate(const std::vector<std::string_view>& argv);
+SimplifyArgs parse_simplify(const std::vector<std::string_view>& argv);
+
+// Parses a μ or ϑ value: a number, "auto", or (spacing_allowed) a multiple like "4x".
+StageParameter parse_stage_parameter(std::string_view name, std::string_view text, bool spacing_allowed);
+
+// Shows a μ or ϑ value the way parse_stage_parameter reads it ("off" when off).
+std::string show_stage_parameter(const StageParameter& p);
 
 // Help text of a subcommand, built from its table.
 std::string reconstruct_help();
 std::string generate_help();
+std::string simplify_help();
 
 }  // namespace peel::cli

@@ -11,6 +11,9 @@ namespace peel::cli {
 // The report as JSON text: options, counts and time per stage.
 std::string report_json(const ReconstructArgs& args, const Stats& stats);
 
+// The noise (and, when ϑ ran, crossing) lines of the summary.
+std::string noise_text(const Stats& stats);
+
 // A few human lines about a run, for stderr.
 std::string summary_text(const ReconstructArgs& args, const Stats& stats);
 

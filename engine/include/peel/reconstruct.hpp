@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -11,12 +12,24 @@
 
 namespace peel {
 
+// A stage parameter (μ or ϑ): off, a value, a multiple of the median
+// nearest-neighbour spacing (μ only), or chosen from the data.
+struct StageParameter {
+    enum class Mode : std::uint8_t { off, value, spacing_multiple, automatic };
+    Mode mode = Mode::off;
+    double value = 0.0;  // the distance (μ) or ratio (ϑ), or the spacing multiple
+
+    bool on() const { return mode != Mode::off; }
+};
+
 // How to run a reconstruction.
 struct Options {
     unsigned tiles = 0;           // 1: the single global triangulation (the oracle); 0: tiles of
                                   // about tile_points points; N > 1: about N tiles
     unsigned threads = 0;         // 0: all cores
     std::size_t tile_points = 8192;  // target points per tile of the tiled path
+    StageParameter mu;            // noise simplification with the μ-disc (DESIGN 2.7)
+    StageParameter theta;         // self-intersection restoration with ϑ (DESIGN 2.6)
 };
 
 // Wall time of one pipeline stage.
@@ -40,6 +53,20 @@ struct Stats {
     std::size_t tiles = 0;                // tiles processed (0: the global path ran)
     std::size_t triangulated_points = 0;  // points in all local triangulations (halo overhead included)
     std::size_t certification_rounds = 0;  // tile rounds that inserted points to certify stars
+    std::size_t flower_vertices = 0;  // input vertices with a valid flower (before any simplification)
+    std::size_t dense_vertices = 0;         // vertices whose shortest edge is <= 1.5 x the median spacing
+    std::size_t dense_flower_vertices = 0;  // of those, the flower vertices
+    bool noise_detected = false;      // the flower verdict (see noise_verdict)
+    double mu = 0.0;                  // the μ distance used; 0: no simplification
+    double median_spacing = 0.0;      // median nearest-neighbour distance (when μ needed it)
+    std::size_t centres = 0;          // selected flower centres
+    std::size_t simplified_away = 0;  // vertices within μ of a centre, dropped before Steps 1-2
+    std::size_t retained_flower_vertices = 0;  // flower vertices of the simplified set
+    double theta = 0.0;               // the ϑ used; 0: no restoration
+    std::size_t curve_ends = 0;       // vertices of degree 1 after Step 2 (when ϑ ran)
+    std::size_t crossing_edges = 0;   // edges added by ϑ
+    std::size_t junctions = 0;        // vertices of degree >= 3 (made by ϑ)
+    std::size_t loose_ends = 0;       // vertices of degree 1 left after ϑ
     std::vector<StageTime> stages;
 };
 
@@ -49,10 +76,23 @@ struct Reconstruction {
     Curves curves;
     std::vector<PointId> isolated;    // vertices with no final edge, ascending
     std::vector<PointId> duplicates;  // ids whose coordinates repeat a smaller id, ascending
+    std::vector<PointId> centres;     // μ: the selected flower centres, ascending
+    std::vector<PointId> removed;     // μ: vertices simplified away, ascending
     Stats stats;
 };
 
-// Runs Steps 1-2 and curve assembly on the points (DESIGN section 2).
+// Runs the pipeline of DESIGN section 2 on the points: μ simplification when
+// options.mu is on, Steps 1-2, ϑ restoration when options.theta is on, curves.
 Reconstruction reconstruct(std::span<const Point> points, const Options& options = {});
+
+// The μ stage alone: the flower test, the centres and the retained set
+// (r.centres, r.removed, r.duplicates and the noise stats; no edges or curves).
+Reconstruction simplify(std::span<const Point> points, const Options& options);
+
+// The flower verdict: noise is detected when at least 2.5 % of the dense
+// vertices (shortest edge at most 1.5 times the median spacing, from a
+// histogram in 1/16-octave bins) have a valid flower. Sparse outliers have
+// flowers too, but they are not dense.
+bool noise_verdict(const Stats& stats);
 
 }  // namespace peel

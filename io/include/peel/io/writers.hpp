@@ -29,6 +29,10 @@ void write_result(const std::string& path, Format f, std::span<const Point> poin
 // Writes a plain edge list ("i j" per line) atomically; used for ground truth too.
 void write_edge_list(const std::string& path, std::span<const Edge> edges);
 
+// Writes the points `simplify` retained as "x y id role" lines (role: centre or
+// kept), after a header line, in id order, atomically.
+void write_simplified(const std::string& path, std::span<const Point> points, const Reconstruction& simplified);
+
 // Writes points as "x y" lines atomically.
 void write_points(const std::string& path, std::span<const Point> points);
 

@@ -1,0 +1,110 @@
+// Curve ends, their proposals, and the automatic ϑ from facing ends.
+#include "engine/crossings/restore.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/noise/point_index.hpp"
+#include "peel/edge_order.hpp"
+
+namespace peel {
+namespace {
+
+// Facing ends: each lies within this many of its own edge lengths of the
+// other, inside this cone around the direction its curve runs out.
+constexpr double kFacingReach = 3.0;
+constexpr double kFacingCosine = 0.5;  // 60 degrees
+constexpr double kMaxAutomaticTheta = kFacingReach;
+
+// True when `to` lies in the cone ahead of the end (the ray neighbour -> at).
+bool ahead_of(std::span<const Point> points, const CurveEnd& end, const Point& to) {
+    const Point& p = points[end.at];
+    const Point& q = points[end.neighbor];
+    const double dx = p.x - q.x, dy = p.y - q.y, tx = to.x - p.x, ty = to.y - p.y;
+    const double dot = dx * tx + dy * ty;
+    const double norms = std::sqrt((dx * dx + dy * dy) * (tx * tx + ty * ty));
+    return dot > kFacingCosine * norms;
+}
+
+// The ϑ that accepts end's proposal exactly: just above |pk| / |e|.
+double theta_needed(std::span<const Point> points, const CurveEnd& end) {
+    const double ratio = std::sqrt(squared_length(points[end.at], points[end.proposal]) /
+                                   squared_length(points[end.at], points[end.neighbor]));
+    double theta = ratio;
+    while (!proposal_accepted(points, end, theta)) theta = std::nextafter(theta, 2 * theta + 1);
+    return theta;
+}
+
+}  // namespace
+
+std::vector<CurveEnd> curve_ends(std::size_t point_count, std::span<const Edge> edges, const StarSummary& summary) {
+    std::vector<std::uint8_t> degree(point_count, 0);
+    std::vector<PointId> neighbor(point_count, ShortestTwo::kNone);
+    for (const Edge& e : edges) {
+        degree[e.a] = static_cast<std::uint8_t>(std::min(degree[e.a] + 1, 3));
+        degree[e.b] = static_cast<std::uint8_t>(std::min(degree[e.b] + 1, 3));
+        neighbor[e.a] = e.b, neighbor[e.b] = e.a;
+    }
+    std::vector<CurveEnd> ends;
+    for (PointId p = 0; p < point_count; ++p) {
+        if (degree[p] != 1) continue;
+        const PointId k = summary.nearest[p] != neighbor[p] ? summary.nearest[p] : summary.second[p];
+        ends.push_back(CurveEnd{p, neighbor[p], k});
+    }
+    return ends;
+}
+
+bool proposal_accepted(std::span<const Point> points, const CurveEnd& end, double theta) {
+    if (end.proposal == ShortestTwo::kNone) return false;
+    return squared_length(points[end.at], points[end.proposal]) <
+           theta * theta * squared_length(points[end.at], points[end.neighbor]);
+}
+
+std::vector<Edge> restore_crossings(std::span<const Point> points, std::span<const Edge> edges,
+                                    std::span<const CurveEnd> ends, double theta, std::size_t& added) {
+    std::vector<Edge> proposals;
+    for (const CurveEnd& end : ends)
+        if (proposal_accepted(points, end, theta)) proposals.push_back(make_edge(end.at, end.proposal));
+    std::sort(proposals.begin(), proposals.end());
+    proposals.erase(std::unique(proposals.begin(), proposals.end()), proposals.end());
+    added = proposals.size();
+    // A proposal never repeats an edge: k is not adjacent to p, and p has only one edge.
+    std::vector<Edge> merged(edges.size() + proposals.size());
+    std::merge(edges.begin(), edges.end(), proposals.begin(), proposals.end(), merged.begin());
+    return merged;
+}
+
+double automatic_theta(std::span<const Point> points, std::span<const CurveEnd> ends) {
+    std::vector<Point> at(ends.size());
+    for (std::size_t i = 0; i < ends.size(); ++i) at[i] = points[ends[i].at];
+    const PointIndex index(at);
+    double theta = 0.0;
+    std::vector<std::uint32_t> near;
+    for (const CurveEnd& end : ends) {
+        if (end.proposal == ShortestTwo::kNone) continue;
+        const double reach2 = kFacingReach * kFacingReach * squared_length(points[end.at], points[end.neighbor]);
+        near.clear();
+        index.within(points[end.at], reach2, near);
+        const bool faces_an_end = std::any_of(near.begin(), near.end(), [&](std::uint32_t j) {
+            const CurveEnd& other = ends[j];
+            return other.at != end.at && ahead_of(points, end, points[other.at]) &&
+                   ahead_of(points, other, points[end.at]);
+        });
+        if (faces_an_end) theta = std::max(theta, std::min(kMaxAutomaticTheta, theta_needed(points, end)));
+    }
+    return theta;
+}
+
+DegreeCounts count_degrees(std::size_t point_count, std::span<const Edge> edges) {
+    std::vector<std::uint8_t> degree(point_count, 0);
+    for (const Edge& e : edges) {
+        degree[e.a] = static_cast<std::uint8_t>(std::min(degree[e.a] + 1, 3));
+        degree[e.b] = static_cast<std::uint8_t>(std::min(degree[e.b] + 1, 3));
+    }
+    DegreeCounts counts;
+    counts.ends = static_cast<std::size_t>(std::count(degree.begin(), degree.end(), std::uint8_t{1}));
+    counts.junctions = static_cast<std::size_t>(std::count(degree.begin(), degree.end(), std::uint8_t{3}));
+    return counts;
+}
+
+}  // namespace peel

@@ -1,0 +1,124 @@
+// What the stages after Step 2 need from each vertex's Delaunay star: the
+// flower test of the noise stage (DESIGN 2.7) and the two shortest Delaunay
+// edges that the self-intersection stage proposes from (DESIGN 2.6).
+#pragma once
+
+#include <bit>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/peel/degree_constraint.hpp"
+#include "peel/edge_order.hpp"
+#include "peel/types.hpp"
+
+namespace peel {
+
+// Which per-vertex facts a run collects (the flower count is always collected).
+struct StarNeeds {
+    bool flowers = false;  // the flower flag of every vertex
+    bool nearest = false;  // the two shortest Delaunay neighbours of every vertex
+};
+
+// Per-vertex facts from the Delaunay stars, indexed like the run's vertices.
+struct StarSummary {
+    std::vector<std::uint8_t> flower;  // 1: longest / shortest incident edge < 2 (when requested)
+    std::vector<PointId> nearest;      // shortest Delaunay neighbour, ShortestTwo::kNone if none
+    std::vector<PointId> second;       // second shortest, ShortestTwo::kNone if none
+
+    // Sizes the requested arrays for point_count vertices.
+    void prepare(const StarNeeds& needs, std::size_t point_count) {
+        if (needs.flowers) flower.assign(point_count, 0);
+        if (needs.nearest) nearest.assign(point_count, ShortestTwo::kNone), second.assign(point_count, ShortestTwo::kNone);
+    }
+};
+
+// Shortest-edge lengths of all vertices and of the flower vertices, counted in
+// bins of 1/16 octave of the squared length (the sign-free top 15 bits of the
+// double). Bins are exact counts, so every path gets the same histogram.
+struct SpacingHistogram {
+    static constexpr std::size_t kBins = std::size_t{1} << 15;
+    std::vector<std::uint32_t> all, flowers;
+
+    // The bin of a squared length.
+    static std::size_t bin(double length2) { return std::size_t(std::bit_cast<std::uint64_t>(length2) >> 48) & (kBins - 1); }
+    // The smallest squared length in bin b.
+    static double lower_edge(std::size_t b) { return std::bit_cast<double>(std::uint64_t(b) << 48); }
+
+    // Counts one vertex by its shortest squared edge length.
+    void add(double shortest2, bool flower) {
+        if (all.empty()) all.assign(kBins, 0), flowers.assign(kBins, 0);
+        ++all[bin(shortest2)];
+        flowers[bin(shortest2)] += flower;
+    }
+    // Adds another histogram's counts.
+    void merge(const SpacingHistogram& other) {
+        if (other.all.empty()) return;
+        if (all.empty()) all.assign(kBins, 0), flowers.assign(kBins, 0);
+        for (std::size_t b = 0; b < kBins; ++b) all[b] += other.all[b], flowers[b] += other.flowers[b];
+    }
+};
+
+// What the noise verdict reads from a histogram: vertices whose shortest edge is
+// at most 1.5 times the (binned) median spacing are "dense", and among them the flowers.
+struct FlowerCensus {
+    std::size_t dense = 0;
+    std::size_t dense_flowers = 0;
+};
+
+// Counts the dense vertices and dense flowers of a histogram.
+inline FlowerCensus census(const SpacingHistogram& h) {
+    FlowerCensus c;
+    if (h.all.empty()) return c;
+    std::size_t total = 0;
+    for (std::uint32_t n : h.all) total += n;
+    std::size_t median = 0;
+    for (std::size_t seen = 0; median < SpacingHistogram::kBins; ++median)
+        if ((seen += h.all[median]) * 2 >= total) break;
+    const std::size_t last = SpacingHistogram::bin(2.25 * SpacingHistogram::lower_edge(median));
+    for (std::size_t b = 0; b <= last && b < SpacingHistogram::kBins; ++b) c.dense += h.all[b], c.dense_flowers += h.flowers[b];
+    return c;
+}
+
+// Accumulates one vertex's star, one finite neighbour at a time.
+class StarScan {
+public:
+    StarScan(std::span<const Point> points, PointId v) : points_(points), v_(v) {}
+
+    // Takes finite Delaunay neighbour q into account.
+    void add(PointId q) {
+        const EdgeKey key = edge_key(points_[v_], points_[q]);
+        if (count_ == 0 || key.length2 < min2_) min2_ = key.length2;
+        if (count_ == 0 || key.length2 > max2_) max2_ = key.length2;
+        ++count_;
+        if (first_ == ShortestTwo::kNone || shorter(key, first_key_)) {
+            second_ = first_, second_key_ = first_key_;
+            first_ = q, first_key_ = key;
+        } else if (second_ == ShortestTwo::kNone || shorter(key, second_key_)) {
+            second_ = q, second_key_ = key;
+        }
+    }
+
+    // The flower test: longest / shortest incident edge < 2, in squared lengths.
+    bool flower() const { return count_ > 0 && max2_ < 4.0 * min2_; }
+
+    // Stores the facts the summary asks for under index `at` and counts the
+    // vertex in the histogram; returns the flower flag.
+    bool store(StarSummary& summary, PointId at, SpacingHistogram& histogram) const {
+        const bool is_flower = flower();
+        if (count_ > 0) histogram.add(min2_, is_flower);
+        if (!summary.flower.empty()) summary.flower[at] = is_flower;
+        if (!summary.nearest.empty()) summary.nearest[at] = first_, summary.second[at] = second_;
+        return is_flower;
+    }
+
+private:
+    std::span<const Point> points_;
+    PointId v_;
+    std::size_t count_ = 0;
+    double min2_ = 0.0, max2_ = 0.0;
+    PointId first_ = ShortestTwo::kNone, second_ = ShortestTwo::kNone;
+    EdgeKey first_key_{}, second_key_{};
+};
+
+}  // namespace peel

@@ -1,0 +1,293 @@
+// The μ (noise) and ϑ (self-intersection) stages: their rules checked by brute
+// force, tiled == global, and what they restore on generated scenes.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <catch2/catch.hpp>
+
+#include "engine/noise/centres.hpp"
+#include "engine/noise/point_index.hpp"
+#include "peel/delaunay.hpp"
+#include "peel/edge_order.hpp"
+#include "peel/generate/scenes.hpp"
+#include "peel/reconstruct.hpp"
+#include "test_support.hpp"
+
+using namespace peel;
+using testing::same_result;
+using testing::verify_reconstruction;
+
+namespace {
+
+using Mode = StageParameter::Mode;
+constexpr PointId kNoVertex = ~PointId{0};
+
+// A generated scene's points.
+generate::Scene scene(const std::string& kind, std::size_t n, double noise, double outliers, std::uint64_t seed = 1) {
+    return generate::generate_scene({kind, n, seed, noise, outliers});
+}
+
+// Options with μ and ϑ set.
+Options with(StageParameter mu, StageParameter theta, unsigned tiles = 1, std::size_t tile_points = 8192,
+             unsigned threads = 0) {
+    Options o;
+    o.mu = mu, o.theta = theta, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    return o;
+}
+
+// Delaunay neighbours of every vertex (brute force from the public edge list).
+std::vector<std::vector<PointId>> delaunay_neighbours(std::span<const Point> points) {
+    std::vector<std::vector<PointId>> adjacent(points.size());
+    for (const Edge& e : delaunay_edges(points)) adjacent[e.a].push_back(e.b), adjacent[e.b].push_back(e.a);
+    return adjacent;
+}
+
+// The flower test of DESIGN 2.7 on one vertex, by brute force.
+bool is_flower(std::span<const Point> points, PointId v, const std::vector<PointId>& adjacent) {
+    if (adjacent.empty()) return false;
+    double lo = INFINITY, hi = 0;
+    for (PointId q : adjacent) lo = std::min(lo, squared_length(points[v], points[q])), hi = std::max(hi, squared_length(points[v], points[q]));
+    return hi < 4.0 * lo;
+}
+
+// The greedy μ selection written out plainly: sort by priority, select unless
+// a selected one lies within μ (quadratic; small inputs only).
+std::vector<PointId> brute_centres(std::span<const Point> points, std::vector<PointId> candidates, double mu) {
+    std::sort(candidates.begin(), candidates.end(),
+              [&](PointId a, PointId b) { return higher_priority(points[a], points[b]); });
+    std::vector<PointId> selected;
+    for (PointId c : candidates) {
+        const bool blocked = std::any_of(selected.begin(), selected.end(), [&](PointId s) {
+            return squared_length(points[s], points[c]) <= mu * mu;
+        });
+        if (!blocked) selected.push_back(c);
+    }
+    std::sort(selected.begin(), selected.end());
+    return selected;
+}
+
+// ϑ by brute force: Step-2 edges plus, for every degree-1 vertex, its shortest
+// other Delaunay edge when shorter than θ times its one edge.
+std::vector<Edge> brute_theta(std::span<const Point> points, const std::vector<Edge>& step2, double theta) {
+    const auto adjacent = delaunay_neighbours(points);
+    std::vector<std::vector<PointId>> final_adjacent(points.size());
+    for (const Edge& e : step2) final_adjacent[e.a].push_back(e.b), final_adjacent[e.b].push_back(e.a);
+    std::set<Edge> out(step2.begin(), step2.end());
+    for (PointId p = 0; p < points.size(); ++p) {
+        if (final_adjacent[p].size() != 1) continue;
+        const PointId q = final_adjacent[p][0];
+        PointId best = kNoVertex;
+        for (PointId k : adjacent[p])
+            if (k != q && (best == kNoVertex || shorter(points[p], points[k], points[p], points[best]))) best = k;
+        if (best != kNoVertex &&
+            squared_length(points[p], points[best]) < theta * theta * squared_length(points[p], points[q]))
+            out.insert(make_edge(p, best));
+    }
+    return {out.begin(), out.end()};
+}
+
+// For every true curve (a component of the truth), true when the output
+// restricted to its points is connected and has no vertex of degree 1.
+std::size_t curves_closed_up(const generate::Scene& s, const std::vector<Edge>& output, std::size_t& curves) {
+    const std::size_t n = s.points.size();
+    std::vector<PointId> parent(n);
+    for (PointId i = 0; i < n; ++i) parent[i] = i;
+    const auto find = [&](PointId v) {
+        while (parent[v] != v) v = parent[v] = parent[parent[v]];
+        return v;
+    };
+    for (const Edge& e : s.truth) parent[find(e.a)] = find(e.b);
+    std::map<PointId, std::vector<Edge>> by_curve;
+    for (const Edge& e : output)
+        if (find(e.a) == find(e.b)) by_curve[find(e.a)].push_back(e);
+    std::set<PointId> roots;
+    for (const Edge& e : s.truth) roots.insert(find(e.a));
+    curves = roots.size();
+    std::size_t good = 0;
+    for (PointId root : roots) {
+        std::map<PointId, int> degree;
+        std::map<PointId, PointId> up;
+        const auto f2 = [&](PointId v) {
+            while (up.count(v) && up[v] != v) v = up[v];
+            return v;
+        };
+        for (const Edge& e : by_curve[root]) ++degree[e.a], ++degree[e.b], up.emplace(e.a, e.a), up.emplace(e.b, e.b);
+        for (const Edge& e : by_curve[root]) up[f2(e.a)] = f2(e.b);
+        std::set<PointId> components;
+        for (auto [v, d] : degree) components.insert(f2(v));
+        const bool no_ends = std::none_of(degree.begin(), degree.end(), [](auto& vd) { return vd.second == 1; });
+        good += components.size() == 1 && no_ends;
+    }
+    return good;
+}
+
+}  // namespace
+
+TEST_CASE("mu: the centres follow the greedy rule and the retained set rule", "[noise]") {
+    for (double noise : {1.0, 3.0}) {
+        const auto s = scene("circles", 2500, noise, 0.1, 7);
+        const auto adjacent = delaunay_neighbours(s.points);
+        std::vector<PointId> flowers;
+        for (PointId v = 0; v < s.points.size(); ++v)
+            if (is_flower(s.points, v, adjacent[v])) flowers.push_back(v);
+        REQUIRE(!flowers.empty());
+        for (double mu : {0.5, 2.0, 6.0}) {
+            const Reconstruction r = simplify(s.points, with({Mode::value, mu}, {}));
+            CHECK(r.stats.flower_vertices == flowers.size());
+            // The centres are exactly the plain greedy selection over the flower vertices.
+            REQUIRE(r.centres == brute_centres(s.points, flowers, mu));
+            for (std::size_t i = 0; i < r.centres.size(); ++i)
+                for (std::size_t j = i + 1; j < r.centres.size(); ++j)
+                    REQUIRE(squared_length(s.points[r.centres[i]], s.points[r.centres[j]]) > mu * mu);
+            const auto near_a_centre = [&](PointId p) {
+                return std::any_of(r.centres.begin(), r.centres.end(),
+                                   [&](PointId c) { return squared_length(s.points[p], s.points[c]) <= mu * mu; });
+            };
+            for (PointId f : flowers) REQUIRE(near_a_centre(f));
+            // Removed: exactly the non-centres within μ of a centre.
+            std::vector<PointId> expected_removed;
+            for (PointId p = 0; p < s.points.size(); ++p)
+                if (!std::binary_search(r.centres.begin(), r.centres.end(), p) && near_a_centre(p))
+                    expected_removed.push_back(p);
+            REQUIRE(r.removed == expected_removed);
+            CHECK(r.stats.simplified_away == expected_removed.size());
+        }
+    }
+}
+
+TEST_CASE("mu: reconstruct runs Steps 1-2 on the retained set only", "[noise]") {
+    const auto s = scene("mixed", 3000, 2.0, 0.0, 3);
+    const Reconstruction r = reconstruct(s.points, with({Mode::value, 1.5}, {}));
+    verify_reconstruction(s.points, r);
+    std::vector<Point> retained;
+    std::vector<PointId> ids;
+    for (PointId p = 0; p < s.points.size(); ++p)
+        if (!std::binary_search(r.removed.begin(), r.removed.end(), p)) retained.push_back(s.points[p]), ids.push_back(p);
+    Reconstruction plain = reconstruct(retained, with({}, {}));
+    for (Edge& e : plain.edges) e = Edge{ids[e.a], ids[e.b]};
+    REQUIRE(plain.edges == r.edges);
+}
+
+TEST_CASE("mu: a multiple of the spacing is that multiple of the median nearest-neighbour distance", "[noise]") {
+    const auto s = scene("circles", 2000, 1.0, 0.0, 5);
+    const Reconstruction r = reconstruct(s.points, with({Mode::spacing_multiple, 4.0}, {}));
+    const auto adjacent = delaunay_neighbours(s.points);
+    std::vector<double> nearest;
+    for (PointId v = 0; v < s.points.size(); ++v) {
+        double best = INFINITY;
+        for (PointId q : adjacent[v]) best = std::min(best, squared_length(s.points[v], s.points[q]));
+        nearest.push_back(best);
+    }
+    std::nth_element(nearest.begin(), nearest.begin() + long(nearest.size() / 2), nearest.end());
+    REQUIRE(r.stats.median_spacing == std::sqrt(nearest[nearest.size() / 2]));
+    REQUIRE(r.stats.mu == 4.0 * r.stats.median_spacing);
+}
+
+TEST_CASE("theta: the restored edges match a brute-force implementation", "[crossings]") {
+    for (const char* kind : {"figure8", "arcs", "mixed"}) {
+        const auto s = scene(kind, 3000, 0.0, 0.2, 11);
+        const Reconstruction step2 = reconstruct(s.points, with({}, {}));
+        for (double theta : {1.1, 1.5, 2.0, 3.0}) {
+            const Reconstruction r = reconstruct(s.points, with({}, {Mode::value, theta}));
+            verify_reconstruction(s.points, r);
+            REQUIRE(r.edges == brute_theta(s.points, step2.edges, theta));
+            CHECK(r.stats.crossing_edges == r.edges.size() - step2.edges.size());
+        }
+    }
+}
+
+TEST_CASE("noise verdict: clean curves and sparse outliers read clean, noise bands read noisy", "[noise]") {
+    CHECK_FALSE(reconstruct(scene("mixed", 20000, 0.0, 0.0).points).stats.noise_detected);
+    CHECK_FALSE(reconstruct(scene("mixed", 20000, 0.0, 0.6).points).stats.noise_detected);
+    CHECK_FALSE(reconstruct(scene("arcs", 20000, 0.0, 0.0).points).stats.noise_detected);
+    CHECK(reconstruct(scene("circles", 20000, 1.0, 0.0).points).stats.noise_detected);
+    CHECK(reconstruct(scene("mixed", 20000, 3.0, 0.3).points).stats.noise_detected);
+}
+
+TEST_CASE("mu and theta: tiled == global at every tile size and thread count", "[noise][crossings][tiled]") {
+    const std::vector<std::pair<StageParameter, StageParameter>> settings = {
+        {{Mode::value, 2.0}, {}},
+        {{Mode::spacing_multiple, 6.0}, {Mode::value, 1.6}},
+        {{Mode::automatic, 0.0}, {Mode::automatic, 0.0}},
+        {{}, {Mode::automatic, 0.0}},
+    };
+    const std::vector<generate::Scene> scenes = {scene("circles", 6000, 2.0, 0.1, 2), scene("figure8", 6000, 0.0, 0.0, 3),
+                                                 scene("figure8", 6000, 1.5, 0.2, 4), scene("lattice", 4000, 0.0, 0.1, 5)};
+    for (const auto& s : scenes) {
+        for (const auto& [mu, theta] : settings) {
+            const Reconstruction global = reconstruct(s.points, with(mu, theta, 1));
+            verify_reconstruction(s.points, global);
+            for (std::size_t tile_points : {300, 2000}) {
+                for (unsigned threads : {1u, 4u}) {
+                    const Reconstruction tiled = reconstruct(s.points, with(mu, theta, 0, tile_points, threads));
+                    REQUIRE(same_result(global, tiled));
+                }
+            }
+            const auto perm = testing::permutation(s.points.size(), 9);
+            const auto shuffled = testing::permuted(s.points, perm);
+            const Reconstruction moved = reconstruct(shuffled, with(mu, theta, 0, 2000));
+            REQUIRE(testing::edge_geometry(shuffled, moved.edges) == testing::edge_geometry(s.points, global.edges));
+        }
+    }
+}
+
+TEST_CASE("theta auto: figure-eight crossings are restored", "[crossings]") {
+    std::size_t good = 0, curves = 0;
+    for (std::uint64_t seed : {1, 2, 3}) {
+        const auto s = scene("figure8", 30000, 0.0, 0.0, seed);
+        const Reconstruction r = reconstruct(s.points, with({}, {Mode::automatic, 0.0}, 0));
+        verify_reconstruction(s.points, r);
+        std::size_t n = 0;
+        good += curves_closed_up(s, r.edges, n);
+        curves += n;
+        CHECK(r.stats.theta > 1.0);
+        CHECK(r.stats.theta <= 3.0);
+    }
+    // bench/noise.py measures the rate over more seeds; here it must not regress far.
+    CHECK(double(good) >= 0.9 * double(curves));
+}
+
+TEST_CASE("mu auto: a noisy band is reconstructed close to its curves", "[noise]") {
+    const auto s = scene("circles", 20000, 0.5, 0.0, 1);
+    const Reconstruction r = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
+    verify_reconstruction(s.points, r);
+    REQUIRE(r.stats.noise_detected);
+    REQUIRE(r.stats.mu > 0.0);
+    // Every output vertex is an input sample (within the band), and every
+    // sample lies within μ of an output vertex: the output follows the band.
+    std::vector<Point> used;
+    for (const Edge& e : r.edges) used.push_back(s.points[e.a]), used.push_back(s.points[e.b]);
+    const PointIndex index(used);
+    std::size_t far = 0;
+    const double reach = 2 * r.stats.mu;
+    for (const Point& p : s.points) far += !index.any_within(p, reach * reach);
+    CHECK(far == 0);
+    CHECK(r.stats.closed_curves >= s.closed_curves * 9 / 10);
+}
+
+TEST_CASE("mu and theta: bad parameters are refused", "[noise]") {
+    const auto s = scene("circles", 500, 0.0, 0.0);
+    REQUIRE_THROWS_AS(reconstruct(s.points, with({Mode::value, -1.0}, {})), std::invalid_argument);
+    REQUIRE_THROWS_AS(reconstruct(s.points, with({}, {Mode::value, NAN})), std::invalid_argument);
+    REQUIRE_THROWS_AS(reconstruct(s.points, with({}, {Mode::spacing_multiple, 2.0})), std::invalid_argument);
+    REQUIRE_THROWS_AS(simplify(s.points, with({}, {})), std::invalid_argument);
+}
+
+TEST_CASE("mu and theta: degenerate inputs", "[noise][crossings]") {
+    for (std::size_t n : {0, 1, 2, 3, 10}) {
+        std::vector<Point> line;
+        for (std::size_t i = 0; i < n; ++i) line.push_back({double(i), 2.0 * double(i)});
+        for (unsigned tiles : {0u, 1u}) {
+            const Reconstruction r = reconstruct(line, with({Mode::automatic, 0.0}, {Mode::automatic, 0.0}, tiles));
+            verify_reconstruction(line, r);
+            const Reconstruction v = reconstruct(line, with({Mode::value, 1.0}, {Mode::value, 2.0}, tiles));
+            verify_reconstruction(line, v);
+        }
+    }
+    std::vector<Point> same(50, Point{1.0, 1.0});
+    const Reconstruction r = reconstruct(same, with({Mode::value, 1.0}, {Mode::value, 2.0}, 0));
+    verify_reconstruction(same, r);
+    REQUIRE(r.duplicates.size() == 49);
+}
