@@ -125,3 +125,57 @@ TEST_CASE("an unwritable output path is a clear error and an old file survives",
     for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(keep).parent_path()))
         CHECK(entry.path().string().find(".peel-tmp-") == std::string::npos);
 }
+
+TEST_CASE("mu and theta: parsed, reported, and the same bytes on every path", "[cli][noise]") {
+    const std::string prefix = temp_path("cli_noisy");
+    REQUIRE(run_peel("generate figure8 --points 4000 --noise 1.5 --seed 2 -q -o " + q(prefix)).exit_code == 0);
+    const std::string input = prefix + ".xy";
+    std::string first;
+    for (const char* options : {"--tiles 1", "", "--threads 1 --tile-points 300"}) {
+        const std::string out = temp_path("cli_noisy_out.edges");
+        const std::string report = temp_path("cli_noisy_report.json");
+        const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " --mu auto --theta auto --report " +
+                                q(report) + " " + options);
+        INFO(r.output);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.output.find("noise detected; mu ") != std::string::npos);
+        CHECK(r.output.find("peel: crossings: theta ") != std::string::npos);
+        const std::string json = read_file(report);
+        for (const char* key : {"\"flower_vertices\"", "\"noise_detected\": true", "\"centres\"", "\"theta\"",
+                                "\"junctions\"", "\"loose_ends\""})
+            CHECK(json.find(key) != std::string::npos);
+        if (first.empty()) first = read_file(out);
+        else CHECK(read_file(out) == first);
+    }
+}
+
+TEST_CASE("simplify writes the retained points with ids and roles", "[cli][noise]") {
+    const std::string prefix = temp_path("cli_simplify");
+    REQUIRE(run_peel("generate circles --points 3000 --noise 2 --seed 3 -q -o " + q(prefix)).exit_code == 0);
+    const std::string out = temp_path("cli_simplify_out.txt");
+    const auto r = run_peel("simplify " + q(prefix + ".xy") + " -o " + q(out) + " --mu 4x");
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(r.output.find("points simplified away") != std::string::npos);
+    const std::string text = read_file(out);
+    REQUIRE(text.rfind("x y id role\n", 0) == 0);
+    CHECK(text.find(" centre\n") != std::string::npos);
+    CHECK(text.find(" kept\n") != std::string::npos);
+    // The retained points read back as a point file (the header names x and y).
+    const std::string again = temp_path("cli_simplify_again.edges");
+    CHECK(run_peel("reconstruct " + q(out) + " -o " + q(again) + " -q").exit_code == 0);
+}
+
+TEST_CASE("mu and theta: bad values are usage errors", "[cli][errors][noise]") {
+    const std::string input = small_scene("cli_bad_mu");
+    const std::string out = temp_path("cli_bad_mu.edges");
+    for (const char* options : {"--mu -3", "--mu abc", "--mu 4y", "--theta 2x", "--theta nan", "--mu"}) {
+        const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " " + options);
+        INFO(options << ": " << r.output);
+        CHECK(r.exit_code == 2);
+        CHECK(r.output.find("peel: ") != std::string::npos);
+    }
+    const auto r = run_peel("simplify " + q(input) + " -o " + q(out));
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("--mu") != std::string::npos);
+}
