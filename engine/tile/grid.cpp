@@ -134,6 +134,20 @@ void compact(CellBins& bins, std::span<const Point> points) {
     bins.xy.resize(out), bins.id.resize(out);
 }
 
+// The bounding box of every cell's points, in parallel.
+void box_cells(CellBins& bins) {
+    bins.box.resize(bins.grid.cell_count());
+    tbb::parallel_for(std::size_t{0}, bins.grid.cell_count(), [&](std::size_t c) {
+        CellBox b{INFINITY, INFINITY, -INFINITY, -INFINITY};
+        for (std::uint32_t k = bins.start[c]; k < bins.start[c + 1]; ++k) {
+            const Point& p = bins.xy[k];
+            b.min_x = std::min(b.min_x, p.x), b.max_x = std::max(b.max_x, p.x);
+            b.min_y = std::min(b.min_y, p.y), b.max_y = std::max(b.max_y, p.y);
+        }
+        bins.box[c] = b;
+    });
+}
+
 }  // namespace
 
 CellBins bin_points(std::span<const Point> points, double points_per_cell) {
@@ -145,6 +159,7 @@ CellBins bin_points(std::span<const Point> points, double points_per_cell) {
         if (fold_cell(bins, c)) any_folded = true;
     });
     if (any_folded) compact(bins, points);
+    box_cells(bins);
     return bins;
 }
 

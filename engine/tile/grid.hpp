@@ -39,10 +39,16 @@ struct Grid {
     }
 };
 
+// The bounding box of the points in one cell (empty cells: min > max).
+struct CellBox {
+    double min_x, min_y, max_x, max_y;
+};
+
 // Points sorted by cell, without duplicates.
 struct CellBins {
     Grid grid;
     std::vector<std::uint32_t> start;  // cell c holds positions [start[c], start[c+1])
+    std::vector<CellBox> box;          // per cell: the bounding box of its points
     std::vector<Point> xy;             // coordinates in cell order
     std::vector<PointId> id;           // input ids in cell order (smallest id of each duplicate group)
     std::vector<PointId> duplicates;   // ids folded onto a smaller id, ascending

@@ -288,28 +288,72 @@ private:
 
     // True when no point outside the triangulation lies in f's circumdisk.
     // Otherwise one violator, from the cell nearest to the tile, is collected.
+    // The violator is remembered on the face: while it is not inserted the
+    // face stays uncertified without a new scan. (CGAL may reuse a face object
+    // for a new triangle, so the hint can be stale; a stale hint only inserts
+    // a point early, and certification itself always comes from a full scan.)
     bool face_certified(Face f, std::vector<std::uint32_t>& violators) {
+        const std::uint32_t hint = f->info().violator;
+        if (hint != ~0u && !scratch_.point_inserted(hint)) {
+            violators.push_back(hint);
+            return false;
+        }
         const Disk d = padded_circumdisk(f);
         const std::uint32_t c0 = grid_.column(d.cx - d.r), c1 = grid_.column(d.cx + d.r);
         const std::uint32_t r0 = grid_.row(d.cy - d.r), r1 = grid_.row(d.cy + d.r);
         if (within_inserted_rings(c0, r0) && within_inserted_rings(c1, r1)) return true;
-        cells_.clear();
-        for (std::uint32_t row = r0; row <= r1; ++row) {
-            for (std::uint32_t col = c0; col <= c1; ++col) {
-                const std::uint32_t c = row * grid_.nx + col;
-                if (!scratch_.cell_inserted(c) && !bins_.empty_cell(c)) cells_.emplace_back(ring_of_cell(col, row), c);
-            }
-        }
-        std::sort(cells_.begin(), cells_.end());
-        for (auto [ring, c] : cells_) {
+        return !for_cells_by_ring(c0, r0, c1, r1, [&](std::uint32_t c) {
+            if (scratch_.cell_inserted(c) || bins_.empty_cell(c) || cell_outside(d, c)) return false;
             for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
                 if (!scratch_.point_inserted(k) && within(d, bins_.xy[k]) && inside_circumcircle(f, bins_.xy[k])) {
                     violators.push_back(k);
-                    return false;
+                    f->info().violator = k;
+                    return true;
                 }
             }
+            return false;
+        });
+    }
+
+    // Visits the cells of [c0, c1] x [r0, r1] outside the wholly inserted rings,
+    // ring by ring outward from the tile (no sort: each ring of the box is at
+    // most two row runs and two column runs); stops when visit returns true.
+    template <class Visit>
+    bool for_cells_by_ring(std::uint32_t c0, std::uint32_t r0, std::uint32_t c1, std::uint32_t r1, Visit visit) const {
+        const long x0 = c0, x1 = c1, y0 = r0, y1 = r1;
+        const long tx0 = tile_.x0, tx1 = long(tile_.x1) - 1, ty0 = tile_.y0, ty1 = long(tile_.y1) - 1;
+        const long dx = std::max({0L, tx0 - x1, x0 - tx1}), dy = std::max({0L, ty0 - y1, y0 - ty1});
+        const long first = std::max({dx, dy, long(ring_) + 1});
+        const long last = std::max({tx0 - x0, x1 - tx1, ty0 - y0, y1 - ty1});
+        const auto row_run = [&](long y, long from, long to) {
+            if (y < y0 || y > y1) return false;
+            for (long x = std::max(from, x0); x <= std::min(to, x1); ++x)
+                if (visit(std::uint32_t(y) * grid_.nx + std::uint32_t(x))) return true;
+            return false;
+        };
+        const auto column_run = [&](long x, long from, long to) {
+            if (x < x0 || x > x1) return false;
+            for (long y = std::max(from, y0); y <= std::min(to, y1); ++y)
+                if (visit(std::uint32_t(y) * grid_.nx + std::uint32_t(x))) return true;
+            return false;
+        };
+        for (long k = first; k <= last; ++k) {
+            const long left = tx0 - k, right = tx1 + k, bottom = ty0 - k, top = ty1 + k;
+            if (row_run(bottom, left, right) || row_run(top, left, right) || column_run(left, bottom + 1, top - 1) ||
+                column_run(right, bottom + 1, top - 1))
+                return true;
         }
-        return true;
+        return false;
+    }
+
+    // True when the bounding box of the cell's points misses the padded disk
+    // (a filter like within(): it abstains where squares could overflow).
+    bool cell_outside(const Disk& d, std::uint32_t c) const {
+        if (!(d.r > 1e-140 && d.r < 1e140)) return false;
+        const CellBox& b = bins_.box[c];
+        const double dx = std::max({0.0, b.min_x - d.cx, d.cx - b.max_x});
+        const double dy = std::max({0.0, b.min_y - d.cy, d.cy - b.max_y});
+        return dx * dx + dy * dy > d.r * d.r * (1 + 1e-9);
     }
 
     // True when cell (col, row) lies in the rings around the tile that are wholly inserted.
@@ -377,7 +421,6 @@ private:
     Delaunay dt_;
     std::vector<Vertex> owned_;
     std::uint32_t ring_ = 1;  // rings around the tile that are wholly inserted
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> cells_;  // (ring, cell) scratch of face_certified
     TileCounts counts_;
 };
 
