@@ -118,21 +118,24 @@ Curves sorted_curves(const Curves& curves, std::span<const Point> points) {
 
 Assembled assemble_curves(std::span<const Point> points, std::span<const PointId> skipped,
                           std::span<const Edge> edges) {
-    const Incidence incidence(points.size(), edges);
     Assembled result;
-    Walker walker(incidence, edges.size(), result.curves);
-    std::size_t next_skipped = 0;
-    for (PointId p = 0; p < points.size(); ++p) {
-        if (next_skipped < skipped.size() && skipped[next_skipped] == p) {
-            ++next_skipped;
-            continue;
+    {
+        // The incidence lists are the largest structure here: freed before the curves are sorted.
+        const Incidence incidence(points.size(), edges);
+        Walker walker(incidence, edges.size(), result.curves);
+        std::size_t next_skipped = 0;
+        for (PointId p = 0; p < points.size(); ++p) {
+            if (next_skipped < skipped.size() && skipped[next_skipped] == p) {
+                ++next_skipped;
+                continue;
+            }
+            const std::size_t degree = incidence.degree(p);
+            if (degree == 0) result.isolated.push_back(p);
+            else if (degree != 2) walker.walk_all_from(p, CurveKind::open);
         }
-        const std::size_t degree = incidence.degree(p);
-        if (degree == 0) result.isolated.push_back(p);
-        else if (degree != 2) walker.walk_all_from(p, CurveKind::open);
+        for (PointId p = 0; p < points.size(); ++p)
+            if (incidence.degree(p) == 2) walker.walk_all_from(p, CurveKind::closed);
     }
-    for (PointId p = 0; p < points.size(); ++p)
-        if (incidence.degree(p) == 2) walker.walk_all_from(p, CurveKind::closed);
     canonical_start(result.curves, points);
     result.curves = sorted_curves(result.curves, points);
     return result;

@@ -44,13 +44,11 @@ struct Totals {
     }
 };
 
-// Final edges as input ids, sorted.
-std::vector<Edge> edges_as_ids(std::span<const Edge> by_position, std::span<const PointId> id) {
-    std::vector<Edge> edges(by_position.size());
+// Rewrites edges from bin positions to input ids, in place, and sorts them.
+void edges_as_ids(std::vector<Edge>& edges, std::span<const PointId> id) {
     tbb::parallel_for(std::size_t{0}, edges.size(),
-                      [&](std::size_t i) { edges[i] = make_edge(id[by_position[i].a], id[by_position[i].b]); });
+                      [&](std::size_t i) { edges[i] = make_edge(id[edges[i].a], id[edges[i].b]); });
     tbb::parallel_sort(edges.begin(), edges.end());
-    return edges;
 }
 
 // Rewrites curve vertices and isolated points from bin positions to input ids.
@@ -98,7 +96,7 @@ StarSummary summary_as_ids(const StarSummary& by_position, std::span<const Point
 void run_tiled(std::span<const Point> points, const Options& options, const PathPlan& plan, Reconstruction& r,
                StageClock& clock, StarSummary& summary) {
     if (points.size() < 3) throw NotTileable("too few points");
-    const CellBins bins = bin_points(points, kPointsPerCell);
+    CellBins bins = bin_points(points, kPointsPerCell);
     clock.lap("bin");
     const HullEdges hull = global_hull(bins);
     clock.lap("hull");
@@ -111,11 +109,12 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     by_position.prepare(needs, bins.xy.size());
     SpacingHistogram spacing;
     r.edges = peel_tiles(bins, hull, tiles, totals, clock, by_position, spacing);  // on bin positions; ids come back at the end
+    std::vector<CellBox>().swap(bins.box);
     clock.lap("join");
     if (plan.curves) {
         restore_stage(bins.xy, plan.theta, by_position, r, clock);
         finish_curves(bins.xy, {}, r, clock);
-        r.edges = edges_as_ids(r.edges, bins.id);
+        edges_as_ids(r.edges, bins.id);
         curves_as_ids(r, bins.id);
     } else {
         r.edges.clear();
