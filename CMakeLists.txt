@@ -45,6 +45,7 @@ add_library(peel_engine STATIC
   engine/noise/centres.cpp
   engine/crossings/restore.cpp
   engine/curves/assemble.cpp
+  engine/curves/chains.cpp
   engine/curves/nesting.cpp
   engine/curves/measure.cpp
   engine/geometry/orientation.cpp

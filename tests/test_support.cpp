@@ -141,6 +141,7 @@ void verify_stats(std::span<const Point> points, const Reconstruction& r) {
     REQUIRE(s.output_edges == r.edges.size());
     REQUIRE(s.step1_edges <= s.delaunay_edges);
     REQUIRE(s.output_edges - s.crossing_edges <= s.step1_edges);
+    REQUIRE(s.dropped_edges <= s.step1_edges);
     REQUIRE(s.simplified_away == r.removed.size());
     REQUIRE(s.centres == r.centres.size());
     REQUIRE(std::is_sorted(r.removed.begin(), r.removed.end()));
@@ -178,7 +179,8 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
            s.dense_flower_vertices == t.dense_flower_vertices && s.noise_detected == t.noise_detected &&
            s.mu == t.mu && s.median_spacing == t.median_spacing && s.theta == t.theta &&
            s.curve_ends == t.curve_ends && s.crossing_edges == t.crossing_edges && s.junctions == t.junctions &&
-           s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices;
+           s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices &&
+           s.dropped_curves == t.dropped_curves && s.dropped_edges == t.dropped_edges;
 }
 
 std::vector<PointId> permutation(std::size_t n, std::uint64_t seed) {

@@ -16,6 +16,7 @@
 
 #include "engine/crossings/restore.hpp"
 #include "engine/curves/assemble.hpp"
+#include "engine/curves/chains.hpp"
 #include "engine/noise/centres.hpp"
 #include "engine/pipeline/stages.hpp"
 #include "engine/points/dedup.hpp"
@@ -158,6 +159,7 @@ Reconstruction reconstruct_retained(std::span<const Point> points, const Options
     const std::vector<Point> retained_points = gather(points, s.retained);
     PathPlan plan;
     plan.theta = options.theta;
+    plan.drop_chains = options.drop_chains;
     StarSummary unused;
     Reconstruction r = run_path(retained_points, inner, plan, unused);
     rename_to(r, s.retained);
@@ -215,6 +217,7 @@ Stars read_stars_and_spacing(std::span<const Point> points, const Options& optio
 Reconstruction run_plain(std::span<const Point> points, const Options& options) {
     PathPlan plan;
     plan.theta = options.theta;
+    plan.drop_chains = options.drop_chains;
     StarSummary unused;
     Reconstruction r = run_path(points, options, plan, unused);
     r.stats.noise_detected = noise_verdict(r.stats);
@@ -263,9 +266,20 @@ void restore_stage(std::span<const Point> points, const StageParameter& theta, c
     clock.lap("theta");
 }
 
-void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, Reconstruction& r,
-                   StageClock& clock) {
+void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, bool drop_chains,
+                   Reconstruction& r, StageClock& clock) {
     Assembled assembled = assemble_curves(points, skipped, r.edges);
+    if (drop_chains) {
+        const std::vector<char> drop = spurious_curves(assembled.curves, points);
+        r.stats.dropped_curves = static_cast<std::size_t>(std::count(drop.begin(), drop.end(), char{1}));
+        if (r.stats.dropped_curves > 0) {
+            const std::size_t before = r.edges.size();
+            r.edges = edges_without(r.edges, assembled.curves, drop);
+            r.stats.dropped_edges = before - r.edges.size();
+            assembled = assemble_curves(points, skipped, r.edges);
+        }
+        clock.lap("chains");
+    }
     r.curves = std::move(assembled.curves);
     r.isolated = std::move(assembled.isolated);
     clock.lap("curves");

@@ -32,6 +32,7 @@ struct PathPlan {
     StarNeeds needs;        // star facts to hand back, indexed by id
     StageParameter theta;   // ϑ: off, a value or automatic
     bool curves = true;     // false: stop after the stars (the μ stage's first pass)
+    bool drop_chains = false;  // the spurious-chain filter (engine/curves/chains.hpp)
 };
 
 // The global path: one Delaunay triangulation of all points (the oracle).
@@ -46,9 +47,9 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
 void restore_stage(std::span<const Point> points, const StageParameter& theta, const StarSummary& summary,
                    Reconstruction& r, StageClock& clock);
 
-// Assembles and nests the curves of r.edges and fills the counts; the ids in
-// `skipped` (ascending) are not vertices.
-void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, Reconstruction& r,
-                   StageClock& clock);
+// Assembles the curves of r.edges, drops spurious chains when asked, nests the
+// curves and fills the counts; the ids in `skipped` (ascending) are not vertices.
+void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, bool drop_chains,
+                   Reconstruction& r, StageClock& clock);
 
 }  // namespace peel

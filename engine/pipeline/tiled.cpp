@@ -113,7 +113,7 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     clock.lap("join");
     if (plan.curves) {
         restore_stage(bins.xy, plan.theta, by_position, r, clock);
-        finish_curves(bins.xy, {}, r, clock);
+        finish_curves(bins.xy, {}, plan.drop_chains, r, clock);
         edges_as_ids(r.edges, bins.id);
         curves_as_ids(r, bins.id);
     } else {

@@ -76,6 +76,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.tile_points = args.tile_points;
     options.mu = args.mu;
     options.theta = args.theta;
+    options.drop_chains = args.drop_chains;
     Reconstruction result = reconstruct(points, options);
     result.stats.stages.insert(result.stats.stages.begin(), StageTime{"read", read_seconds});
 

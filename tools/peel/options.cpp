@@ -177,6 +177,10 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
          "edge; auto: chosen from facing curve ends",
          [](A& a, std::string_view v) { a.theta = parse_stage_parameter("--theta", v, false); },
          [](const A& a) { return show_stage_parameter(a.theta); }},
+        {"--drop-chains", "", "", "drop curves of fewer than 8 vertices or a mean turning angle above 0.5 rad "
+         "(outlier chains)",
+         [](A& a, std::string_view) { a.drop_chains = true; },
+         [](const A& a) { return a.drop_chains ? "true" : "false"; }},
         {"--report", "", "FILE", "write a JSON run report (counts and time per stage)",
          [](A& a, std::string_view v) { a.report = v; }, [](const A& a) { return a.report; }},
         quiet_option<A>("no summary on stderr"),

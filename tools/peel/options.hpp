@@ -30,6 +30,7 @@ struct ReconstructArgs {
     std::size_t tile_points = Options{}.tile_points;
     StageParameter mu;
     StageParameter theta;
+    bool drop_chains = Options{}.drop_chains;
     std::string report;
     bool quiet = false;
 };

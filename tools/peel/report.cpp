@@ -29,7 +29,8 @@ std::vector<std::pair<const char*, std::size_t>> counts(const Stats& s) {
             {"closed_curves", s.closed_curves}, {"open_curves", s.open_curves},
             {"holes", s.holes},              {"isolated_points", s.isolated_points},
             {"tiles", s.tiles},              {"triangulated_points", s.triangulated_points},
-            {"certification_rounds", s.certification_rounds}};
+            {"certification_rounds", s.certification_rounds}, {"dropped_curves", s.dropped_curves},
+            {"dropped_edges", s.dropped_edges}};
 }
 
 // The noise and crossing facts as (name, JSON value) pairs, in report order.
@@ -115,8 +116,9 @@ std::string summary_text(const ReconstructArgs& args, const Stats& stats) {
         << stats.delaunay_edges << " Delaunay edges, " << stats.step1_edges << " after step 1, "
         << stats.output_edges << " output edges\n"
         << "peel: " << stats.closed_curves << " closed curves (" << stats.holes << " holes), "
-        << stats.open_curves << " open curves, " << stats.isolated_points << " isolated points\n"
-        << noise_text(stats)
+        << stats.open_curves << " open curves, " << stats.isolated_points << " isolated points"
+        << (stats.dropped_curves ? ", " + std::to_string(stats.dropped_curves) + " chains dropped" : std::string())
+        << "\n" << noise_text(stats)
         << "peel: " << (stats.tiles ? std::to_string(stats.tiles) + " tiles, " : std::string("global path, "))
         << std::fixed << total_seconds(stats) << " s;";
     for (const StageTime& t : stats.stages) out << " " << t.name << " " << t.seconds;

@@ -30,6 +30,7 @@ struct Options {
     std::size_t tile_points = 8192;  // target points per tile of the tiled path
     StageParameter mu;            // noise simplification with the μ-disc (DESIGN 2.7)
     StageParameter theta;         // self-intersection restoration with ϑ (DESIGN 2.6)
+    bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper)
 };
 
 // Wall time of one pipeline stage.
@@ -67,6 +68,8 @@ struct Stats {
     std::size_t crossing_edges = 0;   // edges added by ϑ
     std::size_t junctions = 0;        // vertices of degree >= 3 (made by ϑ)
     std::size_t loose_ends = 0;       // vertices of degree 1 left after ϑ
+    std::size_t dropped_curves = 0;   // curves the spurious-chain filter removed
+    std::size_t dropped_edges = 0;    // their edges
     std::vector<StageTime> stages;
 };
 
