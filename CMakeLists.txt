@@ -57,6 +57,7 @@ target_link_libraries(peel_engine PRIVATE CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:
 # ---- peel::io : readers and writers ----------------------------------------------
 add_library(peel_io STATIC
   io/read/text_reader.cpp
+  io/read/edge_reader.cpp
   io/write/atomic_file.cpp
   io/write/format.cpp
   io/write/write_edges.cpp
@@ -80,9 +81,18 @@ target_include_directories(peel_generate
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/tools/generate/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(peel_generate PUBLIC peel::engine PRIVATE $<BUILD_INTERFACE:peel_warnings>)
 
+# ---- peel::evaluate : quality metrics against ground truth (no CGAL) -----------------
+add_library(peel_evaluate STATIC tools/evaluate/metrics.cpp tools/evaluate/topology.cpp tools/evaluate/segment_grid.cpp)
+add_library(peel::evaluate ALIAS peel_evaluate)
+set_target_properties(peel_evaluate PROPERTIES EXPORT_NAME evaluate OUTPUT_NAME peel_evaluate)
+target_include_directories(peel_evaluate
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/tools/evaluate/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(peel_evaluate PUBLIC peel::engine PRIVATE $<BUILD_INTERFACE:peel_warnings>)
+
 # ---- the peel command line program ------------------------------------------------
-add_executable(peel tools/peel/main.cpp tools/peel/options.cpp tools/peel/report.cpp tools/peel/huge_pages.cpp)
-target_link_libraries(peel PRIVATE peel::engine peel::io peel::generate peel_warnings)
+add_executable(peel tools/peel/main.cpp tools/peel/options.cpp tools/peel/evaluate.cpp tools/peel/report.cpp
+  tools/peel/huge_pages.cpp)
+target_link_libraries(peel PRIVATE peel::engine peel::io peel::generate peel::evaluate peel_warnings)
 target_compile_definitions(peel PRIVATE PEEL_VERSION="${PROJECT_VERSION}")
 
 # ---- tests and benchmarks ---------------------------------------------------------
@@ -97,10 +107,10 @@ endif()
 # ---- install(EXPORT): peel is a CMake package -----------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-install(TARGETS peel_engine peel_io peel_generate EXPORT peelTargets
+install(TARGETS peel_engine peel_io peel_generate peel_evaluate EXPORT peelTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS peel RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY engine/include/ io/include/ tools/generate/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY engine/include/ io/include/ tools/generate/include/ tools/evaluate/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT peelTargets NAMESPACE peel:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/peel)
 configure_package_config_file(cmake/peelConfig.cmake.in ${CMAKE_BINARY_DIR}/peelConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/peel)

@@ -24,3 +24,5 @@ peel_add_test(test_reference test_reference.cpp test_support.cpp reference_peel.
 target_link_libraries(test_reference PRIVATE CGAL::CGAL)
 peel_add_test(test_cli test_cli.cpp test_support.cpp)
 add_dependencies(test_cli peel)
+peel_add_test(test_evaluate test_evaluate.cpp)
+target_link_libraries(test_evaluate PRIVATE peel::evaluate)

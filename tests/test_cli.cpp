@@ -1,4 +1,6 @@
 // The peel command: formats, exit codes, messages, reports, no partial output.
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include <catch2/catch.hpp>
@@ -124,4 +126,58 @@ TEST_CASE("an unwritable output path is a clear error and an old file survives",
     CHECK(read_file(keep) == "old\n");
     for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(keep).parent_path()))
         CHECK(entry.path().string().find(".peel-tmp-") == std::string::npos);
+}
+
+TEST_CASE("evaluate scores the truth against itself and a copy with one edge removed", "[cli][evaluate]") {
+    const std::string prefix = temp_path("cli_eval");
+    REQUIRE(run_peel("generate circles --points 400 --seed 3 -q -o " + q(prefix)).exit_code == 0);
+    const std::string truth = read_file(prefix + ".edges");
+    const auto edges = static_cast<std::size_t>(std::count(truth.begin(), truth.end(), '\n'));
+    REQUIRE(edges > 100);
+    const auto perfect = run_peel("evaluate --points " + q(prefix + ".xy") + " --truth " + q(prefix + ".edges") +
+                                  " " + q(prefix + ".edges") + " --json");
+    INFO(perfect.output);
+    REQUIRE(perfect.exit_code == 0);
+    CHECK(perfect.output.find("\"precision\": 1, \"recall\": 1, \"f1\": 1") != std::string::npos);
+    CHECK(perfect.output.find("\"hausdorff\": 0, \"rms\": 0") != std::string::npos);
+
+    const std::string minus_one = prefix + ".minus1.edges";
+    write_file(minus_one, truth.substr(truth.find('\n') + 1));
+    const auto r = run_peel("evaluate -p " + q(prefix + ".xy") + " -t " + q(prefix + ".edges") + " " + q(minus_one));
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    char expected[64];
+    std::snprintf(expected, sizeof expected, "recall %.6g ", static_cast<double>(edges - 1) / static_cast<double>(edges));
+    CHECK(r.output.find(expected) != std::string::npos);
+    CHECK(r.output.find("precision 1 ") != std::string::npos);
+    CHECK(r.output.find("matched " + std::to_string(edges - 1)) != std::string::npos);
+}
+
+TEST_CASE("evaluate: usage errors exit 2, bad files exit 1 naming file and line", "[cli][evaluate][errors]") {
+    const std::string prefix = temp_path("cli_eval_err");
+    REQUIRE(run_peel("generate circles --points 200 --seed 1 -q -o " + q(prefix)).exit_code == 0);
+    const std::string xy = q(prefix + ".xy"), truth = q(prefix + ".edges");
+    CHECK(run_peel("evaluate --points " + xy + " --truth " + truth).exit_code == 2);
+    CHECK(run_peel("evaluate --truth " + truth + " " + truth).exit_code == 2);
+    CHECK(run_peel("evaluate --points " + xy + " " + truth).exit_code == 2);
+    CHECK(run_peel("evaluate --points " + xy + " --truth " + truth + " " + truth + " --bogus").exit_code == 2);
+    const auto help = run_peel("help evaluate");
+    CHECK(help.exit_code == 0);
+    CHECK(help.output.find("--truth") != std::string::npos);
+
+    const auto missing = run_peel("evaluate --points " + xy + " --truth " + truth + " " + q(temp_path("nope.edges")));
+    CHECK(missing.exit_code == 1);
+    CHECK(missing.output.find("nope.edges: cannot open") != std::string::npos);
+
+    const std::string bad = temp_path("cli_eval_bad.edges");
+    write_file(bad, "0 1\n1 2\n3 200\n");
+    const auto range = run_peel("evaluate --points " + xy + " --truth " + truth + " " + q(bad));
+    CHECK(range.exit_code == 1);
+    CHECK(range.output.find("cli_eval_bad.edges:3: point id 200 out of range (the point file has 200 points)") !=
+          std::string::npos);
+
+    write_file(bad, "0 1\nzero 2\n");
+    const auto word = run_peel("evaluate --points " + xy + " --truth " + q(bad) + " " + truth);
+    CHECK(word.exit_code == 1);
+    CHECK(word.output.find("cli_eval_bad.edges:2: expected a point id") != std::string::npos);
 }

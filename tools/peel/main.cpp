@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "evaluate.hpp"
 #include "options.hpp"
 #include "peel/generate/scenes.hpp"
 #include "peel/io/atomic_file.hpp"
@@ -27,6 +28,8 @@ constexpr const char* kMainHelp =
     "commands:\n"
     "  reconstruct INPUT -o OUTPUT   reconstruct curves from a point file\n"
     "  generate SCENE -o PREFIX      write a synthetic scene with ground truth\n"
+    "  evaluate --points P --truth T RESULT\n"
+    "                                score RESULT edges against ground truth T\n"
     "  help [COMMAND]                show help\n"
     "  --version                     show the version\n\n"
     "exit codes: 0 success, 1 input/output error, 2 usage error\n";
@@ -107,6 +110,7 @@ int run_generate(const std::vector<std::string_view>& argv) {
 int run_help(const std::vector<std::string_view>& argv) {
     if (argv.empty()) std::cout << kMainHelp;
     else if (argv[0] == "reconstruct") std::cout << cli::reconstruct_help();
+    else if (argv[0] == "evaluate") std::cout << cli::evaluate_help();
     else if (argv[0] == "generate") {
         std::cout << cli::generate_help() << "\nscenes:";
         for (auto kind : generate::scene_kinds()) std::cout << " " << kind;
@@ -132,6 +136,7 @@ int run(const std::vector<std::string_view>& args) {
     if (wants_help(rest)) return run_help({command});
     if (command == "reconstruct") return run_reconstruct(rest);
     if (command == "generate") return run_generate(rest);
+    if (command == "evaluate") return cli::run_evaluate(rest);
     throw cli::UsageError("unknown command \"" + std::string(command) + "\" (try: peel help)");
 }
 

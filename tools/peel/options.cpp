@@ -146,6 +146,19 @@ const std::vector<OptionSpec<GenerateArgs>>& generate_options() {
     return table;
 }
 
+const std::vector<OptionSpec<EvaluateArgs>>& evaluate_options() {
+    using A = EvaluateArgs;
+    static const std::vector<OptionSpec<A>> table = {
+        {"--points", "-p", "FILE", "the input point file both edge lists refer to (required)",
+         [](A& a, std::string_view v) { a.points = v; }, [](const A& a) { return a.points; }},
+        {"--truth", "-t", "FILE", "the ground-truth edge list, \"i j\" per line (required)",
+         [](A& a, std::string_view v) { a.truth = v; }, [](const A& a) { return a.truth; }},
+        {"--json", "", "", "print the metrics as JSON",
+         [](A& a, std::string_view) { a.json = true; }, [](const A& a) { return a.json ? "true" : "false"; }},
+    };
+    return table;
+}
+
 ReconstructArgs parse_reconstruct(const std::vector<std::string_view>& argv) {
     ReconstructArgs args;
     const auto positional = parse_options(reconstruct_options(), argv, args);
@@ -164,6 +177,16 @@ GenerateArgs parse_generate(const std::vector<std::string_view>& argv) {
     return args;
 }
 
+EvaluateArgs parse_evaluate(const std::vector<std::string_view>& argv) {
+    EvaluateArgs args;
+    const auto positional = parse_options(evaluate_options(), argv, args);
+    if (positional.size() != 1) throw UsageError("evaluate needs exactly one RESULT edge file");
+    args.result = positional[0];
+    if (args.points.empty()) throw UsageError("evaluate needs --points FILE");
+    if (args.truth.empty()) throw UsageError("evaluate needs --truth FILE");
+    return args;
+}
+
 std::string reconstruct_help() {
     return "usage: peel reconstruct INPUT -o OUTPUT [options]\n\n"
            "Reconstructs curves from the points in INPUT (text: x y per line) and writes\n"
@@ -175,6 +198,16 @@ std::string generate_help() {
     return "usage: peel generate SCENE -o PREFIX [options]\n\n"
            "Writes a synthetic scene with ground truth: PREFIX.xy and PREFIX.edges.\n\n" +
            options_help(generate_options());
+}
+
+std::string evaluate_help() {
+    return "usage: peel evaluate --points P --truth T.edges RESULT.edges [--json]\n\n"
+           "Scores the edges in RESULT against the ground truth T (both \"i j\" per line, ids\n"
+           "into P): edge precision and recall (unordered pairs, repeats counted once,\n"
+           "points with equal coordinates merged), two-sided Hausdorff and RMS distance\n"
+           "between the curves, and closed/open curves, holes, junctions (degree >= 3)\n"
+           "and crossing edge pairs of both.\n\n" +
+           options_help(evaluate_options());
 }
 
 }  // namespace peel::cli

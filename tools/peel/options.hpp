@@ -43,6 +43,14 @@ struct GenerateArgs {
     bool quiet = false;
 };
 
+// Arguments of `peel evaluate`.
+struct EvaluateArgs {
+    std::string points;
+    std::string truth;
+    std::string result;
+    bool json = false;
+};
+
 // One option: its spelling, help, default and how it reads and shows its member.
 template <class Args>
 struct OptionSpec {
@@ -57,13 +65,16 @@ struct OptionSpec {
 // The option tables.
 const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options();
 const std::vector<OptionSpec<GenerateArgs>>& generate_options();
+const std::vector<OptionSpec<EvaluateArgs>>& evaluate_options();
 
 // Parses the arguments after the subcommand name. Throws UsageError.
 ReconstructArgs parse_reconstruct(const std::vector<std::string_view>& argv);
 GenerateArgs parse_generate(const std::vector<std::string_view>& argv);
+EvaluateArgs parse_evaluate(const std::vector<std::string_view>& argv);
 
 // Help text of a subcommand, built from its table.
 std::string reconstruct_help();
 std::string generate_help();
+std::string evaluate_help();
 
 }  // namespace peel::cli
