@@ -26,3 +26,11 @@ peel_add_test(test_cli test_cli.cpp test_support.cpp)
 add_dependencies(test_cli peel)
 peel_add_test(test_evaluate test_evaluate.cpp)
 target_link_libraries(test_evaluate PRIVATE peel::evaluate)
+
+# The quality bench's smoke check: peel evaluate on a tiny generated scene (bench/quality.py --smoke).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME quality_smoke
+           COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/bench/quality.py --smoke --peel $<TARGET_FILE:peel>)
+  set_tests_properties(quality_smoke PROPERTIES TIMEOUT 120)
+endif()

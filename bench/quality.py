@@ -1,0 +1,549 @@
+#!/usr/bin/env python3
+"""Quality benchmark: peel against CGAL's optimal-transport reconstruction (OTR) and alpha shapes.
+
+Inputs with ground truth: generated scenes (sampling density, outliers 20/40/60 % as in the
+paper's figure 18, noise band width and noise level as in figures 20-21, figure-eights) and the
+cubic Bezier curves of ../shared/benchmark-data/sampling2d/data/*.svg, sampled here at several
+densities and noise levels. Every input runs through peel, OTR and the alpha shape, and every
+result is scored with `peel evaluate --json`. The authors' figure inputs (no truth) only get
+pictures. Writes bench/results/quality.{csv,md}, picture sheets bench/results/quality-*.svg and
+refreshes the README section between the bench:quality markers.
+
+usage: python3 bench/quality.py [--quick] [--peel PATH] [--peers PATH] [--peel-args EXP=ARGS ...]
+       python3 bench/quality.py --smoke [--peel PATH]     (the CTest check of peel evaluate)
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import pathlib
+import random
+import re
+import shlex
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+RESULTS = ROOT / "bench" / "results"
+DATA = ROOT.parent / "shared" / "benchmark-data"
+SVG_DIR = DATA / "sampling2d" / "data"
+AUTHORS = [DATA / "peeling_the_longest" / "Reconstruct" / "Input_Files" / f
+           for f in ("Figure16.txt", "Figure10.txt", "Figure15.txt", "Figure18a.txt", "Figure18c.txt")] + \
+          [DATA / "peeling_the_longest" / "Noise_Removal" / "Input_Files" / "Figure21a.txt"] + \
+          [DATA / "crawl_through_neighbors" / "Input_Files" / f for f in ("Fig1.txt", "Fig7.txt")]
+METHODS = ("peel", "otr", "alpha")
+OTR_KEEP = "0.5,0.35,0.25,0.15,0.1"
+
+
+# ---- running the tools -------------------------------------------------------------------
+
+def run(cmd):
+    """Runs cmd; returns (stdout, seconds). Exits with its stderr on failure."""
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        sys.exit(f"failed ({proc.returncode}): {' '.join(map(str, cmd))}\n{proc.stderr}")
+    return proc.stdout, time.perf_counter() - t0
+
+
+def peel_options(peel):
+    """The options `peel reconstruct --help` lists."""
+    out, _ = run([peel, "reconstruct", "--help"])
+    return set(re.findall(r"--[a-z][a-z-]*", out))
+
+
+def resolve_peel_args(wanted, available):
+    """The wanted extra peel arguments that this peel has; the note says what was left out."""
+    args, missing = [], []
+    words = shlex.split(wanted)
+    i = 0
+    while i < len(words):
+        opt = words[i]
+        has_value = i + 1 < len(words) and not words[i + 1].startswith("--")
+        if opt in available:
+            args += words[i:i + 2] if has_value else [opt]
+        else:
+            missing.append(opt)
+        i += 2 if has_value else 1
+    note = " ".join(args) if args else "plain"
+    if missing:
+        note += f" ({', '.join(missing)} not in this peel)"
+    return args, note
+
+
+def evaluate(peel, xy, truth, result):
+    out, _ = run([peel, "evaluate", "--points", xy, "--truth", truth, result, "--json"])
+    return json.loads(out)
+
+
+# ---- scenes --------------------------------------------------------------------------------
+
+def read_xy(path):
+    pts = []
+    for line in pathlib.Path(path).read_text().replace("\r", "\n").splitlines():
+        f = line.replace(",", " ").split()
+        if len(f) >= 2:
+            try:
+                pts.append((float(f[0]), float(f[1])))
+            except ValueError:
+                pass  # a header line
+    return pts
+
+
+def read_edges(path):
+    return [tuple(map(int, line.split()[:2])) for line in pathlib.Path(path).read_text().splitlines() if line.strip()]
+
+
+def write_scene(prefix, pts, edges):
+    with open(prefix + ".xy", "w") as f:
+        f.writelines(f"{x!r} {y!r}\n" for x, y in pts)
+    with open(prefix + ".edges", "w") as f:
+        f.writelines(f"{min(a, b)} {max(a, b)}\n" for a, b in sorted(edges))
+
+
+SVG_TOKEN = re.compile(r"[MmLlHhVvCcSsZz]|[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def svg_subpaths(d):
+    """Parses an SVG path (M L H V C S Z, absolute and relative) into subpaths of cubic pieces."""
+    tokens = SVG_TOKEN.findall(d)
+    subpaths, pieces, closed = [], [], False
+    cur = start = (0.0, 0.0)
+    last_ctrl, cmd, i = None, None, 0
+
+    def num():
+        nonlocal i
+        i += 1
+        return float(tokens[i - 1])
+
+    def flush():
+        if pieces:
+            subpaths.append((pieces[:], closed))
+
+    while i < len(tokens):
+        if tokens[i].isalpha():
+            cmd = tokens[i]
+            i += 1
+            if cmd in "Zz":
+                if math.dist(cur, start) > 0:
+                    pieces.append((cur, cur, start, start))
+                closed = True
+                flush()
+                pieces, closed, cur = [], False, start
+                continue
+        rel = cmd.islower()
+        ox, oy = cur if rel else (0.0, 0.0)
+        c = cmd.upper()
+        if c == "M":
+            flush()
+            pieces, closed = [], False
+            cur = start = (ox + num(), oy + num())
+            cmd = "l" if rel else "L"  # further pairs are line-tos
+        elif c in "LHV":
+            x = ox + num() if c == "L" else ((cur[0] if rel else 0.0) + num() if c == "H" else cur[0])
+            y = oy + num() if c == "L" else ((cur[1] if rel else 0.0) + num() if c == "V" else cur[1])
+            pieces.append((cur, cur, (x, y), (x, y)))
+            cur, last_ctrl = (x, y), None
+        elif c == "C":
+            p1 = (ox + num(), oy + num())
+            p2 = (ox + num(), oy + num())
+            p3 = (ox + num(), oy + num())
+            pieces.append((cur, p1, p2, p3))
+            cur, last_ctrl = p3, p2
+        elif c == "S":
+            p1 = (2 * cur[0] - last_ctrl[0], 2 * cur[1] - last_ctrl[1]) if last_ctrl else cur
+            p2 = (ox + num(), oy + num())
+            p3 = (ox + num(), oy + num())
+            pieces.append((cur, p1, p2, p3))
+            cur, last_ctrl = p3, p2
+        else:
+            raise ValueError(f"unsupported SVG path command {cmd}")
+    flush()
+    return subpaths
+
+
+def bezier(p, t):
+    u = 1 - t
+    return tuple(u ** 3 * p[0][k] + 3 * u * u * t * p[1][k] + 3 * u * t * t * p[2][k] + t ** 3 * p[3][k] for k in (0, 1))
+
+
+def dense_polyline(pieces, steps=48):
+    pts = [pieces[0][0]]
+    for p in pieces:
+        pts += [bezier(p, j / steps) for j in range(1, steps + 1)]
+    return pts
+
+
+def resample(poly, spacing, closed):
+    """Points every `spacing` of arc length along poly (ends included for open curves)."""
+    cum = [0.0]
+    for a, b in zip(poly, poly[1:]):
+        cum.append(cum[-1] + math.dist(a, b))
+    total = cum[-1]
+    n = max(3 if closed else 2, round(total / spacing) + (0 if closed else 1))
+    step = total / (n if closed else n - 1)
+    out, j = [], 0
+    for k in range(n):
+        s = k * step
+        while j + 1 < len(cum) - 1 and cum[j + 1] < s:
+            j += 1
+        seg = cum[j + 1] - cum[j]
+        t = (s - cum[j]) / seg if seg > 0 else 0.0
+        out.append((poly[j][0] + t * (poly[j + 1][0] - poly[j][0]), poly[j][1] + t * (poly[j + 1][1] - poly[j][1])))
+    return out
+
+
+def svg_scene(svg, points, noise, seed):
+    """Samples every path of an SVG to about `points` points with a uniform noise disc of radius
+    noise x spacing; open-curve ends within half a spacing of an earlier sample share it."""
+    text = pathlib.Path(svg).read_text()
+    polys = []
+    for d in re.findall(r'\sd="([^"]*)"', text):
+        for pieces, closed in svg_subpaths(d):
+            polys.append((dense_polyline(pieces), closed))
+    total = sum(sum(math.dist(a, b) for a, b in zip(p, p[1:])) for p, _ in polys)
+    spacing = total / points
+    rng = random.Random(seed)
+    pts, edges = [], []
+    for poly, closed in sorted(polys, key=lambda pc: not pc[1]):
+        samples = resample(poly, spacing, closed)
+        ids = []
+        for k, (x, y) in enumerate(samples):
+            end = not closed and k in (0, len(samples) - 1)
+            near = min(range(len(pts)), key=lambda i: math.dist(pts[i], (x, y)), default=None) if end else None
+            if near is not None and math.dist(pts[near], (x, y)) < 0.5 * spacing:
+                ids.append(near)
+                continue
+            r, a = noise * spacing * math.sqrt(rng.random()), rng.uniform(0, 2 * math.pi)
+            pts.append((x + r * math.cos(a), -(y + r * math.sin(a))))  # SVG y points down
+            ids.append(len(pts) - 1)
+        pairs = list(zip(ids, ids[1:])) + ([(ids[-1], ids[0])] if closed else [])
+        edges += [(a, b) for a, b in pairs if a != b]
+    return pts, sorted(set((min(a, b), max(a, b)) for a, b in edges))
+
+
+# ---- experiments ---------------------------------------------------------------------------
+
+def experiments(quick):
+    """(experiment, level, scene label, how to make it, extra peel arguments) for every input with truth."""
+    gen = []
+    for n in ((600, 2400) if quick else (500, 1000, 2000, 4000)):
+        gen.append(("generated density", f"n={n}", f"mixed n={n}", ("generate", "mixed", n, 0.0, 0.0, 1), ""))
+    for f in ((0.4,) if quick else (0.2, 0.4, 0.6)):
+        for seed in ((1,) if quick else (1, 2)):
+            n = round(1500 / (1 - f))
+            gen.append(("outliers", f"{round(f * 100)}%", f"mixed {round(f * 100)}% outliers seed {seed}",
+                        ("generate", "mixed", n, 0.0, f, seed), ""))
+    for band in ((1.0,) if quick else (0.5, 1.0, 2.0, 3.0)):
+        gen.append(("noise band", f"band {band}", f"circles band {band}", ("generate", "circles", 2000, band, 0.0, 1),
+                    "--mu auto"))
+    for mult in (() if quick else (1, 2, 4)):
+        gen.append(("noise level", f"{mult}x points", f"circles band 2, {1000 * mult} points",
+                    ("generate", "circles", 1000 * mult, 2.0, 0.0, 1), "--mu auto"))
+    for n in ((2000,) if quick else (1000, 3000)):
+        gen.append(("figure-eight", f"n={n}", f"figure8 n={n}", ("generate", "figure8", n, 0.0, 0.0, 1), "--theta auto"))
+    svgs = sorted(SVG_DIR.glob("*.svg")) if SVG_DIR.is_dir() else []
+    if quick:
+        svgs = [s for s in svgs if s.stem in ("simple", "Fishi", "f2")]
+    for n in ((300, 1200) if quick else (200, 400, 800, 1600)):
+        for svg in svgs:
+            gen.append(("sampling2d density", f"n={n}", f"{svg.stem} n={n}", ("svg", str(svg), n, 0.0, 0.0, 1), ""))
+    for noise in ((0.5,) if quick else (0.25, 0.5, 1.0)):
+        for svg in svgs:
+            gen.append(("sampling2d noise", f"noise {noise}", f"{svg.stem} n=1200 noise {noise}",
+                        ("svg", str(svg), 1200, noise, 0.0, 1), "--mu auto"))
+    return gen
+
+
+def make_input(tmp, index, how):
+    prefix = os.path.join(tmp, f"in{index}")
+    if how[0] == "generate":
+        _, kind, n, noise, outliers, seed = how
+        run([ARGS.peel, "generate", kind, "--points", str(n), "--noise", str(noise), "--outliers", str(outliers),
+             "--seed", str(seed), "-o", prefix, "-q"])
+    else:
+        _, svg, n, noise, _, seed = how
+        write_scene(prefix, *svg_scene(svg, n, noise, seed))
+    return prefix
+
+
+def run_methods(prefix, peel_args, truth):
+    """Runs peel, OTR and the alpha shape on prefix.xy; returns {method: (edges path, seconds, params)}."""
+    out = {}
+    _, secs = run([ARGS.peel, "reconstruct", prefix + ".xy", "-o", prefix + ".peel.edges", "-q"] + peel_args)
+    out["peel"] = (prefix + ".peel.edges", secs, "")
+    for m in ("otr", "alpha"):
+        cmd = [ARGS.peers, m, prefix + ".xy", "-o", f"{prefix}.{m}.edges"]
+        if m == "otr":
+            cmd += ["--keep", OTR_KEEP if truth else "0.2"]
+        if truth:
+            cmd += ["--truth", prefix + ".edges"]
+        line, secs = run(cmd)
+        params = json.loads(line)
+        for k in ("method", "edges", "seconds"):
+            params.pop(k)
+        out[m] = (f"{prefix}.{m}.edges", secs, " ".join(f"{k}={v}" for k, v in params.items()))
+    return out
+
+
+def row_of(exp, level, label, n, method, secs, params, note, e):
+    med = e["distance"]["median_truth_edge"] or 1.0
+    rel = lambda v: None if v is None else round(v / med, 4)  # noqa: E731
+    t, r = e["topology"]["truth"], e["topology"]["result"]
+    row = {"experiment": exp, "level": level, "scene": label, "points": n, "method": method, "seconds": round(secs, 3),
+           "params": params, "peel_args": note if method == "peel" else "",
+           "precision": round(e["edges"]["precision"], 4), "recall": round(e["edges"]["recall"], 4),
+           "f1": round(e["edges"]["f1"], 4), "hausdorff_rel": rel(e["distance"]["hausdorff"]),
+           "rms_rel": rel(e["distance"]["rms"]),
+           "result_to_truth_rms_rel": rel(e["distance"]["result_to_truth"]["rms"]),
+           "truth_to_result_rms_rel": rel(e["distance"]["truth_to_result"]["rms"]),
+           "hausdorff": e["distance"]["hausdorff"], "rms": e["distance"]["rms"], "median_truth_edge": med}
+    for k in ("components", "closed", "open", "holes", "junctions", "crossings"):
+        row[f"truth_{k}"], row[f"found_{k}"] = t[k], r[k]
+    return row
+
+
+def sweep(tmp, available):
+    rows, pictures = [], {}
+    for index, (exp, level, label, how, default_args) in enumerate(experiments(ARGS.quick)):
+        args, note = resolve_peel_args(ARGS.extra.get(exp, default_args), available)
+        prefix = make_input(tmp, index, how)
+        n = len(read_xy(prefix + ".xy"))
+        results = run_methods(prefix, args, True)
+        for method, (edges, secs, params) in results.items():
+            e = evaluate(ARGS.peel, prefix + ".xy", prefix + ".edges", edges)
+            rows.append(row_of(exp, level, label, n, method, secs, params, note, e))
+        print(f"{exp:>18} | {label:<34} | " + " | ".join(
+            f"{r['method']} F1 {r['f1']:.3f} RMS {r['rms_rel']}" for r in rows[-3:]), flush=True)
+        if exp not in pictures or label in PICTURE_LABELS:
+            pictures[exp] = (label, prefix, {m: v[0] for m, v in results.items()})
+    return rows, pictures
+
+
+PICTURE_LABELS = {"mixed n=1000", "mixed 40% outliers seed 1", "circles band 2.0", "figure8 n=1000", "Frog2 n=800",
+                  "Croco n=1200 noise 0.5", "mixed n=600", "circles band 1.0", "figure8 n=2000", "Fishi n=300",
+                  "f2 n=1200 noise 0.5"}
+
+
+def authors(tmp, available):
+    """Pictures of the authors' figure inputs (no truth): peel, OTR (keep 0.2), alpha (optimal alpha)."""
+    rows = []
+    for k, path in enumerate(p for p in AUTHORS if p.exists()):
+        prefix = os.path.join(tmp, f"authors{k}")
+        write_scene(prefix, read_xy(path), [])
+        wanted = "--mu auto" if "Noise" in str(path) else "--theta auto"
+        args, _ = resolve_peel_args(wanted, available)
+        results = run_methods(prefix, args, False)
+        rows.append((f"{path.parent.parent.name}/{path.name}", prefix, {m: v[0] for m, v in results.items()}))
+        if ARGS.quick and k >= 2:
+            break
+    return rows
+
+
+# ---- pictures --------------------------------------------------------------------------------
+
+def chains(edges):
+    """Splits an edge list into polylines (vertex id lists)."""
+    adj = {}
+    for a, b in edges:
+        adj.setdefault(a, []).append(b)
+        adj.setdefault(b, []).append(a)
+    used, out = set(), []
+
+    def walk(v, w):
+        line = [v]
+        while True:
+            used.add((min(v, w), max(v, w)))
+            line.append(w)
+            if len(adj[w]) != 2:
+                return line
+            nxt = [u for u in adj[w] if (min(w, u), max(w, u)) not in used]
+            if not nxt:
+                return line
+            v, w = w, nxt[0]
+
+    for v in adj:
+        if len(adj[v]) != 2:
+            for w in adj[v]:
+                if (min(v, w), max(v, w)) not in used:
+                    out.append(walk(v, w))
+    for a, b in edges:
+        if (min(a, b), max(a, b)) not in used:
+            out.append(walk(a, b))
+    return out
+
+
+def panel(pts, edges, x0, y0, size, colour, show_points):
+    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+    lo_x, lo_y = min(xs), min(ys)
+    span = max(max(xs) - lo_x, max(ys) - lo_y) or 1.0
+    f = lambda i: (f"{x0 + 6 + (pts[i][0] - lo_x) / span * (size - 12):.1f}",  # noqa: E731
+                   f"{y0 + size - 6 - (pts[i][1] - lo_y) / span * (size - 12):.1f}")
+    out = [f'<rect x="{x0}" y="{y0}" width="{size}" height="{size}" fill="none" stroke="#ccc"/>']
+    if show_points:
+        step = max(1, len(pts) // 900)  # subsampled: the sheets stay small
+        dots = "".join("M{} {}h1v1h-1z".format(*f(i)) for i in range(0, len(pts), step))
+        out.append(f'<path d="{dots}" fill="#333"/>')
+    else:
+        d = "".join("M" + "L".join(" ".join(f(i)) for i in line) for line in chains(edges))
+        out.append(f'<path d="{d}" fill="none" stroke="{colour}" stroke-width="1"/>')
+    return out
+
+
+def sheet(path, title, rows):
+    """rows: (label, prefix, {method: edges path}); columns input | peel | OTR | alpha shape."""
+    size, head = 230, 40
+    heads = ["input (subsampled)", "peel", "OTR (CGAL)", "alpha shape (CGAL)"]
+    w, h = 4 * size + 50, head + len(rows) * (size + 22)
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">',
+           f'<rect width="{w}" height="{h}" fill="white"/>', f'<text x="10" y="18" font-size="15">{title}</text>']
+    for c, name in enumerate(heads):
+        out.append(f'<text x="{10 + c * (size + 10) + size / 2}" y="34" text-anchor="middle">{name}</text>')
+    for r, (label, prefix, edges) in enumerate(rows):
+        y = head + r * (size + 22)
+        pts = read_xy(prefix + ".xy")
+        out.append(f'<text x="10" y="{y + 13}">{label}</text>')
+        out += panel(pts, [], 10, y + 18, size, "", True)
+        for c, (m, colour) in enumerate((("peel", "#1f4e9c"), ("otr", "#2a9d4b"), ("alpha", "#d9711c"))):
+            out += panel(pts, read_edges(edges[m]), 10 + (c + 1) * (size + 10), y + 18, size, colour, False)
+    out.append("</svg>")
+    pathlib.Path(path).write_text("\n".join(out) + "\n")
+
+
+# ---- tables ----------------------------------------------------------------------------------
+
+def fmt(v, digits=3):
+    if v is None:
+        return "inf"
+    return f"{v:.{digits}f}"
+
+
+def detail_table(rows):
+    lines = ["| experiment | scene | points | method | peel args / parameters | precision | recall | F1 | "
+             "Hausdorff | RMS | closed true/found | open true/found | holes true/found | junctions true/found | "
+             "crossings true/found | s |",
+             "|---|---|---:|---|---|---:|---:|---:|---:|---:|---|---|---|---|---|---:|"]
+    for r in rows:
+        lines.append(
+            f"| {r['experiment']} | {r['scene']} | {r['points']} | {r['method']} | "
+            f"{r['peel_args'] if r['method'] == 'peel' else r['params']} | {fmt(r['precision'])} | "
+            f"{fmt(r['recall'])} | {fmt(r['f1'])} | {fmt(r['hausdorff_rel'], 2)} | {fmt(r['rms_rel'], 3)} | "
+            + " | ".join(f"{r['truth_' + k]}/{r['found_' + k]}" for k in ("closed", "open", "holes", "junctions",
+                                                                           "crossings"))
+            + f" | {r['seconds']:.2f} |")
+    return "\n".join(lines)
+
+
+def median(vals):
+    vals = sorted(math.inf if v is None else v for v in vals)
+    m = len(vals) // 2
+    return vals[m] if len(vals) % 2 else (vals[m - 1] + vals[m]) / 2
+
+
+def summary_table(rows):
+    lines = ["| experiment | level | inputs | peel args | mean F1 peel / OTR / α | median RMS peel / OTR / α | "
+             "median Hausdorff peel / OTR / α | closed-curve count right, peel / OTR / α |",
+             "|---|---|---:|---|---|---|---|---|"]
+    for exp, level in dict.fromkeys((r["experiment"], r["level"]) for r in rows):
+        by = {m: [r for r in rows if (r["experiment"], r["level"], r["method"]) == (exp, level, m)] for m in METHODS}
+        note = "; ".join(sorted({r["peel_args"] for r in by["peel"]}))
+        f1 = " / ".join(fmt(sum(r["f1"] for r in by[m]) / len(by[m])) for m in METHODS)
+        rms = " / ".join(fmt(median(r["rms_rel"] for r in by[m]), 3) for m in METHODS)
+        hd = " / ".join(fmt(median(r["hausdorff_rel"] for r in by[m]), 2) for m in METHODS)
+        ok = " / ".join(str(sum(r["found_closed"] == r["truth_closed"] for r in by[m])) for m in METHODS)
+        lines.append(f"| {exp} | {level} | {len(by['peel'])} | {note} | {f1} | {rms} | {hd} | {ok} of {len(by['peel'])} |")
+    return "\n".join(lines)
+
+
+def write_outputs(rows, cmd):
+    RESULTS.mkdir(parents=True, exist_ok=True)
+    with open(RESULTS / "quality.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    legend = (f"`{cmd}`. Distances are in units of the median truth edge length (the sample spacing); "
+              "F1 is the mean edge F1 (edges as unordered id pairs). OTR output vertices are relocated "
+              "points snapped to the nearest input id, so OTR edges rarely equal truth edges: compare it on "
+              "the distances. OTR's vertex budget (fraction of the input kept) and the alpha shape's alpha "
+              "and mode are tuned against the truth per input (an oracle advantage peel does not get); "
+              "peel runs with the arguments shown, untuned.")
+    summary = summary_table(rows)
+    md = ["# Quality benchmark", "", legend, "", "## Summary", "", summary, "", "## Every input", "",
+          detail_table(rows), "", "Pictures: `quality-synthetic.svg` (inputs with truth), "
+          "`quality-authors.svg` (the authors' figure inputs, no truth: OTR keeps 20 % of the vertices, "
+          "the alpha shape uses find_optimal_alpha(1))."]
+    (RESULTS / "quality.md").write_text("\n".join(md) + "\n")
+    return legend, summary
+
+
+def refresh_readme(legend, summary):
+    readme = ROOT / "README.md"
+    text = readme.read_text()
+    begin, end = "<!-- bench:quality -->", "<!-- /bench:quality -->"
+    if begin not in text:
+        return
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    readme.write_text(head + begin + f"\n{legend}\n\n{summary}\n\n" + end + tail)
+
+
+# ---- the CTest smoke check -----------------------------------------------------------------
+
+def smoke():
+    """peel evaluate on a tiny generated scene: the truth scores 1/1/0, one edge less scores (n-1)/n."""
+    with tempfile.TemporaryDirectory() as tmp:
+        prefix = os.path.join(tmp, "smoke")
+        run([ARGS.peel, "generate", "nested", "--points", "300", "--seed", "5", "-o", prefix, "-q"])
+        truth = read_edges(prefix + ".edges")
+        e = evaluate(ARGS.peel, prefix + ".xy", prefix + ".edges", prefix + ".edges")
+        checks = [(e["edges"]["precision"], 1.0), (e["edges"]["recall"], 1.0), (e["edges"]["f1"], 1.0),
+                  (e["distance"]["hausdorff"], 0.0), (e["distance"]["rms"], 0.0),
+                  (e["topology"]["result"]["closed"], e["topology"]["truth"]["closed"])]
+        write_scene(prefix + ".minus1", read_xy(prefix + ".xy"), truth[1:])
+        e1 = evaluate(ARGS.peel, prefix + ".xy", prefix + ".edges", prefix + ".minus1.edges")
+        checks += [(e1["edges"]["recall"], (len(truth) - 1) / len(truth)), (e1["edges"]["precision"], 1.0),
+                   (e1["edges"]["matched"], len(truth) - 1),
+                   (e1["topology"]["result"]["open"], e1["topology"]["truth"]["open"] + 1)]
+        bad = [(i, got, want) for i, (got, want) in enumerate(checks) if got != want]
+        if bad:
+            sys.exit(f"quality smoke check failed (index, got, want): {bad}")
+        print(f"quality smoke check: ok ({len(checks)} checks, {len(truth)} truth edges)")
+
+
+def main():
+    global ARGS
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="a reduced sweep (about a minute)")
+    ap.add_argument("--smoke", action="store_true", help="only check peel evaluate on a tiny scene")
+    ap.add_argument("--peel", default=str(ROOT / "build" / "bin" / "peel"))
+    ap.add_argument("--peers", default=str(ROOT / "build" / "bin" / "peel_peers"))
+    ap.add_argument("--peel-args", action="append", default=[], metavar="EXPERIMENT=ARGS",
+                    help="extra peel reconstruct arguments for one experiment, e.g. 'noise band=--mu 4x'")
+    ARGS = ap.parse_args()
+    ARGS.extra = dict(a.split("=", 1) for a in ARGS.peel_args)
+    if ARGS.smoke:
+        return smoke()
+    available = peel_options(ARGS.peel)
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        rows, pictures = sweep(tmp, available)
+        sheet(RESULTS / "quality-synthetic.svg", "inputs with ground truth: input | peel | OTR | alpha shape",
+              list(pictures.values()))
+        sheet(RESULTS / "quality-authors.svg", "the authors' figure inputs (no truth)", authors(tmp, available))
+    cmd = "python3 bench/quality.py" + (" --quick" if ARGS.quick else "") + \
+          "".join(f" --peel-args {shlex.quote(a)}" for a in ARGS.peel_args)
+    legend, summary = write_outputs(rows, cmd)
+    print(summary)
+    print(f"{len(rows)} results in {time.perf_counter() - t0:.0f} s")
+    if not ARGS.quick:
+        refresh_readme(legend, summary)
+
+
+ARGS = None
+
+if __name__ == "__main__":
+    main()
