@@ -172,7 +172,7 @@ TEST_CASE("an empty result has recall 0 and infinite distance", "[evaluate]") {
     CHECK(e.result.components == 0);
 }
 
-TEST_CASE("the segment grid finds the nearest segment and every crossing", "[evaluate]") {
+TEST_CASE("the segment tree finds the nearest segment and the grid every crossing", "[evaluate]") {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u(0.0, 100.0), len(-3.0, 3.0);
     std::vector<evaluate::detail::Segment> segs;
@@ -182,11 +182,14 @@ TEST_CASE("the segment grid finds the nearest segment and every crossing", "[eva
     }
     segs.push_back({{0, 0}, {100, 100}, 1000, 1001});  // one long segment across every cell
     const evaluate::detail::SegmentGrid grid(segs, 1.0);
+    const evaluate::detail::SegmentTree tree(segs);
+    CHECK(std::isinf(evaluate::detail::SegmentTree({}).nearest_distance({0, 0})));
     for (int k = 0; k < 300; ++k) {
         const Point x{u(rng) * 1.4 - 20.0, u(rng) * 1.4 - 20.0};
         double brute = INFINITY;
         for (const auto& s : segs) brute = std::min(brute, evaluate::detail::point_segment_distance(x, s));
-        REQUIRE(grid.nearest_distance(x) == brute);
+        REQUIRE(tree.nearest_distance(x) == brute);
+        REQUIRE(tree.nearest(x, static_cast<PointId>(k)).first == brute);  // a hint never changes the answer
     }
     std::size_t brute_crossings = 0;
     for (std::size_t i = 0; i < segs.size(); ++i)

@@ -12,7 +12,7 @@ namespace peel::evaluate {
 namespace {
 
 using detail::Segment;
-using detail::SegmentGrid;
+using detail::SegmentTree;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -39,7 +39,7 @@ struct Accumulated {
 };
 
 // An edge present in both sets contributes exactly 0 (no rounding in the projection).
-Accumulated accumulate(const std::vector<Segment>& from, std::span<const Edge> to_edges, const SegmentGrid& to,
+Accumulated accumulate(const std::vector<Segment>& from, std::span<const Edge> to_edges, const SegmentTree& to,
                        double spacing) {
     Accumulated acc;
     for (const Segment& s : from) {
@@ -50,9 +50,11 @@ Accumulated accumulate(const std::vector<Segment>& from, std::span<const Edge> t
         if (std::binary_search(to_edges.begin(), to_edges.end(), make_edge(s.a, s.b))) continue;
         const double w = len / static_cast<double>(pieces);
         double prev_sq = 0.0;
+        std::uint32_t hint = SegmentTree::kNoHint;  // the previous sample's nearest segment bounds the search
         for (std::size_t k = 0; k <= pieces; ++k) {
             const double t = static_cast<double>(k) / static_cast<double>(pieces);
-            const double d = to.nearest_distance({s.p.x + t * (s.q.x - s.p.x), s.p.y + t * (s.q.y - s.p.y)});
+            const auto [d, near] = to.nearest({s.p.x + t * (s.q.x - s.p.x), s.p.y + t * (s.q.y - s.p.y)}, hint);
+            hint = near;
             if (k > 0) acc.sum_sq += w * (prev_sq + d * d) / 2.0;
             prev_sq = d * d;
             acc.max = std::max(acc.max, d);
@@ -122,10 +124,10 @@ DistanceScore score_distance(std::span<const Point> points, std::span<const Edge
     const double base = d.median_truth_edge > 0.0 ? d.median_truth_edge : median_edge_length(points, result);
     d.spacing = spacing > 0.0 ? spacing : base / 4.0;
     if (!(d.spacing > 0.0)) d.spacing = 1.0;  // no edges on either side: nothing to sample
-    const SegmentGrid truth_grid(segments_of(points, truth), base);
-    const SegmentGrid result_grid(segments_of(points, result), base);
-    const Accumulated r2t = accumulate(result_grid.segments(), truth, truth_grid, d.spacing);
-    const Accumulated t2r = accumulate(truth_grid.segments(), result, result_grid, d.spacing);
+    const SegmentTree truth_tree(segments_of(points, truth));
+    const SegmentTree result_tree(segments_of(points, result));
+    const Accumulated r2t = accumulate(result_tree.segments(), truth, truth_tree, d.spacing);
+    const Accumulated t2r = accumulate(truth_tree.segments(), result, result_tree, d.spacing);
     d.result_to_truth = one_sided(r2t);
     d.truth_to_result = one_sided(t2r);
     d.hausdorff = std::max(d.result_to_truth.max, d.truth_to_result.max);

@@ -1,4 +1,4 @@
-// The segment grid behind the distance and crossing metrics.
+// The segment indexes behind the distance and crossing metrics.
 #include "segment_grid.hpp"
 
 #include <algorithm>
@@ -20,19 +20,88 @@ int sign(double v) { return (v > 0.0) - (v < 0.0); }
 
 }  // namespace
 
-double point_segment_distance(const Point& x, const Segment& s) {
+double point_segment_distance2(const Point& x, const Segment& s) {
     const double dx = s.q.x - s.p.x, dy = s.q.y - s.p.y;
     const double len2 = dx * dx + dy * dy;
     double t = len2 > 0.0 ? ((x.x - s.p.x) * dx + (x.y - s.p.y) * dy) / len2 : 0.0;
     t = std::clamp(t, 0.0, 1.0);
-    return std::hypot(x.x - (s.p.x + t * dx), x.y - (s.p.y + t * dy));
+    const double ex = x.x - (s.p.x + t * dx), ey = x.y - (s.p.y + t * dy);
+    return ex * ex + ey * ey;
 }
+
+double point_segment_distance(const Point& x, const Segment& s) { return std::sqrt(point_segment_distance2(x, s)); }
 
 bool properly_cross(const Segment& s, const Segment& t) {
     if (s.a == t.a || s.a == t.b || s.b == t.a || s.b == t.b) return false;
     const int o1 = sign(orient(s.p, s.q, t.p)), o2 = sign(orient(s.p, s.q, t.q));
     const int o3 = sign(orient(t.p, t.q, s.p)), o4 = sign(orient(t.p, t.q, s.q));
     return o1 * o2 < 0 && o3 * o4 < 0;
+}
+
+SegmentTree::SegmentTree(std::vector<Segment> segments) : segments_(std::move(segments)) {
+    order_.resize(segments_.size());
+    for (std::uint32_t i = 0; i < order_.size(); ++i) order_[i] = i;
+    if (!segments_.empty()) build(0, static_cast<std::uint32_t>(order_.size()));
+}
+
+// Builds the node for order_[begin, end) and its subtree; returns its index.
+std::uint32_t SegmentTree::build(std::uint32_t begin, std::uint32_t end) {
+    constexpr std::uint32_t kLeafSize = 8;
+    Node node{kInf, kInf, -kInf, -kInf, begin, end};
+    for (std::uint32_t k = begin; k < end; ++k) {
+        const Segment& s = segments_[order_[k]];
+        node.x0 = std::min({node.x0, s.p.x, s.q.x}), node.x1 = std::max({node.x1, s.p.x, s.q.x});
+        node.y0 = std::min({node.y0, s.p.y, s.q.y}), node.y1 = std::max({node.y1, s.p.y, s.q.y});
+    }
+    const auto index = static_cast<std::uint32_t>(nodes_.size());
+    nodes_.push_back(node);
+    if (end - begin <= kLeafSize) return index;
+    // Split at the median midpoint along the box's longer side.
+    const bool by_x = node.x1 - node.x0 >= node.y1 - node.y0;
+    const auto mid_of = [&](std::uint32_t i) {
+        const Segment& s = segments_[i];
+        return by_x ? s.p.x + s.q.x : s.p.y + s.q.y;
+    };
+    const std::uint32_t mid = begin + (end - begin) / 2;
+    std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
+                     [&](std::uint32_t l, std::uint32_t r) { return mid_of(l) < mid_of(r); });
+    const std::uint32_t left = build(begin, mid);
+    const std::uint32_t right = build(mid, end);
+    nodes_[index].left = left, nodes_[index].right = right;
+    return index;
+}
+
+// Squared distance from x to a node's box (0 inside): a lower bound for its segments.
+double SegmentTree::box_distance2(const Node& n, const Point& x) {
+    const double dx = std::max({n.x0 - x.x, 0.0, x.x - n.x1});
+    const double dy = std::max({n.y0 - x.y, 0.0, x.y - n.y1});
+    return dx * dx + dy * dy;
+}
+
+std::pair<double, std::uint32_t> SegmentTree::nearest(const Point& x, std::uint32_t hint) const {
+    double best = kInf;  // squared
+    std::uint32_t arg = kNoHint;
+    if (nodes_.empty()) return {best, arg};
+    if (hint < segments_.size()) best = point_segment_distance2(x, segments_[hint]), arg = hint;
+    std::uint32_t stack[64];  // depth <= log2(segments) + 1
+    std::size_t top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& n = nodes_[stack[--top]];
+        if (box_distance2(n, x) >= best) continue;
+        if (n.left == 0) {
+            for (std::uint32_t k = n.begin; k < n.end; ++k) {
+                const double d = point_segment_distance2(x, segments_[order_[k]]);
+                if (d < best) best = d, arg = order_[k];
+            }
+            continue;
+        }
+        // Push the farther child first so the nearer one is searched first.
+        const bool left_first = box_distance2(nodes_[n.left], x) <= box_distance2(nodes_[n.right], x);
+        stack[top++] = left_first ? n.right : n.left;
+        stack[top++] = left_first ? n.left : n.right;
+    }
+    return {std::sqrt(best), arg};  // squared distances inside: sqrt is monotone and exact per value
 }
 
 SegmentGrid::SegmentGrid(std::vector<Segment> segments, double cell_hint) : segments_(std::move(segments)) {
@@ -85,38 +154,6 @@ void SegmentGrid::add_cells(std::uint32_t index, std::vector<std::pair<std::size
         for (std::size_t j = j0; j <= j1; ++j)
             for (std::size_t i = i0; i <= i1; ++i) out.emplace_back(j * nx_ + i, index);
     }
-}
-
-// The smaller of best and the distance from x to the segments of one cell.
-double SegmentGrid::cell_distance(const Point& x, std::size_t cell, double best) const {
-    for (std::uint32_t k = start_[cell]; k < start_[cell + 1]; ++k)
-        best = std::min(best, point_segment_distance(x, segments_[items_[k]]));
-    return best;
-}
-
-// The smaller of best and the distance to the segments of the cells at Chebyshev ring r.
-double SegmentGrid::ring_distance(const Point& x, std::size_t ci, std::size_t cj, std::size_t r, double best) const {
-    const auto lo = [r](std::size_t c) { return c >= r ? c - r : 0; };
-    const std::size_t i0 = lo(ci), i1 = std::min(ci + r, nx_ - 1);
-    const std::size_t j0 = lo(cj), j1 = std::min(cj + r, ny_ - 1);
-    for (std::size_t j = j0; j <= j1; ++j) {
-        const bool edge_row = j + r == cj || j == cj + r;
-        for (std::size_t i = i0; i <= i1; ++i)
-            if (edge_row || i + r == ci || i == ci + r) best = cell_distance(x, j * nx_ + i, best);
-    }
-    return best;
-}
-
-double SegmentGrid::nearest_distance(const Point& x) const {
-    if (segments_.empty()) return kInf;
-    const std::size_t ci = cell_of(x.x, x0_, nx_), cj = cell_of(x.y, y0_, ny_);
-    double best = kInf;
-    // Cells beyond ring r are at least r cells away from x.
-    for (std::size_t r = 0; r < std::max(nx_, ny_); ++r) {
-        best = ring_distance(x, ci, cj, r, best);
-        if (best <= static_cast<double>(r) * cell_) break;
-    }
-    return best;
 }
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> SegmentGrid::candidate_pairs() const {
