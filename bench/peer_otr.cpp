@@ -33,6 +33,7 @@ PeerOutput run_otr(const PeerInput& in, const std::vector<double>& keep) {
     std::vector<K::Point_2> pts;
     for (const Point& p : in.points) pts.emplace_back(p.x, p.y);
     // Multiple-choice collapse selection (CGAL's suggested sample of 15): the exhaustive queue is ~10x slower.
+    // Its samples come from a clock-seeded CGAL::Random inside the triangulation, so runs differ slightly.
     Otr otr(pts, boost::typed_identity_property_map<K::Point_2>(), boost::static_property_map<K::FT>(1), 15);
     std::vector<double> order = in.truth ? keep : std::vector<double>{keep.front()};
     std::sort(order.begin(), order.end(), std::greater<>());  // decimation only goes down

@@ -470,7 +470,12 @@ def write_outputs(rows, cmd):
               "points snapped to the nearest input id, so OTR edges rarely equal truth edges: compare it on "
               "the distances. OTR's vertex budget (fraction of the input kept) and the alpha shape's alpha "
               "and mode are tuned against the truth per input (an oracle advantage peel does not get); "
-              "peel runs with the arguments shown, untuned.")
+              "peel runs with the arguments shown, untuned. Truth: `peel generate`'s curves; for sampling2d, "
+              "every SVG path sampled at uniform arc length (open-path ends within half a spacing of an earlier "
+              "sample share it), noise a uniform disc of radius noise x spacing. With noise the truth is the "
+              "polyline through the noisy samples, which favours interpolating methods over smoothing ones (OTR). "
+              "OTR picks collapses from random samples seeded by CGAL from the clock: its numbers vary a little "
+              "from run to run; peel and the alpha shape are deterministic.")
     summary = summary_table(rows)
     md = ["# Quality benchmark", "", legend, "", "## Summary", "", summary, "", "## Every input", "",
           detail_table(rows), "", "Pictures: `quality-synthetic.svg` (inputs with truth), "
