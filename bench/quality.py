@@ -499,7 +499,8 @@ def refresh_readme(legend, summary):
 # ---- the CTest smoke check -----------------------------------------------------------------
 
 def smoke():
-    """peel evaluate on a tiny generated scene: the truth scores 1/1/0, one edge less scores (n-1)/n."""
+    """peel evaluate on a tiny generated scene: the truth scores 1/1/0, one edge less scores (n-1)/n;
+    and the SVG path parser on hand-made paths."""
     with tempfile.TemporaryDirectory() as tmp:
         prefix = os.path.join(tmp, "smoke")
         run([ARGS.peel, "generate", "nested", "--points", "300", "--seed", "5", "-o", prefix, "-q"])
@@ -513,6 +514,11 @@ def smoke():
         checks += [(e1["edges"]["recall"], (len(truth) - 1) / len(truth)), (e1["edges"]["precision"], 1.0),
                    (e1["edges"]["matched"], len(truth) - 1),
                    (e1["topology"]["result"]["open"], e1["topology"]["truth"]["open"] + 1)]
+        square = svg_subpaths("M 0,0 L 10,0 10,10 Z")  # implicit line-to after L, closing piece from Z
+        rel = svg_subpaths("m 1,1 h 2 v 2 c 0,1 1,1 1,0")
+        checks += [(len(square), 1), (square[0][1], True), (len(square[0][0]), 3), (square[0][0][-1][3], (0.0, 0.0)),
+                   (rel[0][1], False), (rel[0][0][1][3], (3.0, 3.0)), (rel[0][0][2][3], (4.0, 3.0)),
+                   (len(resample([(0.0, 0.0), (4.0, 0.0)], 1.0, False)), 5)]
         bad = [(i, got, want) for i, (got, want) in enumerate(checks) if got != want]
         if bad:
             sys.exit(f"quality smoke check failed (index, got, want): {bad}")

@@ -222,3 +222,24 @@ TEST_CASE("the edge reader accepts what peel writes and reports bad lines", "[ev
     CHECK(message("0 99999999999999999999999\n").find("out of range") != std::string::npos);
     CHECK_THROWS_AS(io::read_edge_list("/nonexistent/x.edges", 5), io::IoError);
 }
+
+TEST_CASE("holes are counted by depth among many closed curves", "[evaluate]") {
+    std::vector<Point> pts;
+    std::vector<Edge> edges;
+    const auto square = [&](double x, double y, double side) {
+        const auto first = static_cast<PointId>(pts.size());
+        add_square(pts, x, y, side);
+        edges = edges + ring(first, 4);
+    };
+    square(-1, -1, 102);  // around everything
+    for (int i = 0; i < 10; ++i)
+        for (int j = 0; j < 10; ++j) {
+            square(10.0 * i + 1, 10.0 * j + 1, 8);  // holes of the big square
+            square(10.0 * i + 3, 10.0 * j + 3, 4);  // islands in each hole: depth 2
+        }
+    square(200, 200, 5);  // a separate outer boundary
+    const auto t = evaluate::topology(pts, evaluate::normalized_edges(edges, evaluate::canonical_ids(pts)));
+    CHECK(t.closed == 202);
+    CHECK(t.holes == 100);
+    CHECK(t.components == 202);
+}

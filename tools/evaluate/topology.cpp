@@ -1,8 +1,10 @@
 // Curve structure of an edge graph: chains split at vertices of degree != 2,
 // nesting of the closed ones, junctions and crossings.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 
 #include "peel/evaluate/metrics.hpp"
 #include "segment_grid.hpp"
@@ -97,17 +99,57 @@ bool inside(std::span<const Point> points, const std::vector<PointId>& poly, con
     return in;
 }
 
+// Boxes bucketed into a uniform grid of about as many cells as boxes.
+class BoxGrid {
+public:
+    explicit BoxGrid(const std::vector<Box>& boxes) {
+        Box all = boxes.front();
+        for (const Box& b : boxes)
+            all = {std::min(all.x0, b.x0), std::min(all.y0, b.y0), std::max(all.x1, b.x1), std::max(all.y1, b.y1)};
+        x0_ = all.x0, y0_ = all.y0;
+        n_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::sqrt(static_cast<double>(boxes.size()))));
+        cell_ = std::max({all.x1 - all.x0, all.y1 - all.y0, 1e-300}) / static_cast<double>(n_);
+        std::vector<std::pair<std::size_t, std::uint32_t>> pairs;
+        for (std::uint32_t k = 0; k < boxes.size(); ++k)
+            for (std::size_t j = axis(boxes[k].y0, y0_); j <= axis(boxes[k].y1, y0_); ++j)
+                for (std::size_t i = axis(boxes[k].x0, x0_); i <= axis(boxes[k].x1, x0_); ++i) pairs.emplace_back(j * n_ + i, k);
+        std::sort(pairs.begin(), pairs.end());
+        start_.assign(n_ * n_ + 1, 0);
+        for (const auto& pr : pairs) ++start_[pr.first + 1];
+        std::partial_sum(start_.begin(), start_.end(), start_.begin());
+        for (const auto& pr : pairs) items_.push_back(pr.second);
+    }
+
+    // The boxes registered in x's cell: every box that contains x, and some others.
+    std::span<const std::uint32_t> candidates(const Point& x) const {
+        const std::size_t c = axis(x.y, y0_) * n_ + axis(x.x, x0_);
+        return {items_.data() + start_[c], start_[c + 1] - start_[c]};
+    }
+
+private:
+    std::size_t axis(double v, double origin) const {
+        const double k = std::floor((v - origin) / cell_);
+        return k > 0.0 ? std::min(static_cast<std::size_t>(k), n_ - 1) : 0;
+    }
+    double x0_ = 0.0, y0_ = 0.0, cell_ = 1.0;
+    std::size_t n_ = 1;
+    std::vector<std::size_t> start_;
+    std::vector<std::uint32_t> items_;
+};
+
 // Closed curves inside an odd number of others; each is probed at the midpoint of its first edge.
 std::size_t count_holes(std::span<const Point> points, const std::vector<std::vector<PointId>>& closed) {
+    if (closed.empty()) return 0;
     std::vector<Box> boxes;
     for (const auto& poly : closed) boxes.push_back(box_of(points, poly));
+    const BoxGrid grid(boxes);
     std::size_t holes = 0;
     for (std::size_t i = 0; i < closed.size(); ++i) {
         const Point& p = points[closed[i][0]];
         const Point& q = points[closed[i][1]];
         const Point probe{(p.x + q.x) / 2.0, (p.y + q.y) / 2.0};
         std::size_t depth = 0;
-        for (std::size_t j = 0; j < closed.size(); ++j)
+        for (std::uint32_t j : grid.candidates(probe))
             if (j != i && boxes[j].contains(probe) && inside(points, closed[j], probe)) ++depth;
         holes += depth % 2;
     }
