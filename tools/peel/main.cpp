@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "evaluate.hpp"
 #include "options.hpp"
 #include "peel/generate/scenes.hpp"
 #include "peel/io/atomic_file.hpp"
@@ -28,6 +29,8 @@ constexpr const char* kMainHelp =
     "  reconstruct INPUT -o OUTPUT   reconstruct curves from a point file\n"
     "  simplify INPUT -o OUTPUT      keep the points the noise stage (--mu) retains\n"
     "  generate SCENE -o PREFIX      write a synthetic scene with ground truth\n"
+    "  evaluate --points P --truth T RESULT\n"
+    "                                score RESULT edges against ground truth T\n"
     "  help [COMMAND]                show help\n"
     "  --version                     show the version\n\n"
     "exit codes: 0 success, 1 input/output error, 2 usage error\n";
@@ -128,6 +131,7 @@ int run_help(const std::vector<std::string_view>& argv) {
     if (argv.empty()) std::cout << kMainHelp;
     else if (argv[0] == "reconstruct") std::cout << cli::reconstruct_help();
     else if (argv[0] == "simplify") std::cout << cli::simplify_help();
+    else if (argv[0] == "evaluate") std::cout << cli::evaluate_help();
     else if (argv[0] == "generate") {
         std::cout << cli::generate_help() << "\nscenes:";
         for (auto kind : generate::scene_kinds()) std::cout << " " << kind;
@@ -154,6 +158,7 @@ int run(const std::vector<std::string_view>& args) {
     if (command == "reconstruct") return run_reconstruct(rest);
     if (command == "simplify") return run_simplify(rest);
     if (command == "generate") return run_generate(rest);
+    if (command == "evaluate") return cli::run_evaluate(rest);
     throw cli::UsageError("unknown command \"" + std::string(command) + "\" (try: peel help)");
 }
 

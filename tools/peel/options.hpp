@@ -57,6 +57,14 @@ struct GenerateArgs {
     bool quiet = false;
 };
 
+// Arguments of `peel evaluate`.
+struct EvaluateArgs {
+    std::string points;
+    std::string truth;
+    std::string result;
+    bool json = false;
+};
+
 // One option: its spelling, help, default and how it reads and shows its member.
 template <class Args>
 struct OptionSpec {
@@ -72,6 +80,7 @@ struct OptionSpec {
 const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options();
 const std::vector<OptionSpec<GenerateArgs>>& generate_options();
 const std::vector<OptionSpec<SimplifyArgs>>& simplify_options();
+const std::vector<OptionSpec<EvaluateArgs>>& evaluate_options();
 
 // Parses the arguments after the subcommand name. Throws UsageError.
 ReconstructArgs parse_reconstruct(const std::vector<std::string_view>& argv);
@@ -83,10 +92,12 @@ StageParameter parse_stage_parameter(std::string_view name, std::string_view tex
 
 // Shows a μ or ϑ value the way parse_stage_parameter reads it ("off" when off).
 std::string show_stage_parameter(const StageParameter& p);
+EvaluateArgs parse_evaluate(const std::vector<std::string_view>& argv);
 
 // Help text of a subcommand, built from its table.
 std::string reconstruct_help();
 std::string generate_help();
 std::string simplify_help();
+std::string evaluate_help();
 
 }  // namespace peel::cli
