@@ -56,14 +56,22 @@ target_link_libraries(peel_engine PRIVATE CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:
 
 # ---- peel::io : readers and writers ----------------------------------------------
 add_library(peel_io STATIC
+  io/read/file_data.cpp
   io/read/text_reader.cpp
+  io/read/ply_reader.cpp
+  io/read/las_reader.cpp
+  io/read/npy_reader.cpp
+  io/read/read_points.cpp
   io/write/atomic_file.cpp
   io/write/format.cpp
   io/write/write_edges.cpp
   io/write/write_geojson.cpp
   io/write/write_wkt.cpp
   io/write/write_csv.cpp
-  io/write/write_svg.cpp)
+  io/write/write_svg.cpp
+  io/write/write_geojsonl.cpp
+  io/write/write_obj.cpp
+  io/write/write_ply.cpp)
 add_library(peel::io ALIAS peel_io)
 set_target_properties(peel_io PROPERTIES EXPORT_NAME io OUTPUT_NAME peel_io)
 target_include_directories(peel_io
@@ -81,7 +89,8 @@ target_include_directories(peel_generate
 target_link_libraries(peel_generate PUBLIC peel::engine PRIVATE $<BUILD_INTERFACE:peel_warnings>)
 
 # ---- the peel command line program ------------------------------------------------
-add_executable(peel tools/peel/main.cpp tools/peel/options.cpp tools/peel/report.cpp tools/peel/huge_pages.cpp)
+add_executable(peel tools/peel/main.cpp tools/peel/options.cpp tools/peel/report.cpp tools/peel/huge_pages.cpp
+  tools/peel/progress.cpp)
 target_link_libraries(peel PRIVATE peel::engine peel::io peel::generate peel_warnings)
 target_compile_definitions(peel PRIVATE PEEL_VERSION="${PROJECT_VERSION}")
 

@@ -1,8 +1,12 @@
 // The peel command: formats, exit codes, messages, reports, no partial output.
+#include <cmath>
 #include <filesystem>
 
 #include <catch2/catch.hpp>
 
+#include "binary_fixtures.hpp"
+#include "peel/io/text_reader.hpp"
+#include "peel/io/writers.hpp"
 #include "test_support.hpp"
 
 using peel::testing::read_file;
@@ -23,11 +27,22 @@ std::string small_scene(const std::string& name) {
     return prefix + ".xy";
 }
 
+// Runs reconstruct on inputs to out with extra options; returns the output bytes.
+std::string reconstruct_bytes(const std::string& inputs, const std::string& out, const std::string& options = "") {
+    std::filesystem::remove(out);
+    const auto r = run_peel("reconstruct " + inputs + " -o " + q(out) + " -q " + options);
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    return read_file(out);
+}
+
+constexpr const char* kProgressLine = "0...10...20...30...40...50...60...70...80...90...100 - done.\n";
+
 }  // namespace
 
 TEST_CASE("reconstruct writes every format and the edges match the truth", "[cli]") {
     const std::string input = small_scene("cli_scene");
-    for (const char* ext : {"edges", "geojson", "wkt", "csv", "svg"}) {
+    for (const char* ext : {"edges", "geojson", "wkt", "csv", "svg", "geojsonl", "obj", "ply"}) {
         const std::string out = temp_path(std::string("cli_out.") + ext);
         std::filesystem::remove(out);
         const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q");
@@ -124,4 +139,80 @@ TEST_CASE("an unwritable output path is a clear error and an old file survives",
     CHECK(read_file(keep) == "old\n");
     for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(keep).parent_path()))
         CHECK(entry.path().string().find(".peel-tmp-") == std::string::npos);
+}
+
+TEST_CASE("a .ply, .npy or .las input writes the same bytes as the same points as text", "[cli][readers]") {
+    const std::string xy = small_scene("cli_bin");
+    const std::vector<peel::Point> points = peel::io::read_text_points(xy);
+    const std::string npy = temp_path("cli_bin.npy");
+    write_file(npy, peel::testing::npy_file("<f8", "(" + std::to_string(points.size()) + ", 2)", false, 1,
+                                            peel::testing::npy_rows(points, 2)));
+    const std::string ply = temp_path("cli_bin.ply");
+    write_file(ply, peel::testing::ply_file(points, false));
+    peel::testing::LasSpec spec;
+    spec.minor = 4;
+    spec.format = 6;
+    spec.wide_count = true;
+    spec.scale[0] = spec.scale[1] = 0.001;
+    spec.offset[0] = spec.offset[1] = 100.0;
+    for (const auto& p : points) {
+        spec.xs.push_back(static_cast<std::int32_t>(std::lround((p.x - 100.0) / 0.001)));
+        spec.ys.push_back(static_cast<std::int32_t>(std::lround((p.y - 100.0) / 0.001)));
+    }
+    const std::string las = temp_path("cli_bin.las");
+    write_file(las, peel::testing::las_file(spec));
+    const std::string las_xy = temp_path("cli_bin_las.xy");
+    peel::io::write_points(las_xy, peel::testing::las_points(spec));
+    for (const char* ext : {"edges", "geojson", "ply"}) {
+        INFO(ext);
+        const std::string out = temp_path(std::string("cli_bin_out.") + ext);
+        const std::string golden = reconstruct_bytes(q(xy), out);
+        CHECK(reconstruct_bytes(q(npy), out) == golden);
+        CHECK(reconstruct_bytes(q(ply), out) == golden);
+        CHECK(reconstruct_bytes(q(las), out) == reconstruct_bytes(q(las_xy), out));
+    }
+}
+
+TEST_CASE("several inputs are read in order and ids continue across them", "[cli][readers]") {
+    const std::string xy = small_scene("cli_multi");
+    const std::vector<peel::Point> points = peel::io::read_text_points(xy);
+    const std::size_t half = points.size() / 2;
+    const std::vector<peel::Point> first(points.begin(), points.begin() + static_cast<std::ptrdiff_t>(half));
+    const std::vector<peel::Point> second(points.begin() + static_cast<std::ptrdiff_t>(half), points.end());
+    const std::string a = temp_path("cli_multi_a.xy");
+    peel::io::write_points(a, first);
+    const std::string b = temp_path("cli_multi_b.npy");
+    write_file(b, peel::testing::npy_file("<f8", "(" + std::to_string(second.size()) + ", 3)", false, 2,
+                                          peel::testing::npy_rows(second, 3)));
+    const std::string out = temp_path("cli_multi_out.edges");
+    CHECK(reconstruct_bytes(q(a) + " " + q(b), out) == read_file(temp_path("cli_multi.edges")));
+    const std::string report = temp_path("cli_multi_report.json");
+    reconstruct_bytes(q(a) + " " + q(b), out, "--report " + q(report));
+    CHECK(read_file(report).find("\"inputs\": [" + std::string("\"") + a + "\", \"" + b + "\"]") != std::string::npos);
+
+    std::filesystem::remove(out);
+    const auto missing = run_peel("reconstruct " + q(a) + " " + q(temp_path("cli_multi_none.npy")) + " -o " + q(out));
+    CHECK(missing.exit_code == 1);
+    CHECK(missing.output.find("cli_multi_none.npy: cannot open") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out));
+    CHECK(run_peel("reconstruct -o " + q(out)).exit_code == 2);
+}
+
+TEST_CASE("--progress prints the GDAL-style line; it is off by default off a terminal", "[cli][progress]") {
+    const std::string input = small_scene("cli_progress");
+    const std::string out = temp_path("cli_progress_out.edges");
+    const auto forced = run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q --progress");
+    CHECK(forced.exit_code == 0);
+    CHECK(forced.output == kProgressLine);
+    const auto plain = run_peel("reconstruct " + q(input) + " -o " + q(out));
+    CHECK(plain.exit_code == 0);
+    CHECK(plain.output.find("0...10") == std::string::npos);
+    CHECK(plain.output.find("output edges") != std::string::npos);
+    CHECK(run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q").output.empty());
+
+    const std::string bad = temp_path("cli_progress_bad.xy");
+    write_file(bad, "1 2\nfoo 3\n");
+    const auto failed = run_peel("reconstruct " + q(bad) + " -o " + q(out) + " --progress");
+    CHECK(failed.exit_code == 1);
+    CHECK(failed.output == "0\npeel: " + bad + ":2: expected a number, got \"foo\"\n");
 }

@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <charconv>
+#include <cstring>
 #include <map>
 #include <sstream>
 #include <string>
@@ -16,6 +18,7 @@
 
 #include "peel/io/atomic_file.hpp"
 #include "peel/io/error.hpp"
+#include "peel/io/ply_reader.hpp"
 #include "peel/io/writers.hpp"
 
 namespace fs = std::filesystem;
@@ -23,6 +26,10 @@ using namespace peel;
 using io::Format;
 
 namespace {
+
+// Every output format.
+constexpr Format kAllFormats[] = {Format::edges, Format::geojson, Format::wkt,      Format::csv,
+                                  Format::svg,   Format::geojsonl, Format::obj, Format::ply};
 
 // A fresh path "<tmp>/writers/<name>/<name>": each name gets an emptied folder of its
 // own, so test cases run in parallel never see each other's temporaries.
@@ -386,6 +393,9 @@ TEST_CASE("parse_format accepts the format names in any case", "[writers][format
     CHECK(io::parse_format("wkt") == Format::wkt);
     CHECK(io::parse_format("csv") == Format::csv);
     CHECK(io::parse_format("SVG") == Format::svg);
+    CHECK(io::parse_format("geojsonl") == Format::geojsonl);
+    CHECK(io::parse_format("OBJ") == Format::obj);
+    CHECK(io::parse_format("ply") == Format::ply);
     CHECK_FALSE(io::parse_format("txt"));
     CHECK_FALSE(io::parse_format(""));
     CHECK_FALSE(io::parse_format(".svg"));
@@ -398,6 +408,9 @@ TEST_CASE("format_from_path reads the extension of the file name", "[writers][fo
     CHECK(io::format_from_path("/tmp/OUT.WKT") == Format::wkt);
     CHECK(io::format_from_path("r.csv") == Format::csv);
     CHECK(io::format_from_path("pic.svg") == Format::svg);
+    CHECK(io::format_from_path("feat.geojsonl") == Format::geojsonl);
+    CHECK(io::format_from_path("d/m.obj") == Format::obj);
+    CHECK(io::format_from_path("mesh.PLY") == Format::ply);
     CHECK_FALSE(io::format_from_path("dir.svg/file"));
     CHECK_FALSE(io::format_from_path("file"));
     CHECK_FALSE(io::format_from_path("dir/.svg"));
@@ -405,9 +418,11 @@ TEST_CASE("format_from_path reads the extension of the file name", "[writers][fo
 }
 
 TEST_CASE("format_name is canonical and parses back", "[writers][format]") {
-    for (Format f : {Format::edges, Format::geojson, Format::wkt, Format::csv, Format::svg})
+    for (Format f : kAllFormats)
         CHECK(io::parse_format(io::format_name(f)) == f);
     CHECK(io::format_name(Format::geojson) == "geojson");
+    CHECK(io::format_name(Format::geojsonl) == "geojsonl");
+    CHECK(io::format_name(Format::ply) == "ply");
 }
 
 // ---------------------------------------------------------------- .edges, points
@@ -527,6 +542,81 @@ TEST_CASE(".geojson is a FeatureCollection of polygons, lines and isolated point
         REQUIRE(coords.size() == 2);
         CHECK(position(coords[0]) == s.points[11]);
         CHECK(position(coords[1]) == s.points[12]);
+    }
+}
+
+TEST_CASE(".geojsonl has one Feature per line, the features of .geojson", "[writers][geojsonl]") {
+    const Sample s;
+    const std::string path = tmp_path("sample.geojsonl");
+    io::write_result(path, Format::geojsonl, s.points, s.result);
+    const std::vector<std::string> lines = lines_of(slurp(path));
+    REQUIRE(lines.size() == 4);
+    const std::vector<std::string> collection = lines_of(slurp([&] {
+        const std::string p = tmp_path("sample_for_l.geojson");
+        io::write_result(p, Format::geojson, s.points, s.result);
+        return p;
+    }()));
+    REQUIRE(collection.size() == 6);  // opening, four features, closing
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        const Json f = JsonParser(lines[i]).parse();
+        CHECK(f["type"].text == "Feature");
+        std::string feature = collection[i + 1];
+        if (feature.back() == ',') feature.pop_back();
+        CHECK(lines[i] == feature);
+    }
+    CHECK(JsonParser(lines[3]).parse()["geometry"]["type"].text == "MultiPoint");
+    CHECK(slurp(path).back() == '\n');
+}
+
+TEST_CASE(".geojsonl of an empty result is empty", "[writers][geojsonl]") {
+    const std::string path = tmp_path("empty.geojsonl");
+    io::write_result(path, Format::geojsonl, {}, Reconstruction{});
+    CHECK(slurp(path).empty());
+}
+
+TEST_CASE(".obj lists every point as 'v x y 0', then every edge as 'l i j', 1-based", "[writers][obj]") {
+    const Sample s;
+    const std::string path = tmp_path("sample.obj");
+    io::write_result(path, Format::obj, s.points, s.result);
+    const std::vector<std::string> lines = lines_of(slurp(path));
+    REQUIRE(lines.size() == s.points.size() + s.result.edges.size());
+    CHECK(lines[0] == "v 5.1 0.3 0");
+    CHECK(lines[1] == "v 6.000000000000001 1e-07 0");
+    for (std::size_t i = 0; i < s.points.size(); ++i) {
+        std::istringstream in(lines[i]);
+        std::string v, x, y, z;
+        in >> v >> x >> y >> z;
+        double px = 0, py = 0;
+        std::from_chars(x.data(), x.data() + x.size(), px);
+        std::from_chars(y.data(), y.data() + y.size(), py);
+        CHECK(v == "v");
+        CHECK(Point{px, py} == s.points[i]);
+        CHECK(z == "0");
+    }
+    for (std::size_t k = 0; k < s.result.edges.size(); ++k) {
+        const Edge& e = s.result.edges[k];
+        CHECK(lines[s.points.size() + k] == "l " + std::to_string(e.a + 1) + " " + std::to_string(e.b + 1));
+    }
+}
+
+TEST_CASE(".ply is binary little endian: the points as doubles, the edges as int pairs", "[writers][ply]") {
+    const Sample s;
+    const std::string path = tmp_path("sample.ply");
+    io::write_result(path, Format::ply, s.points, s.result);
+    const std::string bytes = slurp(path);
+    const std::string header =
+        "ply\nformat binary_little_endian 1.0\n"
+        "comment peel: input points (vertex) and output edges (0-based vertex ids)\n"
+        "element vertex 16\nproperty double x\nproperty double y\n"
+        "element edge 13\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+    REQUIRE(bytes.substr(0, header.size()) == header);
+    REQUIRE(bytes.size() == header.size() + 16 * 16 + 13 * 8);
+    CHECK(io::read_ply_points(path) == s.points);  // the edge element is skipped
+    const char* edges = bytes.data() + header.size() + 16 * 16;
+    for (std::size_t k = 0; k < s.result.edges.size(); ++k) {
+        std::int32_t ab[2];
+        std::memcpy(ab, edges + 8 * k, 8);
+        CHECK(Edge{static_cast<PointId>(ab[0]), static_cast<PointId>(ab[1])} == s.result.edges[k]);
     }
 }
 
@@ -829,7 +919,7 @@ TEST_CASE("every writer leaves no output file when it fails", "[writers][atomic]
     const Sample s;
     Reconstruction bad = s.result;
     bad.curves.ids[1] = 99;  // beyond the 16 points
-    for (Format f : {Format::edges, Format::geojson, Format::wkt, Format::csv, Format::svg}) {
+    for (Format f : kAllFormats) {
         const std::string path = tmp_path("bad." + std::string(io::format_name(f)));
         CHECK_THROWS_AS(io::write_result(path, f, s.points, bad), io::IoError);
         CHECK_FALSE(fs::exists(path));
@@ -850,7 +940,7 @@ TEST_CASE("every writer fails cleanly when the disk fills half way", "[writers][
         if (i > 0) r.edges.push_back({static_cast<PointId>(i - 1), static_cast<PointId>(i)});
     }
     add_curve(r.curves, CurveKind::open, ids, -1, -1);
-    for (Format f : {Format::edges, Format::geojson, Format::wkt, Format::csv, Format::svg}) {
+    for (Format f : kAllFormats) {
         const std::string path = tmp_path("full." + std::string(io::format_name(f)));
         {
             FileSizeLimit limit(65536);
@@ -863,7 +953,7 @@ TEST_CASE("every writer fails cleanly when the disk fills half way", "[writers][
 
 TEST_CASE("every writer raises IoError for a missing folder", "[writers][atomic]") {
     const Sample s;
-    for (Format f : {Format::edges, Format::geojson, Format::wkt, Format::csv, Format::svg}) {
+    for (Format f : kAllFormats) {
         const std::string path = tmp_path("missing") + "/out." + std::string(io::format_name(f));
         CHECK_THROWS_WITH(io::write_result(path, f, s.points, s.result), Catch::Contains(path));
     }

@@ -5,14 +5,10 @@
 #include <fast_float/fast_float.h>
 #include <tbb/parallel_for.h>
 
-#include <fcntl.h>
 #include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -22,6 +18,7 @@
 #include <system_error>
 
 #include "peel/io/error.hpp"
+#include "read/file_data.hpp"
 
 namespace peel::io {
 namespace {
@@ -427,64 +424,6 @@ std::vector<Point> parse_chunked(std::string_view data, const Body& body, const 
     return points;
 }
 
-// Builds the "cannot open" error for a path and an errno value.
-IoError open_error(const std::string& path, int error) {
-    return IoError(path, 0, std::string("cannot open: ") + std::strerror(error));
-}
-
-// An open read-only file descriptor, closed on scope exit.
-class FileHandle {
-public:
-    explicit FileHandle(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
-        if (fd_ < 0) throw open_error(path, errno);
-    }
-    ~FileHandle() { ::close(fd_); }
-    FileHandle(const FileHandle&) = delete;
-    FileHandle& operator=(const FileHandle&) = delete;
-
-    int fd() const { return fd_; }
-
-private:
-    int fd_;
-};
-
-// A read-only private mapping of a whole file, unmapped on scope exit.
-class Mapping {
-public:
-    Mapping(int fd, std::size_t size)
-        : size_(size), addr_(::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0)) {
-        if (ok()) ::madvise(addr_, size_, MADV_SEQUENTIAL);
-    }
-    ~Mapping() {
-        if (ok()) ::munmap(addr_, size_);
-    }
-    Mapping(const Mapping&) = delete;
-    Mapping& operator=(const Mapping&) = delete;
-
-    bool ok() const { return addr_ != MAP_FAILED; }
-    std::string_view view() const { return {static_cast<const char*>(addr_), size_}; }
-
-private:
-    std::size_t size_;
-    void* addr_;
-};
-
-// Reads everything left in a descriptor (pipes, or where mmap fails).
-std::string read_all(int fd, const std::string& path) {
-    std::string data;
-    std::size_t used = 0;
-    for (;;) {
-        if (data.size() - used < 65536) data.resize(std::max<std::size_t>(2 * data.size(), 65536));
-        const ssize_t got = ::read(fd, data.data() + used, data.size() - used);
-        if (got == 0) break;
-        if (got < 0 && errno == EINTR) continue;
-        if (got < 0) throw IoError(path, 0, std::string("cannot read: ") + std::strerror(errno));
-        used += static_cast<std::size_t>(got);
-    }
-    data.resize(used);
-    return data;
-}
-
 }  // namespace
 
 // Parses text point data line by line; the first content line may be a
@@ -498,15 +437,8 @@ std::vector<Point> parse_text_points(std::string_view data, const std::string& n
 
 // Maps a regular file whole (or reads other kinds) and parses it.
 std::vector<Point> read_text_points(const std::string& path) {
-    const FileHandle file(path);
-    struct stat info {};
-    if (::fstat(file.fd(), &info) != 0) throw open_error(path, errno);
-    if (S_ISDIR(info.st_mode)) throw open_error(path, EISDIR);
-    if (S_ISREG(info.st_mode) && info.st_size > 0) {
-        const Mapping map(file.fd(), static_cast<std::size_t>(info.st_size));
-        if (map.ok()) return parse_text_points(map.view(), path);
-    }
-    return parse_text_points(read_all(file.fd(), path), path);
+    const detail::FileData file(path);
+    return parse_text_points(file.bytes(), path);
 }
 
 }  // namespace peel::io

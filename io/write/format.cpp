@@ -13,13 +13,16 @@ namespace peel::io {
 namespace {
 
 // Every accepted format name with the format it selects; the first of each is canonical.
-constexpr std::array<std::pair<std::string_view, Format>, 6> kNames{{
+constexpr std::array<std::pair<std::string_view, Format>, 9> kNames{{
     {"edges", Format::edges},
     {"geojson", Format::geojson},
     {"json", Format::geojson},
     {"wkt", Format::wkt},
     {"csv", Format::csv},
     {"svg", Format::svg},
+    {"geojsonl", Format::geojsonl},
+    {"obj", Format::obj},
+    {"ply", Format::ply},
 }};
 
 // s in lower case (format names and extensions match case-insensitively).
@@ -76,6 +79,9 @@ void write_result(const std::string& path, Format f, std::span<const Point> poin
         case Format::wkt: return detail::write_wkt(path, points, result);
         case Format::csv: return detail::write_csv(path, points, result);
         case Format::svg: return detail::write_svg(path, points, result);
+        case Format::geojsonl: return detail::write_geojsonl(path, points, result);
+        case Format::obj: return detail::write_obj(path, points, result);
+        case Format::ply: return detail::write_ply(path, points, result);
     }
     throw IoError(path, 0, "unknown output format");
 }

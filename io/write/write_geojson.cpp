@@ -89,25 +89,31 @@ void write_isolated(AtomicFile& out, std::span<const PointId> isolated, std::spa
 
 }  // namespace
 
-// Features in curve order, one per line, then the MultiPoint of the isolated points.
-void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
-    AtomicFile out(path);
-    out.write("{\"type\":\"FeatureCollection\",\"features\":[");
-    bool first = true;
-    // Separates features: one per line.
-    auto next_feature = [&] {
-        out.write(first ? "\n" : ",\n");
-        first = false;
-    };
+// Each feature between its separators: first_before (or before) ahead of it, after behind it.
+std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> points, const Reconstruction& result,
+                                   const FeatureSeparators& sep) {
+    std::size_t written = 0;
+    // Opens the next feature.
+    auto next_feature = [&] { out.write(written++ == 0 ? sep.first_before : sep.before); };
     for (const Polygon& shape : shapes_in_curve_order(result.curves)) {
         next_feature();
         write_shape(out, shape, points, result.curves);
+        out.write(sep.after);
     }
     if (!result.isolated.empty()) {
         next_feature();
         write_isolated(out, result.isolated, points);
+        out.write(sep.after);
     }
-    out.write(first ? "]}\n" : "\n]}\n");
+    return written;
+}
+
+// Features in curve order, one per line, then the MultiPoint of the isolated points.
+void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
+    AtomicFile out(path);
+    out.write("{\"type\":\"FeatureCollection\",\"features\":[");
+    const std::size_t written = write_geojson_features(out, points, result, {"\n", ",\n", ""});
+    out.write(written == 0 ? "]}\n" : "\n]}\n");
     out.commit();
 }
 

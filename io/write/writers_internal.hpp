@@ -41,11 +41,25 @@ bool is_hole(const Curves& curves, std::size_t c);
 // and every open curve (as a Polygon whose outer is the curve, with no holes).
 std::vector<Polygon> shapes_in_curve_order(const Curves& curves);
 
+// What goes around each GeoJSON feature.
+struct FeatureSeparators {
+    std::string_view first_before;  // ahead of the first feature
+    std::string_view before;        // ahead of every other feature
+    std::string_view after;         // behind every feature
+};
+
+// Writes every feature (shapes in curve order, then the isolated MultiPoint); returns how many.
+std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> points, const Reconstruction& result,
+                                   const FeatureSeparators& sep);
+
 // The format writers that write_result dispatches to; each writes path atomically.
 void write_edges_format(const std::string& path, const Reconstruction& result);
 void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 void write_wkt(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 void write_csv(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 void write_svg(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+void write_geojsonl(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+void write_obj(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+void write_ply(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 
 }  // namespace peel::io::detail

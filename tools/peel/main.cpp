@@ -1,4 +1,6 @@
 // peel: reconstruct curves from planar point clouds.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -9,9 +11,10 @@
 #include "peel/generate/scenes.hpp"
 #include "peel/io/atomic_file.hpp"
 #include "peel/io/error.hpp"
-#include "peel/io/text_reader.hpp"
+#include "peel/io/read_points.hpp"
 #include "peel/io/writers.hpp"
 #include "peel/reconstruct.hpp"
+#include "progress.hpp"
 #include "report.hpp"
 
 namespace {
@@ -22,10 +25,14 @@ constexpr int kExitOk = 0;
 constexpr int kExitIo = 1;
 constexpr int kExitUsage = 2;
 
+// Where each stage ends on the progress line: reading, reconstructing, writing.
+constexpr double kReadEnd = 0.2;
+constexpr double kReconstructEnd = 0.9;
+
 constexpr const char* kMainHelp =
     "usage: peel COMMAND [options]\n\n"
     "commands:\n"
-    "  reconstruct INPUT -o OUTPUT   reconstruct curves from a point file\n"
+    "  reconstruct INPUT... -o OUTPUT  reconstruct curves from point files\n"
     "  generate SCENE -o PREFIX      write a synthetic scene with ground truth\n"
     "  help [COMMAND]                show help\n"
     "  --version                     show the version\n\n"
@@ -40,7 +47,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 io::Format output_format(const cli::ReconstructArgs& args) {
     if (!args.format.empty()) {
         if (auto f = io::parse_format(args.format)) return *f;
-        throw cli::UsageError("--format: unknown format \"" + args.format + "\" (edges, geojson, wkt, csv, svg)");
+        throw cli::UsageError("--format: unknown format \"" + args.format +
+                               "\" (edges, geojson, geojsonl, wkt, csv, svg, obj, ply)");
     }
     if (auto f = io::format_from_path(args.output)) return *f;
     throw cli::UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");
@@ -65,8 +73,13 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     check_writable(args.output);
     if (!args.report.empty()) check_writable(args.report);
 
+    const bool show_progress = args.progress || (!args.quiet && ::isatty(STDERR_FILENO));
+    cli::ProgressLine progress(show_progress ? stderr : nullptr);
+    progress.update(0.0);
+
     auto t0 = std::chrono::steady_clock::now();
-    const std::vector<Point> points = io::read_text_points(args.input);
+    const std::vector<Point> points =
+        io::read_points(args.inputs, [&](double done) { progress.update(done * kReadEnd); });
     const double read_seconds = seconds_since(t0);
 
     Options options;
@@ -75,10 +88,12 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.tile_points = args.tile_points;
     Reconstruction result = reconstruct(points, options);
     result.stats.stages.insert(result.stats.stages.begin(), StageTime{"read", read_seconds});
+    progress.update(kReconstructEnd);
 
     t0 = std::chrono::steady_clock::now();
     io::write_result(args.output, format, points, result);
     result.stats.stages.push_back(StageTime{"write", seconds_since(t0)});
+    progress.finish();
 
     if (!args.report.empty()) write_text_file(args.report, cli::report_json(args, result.stats));
     if (!args.quiet) std::cerr << cli::summary_text(args, result.stats);

@@ -101,7 +101,7 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
     static const std::vector<OptionSpec<A>> table = {
         {"--output", "-o", "OUTPUT", "output file; its extension picks the format",
          [](A& a, std::string_view v) { a.output = v; }, [](const A& a) { return a.output; }},
-        {"--format", "", "F", "output format: edges, geojson, wkt, csv, svg (overrides the extension)",
+        {"--format", "", "F", "output format: edges, geojson, geojsonl, wkt, csv, svg, obj, ply (overrides the extension)",
          [](A& a, std::string_view v) { a.format = v; }, [](const A& a) { return a.format; }},
         {"--tiles", "", "N", "1: one global triangulation (the exact oracle); 0: tiles of --tile-points; N: about N tiles",
          [](A& a, std::string_view v) { a.tiles = parse_unsigned<unsigned>("--tiles", v); },
@@ -117,8 +117,11 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
          [](const A& a) { return std::to_string(a.tile_points); }},
         {"--report", "", "FILE", "write a JSON run report (counts and time per stage)",
          [](A& a, std::string_view v) { a.report = v; }, [](const A& a) { return a.report; }},
-        {"--quiet", "-q", "", "no summary on stderr",
+        {"--quiet", "-q", "", "no summary on stderr (and no progress line unless --progress)",
          [](A& a, std::string_view) { a.quiet = true; }, [](const A& a) { return a.quiet ? "true" : "false"; }},
+        {"--progress", "", "", "show the progress line on stderr (default: only when stderr is a terminal)",
+         [](A& a, std::string_view) { a.progress = true; },
+         [](const A& a) { return a.progress ? "true" : "false"; }},
     };
     return table;
 }
@@ -149,8 +152,8 @@ const std::vector<OptionSpec<GenerateArgs>>& generate_options() {
 ReconstructArgs parse_reconstruct(const std::vector<std::string_view>& argv) {
     ReconstructArgs args;
     const auto positional = parse_options(reconstruct_options(), argv, args);
-    if (positional.size() != 1) throw UsageError("reconstruct needs exactly one INPUT file");
-    args.input = positional[0];
+    if (positional.empty()) throw UsageError("reconstruct needs at least one INPUT file");
+    args.inputs.assign(positional.begin(), positional.end());
     if (args.output.empty()) throw UsageError("reconstruct needs -o OUTPUT");
     return args;
 }
@@ -165,9 +168,11 @@ GenerateArgs parse_generate(const std::vector<std::string_view>& argv) {
 }
 
 std::string reconstruct_help() {
-    return "usage: peel reconstruct INPUT -o OUTPUT [options]\n\n"
-           "Reconstructs curves from the points in INPUT (text: x y per line) and writes\n"
-           "them to OUTPUT (.edges, .geojson, .wkt, .csv or .svg).\n\n" +
+    return "usage: peel reconstruct INPUT [INPUT ...] -o OUTPUT [options]\n\n"
+           "Reconstructs curves from the points in the INPUT files (text: x y per line, .ply,\n"
+           ".las, .npy; picked per file by its first bytes, then its extension) and writes\n"
+           "them to OUTPUT (.edges, .geojson, .geojsonl, .wkt, .csv, .svg, .obj or .ply).\n"
+           "Several inputs are read in order; point ids continue from one file to the next.\n\n" +
            options_help(reconstruct_options());
 }
 

@@ -22,7 +22,7 @@ struct UsageError : std::runtime_error {
 
 // Arguments of `peel reconstruct`.
 struct ReconstructArgs {
-    std::string input;
+    std::vector<std::string> inputs;  // read in this order; ids continue across files
     std::string output;
     std::string format;
     unsigned tiles = Options{}.tiles;  // the engine's defaults, declared once in peel::Options
@@ -30,6 +30,7 @@ struct ReconstructArgs {
     std::size_t tile_points = Options{}.tile_points;
     std::string report;
     bool quiet = false;
+    bool progress = false;  // --progress: the progress line even when stderr is not a terminal
 };
 
 // Arguments of `peel generate`.

@@ -44,8 +44,10 @@ double total_seconds(const Stats& s) {
 std::string report_json(const ReconstructArgs& args, const Stats& stats) {
     std::ostringstream out;
     out.precision(6);
-    out << "{\n  \"command\": \"reconstruct\",\n  \"input\": " << quoted(args.input)
-        << ",\n  \"options\": {";
+    out << "{\n  \"command\": \"reconstruct\",\n  \"input\": " << quoted(args.inputs.front())
+        << ",\n  \"inputs\": [";
+    for (std::size_t i = 0; i < args.inputs.size(); ++i) out << (i ? ", " : "") << quoted(args.inputs[i]);
+    out << "],\n  \"options\": {";
     const auto& table = reconstruct_options();
     for (std::size_t i = 0; i < table.size(); ++i)
         out << (i ? ", " : "") << quoted(table[i].name.substr(2)) << ": " << quoted(table[i].show(args));

@@ -11,9 +11,9 @@
 namespace peel::io {
 
 // Output formats of `peel reconstruct`.
-enum class Format { edges, geojson, wkt, csv, svg };
+enum class Format { edges, geojson, wkt, csv, svg, geojsonl, obj, ply };
 
-// The format named by s ("edges", "geojson", ...), if any.
+// The format named by s ("edges", "geojson", "ply", ...), if any.
 std::optional<Format> parse_format(std::string_view s);
 
 // The format implied by a path's extension, if any.

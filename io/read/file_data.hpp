@@ -1,0 +1,28 @@
+// The bytes of an input file, mapped (regular files) or read whole (pipes).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace peel::io::detail {
+
+// A file's whole content, read-only, valid while the object lives. Throws
+// IoError naming the path when it cannot be opened or read.
+class FileData {
+public:
+    explicit FileData(const std::string& path);
+    ~FileData();
+    FileData(const FileData&) = delete;
+    FileData& operator=(const FileData&) = delete;
+
+    std::string_view bytes() const { return view_; }
+
+private:
+    void* map_ = nullptr;  // the mapping, when the file could be mapped
+    std::size_t map_size_ = 0;
+    std::string copy_;  // the content read with read(2) otherwise
+    std::string_view view_;
+};
+
+}  // namespace peel::io::detail

@@ -1,0 +1,424 @@
+// Reader for PLY: the x and y properties of the `vertex` element; every other
+// property and element is skipped (lists included), in all three encodings.
+#include "peel/io/ply_reader.hpp"
+
+#include <fast_float/fast_float.h>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "peel/io/error.hpp"
+#include "read/binary.hpp"
+#include "read/file_data.hpp"
+
+namespace peel::io {
+namespace {
+
+enum class Encoding { ascii, little, big };
+enum class Scalar { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
+
+// Every scalar type name of the PLY header, both spellings.
+constexpr std::array<std::pair<std::string_view, Scalar>, 16> kScalarNames{{
+    {"char", Scalar::int8},     {"int8", Scalar::int8},       {"uchar", Scalar::uint8},
+    {"uint8", Scalar::uint8},   {"short", Scalar::int16},     {"int16", Scalar::int16},
+    {"ushort", Scalar::uint16}, {"uint16", Scalar::uint16},   {"int", Scalar::int32},
+    {"int32", Scalar::int32},   {"uint", Scalar::uint32},     {"uint32", Scalar::uint32},
+    {"float", Scalar::float32}, {"float32", Scalar::float32}, {"double", Scalar::float64},
+    {"float64", Scalar::float64},
+}};
+
+// Bytes of a scalar type.
+std::size_t size_of(Scalar t) {
+    constexpr std::array<std::size_t, 8> sizes{1, 1, 2, 2, 4, 4, 4, 8};
+    return sizes[static_cast<std::size_t>(t)];
+}
+
+// One property: a scalar, or a list (count type, then items).
+struct Property {
+    std::string name;
+    Scalar type = Scalar::float32;  // the item type of a list
+    bool list = false;
+    Scalar count_type = Scalar::uint8;
+};
+
+// One element: its name, record count and properties.
+struct Element {
+    std::string name;
+    std::uint64_t count = 0;
+    std::vector<Property> props;
+
+    // Bytes of one record when it holds no list, else none.
+    std::optional<std::size_t> fixed_size() const {
+        std::size_t size = 0;
+        for (const Property& p : props) {
+            if (p.list) return std::nullopt;
+            size += size_of(p.type);
+        }
+        return size;
+    }
+};
+
+// The header: encoding, elements, where the body starts (and on which line).
+struct Header {
+    Encoding encoding = Encoding::ascii;
+    std::vector<Element> elements;
+    std::size_t body = 0;
+    std::size_t body_line = 0;  // lines before the body
+};
+
+// Splits a line into blank-separated words.
+std::vector<std::string_view> words_of(std::string_view line) {
+    std::vector<std::string_view> words;
+    std::size_t i = 0;
+    while (true) {
+        while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+        if (i == line.size()) return words;
+        const std::size_t begin = i;
+        while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+        words.push_back(line.substr(begin, i - begin));
+    }
+}
+
+// Parses the header line by line; errors name the header line.
+class HeaderParser {
+public:
+    HeaderParser(std::string_view data, const std::string& name) : data_(data), name_(name) {}
+
+    Header parse() {
+        std::string_view line;
+        if (!next(line) || line != "ply") fail("not a PLY file: the first line is not \"ply\"");
+        bool format_seen = false;
+        while (true) {
+            if (!next(line)) fail("PLY header: no end_header line");
+            const auto w = words_of(line);
+            if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
+            if (w[0] == "end_header") break;
+            if (w[0] == "format") format_seen = true, h_.encoding = encoding(w);
+            else if (w[0] == "element") h_.elements.push_back(element(w));
+            else if (w[0] == "property") property(w);
+            else fail("PLY header: unexpected line \"" + std::string(line) + "\"");
+        }
+        if (!format_seen) fail("PLY header: no format line");
+        h_.body = pos_;
+        h_.body_line = line_;
+        return h_;
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& message) { throw IoError(name_, line_, message); }
+
+    // The next line without its LF (or CRLF); false at the end of the data.
+    bool next(std::string_view& line) {
+        if (pos_ >= data_.size()) return false;
+        const std::size_t end = data_.find('\n', pos_);
+        if (end == std::string_view::npos) return false;  // a header line always ends in LF
+        line = data_.substr(pos_, end - pos_);
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        pos_ = end + 1;
+        ++line_;
+        return true;
+    }
+    Encoding encoding(const std::vector<std::string_view>& w) {
+        if (w.size() != 3 || w[2] != "1.0") fail("PLY header: expected \"format <encoding> 1.0\"");
+        if (w[1] == "ascii") return Encoding::ascii;
+        if (w[1] == "binary_little_endian") return Encoding::little;
+        if (w[1] == "binary_big_endian") return Encoding::big;
+        fail("PLY header: unknown format \"" + std::string(w[1]) + "\"");
+    }
+    Element element(const std::vector<std::string_view>& w) {
+        std::uint64_t count = 0;
+        if (w.size() != 3) fail("PLY header: expected \"element <name> <count>\"");
+        const auto [end, ec] = std::from_chars(w[2].data(), w[2].data() + w[2].size(), count);
+        if (ec != std::errc() || end != w[2].data() + w[2].size())
+            fail("PLY header: element count is not a number: \"" + std::string(w[2]) + "\"");
+        return Element{std::string(w[1]), count, {}};
+    }
+    Scalar scalar(std::string_view word) {
+        for (const auto& [text, type] : kScalarNames)
+            if (word == text) return type;
+        fail("PLY header: unknown property type \"" + std::string(word) + "\"");
+    }
+    void property(const std::vector<std::string_view>& w) {
+        if (h_.elements.empty()) fail("PLY header: property before any element");
+        Property p;
+        if (w.size() == 5 && w[1] == "list") {
+            p = Property{std::string(w[4]), scalar(w[3]), true, scalar(w[2])};
+            if (p.count_type == Scalar::float32 || p.count_type == Scalar::float64)
+                fail("PLY header: a list count must have an integer type");
+        } else if (w.size() == 3) {
+            p = Property{std::string(w[2]), scalar(w[1])};
+        } else {
+            fail("PLY header: expected \"property <type> <name>\" or \"property list <type> <type> <name>\"");
+        }
+        h_.elements.back().props.push_back(std::move(p));
+    }
+
+    std::string_view data_;
+    const std::string& name_;
+    std::size_t pos_ = 0;
+    std::size_t line_ = 0;
+    Header h_;
+};
+
+// Where x and y sit among the vertex properties.
+struct VertexColumns {
+    std::size_t element = 0;
+    std::size_t x = 0;
+    std::size_t y = 0;
+};
+
+// Finds the vertex element and its x and y properties.
+VertexColumns vertex_columns(const Header& h, const std::string& name) {
+    for (std::size_t e = 0; e < h.elements.size(); ++e) {
+        if (h.elements[e].name != "vertex") continue;
+        const auto& props = h.elements[e].props;
+        const auto find = [&](std::string_view axis) {
+            for (std::size_t i = 0; i < props.size(); ++i) {
+                if (props[i].name != axis) continue;
+                if (props[i].list) throw IoError(name, 0, "PLY vertex property " + std::string(axis) + " is a list");
+                return i;
+            }
+            throw IoError(name, 0, "PLY vertex element has no " + std::string(axis) + " property");
+        };
+        return {e, find("x"), find("y")};
+    }
+    throw IoError(name, 0, "PLY header has no vertex element");
+}
+
+// ------------------------------------------------------------------ binary
+
+// Loads a binary scalar of type t at p as a double.
+double load_scalar(const char* p, Scalar t, bool big) {
+    switch (t) {
+        case Scalar::int8: return static_cast<signed char>(*p);
+        case Scalar::uint8: return static_cast<unsigned char>(*p);
+        case Scalar::int16: return detail::load<std::int16_t>(p, big);
+        case Scalar::uint16: return detail::load<std::uint16_t>(p, big);
+        case Scalar::int32: return detail::load<std::int32_t>(p, big);
+        case Scalar::uint32: return detail::load<std::uint32_t>(p, big);
+        case Scalar::float32: return detail::load<float>(p, big);
+        case Scalar::float64: return detail::load<double>(p, big);
+    }
+    return 0.0;
+}
+
+// Walks the binary body element by element.
+class BinaryBody {
+public:
+    BinaryBody(std::string_view data, const Header& h, const std::string& name)
+        : data_(data), pos_(h.body), big_(h.encoding == Encoding::big), name_(name) {}
+
+    // Steps over every record of an element; throws when the data ends inside one.
+    void skip(const Element& e) {
+        if (const auto size = e.fixed_size()) return skip_fixed(e, *size);
+        for (std::uint64_t r = 0; r < e.count; ++r) pos_ = record_end(e, pos_, r + 1);
+    }
+
+    // Reads x, y of every vertex record.
+    std::vector<Point> vertices(const Element& e, const VertexColumns& c) {
+        std::vector<Point> points(e.count);
+        const Scalar tx = e.props[c.x].type, ty = e.props[c.y].type;
+        if (const auto size = e.fixed_size()) {
+            const std::size_t base = pos_, ox = offset_of(e, c.x, nullptr), oy = offset_of(e, c.y, nullptr);
+            skip_fixed(e, *size);
+            detail::fill_points(
+                points,
+                [&](std::size_t i) {
+                    const char* rec = data_.data() + base + i * *size;
+                    return Point{load_scalar(rec + ox, tx, big_), load_scalar(rec + oy, ty, big_)};
+                },
+                name_, "vertex");
+            return points;
+        }
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            const std::size_t end = record_end(e, pos_, i + 1);
+            const char* rec = data_.data() + pos_;
+            points[i] = {load_scalar(rec + offset_of(e, c.x, rec), tx, big_),
+                         load_scalar(rec + offset_of(e, c.y, rec), ty, big_)};
+            if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y))
+                throw detail::not_finite_error(name_, "vertex", i + 1, points[i]);
+            pos_ = end;
+        }
+        return points;
+    }
+
+private:
+    // The word for a record of an element in messages: "vertex 3", "face 7".
+    [[noreturn]] void truncated(const Element& e, std::uint64_t record) {
+        throw IoError(name_, record, e.name + " " + std::to_string(record) + ": the file is truncated (the header says " +
+                                         std::to_string(e.count) + " " + e.name + " records)");
+    }
+    void skip_fixed(const Element& e, std::size_t size) {
+        const std::size_t available = data_.size() - pos_;
+        if (size > 0 && e.count > available / size) truncated(e, available / size + 1);
+        pos_ += e.count * size;
+    }
+    // Offset of property k within the record at rec (lists before it are read from rec).
+    std::size_t offset_of(const Element& e, std::size_t k, const char* rec) const {
+        std::size_t off = 0;
+        for (std::size_t i = 0; i < k; ++i) {
+            const Property& p = e.props[i];
+            if (!p.list) off += size_of(p.type);
+            else off += size_of(p.count_type) + list_length(p, rec + off) * size_of(p.type);
+        }
+        return off;
+    }
+    std::uint64_t list_length(const Property& p, const char* at) const {
+        const double n = load_scalar(at, p.count_type, big_);
+        return n < 0 ? 0 : static_cast<std::uint64_t>(n);
+    }
+    // Offset just past the record (1-based number record) of e starting at pos.
+    std::size_t record_end(const Element& e, std::size_t pos, std::uint64_t record) {
+        for (const Property& p : e.props) {
+            const std::size_t count_size = p.list ? size_of(p.count_type) : size_of(p.type);
+            if (data_.size() - pos < count_size) truncated(e, record);
+            if (!p.list) {
+                pos += count_size;
+                continue;
+            }
+            const double n = load_scalar(data_.data() + pos, p.count_type, big_);
+            if (n < 0)
+                throw IoError(name_, record, e.name + " " + std::to_string(record) + ": list " + p.name +
+                                                 " has a negative length");
+            pos += count_size;
+            const auto bytes = static_cast<std::uint64_t>(n) * size_of(p.type);
+            if (data_.size() - pos < bytes) truncated(e, record);
+            pos += bytes;
+        }
+        return pos;
+    }
+
+    std::string_view data_;
+    std::size_t pos_;
+    bool big_;
+    const std::string& name_;
+};
+
+// Parses a binary body: elements before and after the vertex element are walked, so a truncated one is found.
+std::vector<Point> parse_binary(std::string_view data, const Header& h, const VertexColumns& c,
+                                const std::string& name) {
+    BinaryBody body(data, h, name);
+    std::vector<Point> points;
+    for (std::size_t e = 0; e < h.elements.size(); ++e) {
+        if (e == c.element) points = body.vertices(h.elements[e], c);
+        else body.skip(h.elements[e]);
+    }
+    return points;
+}
+
+// ------------------------------------------------------------------ ascii
+
+// Walks the ascii body: one record per non-blank line.
+class AsciiBody {
+public:
+    AsciiBody(std::string_view data, const Header& h, const std::string& name)
+        : data_(data), pos_(h.body), line_(h.body_line), name_(name) {}
+
+    // Steps over the lines of an element's records.
+    void skip(const Element& e) {
+        std::string_view line;
+        for (std::uint64_t r = 0; r < e.count; ++r)
+            if (!next(line)) truncated(e, r + 1);
+    }
+
+    // Reads x, y of every vertex record.
+    std::vector<Point> vertices(const Element& e, const VertexColumns& c) {
+        std::vector<Point> points;
+        points.reserve(e.count);
+        std::string_view line;
+        for (std::uint64_t r = 1; r <= e.count; ++r) {
+            if (!next(line)) truncated(e, r);
+            points.push_back(vertex(e, c, line, r));
+        }
+        return points;
+    }
+
+private:
+    [[noreturn]] void fail(std::uint64_t record, const std::string& what) {
+        throw IoError(name_, line_, "vertex " + std::to_string(record) + ": " + what);
+    }
+    // Reports the line the missing record should have been on.
+    [[noreturn]] void truncated(const Element& e, std::uint64_t record) {
+        throw IoError(name_, line_ + 1, e.name + " " + std::to_string(record) + ": the file is truncated (the header says " +
+                                        std::to_string(e.count) + " " + e.name + " records)");
+    }
+    // The next non-blank line; false at the end of the data.
+    bool next(std::string_view& line) {
+        while (pos_ < data_.size()) {
+            std::size_t end = data_.find('\n', pos_);
+            if (end == std::string_view::npos) end = data_.size();
+            line = data_.substr(pos_, end - pos_);
+            pos_ = end + 1;
+            ++line_;
+            if (line.find_first_not_of(" \t\r") != std::string_view::npos) return true;
+        }
+        return false;
+    }
+    // Reads one number word.
+    double number(std::string_view word, std::uint64_t record, std::string_view prop) {
+        double v = 0.0;
+        const auto [ptr, ec] = fast_float::from_chars(word.data(), word.data() + word.size(), v);
+        if (ptr != word.data() + word.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
+            fail(record, "expected a number for " + std::string(prop) + ", got \"" + std::string(word.substr(0, 40)) + "\"");
+        return v;
+    }
+    // The x, y of one vertex line; lists are stepped over by their counts.
+    Point vertex(const Element& e, const VertexColumns& c, std::string_view line, std::uint64_t record) {
+        words_ = words_of(line);
+        std::size_t w = 0;
+        Point p;
+        for (std::size_t k = 0; k < e.props.size(); ++k) {
+            if (w >= words_.size()) fail(record, "too few values (" + std::to_string(words_.size()) + ")");
+            if (e.props[k].list) {
+                const double n = number(words_[w++], record, e.props[k].name);
+                if (n < 0 || n != std::floor(n)) fail(record, "bad list length for " + e.props[k].name);
+                w += static_cast<std::size_t>(n);
+                continue;
+            }
+            if (k == c.x) p.x = number(words_[w], record, "x");
+            if (k == c.y) p.y = number(words_[w], record, "y");
+            ++w;
+        }
+        if (w != words_.size())
+            fail(record, "expected " + std::to_string(w) + " values, got " + std::to_string(words_.size()));
+        if (!std::isfinite(p.x) || !std::isfinite(p.y)) fail(record, detail::not_finite_message(p));
+        return p;
+    }
+
+    std::string_view data_;
+    std::size_t pos_;
+    std::size_t line_;
+    const std::string& name_;
+    std::vector<std::string_view> words_;
+};
+
+// Parses an ascii body.
+std::vector<Point> parse_ascii(std::string_view data, const Header& h, const VertexColumns& c,
+                               const std::string& name) {
+    AsciiBody body(data, h, name);
+    std::vector<Point> points;
+    for (std::size_t e = 0; e < h.elements.size(); ++e) {
+        if (e == c.element) points = body.vertices(h.elements[e], c);
+        else body.skip(h.elements[e]);
+    }
+    return points;
+}
+
+}  // namespace
+
+// Header, then the body in its encoding.
+std::vector<Point> parse_ply_points(std::string_view data, const std::string& name) {
+    const Header h = HeaderParser(data, name).parse();
+    const VertexColumns c = vertex_columns(h, name);
+    if (h.encoding == Encoding::ascii) return parse_ascii(data, h, c, name);
+    return parse_binary(data, h, c, name);
+}
+
+// Maps the file and parses it.
+std::vector<Point> read_ply_points(const std::string& path) {
+    const detail::FileData file(path);
+    return parse_ply_points(file.bytes(), path);
+}
+
+}  // namespace peel::io

@@ -1,0 +1,415 @@
+// Tests for the PLY, LAS and NPY readers and the multi-file entry point, on
+// files the tests write themselves; exact points and exact error messages.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "binary_fixtures.hpp"
+#include "peel/io/error.hpp"
+#include "peel/io/las_reader.hpp"
+#include "peel/io/npy_reader.hpp"
+#include "peel/io/ply_reader.hpp"
+#include "peel/io/read_points.hpp"
+#include "peel/io/text_reader.hpp"
+
+namespace fs = std::filesystem;
+using peel::Point;
+using peel::io::InputFormat;
+using peel::io::IoError;
+using peel::testing::put;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Writes bytes to a file in the test temp folder and returns its path.
+std::string write_temp(const std::string& name, const std::string& bytes) {
+    const fs::path dir = fs::path(PEEL_TEST_TMP) / "readers";
+    fs::create_directories(dir);
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    return (dir / name).string();
+}
+
+// Points with fractions that float holds exactly.
+const std::vector<Point> kPoints{{1.5, -2.25}, {0.125, 3}, {-7, 8.5}, {1e6, -0.5}};
+
+// Points that need double precision.
+const std::vector<Point> kFinePoints{{0.1, 1.0 / 3}, {-1e-300, 2.5e300}, {123456789.0123, -9.87654321}};
+
+// The IoError parse throws; fails the test when none.
+template <class Parse>
+IoError error_of(Parse parse) {
+    try {
+        parse();
+    } catch (const IoError& e) {
+        return e;
+    }
+    FAIL("no IoError");
+    return IoError("", 0, "");
+}
+
+// ---- PLY fixtures
+
+// An ascii PLY with a camera element first, extra vertex properties around x and y
+// (a list among them) and a face element after the vertices.
+std::string ascii_ply(const std::vector<Point>& pts, const std::string& type) {
+    std::string s = "ply\nformat ascii 1.0\ncomment made by the test\nobj_info none\n"
+                    "element camera 1\nproperty float px\nproperty list uchar int ids\n"
+                    "element vertex " + std::to_string(pts.size()) + "\n"
+                    "property uchar red\nproperty " + type + " x\nproperty list uchar float normal\n"
+                    "property " + type + " y\nproperty int z\n"
+                    "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                    "0.5 3 1 2 3\n";
+    char buf[160];
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        std::string list = std::to_string(i % 3);  // the normal list: i % 3 floats after its count
+        for (std::size_t k = 0; k < i % 3; ++k) list += " 0.25";
+        std::snprintf(buf, sizeof buf, "%zu %.17g %s %.17g 7\n", i % 256, pts[i].x, list.c_str(), pts[i].y);
+        s += buf;
+    }
+    return s + "3 0 1 2\n";
+}
+
+// A binary PLY with the same layout: an element of fixed records and one of lists before
+// the vertices, typed extras around x and y, and a face element after.
+std::string binary_ply(const std::vector<Point>& pts, bool big, const std::string& tx, const std::string& ty,
+                       bool vertex_list) {
+    std::string s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\ncomment typed extras\n"
+                    "element camera 2\nproperty double px\nproperty short py\n"
+                    "element material 2\nproperty list ushort int ids\nproperty uchar flag\n"
+                    "element vertex " + std::to_string(pts.size()) + "\n"
+                    "property char a\nproperty " + tx + " x\n" +
+                    (vertex_list ? "property list uint short normal\n" : "property ushort b\n") +
+                    "property " + ty + " y\nproperty uint c\n";
+    s += "element face 2\nproperty list uchar uint vertex_indices\nend_header\n";
+    for (int i = 0; i < 2; ++i) put(s, 1.5, big), put(s, std::int16_t{-3}, big);
+    for (std::uint16_t n : {std::uint16_t{2}, std::uint16_t{0}}) {
+        put(s, n, big);
+        for (std::uint16_t k = 0; k < n; ++k) put(s, std::int32_t{k}, big);
+        put(s, std::uint8_t{9}, big);
+    }
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        put(s, static_cast<std::int8_t>(-1), big);
+        if (tx == "float" || tx == "float32") put(s, static_cast<float>(pts[i].x), big);
+        else put(s, pts[i].x, big);
+        if (vertex_list) {
+            put(s, static_cast<std::uint32_t>(i % 3), big);
+            for (std::size_t k = 0; k < i % 3; ++k) put(s, std::int16_t{5}, big);
+        } else {
+            put(s, std::uint16_t{0xBEEF}, big);
+        }
+        if (ty == "float" || ty == "float32") put(s, static_cast<float>(pts[i].y), big);
+        else put(s, pts[i].y, big);
+        put(s, std::uint32_t{0xDEADBEEF}, big);
+    }
+    for (int f = 0; f < 2; ++f) {
+        put(s, std::uint8_t{3}, big);
+        for (std::uint32_t k = 0; k < 3; ++k) put(s, k, big);
+    }
+    return s;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ PLY
+
+TEST_CASE("PLY ascii: extra properties, lists and other elements are skipped", "[readers][ply]") {
+    CHECK(peel::io::parse_ply_points(ascii_ply(kPoints, "float"), "a.ply") == kPoints);
+    CHECK(peel::io::parse_ply_points(ascii_ply(kFinePoints, "double"), "a.ply") == kFinePoints);
+    std::string crlf;
+    for (const char c : ascii_ply(kPoints, "double")) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    CHECK(peel::io::parse_ply_points(crlf, "a.ply") == kPoints);
+}
+
+TEST_CASE("PLY binary little and big endian, float and double, fixed and list records", "[readers][ply]") {
+    for (bool big : {false, true}) {
+        for (bool list : {false, true}) {
+            INFO("big " << big << " list " << list);
+            CHECK(peel::io::parse_ply_points(binary_ply(kPoints, big, "float", "float", list), "b.ply") == kPoints);
+            CHECK(peel::io::parse_ply_points(binary_ply(kFinePoints, big, "double", "double", list), "b.ply") ==
+                  kFinePoints);
+            CHECK(peel::io::parse_ply_points(binary_ply(kPoints, big, "float32", "float64", list), "b.ply") ==
+                  kPoints);
+        }
+    }
+}
+
+TEST_CASE("PLY binary: a large vertex element parses in parallel, in order", "[readers][ply]") {
+    std::vector<Point> many;
+    for (std::size_t i = 0; i < 300000; ++i) many.push_back({static_cast<double>(i) * 0.5, -static_cast<double>(i)});
+    CHECK(peel::io::parse_ply_points(binary_ply(many, false, "double", "float", false), "big.ply") == many);
+    CHECK(peel::io::read_ply_points(write_temp("many.ply", peel::testing::ply_file(many, true))) == many);
+}
+
+TEST_CASE("PLY: an empty vertex element gives no points", "[readers][ply]") {
+    CHECK(peel::io::parse_ply_points(binary_ply({}, false, "float", "float", false), "e.ply").empty());
+    CHECK(peel::io::parse_ply_points(ascii_ply({}, "float"), "e.ply").empty());
+}
+
+TEST_CASE("PLY errors: truncated files name the record", "[readers][ply][errors]") {
+    const std::string fixed = binary_ply(kPoints, false, "float", "float", false);
+    // cut inside vertex 3 (records of 1+4+2+4+4 = 15 bytes; 2 faces of 13 bytes after them)
+    const std::string cut = fixed.substr(0, fixed.size() - 26 - 15 - 8);
+    const IoError e = error_of([&] { peel::io::parse_ply_points(cut, "t.ply"); });
+    CHECK(std::string(e.what()) == "t.ply:3: vertex 3: the file is truncated (the header says 4 vertex records)");
+    CHECK(e.line() == 3);
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(fixed.substr(0, fixed.size() - 1), "t.ply"),
+                      "t.ply:2: face 2: the file is truncated (the header says 2 face records)");
+    const std::string lists = binary_ply(kPoints, true, "double", "double", true);
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(lists.substr(0, lists.size() - 26 - 10), "t.ply"),
+                      "t.ply:4: vertex 4: the file is truncated (the header says 4 vertex records)");
+    const std::string text = ascii_ply(kPoints, "float");
+    const std::string no_face = text.substr(0, text.rfind("3 0 1 2\n"));
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(no_face, "t.ply"),
+                      "t.ply:22: face 1: the file is truncated (the header says 1 face records)");
+}
+
+TEST_CASE("PLY errors: header problems and missing coordinates", "[readers][ply][errors]") {
+    CHECK_THROWS_WITH(peel::io::parse_ply_points("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "h.ply"),
+                      "h.ply:4: PLY header: no end_header line");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points("ply\nformat binary_middle_endian 1.0\nend_header\n", "h.ply"),
+                      "h.ply:2: PLY header: unknown format \"binary_middle_endian\"");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points("ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\n"
+                                                 "end_header\n", "h.ply"),
+                      "h.ply:4: PLY header: unknown property type \"float128\"");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                                                 "property float z\nend_header\n1 2\n", "h.ply"),
+                      "h.ply: PLY vertex element has no y property");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points("ply\nformat ascii 1.0\nelement face 0\nend_header\n", "h.ply"),
+                      "h.ply: PLY header has no vertex element");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points("PLY\n", "h.ply"), "h.ply:1: not a PLY file: the first line is not \"ply\"");
+}
+
+TEST_CASE("PLY errors: bad values and non-finite coordinates name the vertex", "[readers][ply][errors]") {
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\nend_header\n";
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(head + "1 2\n3 foo\n5 6\n", "v.ply"),
+                      "v.ply:8: vertex 2: expected a number for y, got \"foo\"");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(head + "1 2\n3 4\nnan 6\n", "v.ply"),
+                      "v.ply:9: vertex 3: coordinate is not finite: x = nan");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(head + "1 2\n3\n5 6\n", "v.ply"),
+                      "v.ply:8: vertex 2: too few values (1)");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(head + "1 2\n3 4 5\n5 6\n", "v.ply"),
+                      "v.ply:8: vertex 2: expected 2 values, got 3");
+    std::vector<Point> bad = kPoints;
+    bad[2].y = -kInf;
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(binary_ply(bad, false, "double", "double", false), "v.ply"),
+                      "v.ply:3: vertex 3: coordinate is not finite: y = -inf");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(binary_ply(bad, true, "double", "double", true), "v.ply"),
+                      "v.ply:3: vertex 3: coordinate is not finite: y = -inf");
+}
+
+// ------------------------------------------------------------------ LAS
+
+namespace {
+
+// A spec with n points of formats and versions as given.
+peel::testing::LasSpec las_spec(unsigned minor, unsigned format, std::size_t n) {
+    peel::testing::LasSpec spec;
+    spec.minor = minor;
+    spec.format = format;
+    for (std::size_t i = 0; i < n; ++i) {
+        spec.xs.push_back(static_cast<std::int32_t>(i * 7919 % 100003) - 50000);
+        spec.ys.push_back(static_cast<std::int32_t>(i * 104729 % 1000003) * (i % 2 ? -1 : 1));
+    }
+    spec.xs.front() = std::numeric_limits<std::int32_t>::min();
+    spec.ys.front() = std::numeric_limits<std::int32_t>::max();
+    return spec;
+}
+
+}  // namespace
+
+TEST_CASE("LAS: every point data format 0-10 in versions 1.0-1.4, scaled and offset", "[readers][las]") {
+    for (unsigned format = 0; format <= 10; ++format) {
+        for (unsigned minor = format <= 5 ? 0 : 4; minor <= 4; ++minor) {
+            for (std::size_t extra : {std::size_t{0}, std::size_t{13}}) {
+                INFO("format " << format << " version 1." << minor << " extra " << extra);
+                peel::testing::LasSpec spec = las_spec(minor, format, 50);
+                spec.extra_bytes = extra;
+                spec.padding = extra;  // the offset to point data is honoured, not assumed
+                spec.wide_count = minor == 4 && format >= 6;
+                CHECK(peel::io::parse_las_points(peel::testing::las_file(spec), "p.las") ==
+                      peel::testing::las_points(spec));
+            }
+        }
+    }
+}
+
+TEST_CASE("LAS 1.4: the 64-bit count wins over the legacy one", "[readers][las]") {
+    peel::testing::LasSpec spec = las_spec(4, 6, 10);
+    spec.wide_count = true;
+    std::string bytes = peel::testing::las_file(spec);
+    CHECK(peel::io::parse_las_points(bytes, "w.las").size() == 10);
+    bytes[107] = 3;  // a legacy count that disagrees
+    CHECK(peel::io::parse_las_points(bytes, "w.las").size() == 10);
+}
+
+TEST_CASE("LAS: a large file parses in parallel, in order", "[readers][las]") {
+    const peel::testing::LasSpec spec = las_spec(2, 3, 200000);
+    const std::string path = write_temp("large.las", peel::testing::las_file(spec));
+    CHECK(peel::io::read_las_points(path) == peel::testing::las_points(spec));
+}
+
+TEST_CASE("LAS errors: truncated, LAZ and bad headers", "[readers][las][errors]") {
+    const peel::testing::LasSpec spec = las_spec(2, 1, 5);
+    const std::string bytes = peel::testing::las_file(spec);
+    CHECK_THROWS_WITH(peel::io::parse_las_points(bytes.substr(0, bytes.size() - 1), "t.las"),
+                      "t.las: truncated: the header says 5 point records of 28 bytes from offset 227, "
+                      "the file holds 4");
+    CHECK_THROWS_WITH(peel::io::parse_las_points(bytes.substr(0, 100), "t.las"), "t.las: truncated LAS header");
+    std::string laz = bytes;
+    laz[104] = static_cast<char>(0x80 | 1);
+    CHECK_THROWS_WITH(peel::io::parse_las_points(laz, "c.las"),
+                      "c.las: LAZ (compressed LAS) is not supported (point data format 129 has the compression "
+                      "bit set); decompress it first, e.g. with laszip or pdal translate");
+    peel::testing::LasSpec vlr = spec;
+    vlr.laszip_vlr = true;
+    CHECK_THROWS_WITH(peel::io::parse_las_points(peel::testing::las_file(vlr), "v.las"),
+                      Catch::Contains("(it has a LASzip VLR); decompress it first, e.g. with laszip or pdal translate"));
+    vlr.laszip_vlr = false;
+    CHECK_THROWS_WITH(peel::io::read_las_points(write_temp("named.LAZ", bytes)),
+                      Catch::EndsWith("named.LAZ: LAZ (compressed LAS) is not supported (the file name ends in .laz); "
+                                      "decompress it first, e.g. with laszip or pdal translate"));
+    std::string v20 = bytes;
+    v20[24] = 2;
+    v20[25] = 0;
+    CHECK_THROWS_WITH(peel::io::parse_las_points(v20, "h.las"), "h.las: LAS version 2.0 is not supported (1.0 to 1.4 are)");
+    std::string f11 = bytes;
+    f11[104] = 11;
+    CHECK_THROWS_WITH(peel::io::parse_las_points(f11, "h.las"),
+                      "h.las: LAS point data format 11 is not supported (0 to 10 are)");
+    std::string short_record = bytes;
+    short_record[105] = 27;
+    CHECK_THROWS_WITH(peel::io::parse_las_points(short_record, "h.las"),
+                      "h.las: LAS point record length 27 is shorter than the 28 bytes of point data format 1");
+    std::string zero_scale = bytes;
+    zero_scale.replace(139, 8, std::string(8, '\0'));
+    CHECK_THROWS_WITH(peel::io::parse_las_points(zero_scale, "h.las"), "h.las: LAS header: y scale factor is 0");
+    CHECK_THROWS_WITH(peel::io::parse_las_points("LASX" + bytes.substr(4), "h.las"),
+                      "h.las: not a LAS file: missing the LASF signature");
+}
+
+TEST_CASE("LAS errors: a coordinate that overflows names the record", "[readers][las][errors]") {
+    peel::testing::LasSpec spec = las_spec(2, 0, 5);
+    spec.scale[0] = 1e308;
+    spec.xs = {0, 0, 0, 5, 0};
+    CHECK_THROWS_WITH(peel::io::parse_las_points(peel::testing::las_file(spec), "o.las"),
+                      "o.las:4: record 4: coordinate is not finite: x = inf");
+}
+
+// ------------------------------------------------------------------ NPY
+
+TEST_CASE("NPY: f4 and f8 in both byte orders, (N, 2) and (N, 3), versions 1-3", "[readers][npy]") {
+    for (const char* descr : {"<f4", "<f8", ">f4", ">f8"}) {
+        for (std::size_t cols : {2, 3}) {
+            for (unsigned major : {1u, 2u, 3u}) {
+                INFO(descr << " cols " << cols << " v" << major);
+                std::string shape = "(";
+                shape += std::to_string(kPoints.size()) + ", " + std::to_string(cols) + ")";
+                const std::string bytes =
+                    peel::testing::npy_file(descr, shape, false, major, peel::testing::npy_rows(kPoints, cols));
+                CHECK(peel::io::parse_npy_points(bytes, "a.npy") == kPoints);
+            }
+        }
+    }
+    const std::string fine = peel::testing::npy_file("<f8", "(3, 2)", false, 1, peel::testing::npy_rows(kFinePoints, 2));
+    CHECK(peel::io::parse_npy_points(fine, "a.npy") == kFinePoints);
+    CHECK(peel::io::parse_npy_points(peel::testing::npy_file("<f8", "(0, 2)", false, 1, {}), "a.npy").empty());
+}
+
+TEST_CASE("NPY: a large array parses in parallel, in order", "[readers][npy]") {
+    std::vector<Point> many;
+    for (std::size_t i = 0; i < 300000; ++i) many.push_back({static_cast<double>(i) / 8, 1.0 - static_cast<double>(i)});
+    const std::string path = write_temp("many.npy", peel::testing::npy_file(">f8", "(300000, 3)", false, 2,
+                                                                            peel::testing::npy_rows(many, 3)));
+    CHECK(peel::io::read_npy_points(path) == many);
+}
+
+TEST_CASE("NPY errors: refused arrays say why", "[readers][npy][errors]") {
+    const auto rows = peel::testing::npy_rows(kPoints, 2);
+    const auto npy = [&](const char* descr, const char* shape, bool fortran) {
+        return peel::testing::npy_file(descr, shape, fortran, 1, rows);
+    };
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(npy("<f8", "(4, 2)", true), "f.npy"),
+                      "f.npy: NPY arrays in Fortran order are not supported; save a C-order array "
+                      "(numpy.ascontiguousarray) so that fortran_order is False");
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(npy("<i4", "(4, 2)", false), "f.npy"),
+                      "f.npy: NPY dtype '<i4' is not supported; expected '<f4', '<f8', '>f4' or '>f8'");
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(npy("<f8", "(8,)", false), "f.npy"),
+                      "f.npy: NPY shape (8,) is not supported; expected (N, 2) or (N, 3)");
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(npy("<f8", "(2, 4)", false), "f.npy"),
+                      "f.npy: NPY shape (2, 4) is not supported; expected (N, 2) or (N, 3)");
+    const std::string full = npy("<f8", "(4, 2)", false);
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(full.substr(0, full.size() - 1), "f.npy"),
+                      "f.npy: truncated: the header says 4 rows of 2 '<f8' values, the file holds 3");
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(full.substr(0, 40), "f.npy"), "f.npy: truncated NPY header");
+    std::string v4 = full;
+    v4[6] = 4;
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(v4, "f.npy"),
+                      "f.npy: NPY version 4.0 is not supported (1.0, 2.0 and 3.0 are)");
+    CHECK_THROWS_WITH(peel::io::parse_npy_points("\x93NUMPX" + full.substr(6), "f.npy"),
+                      "f.npy: not a NPY file: missing the \\x93NUMPY signature");
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(peel::testing::npy_file("<f8", "(4, 2", false, 1, rows), "f.npy"),
+                      Catch::StartsWith("f.npy: NPY header: "));
+}
+
+TEST_CASE("NPY errors: NaN and infinite values name the record", "[readers][npy][errors]") {
+    std::vector<Point> bad = kPoints;
+    bad[1].y = kInf;
+    bad[3].x = kNaN;
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(peel::testing::npy_file("<f4", "(4, 2)", false, 1,
+                                                                         peel::testing::npy_rows(bad, 2)),
+                                                 "n.npy"),
+                      "n.npy:2: record 2: coordinate is not finite: y = inf");
+    // the first bad record is reported also when a later task finds its own first
+    std::vector<Point> many(400000, Point{1, 2});
+    many[350000].x = kNaN;
+    many[70000].y = -kInf;
+    const IoError e = error_of([&] {
+        peel::io::parse_npy_points(
+            peel::testing::npy_file("<f8", "(400000, 2)", false, 1, peel::testing::npy_rows(many, 2)), "n.npy");
+    });
+    CHECK(std::string(e.what()) == "n.npy:70001: record 70001: coordinate is not finite: y = -inf");
+}
+
+// ------------------------------------------------------------------ the entry point
+
+TEST_CASE("the format comes from the magic bytes, then the extension, else text", "[readers][detect]") {
+    CHECK(peel::io::detect_input_format("ply\nformat", "a.xy") == InputFormat::ply);
+    CHECK(peel::io::detect_input_format("LASF\1\2", "a.txt") == InputFormat::las);
+    CHECK(peel::io::detect_input_format("\x93NUMPY\1\0", "a") == InputFormat::npy);
+    CHECK(peel::io::detect_input_format("1 2\n", "a.PLY") == InputFormat::ply);
+    CHECK(peel::io::detect_input_format("", "dir/a.laz") == InputFormat::las);
+    CHECK(peel::io::detect_input_format("", "a.npy") == InputFormat::npy);
+    CHECK(peel::io::detect_input_format("1 2\n", "a.las.xy") == InputFormat::text);
+    CHECK(peel::io::detect_input_format("1 2\n", "las") == InputFormat::text);
+    CHECK(peel::io::input_format_name(InputFormat::npy) == "npy");
+}
+
+TEST_CASE("read_points picks the reader per file and ids continue across files", "[readers][detect]") {
+    const std::vector<Point> text_points{{1, 2}, {3, 4}};
+    const peel::testing::LasSpec spec = las_spec(4, 7, 3);
+    const std::string text = write_temp("multi.txt", "x y\n1 2\n3 4\n");
+    const std::string ply = write_temp("multi.dat", peel::testing::ply_file(kFinePoints, false));  // by magic
+    const std::string las = write_temp("multi.las", peel::testing::las_file(spec));
+    const std::string npy = write_temp("multi.npy", peel::testing::npy_file("<f8", "(4, 3)", false, 3,
+                                                                             peel::testing::npy_rows(kPoints, 3)));
+    std::vector<Point> expected = text_points;
+    for (const auto& part : {kFinePoints, peel::testing::las_points(spec), kPoints})
+        expected.insert(expected.end(), part.begin(), part.end());
+    std::vector<double> ticks;
+    CHECK(peel::io::read_points({text, ply, las, npy}, [&](double f) { ticks.push_back(f); }) == expected);
+    REQUIRE(ticks.size() == 4);
+    CHECK(std::is_sorted(ticks.begin(), ticks.end()));
+    CHECK(ticks.back() == 1.0);
+    CHECK(peel::io::read_points({npy}) == kPoints);
+    CHECK(peel::io::read_point_file(text) == text_points);
+    CHECK_THROWS_WITH(peel::io::read_points({text, write_temp("broken.ply", "1 2\n")}),
+                      Catch::EndsWith("broken.ply:1: not a PLY file: the first line is not \"ply\""));
+}
