@@ -198,7 +198,7 @@ TEST_CASE("several inputs are read in order and ids continue across them", "[cli
     CHECK(run_peel("reconstruct -o " + q(out)).exit_code == 2);
 }
 
-TEST_CASE("--progress prints the GDAL-style line; it is off by default off a terminal", "[cli][progress]") {
+TEST_CASE("the progress line is GDAL-style, forced by --progress, off by default off a terminal", "[cli][progress]") {
     const std::string input = small_scene("cli_progress");
     const std::string out = temp_path("cli_progress_out.edges");
     const auto forced = run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q --progress");

@@ -171,6 +171,18 @@ TEST_CASE("PLY errors: truncated files name the record", "[readers][ply][errors]
                       "t.ply:22: face 1: the file is truncated (the header says 1 face records)");
 }
 
+TEST_CASE("PLY errors: an absurd count is a truncated file, not an allocation", "[readers][ply][errors]") {
+    const std::string head = "element vertex 1000000000000000\nproperty float x\nproperty float y\n";
+    CHECK_THROWS_WITH(peel::io::parse_ply_points("ply\nformat binary_little_endian 1.0\n" + head +
+                                                 "end_header\n12345678", "a.ply"),
+                      "a.ply:2: vertex 2: the file is truncated (the header says 1000000000000000 vertex records)");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points("ply\nformat binary_big_endian 1.0\n" + head +
+                                                 "property list uchar int n\nend_header\n12345678", "a.ply"),
+                      "a.ply:1: vertex 1: the file is truncated (the header says 1000000000000000 vertex records)");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points("ply\nformat ascii 1.0\n" + head + "end_header\n1 2", "a.ply"),
+                      "a.ply:8: vertex 2: the file is truncated (the header says 1000000000000000 vertex records)");
+}
+
 TEST_CASE("PLY errors: header problems and missing coordinates", "[readers][ply][errors]") {
     CHECK_THROWS_WITH(peel::io::parse_ply_points("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "h.ply"),
                       "h.ply:4: PLY header: no end_header line");
@@ -349,6 +361,8 @@ TEST_CASE("NPY errors: refused arrays say why", "[readers][npy][errors]") {
     CHECK_THROWS_WITH(peel::io::parse_npy_points(full.substr(0, full.size() - 1), "f.npy"),
                       "f.npy: truncated: the header says 4 rows of 2 '<f8' values, the file holds 3");
     CHECK_THROWS_WITH(peel::io::parse_npy_points(full.substr(0, 40), "f.npy"), "f.npy: truncated NPY header");
+    CHECK_THROWS_WITH(peel::io::parse_npy_points(npy("<f8", "(1000000000000000000, 2)", false), "f.npy"),
+                      "f.npy: truncated: the header says 1000000000000000000 rows of 2 '<f8' values, the file holds 4");
     std::string v4 = full;
     v4[6] = 4;
     CHECK_THROWS_WITH(peel::io::parse_npy_points(v4, "f.npy"),

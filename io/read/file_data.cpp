@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 
 #include "peel/io/error.hpp"
@@ -52,7 +53,26 @@ std::string read_all(int fd, const std::string& path) {
     return data;
 }
 
+// Asks for transparent huge pages under the whole 2 MiB pages of a buffer.
+void advise_huge_pages([[maybe_unused]] void* data, [[maybe_unused]] std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+    constexpr std::uintptr_t huge = std::uintptr_t{1} << 21;
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
+    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+}
+
 }  // namespace
+
+// Reserves, advises, then sizes (the zeroing touches huge pages).
+std::vector<Point> point_buffer(std::size_t n) {
+    std::vector<Point> points;
+    points.reserve(n);
+    advise_huge_pages(points.data(), n * sizeof(Point));
+    points.resize(n);
+    return points;
+}
 
 // Maps a non-empty regular file whole; reads other kinds (and unmappable files).
 FileData::FileData(const std::string& path) {

@@ -1,9 +1,13 @@
-// The bytes of an input file, mapped (regular files) or read whole (pipes).
+// The bytes of an input file, mapped (regular files) or read whole (pipes),
+// and the buffer its points are parsed into.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
+
+#include "peel/types.hpp"
 
 namespace peel::io::detail {
 
@@ -24,5 +28,9 @@ private:
     std::string copy_;  // the content read with read(2) otherwise
     std::string_view view_;
 };
+
+// A vector of n points, under transparent huge pages where it spans whole
+// 2 MiB pages: touching a large buffer 4 KiB at a time costs a good part of a parse.
+std::vector<Point> point_buffer(std::size_t n);
 
 }  // namespace peel::io::detail

@@ -137,7 +137,7 @@ void check_size(std::string_view data, const Layout& l, const std::string& name)
 std::vector<Point> parse_las_points(std::string_view data, const std::string& name) {
     const Layout l = read_layout(data, name);
     check_size(data, l, name);
-    std::vector<Point> points(l.count);
+    std::vector<Point> points = detail::point_buffer(l.count);
     const char* base = data.data() + l.offset;
     detail::fill_points(
         points,

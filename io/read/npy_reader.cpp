@@ -150,7 +150,7 @@ std::size_t check_header(const Header& h, const std::string& name) {
 template <class T>
 std::vector<Point> rows_to_points(const char* base, std::size_t rows, std::size_t cols, bool big,
                                   const std::string& name) {
-    std::vector<Point> points(rows);
+    std::vector<Point> points = detail::point_buffer(rows);
     const std::size_t stride = cols * sizeof(T);
     detail::fill_points(
         points,

@@ -4,6 +4,7 @@
 
 #include <fast_float/fast_float.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -217,11 +218,11 @@ public:
 
     // Reads x, y of every vertex record.
     std::vector<Point> vertices(const Element& e, const VertexColumns& c) {
-        std::vector<Point> points(e.count);
         const Scalar tx = e.props[c.x].type, ty = e.props[c.y].type;
         if (const auto size = e.fixed_size()) {
             const std::size_t base = pos_, ox = offset_of(e, c.x, nullptr), oy = offset_of(e, c.y, nullptr);
-            skip_fixed(e, *size);
+            skip_fixed(e, *size);  // the size check comes before the allocation
+            std::vector<Point> points = detail::point_buffer(e.count);
             detail::fill_points(
                 points,
                 [&](std::size_t i) {
@@ -231,13 +232,15 @@ public:
                 name_, "vertex");
             return points;
         }
-        for (std::size_t i = 0; i < points.size(); ++i) {
+        std::vector<Point> points;
+        points.reserve(std::min<std::uint64_t>(e.count, (data_.size() - pos_) / min_record_size(e)));
+        for (std::size_t i = 0; i < e.count; ++i) {
             const std::size_t end = record_end(e, pos_, i + 1);
             const char* rec = data_.data() + pos_;
-            points[i] = {load_scalar(rec + offset_of(e, c.x, rec), tx, big_),
-                         load_scalar(rec + offset_of(e, c.y, rec), ty, big_)};
-            if (!std::isfinite(points[i].x) || !std::isfinite(points[i].y))
-                throw detail::not_finite_error(name_, "vertex", i + 1, points[i]);
+            const Point p{load_scalar(rec + offset_of(e, c.x, rec), tx, big_),
+                          load_scalar(rec + offset_of(e, c.y, rec), ty, big_)};
+            if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw detail::not_finite_error(name_, "vertex", i + 1, p);
+            points.push_back(p);
             pos_ = end;
         }
         return points;
@@ -248,6 +251,12 @@ private:
     [[noreturn]] void truncated(const Element& e, std::uint64_t record) {
         throw IoError(name_, record, e.name + " " + std::to_string(record) + ": the file is truncated (the header says " +
                                          std::to_string(e.count) + " " + e.name + " records)");
+    }
+    // Bytes of the shortest possible record (every list empty).
+    static std::size_t min_record_size(const Element& e) {
+        std::size_t size = 0;
+        for (const Property& p : e.props) size += p.list ? size_of(p.count_type) : size_of(p.type);
+        return size;
     }
     void skip_fixed(const Element& e, std::size_t size) {
         const std::size_t available = data_.size() - pos_;
@@ -325,7 +334,8 @@ public:
     // Reads x, y of every vertex record.
     std::vector<Point> vertices(const Element& e, const VertexColumns& c) {
         std::vector<Point> points;
-        points.reserve(e.count);
+        const std::size_t left = pos_ < data_.size() ? data_.size() - pos_ : 0;
+        points.reserve(std::min<std::uint64_t>(e.count, left / 4 + 1));  // a line holds >= 4 bytes, or ends the file
         std::string_view line;
         for (std::uint64_t r = 1; r <= e.count; ++r) {
             if (!next(line)) truncated(e, r);

@@ -5,13 +5,9 @@
 #include <fast_float/fast_float.h>
 #include <tbb/parallel_for.h>
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdint>
-#include <cstring>
 #include <exception>
 #include <iterator>
 #include <optional>
@@ -367,26 +363,6 @@ void place_chunks(std::vector<Chunk>& chunks, std::size_t lines_before) {
     }
 }
 
-// Asks for transparent huge pages under the whole 2 MiB pages of a buffer:
-// touching a large buffer 4 KiB at a time costs a good part of a parse.
-void advise_huge_pages([[maybe_unused]] void* data, [[maybe_unused]] std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-    constexpr std::uintptr_t huge = std::uintptr_t{1} << 21;
-    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) & ~(huge - 1);
-    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(huge - 1);
-    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-#endif
-}
-
-// A vector of n points for the chunks to fill in place.
-std::vector<Point> point_buffer(std::size_t n) {
-    std::vector<Point> points;
-    points.reserve(n);
-    advise_huge_pages(points.data(), n * sizeof(Point));
-    points.resize(n);
-    return points;
-}
-
 // Lowers an atomic index to value unless it is already lower.
 void lower_to(std::atomic<std::size_t>& index, std::size_t value) {
     std::size_t seen = index.load();
@@ -417,7 +393,7 @@ std::vector<Point> parse_chunked(std::string_view data, const Body& body, const 
     std::vector<Chunk> chunks = cut_chunks(data, body.begin);
     count_chunks(chunks);
     place_chunks(chunks, body.lines_before);
-    std::vector<Point> points = point_buffer(chunks.back().points_before + chunks.back().points);
+    std::vector<Point> points = detail::point_buffer(chunks.back().points_before + chunks.back().points);
     if (const std::exception_ptr error = parse_chunks(chunks, body.cols, name, points)) {
         std::rethrow_exception(error);
     }
