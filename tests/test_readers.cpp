@@ -148,6 +148,28 @@ TEST_CASE("PLY binary: a large vertex element parses in parallel, in order", "[r
     CHECK(peel::io::read_ply_points(write_temp("many.ply", peel::testing::ply_file(many, true))) == many);
 }
 
+TEST_CASE("PLY ascii: a large body parses in chunks as line by line, errors included", "[readers][ply]") {
+    std::vector<Point> many;
+    for (std::size_t i = 0; i < 120000; ++i) many.push_back({static_cast<double>(i) * 0.25, 1e-3 * static_cast<double>(i)});
+    const std::string text = ascii_ply(many, "double");  // about 4 MB: several chunks
+    REQUIRE(text.size() > (std::size_t{3} << 20));
+    CHECK(peel::io::parse_ply_points(text, "big.ply") == many);
+    std::string blank_lines = text;
+    blank_lines.insert(blank_lines.find("\n", blank_lines.size() / 2) + 1, "\n  \n");
+    CHECK(peel::io::parse_ply_points(blank_lines, "big.ply") == many);
+    // vertex 100001 is on line 16 (header) + 1 (camera) + 100001
+    std::string bad = text;
+    std::size_t at = 0;
+    for (int k = 0; k < 16 + 1 + 100000; ++k) at = bad.find('\n', at) + 1;
+    bad[bad.find(' ', at) + 1] = 'q';
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(bad, "big.ply"),
+                      Catch::StartsWith("big.ply:100018: vertex 100001: expected a number for x, got \"q"));
+    const std::size_t face_line = text.size() - std::string("3 0 1 2\n").size();
+    const std::string cut = text.substr(0, text.rfind('\n', face_line - 2) + 1);  // without the last vertex
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(cut, "big.ply"),
+                      "big.ply:120017: vertex 120000: the file is truncated (the header says 120000 vertex records)");
+}
+
 TEST_CASE("PLY: an empty vertex element gives no points", "[readers][ply]") {
     CHECK(peel::io::parse_ply_points(binary_ply({}, false, "float", "float", false), "e.ply").empty());
     CHECK(peel::io::parse_ply_points(ascii_ply({}, "float"), "e.ply").empty());

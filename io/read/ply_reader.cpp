@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <exception>
 #include <optional>
 
 #include "peel/io/error.hpp"
@@ -318,6 +319,10 @@ std::vector<Point> parse_binary(std::string_view data, const Header& h, const Ve
 
 // ------------------------------------------------------------------ ascii
 
+// Ascii bodies at least this long are parsed in chunks of about this size, in parallel.
+constexpr std::size_t kAsciiParallelMin = std::size_t{1} << 20;
+constexpr std::size_t kAsciiChunk = std::size_t{1} << 20;
+
 // Walks the ascii body: one record per non-blank line.
 class AsciiBody {
 public:
@@ -331,16 +336,88 @@ public:
             if (!next(line)) truncated(e, r + 1);
     }
 
-    // Reads x, y of every vertex record.
+    // Reads x, y of every vertex record; a large body in chunks in parallel.
     std::vector<Point> vertices(const Element& e, const VertexColumns& c) {
-        std::vector<Point> points;
         const std::size_t left = pos_ < data_.size() ? data_.size() - pos_ : 0;
+        if (left >= kAsciiParallelMin) {
+            if (auto points = vertices_in_chunks(e, c)) return std::move(*points);
+        }
+        std::vector<Point> points;
         points.reserve(std::min<std::uint64_t>(e.count, left / 4 + 1));  // a line holds >= 4 bytes, or ends the file
         std::string_view line;
         for (std::uint64_t r = 1; r <= e.count; ++r) {
             if (!next(line)) truncated(e, r);
             points.push_back(vertex(e, c, line, r));
         }
+        return points;
+    }
+
+private:
+    // A piece of the body cut at a line boundary: its lines and non-blank lines.
+    struct Chunk {
+        std::size_t begin = 0, end = 0;
+        std::size_t lines = 0, records = 0;
+        std::size_t lines_before = 0, records_before = 0;
+    };
+
+    AsciiBody(std::string_view data, std::size_t pos, std::size_t line, const std::string& name)
+        : data_(data), pos_(pos), line_(line), name_(name) {}
+
+    // Cuts the rest of the data into chunks of about kAsciiChunk bytes ending after a LF.
+    std::vector<Chunk> cut_chunks() const {
+        std::vector<Chunk> chunks;
+        for (std::size_t begin = pos_; begin < data_.size();) {
+            std::size_t end = data_.find('\n', std::min(begin + kAsciiChunk, data_.size()) - 1);
+            end = end == std::string_view::npos ? data_.size() : end + 1;
+            chunks.push_back({begin, end});
+            begin = end;
+        }
+        return chunks;
+    }
+
+    // Counts lines and records per chunk in parallel and places the chunks.
+    void count_chunks(std::vector<Chunk>& chunks) const {
+        std::size_t lines_before = line_;
+        tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t i) {
+            AsciiBody body(data_.substr(0, chunks[i].end), chunks[i].begin, 0, name_);
+            std::string_view line;
+            while (body.next(line)) ++chunks[i].records;
+            chunks[i].lines = body.line_;
+        });
+        std::size_t records = 0;
+        for (Chunk& chunk : chunks) {
+            chunk.lines_before = lines_before;
+            chunk.records_before = records;
+            lines_before += chunk.lines;
+            records += chunk.records;
+        }
+    }
+
+    // Parses the vertex lines chunk by chunk in parallel; none when the file holds
+    // too few lines (the sequential parse then reports where it ends).
+    std::optional<std::vector<Point>> vertices_in_chunks(const Element& e, const VertexColumns& c) {
+        std::vector<Chunk> chunks = cut_chunks();
+        count_chunks(chunks);
+        if (chunks.back().records_before + chunks.back().records < e.count) return std::nullopt;
+        std::size_t used = 0;
+        while (chunks[used].records_before + chunks[used].records < e.count) ++used;
+        std::vector<Point> points = detail::point_buffer(e.count);
+        std::vector<std::exception_ptr> errors(used + 1);
+        tbb::parallel_for(std::size_t{0}, used + 1, [&](std::size_t i) {
+            const Chunk& chunk = chunks[i];
+            AsciiBody body(data_.substr(0, chunk.end), chunk.begin, chunk.lines_before, name_);
+            const std::size_t n = std::min<std::size_t>(chunk.records, e.count - chunk.records_before);
+            std::string_view line;
+            try {
+                for (std::size_t r = 0; r < n && body.next(line); ++r)
+                    points[chunk.records_before + r] = body.vertex(e, c, line, chunk.records_before + r + 1);
+            } catch (...) {
+                errors[i] = std::current_exception();
+            }
+            if (i == used) pos_ = body.pos_, line_ = body.line_;
+        });
+        for (const std::exception_ptr& error : errors)
+            if (error) std::rethrow_exception(error);
         return points;
     }
 
