@@ -75,7 +75,8 @@ void check_vlrs(std::string_view data, std::size_t header_size, std::uint32_t vl
 void check_transform(double scale, double shift, char axis, const std::string& name) {
     if (!std::isfinite(scale) || scale == 0.0)
         fail(name, std::string("LAS header: ") + axis + " scale factor is " + detail::number_text(scale));
-    if (!std::isfinite(shift)) fail(name, std::string("LAS header: ") + axis + " offset is " + detail::number_text(shift));
+    if (!std::isfinite(shift))
+        fail(name, std::string("LAS header: ") + axis + " offset is " + detail::number_text(shift));
 }
 
 // The point count: the 64-bit one of a 1.4 header when set, else the legacy one.
@@ -86,24 +87,33 @@ std::uint64_t point_count(std::string_view data, const Layout& l, std::size_t he
     return wide != 0 ? wide : legacy;
 }
 
-// Reads and checks the public header.
-Layout read_layout(std::string_view data, const std::string& name) {
+// Checks the signature, the header's length and the version; returns the header size.
+std::size_t check_header(std::string_view data, Layout& l, const std::string& name) {
     if (data.substr(0, 4) != "LASF") fail(name, "not a LAS file: missing the LASF signature");
     if (data.size() < kMinHeaderSize) fail(name, "truncated LAS header");
-    const auto u8 = [&](std::size_t pos) { return static_cast<unsigned char>(data[pos]); };
-    Layout l;
-    const unsigned major = u8(at::version_major);
-    l.version_minor = u8(at::version_minor);
+    const unsigned major = static_cast<unsigned char>(data[at::version_major]);
+    l.version_minor = static_cast<unsigned char>(data[at::version_minor]);
     if (major != 1 || l.version_minor > 4)
         fail(name, "LAS version " + std::to_string(major) + "." + std::to_string(l.version_minor) +
                        " is not supported (1.0 to 1.4 are)");
     const std::size_t header_size = detail::load_le<std::uint16_t>(data.data() + at::header_size);
-    if (header_size < kMinHeaderSize || header_size > data.size()) fail(name, "LAS header size " + std::to_string(header_size) + " is invalid");
-    const unsigned format_byte = u8(at::point_format);
-    if (format_byte & 0xC0) refuse_laz(name, "point data format " + std::to_string(format_byte) + " has the compression bit set");
+    if (header_size < kMinHeaderSize || header_size > data.size())
+        fail(name, "LAS header size " + std::to_string(header_size) + " is invalid");
+    return header_size;
+}
+
+// Refuses LAZ: the compression bits of the format byte, a LASzip VLR, the .laz extension.
+void check_not_laz(std::string_view data, std::size_t header_size, const std::string& name) {
+    const unsigned format_byte = static_cast<unsigned char>(data[at::point_format]);
+    if (format_byte & 0xC0)
+        refuse_laz(name, "point data format " + std::to_string(format_byte) + " has the compression bit set");
     check_vlrs(data, header_size, detail::load_le<std::uint32_t>(data.data() + at::vlr_count), name);
     if (has_laz_extension(name)) refuse_laz(name, "the file name ends in .laz");
-    l.format = format_byte;
+}
+
+// Reads the point data format, the record length and the offset to the points.
+void read_records(std::string_view data, std::size_t header_size, Layout& l, const std::string& name) {
+    l.format = static_cast<unsigned char>(data[at::point_format]);
     if (l.format >= kRecordLength.size())
         fail(name, "LAS point data format " + std::to_string(l.format) + " is not supported (0 to 10 are)");
     l.offset = detail::load_le<std::uint32_t>(data.data() + at::point_offset);
@@ -112,8 +122,17 @@ Layout read_layout(std::string_view data, const std::string& name) {
         fail(name, "LAS point record length " + std::to_string(l.stride) + " is shorter than the " +
                        std::to_string(kRecordLength[l.format]) + " bytes of point data format " +
                        std::to_string(l.format));
-    if (l.offset < header_size) fail(name, "LAS offset to point data " + std::to_string(l.offset) + " lies inside the header");
+    if (l.offset < header_size)
+        fail(name, "LAS offset to point data " + std::to_string(l.offset) + " lies inside the header");
     l.count = point_count(data, l, header_size);
+}
+
+// Reads and checks the public header.
+Layout read_layout(std::string_view data, const std::string& name) {
+    Layout l;
+    const std::size_t header_size = check_header(data, l, name);
+    check_not_laz(data, header_size, name);
+    read_records(data, header_size, l, name);
     for (int axis = 0; axis < 2; ++axis) {
         l.scale[axis] = detail::load_le<double>(data.data() + (axis ? at::y_scale : at::x_scale));
         l.shift[axis] = detail::load_le<double>(data.data() + (axis ? at::y_offset : at::x_offset));

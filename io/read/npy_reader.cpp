@@ -72,7 +72,8 @@ private:
         return text;
     }
     std::string descr() {
-        if (peek() == '[') fail(name_, "NPY structured dtypes are not supported; expected '<f4', '<f8', '>f4' or '>f8'");
+        if (peek() == '[')
+            fail(name_, "NPY structured dtypes are not supported; expected '<f4', '<f8', '>f4' or '>f8'");
         return string_literal();
     }
     bool boolean() {

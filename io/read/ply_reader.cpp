@@ -170,6 +170,12 @@ struct VertexColumns {
     std::size_t y = 0;
 };
 
+// "face 7: the file is truncated (the header says 9 face records)".
+std::string truncated_message(const Element& e, std::uint64_t record) {
+    return e.name + " " + std::to_string(record) + ": the file is truncated (the header says " +
+           std::to_string(e.count) + " " + e.name + " records)";
+}
+
 // Finds the vertex element and its x and y properties.
 VertexColumns vertex_columns(const Header& h, const std::string& name) {
     for (std::size_t e = 0; e < h.elements.size(); ++e) {
@@ -250,8 +256,7 @@ public:
 private:
     // The word for a record of an element in messages: "vertex 3", "face 7".
     [[noreturn]] void truncated(const Element& e, std::uint64_t record) {
-        throw IoError(name_, record, e.name + " " + std::to_string(record) + ": the file is truncated (the header says " +
-                                         std::to_string(e.count) + " " + e.name + " records)");
+        throw IoError(name_, record, truncated_message(e, record));
     }
     // Bytes of the shortest possible record (every list empty).
     static std::size_t min_record_size(const Element& e) {
@@ -427,8 +432,7 @@ private:
     }
     // Reports the line the missing record should have been on.
     [[noreturn]] void truncated(const Element& e, std::uint64_t record) {
-        throw IoError(name_, line_ + 1, e.name + " " + std::to_string(record) + ": the file is truncated (the header says " +
-                                        std::to_string(e.count) + " " + e.name + " records)");
+        throw IoError(name_, line_ + 1, truncated_message(e, record));
     }
     // The next non-blank line; false at the end of the data.
     bool next(std::string_view& line) {
@@ -447,7 +451,8 @@ private:
         double v = 0.0;
         const auto [ptr, ec] = fast_float::from_chars(word.data(), word.data() + word.size(), v);
         if (ptr != word.data() + word.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
-            fail(record, "expected a number for " + std::string(prop) + ", got \"" + std::string(word.substr(0, 40)) + "\"");
+            fail(record, "expected a number for " + std::string(prop) + ", got \"" + std::string(word.substr(0, 40)) +
+                             "\"");
         return v;
     }
     // The x, y of one vertex line; lists are stepped over by their counts.
