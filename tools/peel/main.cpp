@@ -33,9 +33,9 @@ constexpr const char* kMainHelp =
     "usage: peel COMMAND [options]\n\n"
     "commands:\n"
     "  reconstruct INPUT... -o OUTPUT  reconstruct curves from point files\n"
-    "  generate SCENE -o PREFIX      write a synthetic scene with ground truth\n"
-    "  help [COMMAND]                show help\n"
-    "  --version                     show the version\n\n"
+    "  generate SCENE -o PREFIX        write a synthetic scene with ground truth\n"
+    "  help [COMMAND]                  show help\n"
+    "  --version                       show the version\n\n"
     "exit codes: 0 success, 1 input/output error, 2 usage error\n";
 
 // Seconds since t0.
