@@ -231,6 +231,13 @@ TEST_CASE("PLY errors: bad values and non-finite coordinates name the vertex", "
                       "v.ply:8: vertex 2: too few values (1)");
     CHECK_THROWS_WITH(peel::io::parse_ply_points(head + "1 2\n3 4 5\n5 6\n", "v.ply"),
                       "v.ply:8: vertex 2: expected 2 values, got 3");
+    const std::string listed = "ply\nformat ascii 1.0\nelement vertex 1\nproperty double x\nproperty double y\n"
+                               "property list uchar int n\nend_header\n";
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(listed + "1 2 1e300 3\n", "v.ply"),
+                      "v.ply:8: vertex 1: list n has more items than the line");
+    CHECK_THROWS_WITH(peel::io::parse_ply_points(listed + "1 2 1.5 3\n", "v.ply"),
+                      "v.ply:8: vertex 1: bad list length for n");
+    CHECK(peel::io::parse_ply_points(listed + "1 2 2 3 4\n", "v.ply") == std::vector<Point>{{1, 2}});
     std::vector<Point> bad = kPoints;
     bad[2].y = -kInf;
     CHECK_THROWS_WITH(peel::io::parse_ply_points(binary_ply(bad, false, "double", "double", false), "v.ply"),

@@ -465,6 +465,8 @@ private:
             if (e.props[k].list) {
                 const double n = number(words_[w++], record, e.props[k].name);
                 if (n < 0 || n != std::floor(n)) fail(record, "bad list length for " + e.props[k].name);
+                if (n > static_cast<double>(words_.size() - w))
+                    fail(record, "list " + e.props[k].name + " has more items than the line");
                 w += static_cast<std::size_t>(n);
                 continue;
             }
