@@ -456,3 +456,44 @@ TEST_CASE("read_points picks the reader per file and ids continue across files",
     CHECK_THROWS_WITH(peel::io::read_points({text, write_temp("broken.ply", "1 2\n")}),
                       Catch::EndsWith("broken.ply:1: not a PLY file: the first line is not \"ply\""));
 }
+
+// ------------------------------------------------------------------ robustness
+
+namespace {
+
+// Parses data, letting IoError pass: any other exception (or, under ASan, a bad read) fails the test.
+template <class Parse>
+void parse_or_raise(Parse parse, const std::string& data) {
+    try {
+        parse(data, "fuzz");
+    } catch (const IoError&) {
+    }
+}
+
+// Every prefix and many single-byte corruptions of data parse or raise IoError.
+template <class Parse>
+void check_robust(Parse parse, const std::string& data) {
+    for (std::size_t n = 0; n <= data.size(); ++n) CHECK_NOTHROW(parse_or_raise(parse, data.substr(0, n)));
+    std::uint64_t state = 12345;
+    for (int k = 0; k < 3000; ++k) {
+        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+        std::string bad = data;
+        bad[(state >> 33) % bad.size()] = static_cast<char>(state >> 56);
+        CHECK_NOTHROW(parse_or_raise(parse, bad));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("truncated and corrupted files raise IoError and nothing else", "[readers][robust]") {
+    const auto ply = [](const std::string& d, const std::string& n) { return peel::io::parse_ply_points(d, n); };
+    const auto las = [](const std::string& d, const std::string& n) { return peel::io::parse_las_points(d, n); };
+    const auto npy = [](const std::string& d, const std::string& n) { return peel::io::parse_npy_points(d, n); };
+    check_robust(ply, binary_ply(kPoints, false, "float", "double", true));
+    check_robust(ply, binary_ply(kPoints, true, "double", "float", false));
+    check_robust(ply, ascii_ply(kPoints, "float"));
+    peel::testing::LasSpec spec = las_spec(4, 8, 4);
+    spec.laszip_vlr = false;
+    check_robust(las, peel::testing::las_file(spec));
+    check_robust(npy, peel::testing::npy_file(">f4", "(4, 3)", false, 2, peel::testing::npy_rows(kPoints, 3)));
+}
