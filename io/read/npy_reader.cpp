@@ -50,18 +50,22 @@ public:
     }
 
 private:
+    // Throws a parse error quoting the header.
     [[noreturn]] void error(const std::string& what) {
         fail(name_, "NPY header: " + what + " at offset " + std::to_string(i_) + " of \"" + std::string(s_) + "\"");
     }
+    // The next character after blanks; throws at the end.
     char peek() {
         while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
         if (i_ >= s_.size()) error("unexpected end");
         return s_[i_];
     }
+    // Steps over c; throws when something else comes.
     void expect(char c) {
         if (peek() != c) error(std::string("expected '") + c + "'");
         ++i_;
     }
+    // A quoted string, without its quotes.
     std::string string_literal() {
         const char quote = peek();
         if (quote != '\'' && quote != '"') error("expected a string");
@@ -71,11 +75,13 @@ private:
         i_ = end + 1;
         return text;
     }
+    // The dtype string; structured dtypes (lists) are refused.
     std::string descr() {
         if (peek() == '[')
             fail(name_, "NPY structured dtypes are not supported; expected '<f4', '<f8', '>f4' or '>f8'");
         return string_literal();
     }
+    // True or False.
     bool boolean() {
         peek();
         for (const auto& [word, value] : {std::pair{std::string_view("True"), true}, {"False", false}}) {
@@ -83,6 +89,7 @@ private:
         }
         error("expected True or False");
     }
+    // A tuple of dimensions: "(10, 2)", "(8,)", "()".
     std::vector<std::uint64_t> tuple() {
         std::vector<std::uint64_t> dims;
         expect('(');

@@ -87,6 +87,7 @@ class HeaderParser {
 public:
     HeaderParser(std::string_view data, const std::string& name) : data_(data), name_(name) {}
 
+    // Reads the header through end_header.
     Header parse() {
         std::string_view line;
         if (!next(line) || line != "ply") fail("not a PLY file: the first line is not \"ply\"");
@@ -108,6 +109,7 @@ public:
     }
 
 private:
+    // Throws a header error on the current line.
     [[noreturn]] void fail(const std::string& message) { throw IoError(name_, line_, message); }
 
     // The next line without its LF (or CRLF); false at the end of the data.
@@ -121,6 +123,7 @@ private:
         ++line_;
         return true;
     }
+    // The encoding of a "format" line.
     Encoding encoding(const std::vector<std::string_view>& w) {
         if (w.size() != 3 || w[2] != "1.0") fail("PLY header: expected \"format <encoding> 1.0\"");
         if (w[1] == "ascii") return Encoding::ascii;
@@ -128,6 +131,7 @@ private:
         if (w[1] == "binary_big_endian") return Encoding::big;
         fail("PLY header: unknown format \"" + std::string(w[1]) + "\"");
     }
+    // The element an "element" line opens.
     Element element(const std::vector<std::string_view>& w) {
         std::uint64_t count = 0;
         if (w.size() != 3) fail("PLY header: expected \"element <name> <count>\"");
@@ -136,11 +140,13 @@ private:
             fail("PLY header: element count is not a number: \"" + std::string(w[2]) + "\"");
         return Element{std::string(w[1]), count, {}};
     }
+    // The scalar type a type name stands for.
     Scalar scalar(std::string_view word) {
         for (const auto& [text, type] : kScalarNames)
             if (word == text) return type;
         fail("PLY header: unknown property type \"" + std::string(word) + "\"");
     }
+    // Adds the property of a "property" line to the last element.
     void property(const std::vector<std::string_view>& w) {
         if (h_.elements.empty()) fail("PLY header: property before any element");
         Property p;
@@ -225,20 +231,28 @@ public:
 
     // Reads x, y of every vertex record.
     std::vector<Point> vertices(const Element& e, const VertexColumns& c) {
+        if (const auto size = e.fixed_size()) return fixed_vertices(e, c, *size);
+        return variable_vertices(e, c);
+    }
+
+private:
+    // Records of one size: checked against the file size first, then decoded in parallel.
+    std::vector<Point> fixed_vertices(const Element& e, const VertexColumns& c, std::size_t size) {
         const Scalar tx = e.props[c.x].type, ty = e.props[c.y].type;
-        if (const auto size = e.fixed_size()) {
-            const std::size_t base = pos_, ox = offset_of(e, c.x, nullptr), oy = offset_of(e, c.y, nullptr);
-            skip_fixed(e, *size);  // the size check comes before the allocation
-            std::vector<Point> points = detail::point_buffer(e.count);
-            detail::fill_points(
-                points,
-                [&](std::size_t i) {
-                    const char* rec = data_.data() + base + i * *size;
-                    return Point{load_scalar(rec + ox, tx, big_), load_scalar(rec + oy, ty, big_)};
-                },
-                name_, "vertex");
-            return points;
-        }
+        const std::size_t base = pos_, ox = offset_of(e, c.x, nullptr), oy = offset_of(e, c.y, nullptr);
+        skip_fixed(e, size);  // the size check comes before the allocation
+        std::vector<Point> points = detail::point_buffer(e.count);
+        const auto point_at = [&](std::size_t i) {
+            const char* rec = data_.data() + base + i * size;
+            return Point{load_scalar(rec + ox, tx, big_), load_scalar(rec + oy, ty, big_)};
+        };
+        detail::fill_points(points, point_at, name_, "vertex");
+        return points;
+    }
+
+    // Records with lists: walked one after the other.
+    std::vector<Point> variable_vertices(const Element& e, const VertexColumns& c) {
+        const Scalar tx = e.props[c.x].type, ty = e.props[c.y].type;
         std::vector<Point> points;
         points.reserve(std::min<std::uint64_t>(e.count, (data_.size() - pos_) / min_record_size(e)));
         for (std::size_t i = 0; i < e.count; ++i) {
@@ -253,8 +267,7 @@ public:
         return points;
     }
 
-private:
-    // The word for a record of an element in messages: "vertex 3", "face 7".
+    // Throws the truncation error for a record (1-based) of e.
     [[noreturn]] void truncated(const Element& e, std::uint64_t record) {
         throw IoError(name_, record, truncated_message(e, record));
     }
@@ -264,6 +277,7 @@ private:
         for (const Property& p : e.props) size += p.list ? size_of(p.count_type) : size_of(p.type);
         return size;
     }
+    // Steps over count records of size bytes; throws when the file is shorter.
     void skip_fixed(const Element& e, std::size_t size) {
         const std::size_t available = data_.size() - pos_;
         if (size > 0 && e.count > available / size) truncated(e, available / size + 1);
@@ -279,6 +293,7 @@ private:
         }
         return off;
     }
+    // The item count of a list property stored at at.
     std::uint64_t list_length(const Property& p, const char* at) const {
         const double n = load_scalar(at, p.count_type, big_);
         return n < 0 ? 0 : static_cast<std::uint64_t>(n);
@@ -365,6 +380,7 @@ private:
         std::size_t lines_before = 0, records_before = 0;
     };
 
+    // A body that starts at pos, on the line after line.
     AsciiBody(std::string_view data, std::size_t pos, std::size_t line, const std::string& name)
         : data_(data), pos_(pos), line_(line), name_(name) {}
 
@@ -427,6 +443,7 @@ private:
     }
 
 private:
+    // Throws an error about vertex record on the current line.
     [[noreturn]] void fail(std::uint64_t record, const std::string& what) {
         throw IoError(name_, line_, "vertex " + std::to_string(record) + ": " + what);
     }
