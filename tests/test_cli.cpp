@@ -120,6 +120,16 @@ TEST_CASE("bad input exits with 1, names file and line, and leaves no output", "
     CHECK(nan.output.find("cli_bad.xy:2:") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(out));
 
+    peel::testing::LasSpec spec;
+    spec.xs = spec.ys = {1, 2, 3};
+    const std::string laz = temp_path("cli_bad.laz");
+    write_file(laz, peel::testing::las_file(spec));
+    const auto refused = run_peel("reconstruct " + q(laz) + " -o " + q(out));
+    CHECK(refused.exit_code == 1);
+    CHECK(refused.output.find("cli_bad.laz: LAZ (compressed LAS) is not supported (the file name ends in .laz); "
+                              "decompress it first, e.g. with laszip or pdal translate") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out));
+
     const auto missing = run_peel("reconstruct " + q(temp_path("no_such_file.xy")) + " -o " + q(out));
     CHECK(missing.exit_code == 1);
     CHECK(missing.output.find("no_such_file.xy") != std::string::npos);
