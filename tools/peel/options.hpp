@@ -22,7 +22,7 @@ struct UsageError : std::runtime_error {
 
 // Arguments of `peel reconstruct`.
 struct ReconstructArgs {
-    std::string input;
+    std::vector<std::string> inputs;  // read in this order; ids continue across files
     std::string output;
     std::string format;
     unsigned tiles = Options{}.tiles;  // the engine's defaults, declared once in peel::Options
@@ -33,6 +33,7 @@ struct ReconstructArgs {
     bool drop_chains = Options{}.drop_chains;
     std::string report;
     bool quiet = false;
+    bool progress = false;  // --progress: the progress line even when stderr is not a terminal
 };
 
 // Arguments of `peel simplify`.
