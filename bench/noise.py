@@ -23,9 +23,11 @@ no such option). Distances: points along every segment at spacing/4 (trapezoid w
 mean), nearest segment through a uniform grid.
 
 Writes bench/results/noise.{csv,md}, noise_crossings.svg, noise_error.svg, noise_verdict.svg and
-refreshes the README section between the bench:noise markers (not with --quick).
+refreshes the README section between the bench:noise markers. --quick (a minute or two) writes into
+a temporary folder instead and leaves the README alone. The full run: 5-7 minutes on 2 busy cores.
 
-usage: python3 bench/noise.py [--quick] [--jobs N] [--peel PATH]
+usage: python3 bench/noise.py [--quick] [--results DIR] [--jobs N] [--peel PATH]
+                              [--save-raw FILE.json] [--replot FILE.json]
 """
 
 import argparse
@@ -470,15 +472,15 @@ def fmt(v, digits=2):
     return str(v)
 
 
-def write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel):
-    RESULTS.mkdir(parents=True, exist_ok=True)
+def write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel, results=RESULTS):
+    results.mkdir(parents=True, exist_ok=True)
     if not any(r["experiment"] == "level" and r["noisy_fraction"] == 0 for r in nrows):
         # the clean run is the level experiment's 0 % point
         nrows = nrows + [dict(r, experiment="level", noise=cfg["level_band"]) for r in nrows
                          if r["experiment"] == "band" and r["noise"] == 0]
     rows = crows + nrows + vrows
     keys = list(dict.fromkeys(k for r in rows for k in r))
-    with open(RESULTS / "noise.csv", "w", newline="") as f:
+    with open(results / "noise.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in rows:
@@ -520,7 +522,7 @@ def write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel):
                                  if s["theta"] not in ("auto", "off")]))
         auto = next(s for s in sel if s["theta"] == "auto")
         marks.append((f"auto ({variant})", auto["theta_used"], 100 * auto["fraction"]))
-    line_plot(RESULTS / "noise_crossings.svg", "figure-eights restored vs ϑ (◇ = --theta auto at its mean ϑ)",
+    line_plot(results / "noise_crossings.svg", "figure-eights restored vs ϑ (◇ = --theta auto at its mean ϑ)",
               "ϑ", "restored figure-eights, %", series, marks=marks, hlines=[("95 % target", 95.0)], ymax=105)
 
     # 2. error vs noise
@@ -596,7 +598,7 @@ def write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel):
                     series.append((f"μ {mu}", pts))
                 panels.append(line_plot_svg(f"{scene}: {mname} error, noise {experiment}", xlabel,
                                             f"{mname} distance, spacings", series))
-    write_grid(RESULTS / "noise_error.svg", panels, columns=2)
+    write_grid(results / "noise_error.svg", panels, columns=2)
 
     # 3. verdict
     vlist = [(f"{r['scene']} clean" if r["group"] == "clean" else f"{r['scene']} {100 * r['outliers']:.0f} % outliers",
@@ -633,12 +635,12 @@ def write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel):
                            "flower fraction, %  (blue clean, orange outliers, green noise band, red noise level)",
                            [(name, 100 * r["flower_fraction"], g) for name, r, g in vlist],
                            threshold=100 * FLOWER_THRESHOLD, threshold_label=f"verdict {100 * FLOWER_THRESHOLD:g} %")
-    with open(RESULTS / "noise_verdict.svg", "w") as f:
+    with open(results / "noise_verdict.svg", "w") as f:
         f.write(bar_svg + "\n")
 
     intro = (f"`{cmd}` on this machine ({os.cpu_count()} cores), Release build, {peel.runs} peel runs, "
              f"{runtime:.0f} s in all.")
-    (RESULTS / "noise.md").write_text("## Noise and crossings\n\n" + intro + "\n\n" + "\n".join(md) + "\n")
+    (results / "noise.md").write_text("## Noise and crossings\n\n" + intro + "\n\n" + "\n".join(md) + "\n")
     return intro + "\n\n" + "\n".join(readme)
 
 
@@ -655,7 +657,9 @@ def refresh_readme(body):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--quick", action="store_true", help="fewer, smaller scenes; leaves README.md alone")
+    ap.add_argument("--quick", action="store_true",
+                    help="fewer, smaller scenes; results into a temporary folder (or --results), README.md alone")
+    ap.add_argument("--results", help="folder for the CSV, tables and plots (default: bench/results)")
     ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes for the distances")
     ap.add_argument("--peel", default=str(ROOT / "build" / "bin" / "peel"))
     ap.add_argument("--save-raw", metavar="FILE.json", help="also keep the measurements (for --replot)")
@@ -663,14 +667,16 @@ def main():
     args = ap.parse_args()
     cfg = QUICK if args.quick else FULL
     cmd = "python3 bench/noise.py" + (" --quick" if args.quick else "")
+    results = pathlib.Path(args.results) if args.results else (
+        pathlib.Path(tempfile.gettempdir()) / "peel-noise-quick" if args.quick else RESULTS)
     if args.replot:
         raw = json.loads(pathlib.Path(args.replot).read_text())
         peel = Peel(args.peel, None)
         peel.runs = raw["runs"]
         body = write_outputs(raw["crows"], raw["nrows"], raw["vrows"], raw["checks"], raw["cfg"], raw["cmd"],
-                             raw["runtime"], peel)
+                             raw["runtime"], peel, results)
         print(body)
-        if raw["cmd"] == "python3 bench/noise.py":
+        if raw["cmd"] == "python3 bench/noise.py" and results == RESULTS:
             refresh_readme(body)
         return
     t0 = time.perf_counter()
@@ -690,9 +696,10 @@ def main():
         pathlib.Path(args.save_raw).write_text(json.dumps({"crows": crows, "nrows": nrows, "vrows": vrows,
                                                            "checks": checks, "cfg": cfg, "cmd": cmd,
                                                            "runtime": runtime, "runs": peel.runs}))
-    body = write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel)
+    body = write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel, results)
     print(body)
-    if not args.quick:
+    print(f"results in {results}")
+    if not args.quick and results == RESULTS:
         refresh_readme(body)
 
 
