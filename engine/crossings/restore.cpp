@@ -10,8 +10,9 @@
 namespace peel {
 namespace {
 
-// Facing ends: each lies within this many of its own edge lengths of the
-// other, inside this cone around the direction its curve runs out.
+// An end takes part in the automatic ϑ when, within this many of its own edge
+// lengths and inside this cone around the direction its curve runs out, it
+// meets another end that faces it back, or its own proposal.
 constexpr double kFacingReach = 3.0;
 constexpr double kFacingCosine = 0.5;  // 60 degrees
 constexpr double kMaxAutomaticTheta = kFacingReach;
@@ -82,7 +83,9 @@ double automatic_theta(std::span<const Point> points, std::span<const CurveEnd> 
     std::vector<std::uint32_t> near;
     for (const CurveEnd& end : ends) {
         if (end.proposal == ShortestTwo::kNone) continue;
-        const double reach2 = kFacingReach * kFacingReach * squared_length(points[end.at], points[end.neighbor]);
+        const double edge2 = squared_length(points[end.at], points[end.neighbor]);
+        if (!(edge2 > 0.0) || !std::isfinite(edge2)) continue;  // lengths lost to under- or overflow
+        const double reach2 = kFacingReach * kFacingReach * edge2;
         near.clear();
         index.within(points[end.at], reach2, near);
         const bool faces_an_end = std::any_of(near.begin(), near.end(), [&](std::uint32_t j) {
@@ -90,7 +93,10 @@ double automatic_theta(std::span<const Point> points, std::span<const CurveEnd> 
             return other.at != end.at && ahead_of(points, end, points[other.at]) &&
                    ahead_of(points, other, points[end.at]);
         });
-        if (faces_an_end) theta = std::max(theta, std::min(kMaxAutomaticTheta, theta_needed(points, end)));
+        const bool runs_into_proposal = ahead_of(points, end, points[end.proposal]) &&
+                                        squared_length(points[end.at], points[end.proposal]) <= reach2;
+        if (faces_an_end || runs_into_proposal)
+            theta = std::max(theta, std::min(kMaxAutomaticTheta, theta_needed(points, end)));
     }
     return theta;
 }

@@ -27,8 +27,10 @@ bool proposal_accepted(std::span<const Point> points, const CurveEnd& end, doubl
 std::vector<Edge> restore_crossings(std::span<const Point> points, std::span<const Edge> edges,
                                     std::span<const CurveEnd> ends, double theta, std::size_t& added);
 
-// A ϑ chosen from the data: the smallest value that accepts the proposal of
-// every curve end that faces another curve end across a gap (0 when none do).
+// A ϑ chosen from the data: the smallest value (at most 3) that accepts the
+// proposal of every curve end that runs into a gap: one that faces another end
+// facing it back, or whose proposal lies straight ahead, both within 3 edge
+// lengths (0 when no end does).
 double automatic_theta(std::span<const Point> points, std::span<const CurveEnd> ends);
 
 // Vertices of degree 1 and of degree >= 3 in an edge set.

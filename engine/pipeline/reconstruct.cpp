@@ -182,27 +182,29 @@ std::vector<double> mu_tries(const StageParameter& mu, const Stats& input) {
 }
 
 // Selects and reconstructs for each μ to try until the simplified set reads as
-// clean (or the tries run out); the last selection and result come back.
+// clean; when none does, the try whose retained set has the smallest flower
+// share is kept (larger μ can merge nearby curves and raise the share again).
 std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Point> points, const Options& options,
                                                               const Stars& stars) {
-    Selection s;
-    Reconstruction r;
+    std::pair<Selection, Reconstruction> best;
+    double best_share = std::numeric_limits<double>::infinity();
     for (double mu : mu_tries(options.mu, stars.base.stats)) {
         const auto t0 = std::chrono::steady_clock::now();
-        s = mu > 0.0 ? select(points, stars, mu) : Selection{0.0, {}, {}, stars.vertices};
+        Selection s = mu > 0.0 ? select(points, stars, mu) : Selection{0.0, {}, {}, stars.vertices};
         const double select_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        r = reconstruct_retained(points, options, s);
+        Reconstruction r = reconstruct_retained(points, options, s);
         std::vector<StageTime> stages = stars.base.stats.stages;
         stages.push_back({"mu-select", select_seconds});
         stages.insert(stages.end(), r.stats.stages.begin(), r.stats.stages.end());
         r.stats.stages = std::move(stages);
         r.stats.triangulated_points += stars.base.stats.triangulated_points;
-        const bool clean = double(r.stats.flower_vertices) < kCleanFlowerFraction * double(r.stats.vertices);
+        const double share = r.stats.vertices ? double(r.stats.flower_vertices) / double(r.stats.vertices) : 0.0;
         r.stats.retained_flower_vertices = r.stats.flower_vertices;
         record_selection(stars, s, r);
-        if (clean) break;
+        if (share < best_share) best_share = share, best = {std::move(s), std::move(r)};
+        if (share < kCleanFlowerFraction) break;
     }
-    return {std::move(s), std::move(r)};
+    return best;
 }
 
 // Reads the input's stars and its spacing when μ needs it.

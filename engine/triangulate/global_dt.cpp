@@ -41,7 +41,8 @@ std::size_t summarize_stars(const Delaunay& dt, std::span<const Point> points, S
         auto n = dt.incident_vertices(v), done = n;
         if (n != nullptr) {
             do {
-                if (!dt.is_infinite(n)) scan.add(n->info());
+                if (dt.is_infinite(n)) scan.add_infinite();
+                else scan.add(n->info());
             } while (++n != done);
         }
         flowers += scan.store(summary, v->info(), histogram);

@@ -85,6 +85,9 @@ class StarScan {
 public:
     StarScan(std::span<const Point> points, PointId v) : points_(points), v_(v) {}
 
+    // Notes that the star is open: v is on the convex hull.
+    void add_infinite() { on_hull_ = true; }
+
     // Takes finite Delaunay neighbour q into account.
     void add(PointId q) {
         const EdgeKey key = edge_key(points_[v_], points_[q]);
@@ -106,7 +109,9 @@ public:
     // vertex in the histogram; returns the flower flag.
     bool store(StarSummary& summary, PointId at, SpacingHistogram& histogram) const {
         const bool is_flower = flower();
-        if (count_ > 0) histogram.add(min2_, is_flower);
+        // Hull vertices have an open fan of triangles: their flowers say nothing
+        // about noise, so the verdict's histogram leaves them out.
+        if (count_ > 0 && !on_hull_) histogram.add(min2_, is_flower);
         if (!summary.flower.empty()) summary.flower[at] = is_flower;
         if (!summary.nearest.empty()) summary.nearest[at] = first_, summary.second[at] = second_;
         return is_flower;
@@ -116,6 +121,7 @@ private:
     std::span<const Point> points_;
     PointId v_;
     std::size_t count_ = 0;
+    bool on_hull_ = false;
     double min2_ = 0.0, max2_ = 0.0;
     PointId first_ = ShortestTwo::kNone, second_ = ShortestTwo::kNone;
     EdgeKey first_key_{}, second_key_{};

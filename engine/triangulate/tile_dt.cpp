@@ -403,7 +403,8 @@ private:
             StarScan scan(points_, v->info());
             auto n = dt_.incident_vertices(v), done = n;
             do {
-                if (!dt_.is_infinite(n)) scan.add(n->info());
+                if (dt_.is_infinite(n)) scan.add_infinite();
+                else scan.add(n->info());
             } while (++n != done);
             counts_.flowers += scan.store(summary, v->info(), scratch_.spacing);
         }
