@@ -238,9 +238,14 @@ def experiments(quick):
             n = round(1500 / (1 - f))
             gen.append(("outliers", f"{round(f * 100)}%", f"mixed {round(f * 100)}% outliers seed {seed}",
                         ("generate", "mixed", n, 0.0, f, seed), ""))
+            gen.append(("outliers, peel --drop-chains", f"{round(f * 100)}%",
+                        f"mixed {round(f * 100)}% outliers seed {seed} (chains dropped)",
+                        ("generate", "mixed", n, 0.0, f, seed), "--drop-chains"))
     for band in ((1.0,) if quick else (0.5, 1.0, 2.0, 3.0)):
         gen.append(("noise band", f"band {band}", f"circles band {band}", ("generate", "circles", 2000, band, 0.0, 1),
                     "--mu auto"))
+        gen.append(("noise band, plain peel", f"band {band}", f"circles band {band} (plain)",
+                    ("generate", "circles", 2000, band, 0.0, 1), ""))
     for mult in (() if quick else (1, 2, 4)):
         gen.append(("noise level", f"{mult}x points", f"circles band 2, {1000 * mult} points",
                     ("generate", "circles", 1000 * mult, 2.0, 0.0, 1), "--mu auto"))
@@ -256,6 +261,8 @@ def experiments(quick):
         for svg in svgs:
             gen.append(("sampling2d noise", f"noise {noise}", f"{svg.stem} n=1200 noise {noise}",
                         ("svg", str(svg), 1200, noise, 0.0, 1), "--mu auto"))
+            gen.append(("sampling2d noise, plain peel", f"noise {noise}", f"{svg.stem} n=1200 noise {noise} (plain)",
+                        ("svg", str(svg), 1200, noise, 0.0, 1), ""))
     return gen
 
 
