@@ -6,7 +6,8 @@ project(peel VERSION 0.1.0 LANGUAGES CXX
 option(PEEL_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(PEEL_BUILD_BENCH "Build the benchmark drivers in bench/" ON)
 option(PEEL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
-foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS)
+option(PEEL_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; instruments the whole build)" OFF)
+foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS PEEL_BUILD_FUZZERS)
   message(STATUS "${opt}: ${${opt}}")
 endforeach()
 
@@ -19,6 +20,16 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# ---- fuzzing: every target gets coverage feedback and ASan + UBSan -----------
+if(PEEL_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PEEL_BUILD_FUZZERS needs clang++ (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # ---- dependencies (Debian 12 packages, see tools/setup.sh) -------------------
 find_package(CGAL REQUIRED)
@@ -92,6 +103,9 @@ if(PEEL_BUILD_TESTS)
 endif()
 if(PEEL_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(PEEL_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # ---- install(EXPORT): peel is a CMake package -----------------------------------

@@ -24,3 +24,7 @@ peel_add_test(test_reference test_reference.cpp test_support.cpp reference_peel.
 target_link_libraries(test_reference PRIVATE CGAL::CGAL)
 peel_add_test(test_cli test_cli.cpp test_support.cpp)
 add_dependencies(test_cli peel)
+peel_add_test(test_determinism test_determinism.cpp test_support.cpp)
+add_dependencies(test_determinism peel)
+peel_add_test(test_faults test_faults.cpp test_support.cpp)
+add_dependencies(test_faults peel)

@@ -698,7 +698,8 @@ TEST_CASE("AtomicFile writes nothing until commit", "[writers][atomic]") {
         io::AtomicFile out(path);
         out.write("hello");
         CHECK_FALSE(fs::exists(path));
-        CHECK(temporaries_in(fs::path(path).parent_path()) == 1);
+        // An O_TMPFILE temporary has no name until commit; a mkstemp one is the only name.
+        CHECK(temporaries_in(fs::path(path).parent_path()) == (out.unnamed() ? 0u : 1u));
     }
     CHECK_FALSE(fs::exists(path));
     CHECK(temporaries_in(fs::path(path).parent_path()) == 0);

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "engine/triangulate/cgal_types.hpp"
+#include "engine/triangulate/insert_points.hpp"
 
 namespace peel {
 namespace {
@@ -16,10 +17,10 @@ using cgal::longest_edge_index;
 
 // Builds the triangulation by range insertion (CGAL sorts spatially first).
 void build(Delaunay& dt, std::span<const Point> points, std::span<const PointId> vertices) {
-    std::vector<std::pair<Kernel::Point_2, PointId>> input;
+    std::vector<cgal::IdPoint> input;
     input.reserve(vertices.size());
     for (PointId id : vertices) input.emplace_back(Kernel::Point_2(points[id].x, points[id].y), id);
-    dt.insert(input.begin(), input.end());
+    cgal::insert_distinct(dt, input);
 }
 
 // Step 1: flags, on both sides, the longest edge of every finite face.

@@ -9,6 +9,7 @@
 
 #include "engine/geometry/orientation.hpp"
 #include "engine/triangulate/cgal_types.hpp"
+#include "engine/triangulate/insert_points.hpp"
 
 namespace peel {
 namespace {
@@ -72,12 +73,12 @@ std::vector<Point> filter_ring(const Octagon& o) {
 HullEdges global_hull(const CellBins& bins) {
     if (bins.xy.size() < 3) throw NotTileable("fewer than three distinct points");
     const std::vector<Point> ring = filter_ring(octagon_of(bins.xy));
-    std::vector<std::pair<cgal::Kernel::Point_2, PointId>> candidates;
+    std::vector<cgal::IdPoint> candidates;
     for (std::size_t i = 0; i < bins.xy.size(); ++i)
         if (ring.empty() || !strictly_inside(ring, bins.xy[i]))
             candidates.emplace_back(cgal::Kernel::Point_2(bins.xy[i].x, bins.xy[i].y), static_cast<std::uint32_t>(i));
     cgal::Delaunay dt;
-    dt.insert(candidates.begin(), candidates.end());
+    cgal::insert_distinct(dt, candidates);
     if (dt.dimension() < 2) throw NotTileable("all points are collinear");
     std::vector<Edge> edges;  // vertex infos are bin positions here
     auto f = dt.incident_faces(dt.infinite_vertex()), done = f;

@@ -317,11 +317,16 @@ private:
     }
 
     // False when s is surely outside the padded disk (a cheap filter before the
-    // exact test); it abstains where squares could underflow or overflow.
+    // exact test). Far from 1 the offsets and the radius are scaled by a power
+    // of two first, so that squares neither underflow nor overflow.
     static bool within(const Disk& d, const Point& s) {
-        if (!(d.r > 1e-140 && d.r < 1e140)) return true;
-        const double dx = s.x - d.cx, dy = s.y - d.cy;
-        return dx * dx + dy * dy <= d.r * d.r * (1 + 1e-9);
+        double dx = s.x - d.cx, dy = s.y - d.cy, r = d.r;
+        if (!(r > 1e-140 && r < 1e140)) {
+            if (!(r > 0)) return true;
+            const int e = std::ilogb(r);
+            dx = std::scalbn(dx, -e), dy = std::scalbn(dy, -e), r = std::scalbn(r, -e);
+        }
+        return dx * dx + dy * dy <= r * r * (1 + 1e-9);
     }
 
     // Exact, perturbed in-circle test (CGAL's, as used by the triangulation itself).

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <exception>
 #include <iterator>
+#include <memory>
 #include <optional>
 #include <system_error>
 
@@ -448,42 +449,39 @@ private:
     int fd_;
 };
 
-// A read-only private mapping of a whole file, unmapped on scope exit.
-class Mapping {
+// Bytes read from a file into memory of our own, not initialised beforehand.
+class FileBytes {
 public:
-    Mapping(int fd, std::size_t size)
-        : size_(size), addr_(::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0)) {
-        if (ok()) ::madvise(addr_, size_, MADV_SEQUENTIAL);
+    // Reads fd to its end; expected (the size fstat gave, 0 if unknown) sizes the buffer.
+    FileBytes(int fd, std::size_t expected, const std::string& path) {
+        grow(expected + 1);  // one spare byte, so reaching the end needs no regrowth
+        for (;;) {
+            if (size_ == capacity_) grow(2 * capacity_);
+            const ssize_t got = ::read(fd, data_.get() + size_, capacity_ - size_);
+            if (got == 0) return;
+            if (got < 0 && errno == EINTR) continue;
+            if (got < 0) throw IoError(path, 0, std::string("cannot read: ") + std::strerror(errno));
+            size_ += static_cast<std::size_t>(got);
+        }
     }
-    ~Mapping() {
-        if (ok()) ::munmap(addr_, size_);
-    }
-    Mapping(const Mapping&) = delete;
-    Mapping& operator=(const Mapping&) = delete;
 
-    bool ok() const { return addr_ != MAP_FAILED; }
-    std::string_view view() const { return {static_cast<const char*>(addr_), size_}; }
+    std::string_view view() const { return {data_.get(), size_}; }
 
 private:
-    std::size_t size_;
-    void* addr_;
-};
-
-// Reads everything left in a descriptor (pipes, or where mmap fails).
-std::string read_all(int fd, const std::string& path) {
-    std::string data;
-    std::size_t used = 0;
-    for (;;) {
-        if (data.size() - used < 65536) data.resize(std::max<std::size_t>(2 * data.size(), 65536));
-        const ssize_t got = ::read(fd, data.data() + used, data.size() - used);
-        if (got == 0) break;
-        if (got < 0 && errno == EINTR) continue;
-        if (got < 0) throw IoError(path, 0, std::string("cannot read: ") + std::strerror(errno));
-        used += static_cast<std::size_t>(got);
+    // Moves the bytes read so far into a buffer of the given capacity.
+    void grow(std::size_t capacity) {
+        capacity = std::max<std::size_t>(capacity, 65536);
+        auto bigger = std::make_unique_for_overwrite<char[]>(capacity);
+        advise_huge_pages(bigger.get(), capacity);
+        if (size_ > 0) std::memcpy(bigger.get(), data_.get(), size_);
+        data_ = std::move(bigger);
+        capacity_ = capacity;
     }
-    data.resize(used);
-    return data;
-}
+
+    std::unique_ptr<char[]> data_;
+    std::size_t size_ = 0;
+    std::size_t capacity_ = 0;
+};
 
 }  // namespace
 
@@ -496,17 +494,18 @@ std::vector<Point> parse_text_points(std::string_view data, const std::string& n
     return parse_chunked(data, body, name);
 }
 
-// Maps a regular file whole (or reads other kinds) and parses it.
+// Reads the whole file into memory, then parses it. read(2) rather than mmap:
+// a mapped file that another process truncates raises SIGBUS on the lost pages,
+// while read(2) just returns fewer bytes, which parse as a shorter file or fail
+// cleanly on a broken last line.
 std::vector<Point> read_text_points(const std::string& path) {
     const FileHandle file(path);
     struct stat info {};
     if (::fstat(file.fd(), &info) != 0) throw open_error(path, errno);
     if (S_ISDIR(info.st_mode)) throw open_error(path, EISDIR);
-    if (S_ISREG(info.st_mode) && info.st_size > 0) {
-        const Mapping map(file.fd(), static_cast<std::size_t>(info.st_size));
-        if (map.ok()) return parse_text_points(map.view(), path);
-    }
-    return parse_text_points(read_all(file.fd(), path), path);
+    const std::size_t expected = S_ISREG(info.st_mode) ? static_cast<std::size_t>(info.st_size) : 0;
+    const FileBytes bytes(file.fd(), expected, path);
+    return parse_text_points(bytes.view(), path);
 }
 
 }  // namespace peel::io

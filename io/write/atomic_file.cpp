@@ -1,12 +1,16 @@
 // AtomicFile: buffered writes to a temporary beside the target, renamed on commit.
 #include "peel/io/atomic_file.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <random>
 #include <system_error>
 #include <utility>
 
@@ -22,34 +26,114 @@ constexpr std::size_t kBufferSize = std::size_t{1} << 20;
 // The text of an errno value.
 std::string error_text(int error) { return std::generic_category().message(error); }
 
+// What every temporary's name adds to its target's name.
+constexpr std::string_view kTmpMarker = ".peel-tmp-";
+
+// Characters after the marker: mkstemp's XXXXXX.
+constexpr std::size_t kTmpSuffix = 6;
+
+// A named temporary older than this is left over from a killed process.
+constexpr auto kStaleAge = std::chrono::hours(1);
+
 // Raises the error every failed write, flush, sync or close reports.
 [[noreturn]] void throw_write_failed(const std::string& path, int error) {
     throw IoError(path, 0, "write failed: " + error_text(error));
 }
 
+// The folder a path's file lives in.
+std::string folder_of(const std::string& path) {
+    const std::string folder = std::filesystem::path(path).parent_path().string();
+    return folder.empty() ? "." : folder;
+}
+
+// An unnamed file in path's folder (O_TMPFILE), or -1 where that is not supported.
+int open_unnamed(const std::string& path) {
+#ifdef O_TMPFILE
+    // commit() names the file through /proc/self/fd; without /proc it could not.
+    if (::access("/proc/self/fd", X_OK) != 0) return -1;
+    return ::open(folder_of(path).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
+#else
+    return -1;
+#endif
+}
+
+// A name "<path>.peel-tmp-" plus six random letters and digits.
+std::string random_tmp_name(const std::string& path) {
+    static constexpr char kChars[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+    thread_local std::mt19937 rng{std::random_device{}()};
+    std::string name = path + std::string(kTmpMarker);
+    for (std::size_t i = 0; i < kTmpSuffix; ++i) name.push_back(kChars[rng() % (sizeof kChars - 1)]);
+    return name;
+}
+
+// True when entry is a regular file named "<target>.peel-tmp-XXXXXX", ours, and stale.
+bool is_stale_temporary(const std::filesystem::directory_entry& entry, const std::string& target) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() != target.size() + kTmpMarker.size() + kTmpSuffix) return false;
+    if (name.compare(0, target.size(), target) != 0) return false;
+    if (name.compare(target.size(), kTmpMarker.size(), kTmpMarker) != 0) return false;
+    struct stat info {};
+    if (::lstat(entry.path().c_str(), &info) != 0 || !S_ISREG(info.st_mode) || info.st_uid != ::geteuid())
+        return false;
+    const auto modified = std::chrono::system_clock::from_time_t(info.st_mtime);
+    return std::chrono::system_clock::now() - modified > kStaleAge;
+}
+
+// Removes temporaries of path that a killed process left behind (best effort).
+void remove_stale_temporaries(const std::string& path) {
+    const std::string target = std::filesystem::path(path).filename().string();
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(folder_of(path), ec))
+        if (is_stale_temporary(entry, target)) ::unlink(entry.path().c_str());
+}
+
 }  // namespace
 
-// Creates the temporary beside path; nothing appears at path itself yet.
-AtomicFile::AtomicFile(std::string path)
-    : path_(std::move(path)), tmp_path_(path_ + ".peel-tmp-XXXXXX") {
-    const int fd = ::mkstemp(tmp_path_.data());
-    if (fd < 0) throw IoError(path_, 0, "cannot create output: " + error_text(errno));
-    (void)::fchmod(fd, 0644);  // mkstemp creates 0600; outputs are meant to be read by others
+// Creates the temporary in path's folder; nothing appears at path itself yet.
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+    int fd = open_unnamed(path_);
+    if (fd < 0) fd = open_named();
+    (void)::fchmod(fd, 0644);  // outputs are meant to be read by others, whatever the umask
     file_ = ::fdopen(fd, "wb");
     if (file_ == nullptr) {
         const int error = errno;
         ::close(fd);
-        ::unlink(tmp_path_.c_str());
+        if (!tmp_path_.empty()) ::unlink(tmp_path_.c_str());
         throw IoError(path_, 0, "cannot create output: " + error_text(error));
     }
     std::setvbuf(file_, nullptr, _IONBF, 0);  // buffer_ is the only buffer
     buffer_.reserve(kBufferSize);
 }
 
-// Closes the temporary and removes it unless commit() renamed it.
+// Creates the named temporary "<path>.peel-tmp-XXXXXX" (no O_TMPFILE here); returns its descriptor.
+int AtomicFile::open_named() {
+    tmp_path_ = path_ + std::string(kTmpMarker) + std::string(kTmpSuffix, 'X');
+    const int fd = ::mkstemp(tmp_path_.data());
+    if (fd >= 0) return fd;
+    const int error = errno;
+    tmp_path_.clear();
+    throw IoError(path_, 0, "cannot create output: " + error_text(error));
+}
+
+// Gives the unnamed temporary a fresh "<path>.peel-tmp-XXXXXX" name.
+void AtomicFile::link_temporary() {
+    const std::string self = "/proc/self/fd/" + std::to_string(::fileno(file_));
+    for (int attempt = 0; attempt < 100; ++attempt) {
+        std::string name = random_tmp_name(path_);
+        if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, name.c_str(), AT_SYMLINK_FOLLOW) == 0) {
+            tmp_path_ = std::move(name);
+            return;
+        }
+        if (errno != EEXIST) throw IoError(path_, 0, "cannot create output: " + error_text(errno));
+    }
+    throw IoError(path_, 0, "cannot create output: no free temporary name");
+}
+
+// Closes the temporary and removes it unless commit() renamed it (an
+// unnamed one goes with its last descriptor).
 AtomicFile::~AtomicFile() {
     if (file_ != nullptr) std::fclose(file_);
-    if (!committed_) ::unlink(tmp_path_.c_str());
+    if (!committed_ && !tmp_path_.empty()) ::unlink(tmp_path_.c_str());
 }
 
 // Buffers bytes, handing them to the file once the buffer is full.
@@ -82,18 +166,21 @@ void AtomicFile::flush_buffer() {
     buffer_.clear();
 }
 
-// Flush, fsync, close (each checked), then rename onto the final path.
+// Flush, fsync, name an unnamed temporary, close (each checked), then
+// rename onto the final path and clear away stale temporaries of it.
 void AtomicFile::commit() {
     if (committed_) return;
     if (file_ == nullptr) throw IoError(path_, 0, "write failed: output already closed");
     flush_buffer();
     if (std::fflush(file_) != 0 || std::ferror(file_)) throw_write_failed(path_, errno ? errno : EIO);
     if (::fsync(::fileno(file_)) != 0) throw_write_failed(path_, errno);
+    if (tmp_path_.empty()) link_temporary();
     std::FILE* file = std::exchange(file_, nullptr);
     if (std::fclose(file) != 0) throw_write_failed(path_, errno);
     if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0)
         throw IoError(path_, 0, "cannot replace output: " + error_text(errno));
     committed_ = true;
+    remove_stale_temporaries(path_);
 }
 
 }  // namespace peel::io

@@ -7,9 +7,16 @@
 
 namespace peel::io {
 
-// Buffered writer to "<path>.peel-tmp-XXXXXX" beside path; commit() flushes,
-// checks for errors (disk full included) and renames onto path. If it is
-// destroyed without commit(), the temporary is removed and path is untouched.
+// Buffered writer to a temporary in path's folder; commit() flushes, checks
+// for errors (disk full included) and renames onto path. If it is destroyed
+// without commit(), the temporary is removed and path is untouched.
+//
+// The temporary is an unnamed O_TMPFILE file where the filesystem supports
+// it, so a killed process leaves nothing behind: commit() links it as
+// "<path>.peel-tmp-XXXXXX" just before the rename. Elsewhere it is that named
+// file from the start (mkstemp); a process killed while writing leaves it,
+// and a later commit to the same path removes such temporaries once they are
+// an hour old.
 class AtomicFile {
 public:
     explicit AtomicFile(std::string path);  // throws IoError when the folder is not writable
@@ -28,8 +35,13 @@ public:
 
     const std::string& path() const { return path_; }
 
+    // True while the temporary has no name (O_TMPFILE).
+    bool unnamed() const { return tmp_path_.empty(); }
+
 private:
     void flush_buffer();
+    int open_named();
+    void link_temporary();
     std::string path_;
     std::string tmp_path_;
     std::FILE* file_ = nullptr;
