@@ -1,8 +1,8 @@
-// FileData: mmap for regular files, read(2) to the end for anything else.
+// FileData: the whole file through read(2), into an uninitialised buffer sized from fstat.
 #include "read/file_data.hpp"
 
 #include <fcntl.h>
-#include <sys/mman.h>
+#include <sys/mman.h>  // madvise
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -37,22 +37,6 @@ private:
     int fd_;
 };
 
-// Reads everything left in a descriptor (pipes, or where mmap fails).
-std::string read_all(int fd, const std::string& path) {
-    std::string data;
-    std::size_t used = 0;
-    for (;;) {
-        if (data.size() - used < 65536) data.resize(std::max<std::size_t>(2 * data.size(), 65536));
-        const ssize_t got = ::read(fd, data.data() + used, data.size() - used);
-        if (got == 0) break;
-        if (got < 0 && errno == EINTR) continue;
-        if (got < 0) throw IoError(path, 0, std::string("cannot read: ") + std::strerror(errno));
-        used += static_cast<std::size_t>(got);
-    }
-    data.resize(used);
-    return data;
-}
-
 // Asks for transparent huge pages under the whole 2 MiB pages of a buffer.
 void advise_huge_pages([[maybe_unused]] void* data, [[maybe_unused]] std::size_t bytes) {
 #ifdef MADV_HUGEPAGE
@@ -74,30 +58,31 @@ std::vector<Point> point_buffer(std::size_t n) {
     return points;
 }
 
-// Maps a non-empty regular file whole; reads other kinds (and unmappable files).
+// Reads to the end of the file: sized from fstat, grown when the file grows or is a pipe.
 FileData::FileData(const std::string& path) {
     const FileHandle file(path);
     struct stat info {};
     if (::fstat(file.fd(), &info) != 0) throw open_error(path, errno);
     if (S_ISDIR(info.st_mode)) throw open_error(path, EISDIR);
-    if (S_ISREG(info.st_mode) && info.st_size > 0) {
-        const auto size = static_cast<std::size_t>(info.st_size);
-        void* addr = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, file.fd(), 0);
-        if (addr != MAP_FAILED) {
-            ::madvise(addr, size, MADV_SEQUENTIAL);
-            map_ = addr;
-            map_size_ = size;
-            view_ = {static_cast<const char*>(addr), size};
-            return;
-        }
+    const std::size_t expected = S_ISREG(info.st_mode) ? static_cast<std::size_t>(info.st_size) : 0;
+    grow(expected + 1);  // one spare byte: reaching it means the file grew
+    for (;;) {
+        if (size_ == capacity_) grow(2 * capacity_);
+        const ssize_t got = ::read(file.fd(), data_.get() + size_, capacity_ - size_);
+        if (got == 0) break;
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0) throw IoError(path, 0, std::string("cannot read: ") + std::strerror(errno));
+        size_ += static_cast<std::size_t>(got);
     }
-    copy_ = read_all(file.fd(), path);
-    view_ = copy_;
 }
 
-// Unmaps the file, if it was mapped.
-FileData::~FileData() {
-    if (map_ != nullptr) ::munmap(map_, map_size_);
+void FileData::grow(std::size_t capacity) {
+    capacity = std::max<std::size_t>(capacity, 65536);
+    auto bigger = std::make_unique_for_overwrite<char[]>(capacity);
+    advise_huge_pages(bigger.get(), capacity);
+    if (size_ > 0) std::memcpy(bigger.get(), data_.get(), size_);
+    data_ = std::move(bigger);
+    capacity_ = capacity;
 }
 
 }  // namespace peel::io::detail

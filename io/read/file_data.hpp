@@ -1,8 +1,8 @@
-// The bytes of an input file, mapped (regular files) or read whole (pipes),
-// and the buffer its points are parsed into.
+// The bytes of an input file, read whole, and the buffer its points are parsed into.
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,20 +13,22 @@ namespace peel::io::detail {
 
 // A file's whole content, read-only, valid while the object lives. Throws
 // IoError naming the path when it cannot be opened or read.
+// read(2) rather than mmap: a mapped file that another process truncates
+// raises SIGBUS on the lost pages, while read(2) just returns fewer bytes,
+// which parse as a shorter file or fail cleanly (tests/test_faults.cpp).
 class FileData {
 public:
     explicit FileData(const std::string& path);
-    ~FileData();
-    FileData(const FileData&) = delete;
-    FileData& operator=(const FileData&) = delete;
 
-    std::string_view bytes() const { return view_; }
+    std::string_view bytes() const { return {data_.get(), size_}; }
 
 private:
-    void* map_ = nullptr;  // the mapping, when the file could be mapped
-    std::size_t map_size_ = 0;
-    std::string copy_;  // the content read with read(2) otherwise
-    std::string_view view_;
+    // Moves the bytes read so far into a buffer of at least the given capacity.
+    void grow(std::size_t capacity);
+
+    std::unique_ptr<char[]> data_;
+    std::size_t size_ = 0;
+    std::size_t capacity_ = 0;
 };
 
 // A vector of n points, under transparent huge pages where it spans whole

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <exception>
 #include <iterator>
+#include <memory>
 #include <optional>
 #include <system_error>
 
@@ -411,7 +412,10 @@ std::vector<Point> parse_text_points(std::string_view data, const std::string& n
     return parse_chunked(data, body, name);
 }
 
-// Maps a regular file whole (or reads other kinds) and parses it.
+// Reads the whole file into memory, then parses it. read(2) rather than mmap:
+// a mapped file that another process truncates raises SIGBUS on the lost pages,
+// while read(2) just returns fewer bytes, which parse as a shorter file or fail
+// cleanly on a broken last line.
 std::vector<Point> read_text_points(const std::string& path) {
     const detail::FileData file(path);
     return parse_text_points(file.bytes(), path);
