@@ -10,4 +10,7 @@ function(peel_add_fuzzer name)
 endfunction()
 
 peel_add_fuzzer(fuzz_text_reader)
+peel_add_fuzzer(fuzz_ply_reader)
+peel_add_fuzzer(fuzz_las_reader)
+peel_add_fuzzer(fuzz_npy_reader)
 peel_add_fuzzer(fuzz_reconstruct)

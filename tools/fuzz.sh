@@ -23,10 +23,21 @@ for scene in circles nested arcs mixed lattice figure8; do
   build-fuzz/bin/peel generate "$scene" --points 200 --seed 3 --noise 0.5 --outliers 0.1 -q -o "$seeds/$scene-noisy"
 done
 
+# Binary seeds: the same few points as NPY, binary PLY and LAS, and a PLY that peel wrote.
+binary_seeds=build-fuzz/binary-seeds
+rm -rf "$binary_seeds" && mkdir -p "$binary_seeds"
+python3 bench/make_read_inputs.py 40 "$binary_seeds" > /dev/null
+build-fuzz/bin/peel reconstruct "$seeds/mixed-300.xy" -o "$binary_seeds/peel-output.ply" -q
+
 # Writes the seeds of one fuzzer into its corpus folder.
 seed_corpus() {
   local name=$1 corpus=$2 f
   mkdir -p "$corpus"
+  case "$name" in
+    fuzz_npy_reader) cp "$binary_seeds"/*.npy "$corpus/"; return ;;
+    fuzz_las_reader) cp "$binary_seeds"/*.las "$corpus/"; return ;;
+    fuzz_ply_reader) cp "$binary_seeds"/*.ply "$corpus/"; return ;;
+  esac
   for f in "$seeds"/*; do
     case "$name" in
       # Its first byte 6 selects "the rest is a text point file", the second is unused there.
