@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libtbb-dev libflann-dev liblz4-dev
-          catch2 libfast-float-dev)
+          catch2 libfast-float-dev python3)
 
 missing=()
 for p in "${packages[@]}"; do
