@@ -24,7 +24,7 @@ namespace {
 // Quotes a path for the shell.
 std::string q(const std::string& path) { return "'" + path + "'"; }
 
-constexpr const char* kFormats[] = {"edges", "geojson", "wkt", "csv", "svg"};
+constexpr const char* kFormats[] = {"edges", "geojson", "geojsonl", "wkt", "csv", "svg", "obj", "ply"};
 
 // Generates a scene and returns the .xy path.
 std::string scene(const std::string& name, const std::string& spec) {
