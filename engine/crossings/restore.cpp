@@ -36,16 +36,22 @@ double theta_needed(std::span<const Point> points, const CurveEnd& end) {
     return theta;
 }
 
-}  // namespace
-
-std::vector<CurveEnd> curve_ends(std::size_t point_count, std::span<const Edge> edges, const StarSummary& summary) {
+// Degree of every vertex, capped at 3 (0, 1, 2, or "a junction").
+std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<const Edge> edges) {
     std::vector<std::uint8_t> degree(point_count, 0);
-    std::vector<PointId> neighbor(point_count, ShortestTwo::kNone);
     for (const Edge& e : edges) {
         degree[e.a] = static_cast<std::uint8_t>(std::min(degree[e.a] + 1, 3));
         degree[e.b] = static_cast<std::uint8_t>(std::min(degree[e.b] + 1, 3));
-        neighbor[e.a] = e.b, neighbor[e.b] = e.a;
     }
+    return degree;
+}
+
+}  // namespace
+
+std::vector<CurveEnd> curve_ends(std::size_t point_count, std::span<const Edge> edges, const StarSummary& summary) {
+    const std::vector<std::uint8_t> degree = capped_degrees(point_count, edges);
+    std::vector<PointId> neighbor(point_count, ShortestTwo::kNone);
+    for (const Edge& e : edges) neighbor[e.a] = e.b, neighbor[e.b] = e.a;
     std::vector<CurveEnd> ends;
     for (PointId p = 0; p < point_count; ++p) {
         if (degree[p] != 1) continue;
@@ -102,11 +108,7 @@ double automatic_theta(std::span<const Point> points, std::span<const CurveEnd> 
 }
 
 DegreeCounts count_degrees(std::size_t point_count, std::span<const Edge> edges) {
-    std::vector<std::uint8_t> degree(point_count, 0);
-    for (const Edge& e : edges) {
-        degree[e.a] = static_cast<std::uint8_t>(std::min(degree[e.a] + 1, 3));
-        degree[e.b] = static_cast<std::uint8_t>(std::min(degree[e.b] + 1, 3));
-    }
+    const std::vector<std::uint8_t> degree = capped_degrees(point_count, edges);
     DegreeCounts counts;
     counts.ends = static_cast<std::size_t>(std::count(degree.begin(), degree.end(), std::uint8_t{1}));
     counts.junctions = static_cast<std::size_t>(std::count(degree.begin(), degree.end(), std::uint8_t{3}));

@@ -58,10 +58,11 @@ void curves_as_ids(Reconstruction& r, std::span<const PointId> id) {
     tbb::parallel_sort(r.isolated.begin(), r.isolated.end());
 }
 
-// Runs every tile in parallel and joins their choices into edges between bin positions.
+// Runs every tile in parallel and, when asked, joins their choices into edges between bin positions.
 // The per-thread scratch and the choices are freed before the curves are built.
 std::vector<Edge> peel_tiles(const CellBins& bins, const HullEdges& hull, const std::vector<TileRect>& tiles,
-                             Totals& totals, StageClock& clock, StarSummary& summary, SpacingHistogram& spacing) {
+                             bool join, Totals& totals, StageClock& clock, StarSummary& summary,
+                             SpacingHistogram& spacing) {
     ShortestTwo shortest(bins.xy.size());
     {
         tbb::enumerable_thread_specific<TileScratch> scratch(
@@ -72,7 +73,7 @@ std::vector<Edge> peel_tiles(const CellBins& bins, const HullEdges& hull, const 
         for (const TileScratch& s : scratch) spacing.merge(s.spacing);
     }
     clock.lap("tiles");
-    return mutual_edges(shortest);
+    return join ? mutual_edges(shortest) : std::vector<Edge>{};
 }
 
 // Rewrites star facts from bin positions to input ids (duplicates get none).
@@ -108,7 +109,7 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     needs.nearest |= plan.theta.on();
     by_position.prepare(needs, bins.xy.size());
     SpacingHistogram spacing;
-    r.edges = peel_tiles(bins, hull, tiles, totals, clock, by_position, spacing);  // on bin positions; ids come back at the end
+    r.edges = peel_tiles(bins, hull, tiles, plan.curves, totals, clock, by_position, spacing);  // on bin positions; ids come back at the end
     std::vector<CellBox>().swap(bins.box);
     clock.lap("join");
     if (plan.curves) {
@@ -116,8 +117,6 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
         finish_curves(bins.xy, {}, plan.drop_chains, r, clock);
         edges_as_ids(r.edges, bins.id);
         curves_as_ids(r, bins.id);
-    } else {
-        r.edges.clear();
     }
     if (plan.needs.flowers || plan.needs.nearest) summary = summary_as_ids(by_position, bins.id, points.size());
     clock.lap("ids");

@@ -10,6 +10,7 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
+#include "engine/triangulate/star_summary.hpp"
 #include "peel/edge_order.hpp"
 
 namespace peel::cgal {
@@ -45,6 +46,18 @@ inline int longest_edge_index(Delaunay::Face_handle f, std::span<const Point> po
         }
     }
     return longest;
+}
+
+// The star of vertex v: its finite neighbours, and whether it is on the hull.
+inline StarScan scan_star(const Delaunay& dt, Delaunay::Vertex_handle v, std::span<const Point> points) {
+    StarScan scan(points, v->info());
+    auto n = dt.incident_vertices(v), done = n;
+    if (n == nullptr) return scan;  // a lone vertex
+    do {
+        if (dt.is_infinite(n)) scan.add_infinite();
+        else scan.add(n->info());
+    } while (++n != done);
+    return scan;
 }
 
 }  // namespace peel::cgal

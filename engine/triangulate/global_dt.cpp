@@ -37,17 +37,8 @@ void mark_longest_edges(Delaunay& dt, std::span<const Point> points) {
 std::size_t summarize_stars(const Delaunay& dt, std::span<const Point> points, StarSummary& summary,
                             SpacingHistogram& histogram) {
     std::size_t flowers = 0;
-    for (auto v : dt.finite_vertex_handles()) {
-        StarScan scan(points, v->info());
-        auto n = dt.incident_vertices(v), done = n;
-        if (n != nullptr) {
-            do {
-                if (dt.is_infinite(n)) scan.add_infinite();
-                else scan.add(n->info());
-            } while (++n != done);
-        }
-        flowers += scan.store(summary, v->info(), histogram);
-    }
+    for (auto v : dt.finite_vertex_handles())
+        flowers += cgal::scan_star(dt, v, points).store(summary, v->info(), histogram);
     return flowers;
 }
 

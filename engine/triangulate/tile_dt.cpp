@@ -346,14 +346,11 @@ private:
         return false;
     }
 
-    // True when the bounding box of the cell's points misses the padded disk
-    // (a filter like within(): it abstains where squares could overflow).
+    // True when the bounding box of the cell's points surely misses the padded disk.
     bool cell_outside(const Disk& d, std::uint32_t c) const {
-        if (!(d.r > 1e-140 && d.r < 1e140)) return false;
         const CellBox& b = bins_.box[c];
-        const double dx = std::max({0.0, b.min_x - d.cx, d.cx - b.max_x});
-        const double dy = std::max({0.0, b.min_y - d.cy, d.cy - b.max_y});
-        return dx * dx + dy * dy > d.r * d.r * (1 + 1e-9);
+        return !reaches(d, std::max({0.0, b.min_x - d.cx, d.cx - b.max_x}),
+                        std::max({0.0, b.min_y - d.cy, d.cy - b.max_y}));
     }
 
     // True when cell (col, row) lies in the rings around the tile that are wholly inserted.
@@ -361,11 +358,14 @@ private:
         return ring_of_cell(col, row) <= ring_;
     }
 
-    // False when s is surely outside the padded disk (a cheap filter before the
-    // exact test). Far from 1 the offsets and the radius are scaled by a power
-    // of two first, so that squares neither underflow nor overflow.
-    static bool within(const Disk& d, const Point& s) {
-        double dx = s.x - d.cx, dy = s.y - d.cy, r = d.r;
+    // False when s is surely outside the padded disk (a cheap filter before the exact test).
+    static bool within(const Disk& d, const Point& s) { return reaches(d, s.x - d.cx, s.y - d.cy); }
+
+    // False when the offset (dx, dy) from the disk's centre surely lies outside
+    // the padded disk. Far from 1 the offset and the radius are scaled by a
+    // power of two first, so that squares neither underflow nor overflow.
+    static bool reaches(const Disk& d, double dx, double dy) {
+        double r = d.r;
         if (!(r > 1e-140 && r < 1e140)) {
             if (!(r > 0)) return true;
             const int e = std::ilogb(r);
@@ -404,15 +404,8 @@ private:
 
     // Scans the certified star of every owned vertex into summary.
     void summarize_owned(StarSummary& summary) {
-        for (Vertex v : owned_) {
-            StarScan scan(points_, v->info());
-            auto n = dt_.incident_vertices(v), done = n;
-            do {
-                if (dt_.is_infinite(n)) scan.add_infinite();
-                else scan.add(n->info());
-            } while (++n != done);
-            counts_.flowers += scan.store(summary, v->info(), scratch_.spacing);
-        }
+        for (Vertex v : owned_)
+            counts_.flowers += cgal::scan_star(dt_, v, points_).store(summary, v->info(), scratch_.spacing);
     }
 
     // The longest edge index of a finite face stored by offer_edges.
