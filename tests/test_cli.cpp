@@ -12,19 +12,18 @@
 #include "test_support.hpp"
 
 using peel::testing::read_file;
+using peel::testing::shell_quoted;
 using peel::testing::run_peel;
 using peel::testing::temp_path;
 using peel::testing::write_file;
 
 namespace {
 
-// Quotes a path for the shell.
-std::string q(const std::string& path) { return "'" + path + "'"; }
 
 // Generates a small scene and returns the .xy path.
 std::string small_scene(const std::string& name) {
     const std::string prefix = temp_path(name);
-    const auto r = run_peel("generate mixed --points 3000 --seed 4 -q -o " + q(prefix));
+    const auto r = run_peel("generate mixed --points 3000 --seed 4 -q -o " + shell_quoted(prefix));
     REQUIRE(r.exit_code == 0);
     return prefix + ".xy";
 }
@@ -32,7 +31,7 @@ std::string small_scene(const std::string& name) {
 // Runs reconstruct on inputs to out with extra options; returns the output bytes.
 std::string reconstruct_bytes(const std::string& inputs, const std::string& out, const std::string& options = "") {
     std::filesystem::remove(out);
-    const auto r = run_peel("reconstruct " + inputs + " -o " + q(out) + " -q " + options);
+    const auto r = run_peel("reconstruct " + inputs + " -o " + shell_quoted(out) + " -q " + options);
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     return read_file(out);
@@ -47,7 +46,7 @@ TEST_CASE("reconstruct writes every format and the edges match the truth", "[cli
     for (const char* ext : {"edges", "geojson", "wkt", "csv", "svg", "geojsonl", "obj", "ply"}) {
         const std::string out = temp_path(std::string("cli_out.") + ext);
         std::filesystem::remove(out);
-        const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q");
+        const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " -q");
         INFO(r.output);
         CHECK(r.exit_code == 0);
         CHECK(r.output.empty());
@@ -60,7 +59,7 @@ TEST_CASE("the format option overrides the extension and the report is JSON", "[
     const std::string input = small_scene("cli_fmt");
     const std::string out = temp_path("cli_fmt_out.txt");
     const std::string report = temp_path("cli_fmt_report.json");
-    const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " --format edges --report " + q(report));
+    const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --format edges --report " + shell_quoted(report));
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     CHECK(r.output.find("output edges") != std::string::npos);
@@ -77,7 +76,7 @@ TEST_CASE("the tiled default, the global path and any thread count write the sam
     for (const char* options : {"--tiles 1", "", "--threads 1 --tile-points 200", "--threads 2 --tiles 7"}) {
         for (const char* ext : {"edges", "geojson", "csv"}) {
             const std::string out = temp_path(std::string("cli_paths_out.") + ext);
-            const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q " + options);
+            const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " -q " + options);
             INFO(options << " " << r.output);
             REQUIRE(r.exit_code == 0);
             const std::string bytes = read_file(out);
@@ -92,15 +91,15 @@ TEST_CASE("usage errors exit with 2", "[cli][errors]") {
     const std::string input = small_scene("cli_usage");
     CHECK(run_peel("").exit_code == 2);
     CHECK(run_peel("frobnicate").exit_code == 2);
-    CHECK(run_peel("reconstruct " + q(input)).exit_code == 2);
-    CHECK(run_peel("reconstruct " + q(input) + " -o x.unknown").exit_code == 2);
-    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --format nope").exit_code == 2);
-    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --bogus").exit_code == 2);
-    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --tiles abc").exit_code == 2);
-    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --tile-points 0").exit_code == 2);
-    CHECK(run_peel("reconstruct " + q(input) + " -o x.edges --threads").exit_code == 2);
-    CHECK(run_peel("generate nosuchscene -o " + q(temp_path("g"))).exit_code == 2);
-    CHECK(run_peel("generate mixed --points -5 -o " + q(temp_path("g"))).exit_code == 2);
+    CHECK(run_peel("reconstruct " + shell_quoted(input)).exit_code == 2);
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.unknown").exit_code == 2);
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --format nope").exit_code == 2);
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --bogus").exit_code == 2);
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --tiles abc").exit_code == 2);
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --tile-points 0").exit_code == 2);
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --threads").exit_code == 2);
+    CHECK(run_peel("generate nosuchscene -o " + shell_quoted(temp_path("g"))).exit_code == 2);
+    CHECK(run_peel("generate mixed --points -5 -o " + shell_quoted(temp_path("g"))).exit_code == 2);
     const auto help = run_peel("reconstruct --help");
     CHECK(help.exit_code == 0);
     CHECK(help.output.find("--tiles") != std::string::npos);
@@ -111,13 +110,13 @@ TEST_CASE("bad input exits with 1, names file and line, and leaves no output", "
     write_file(bad, "1 2\n3 4\nfoo 5\n");
     const std::string out = temp_path("cli_bad_out.edges");
     std::filesystem::remove(out);
-    const auto r = run_peel("reconstruct " + q(bad) + " -o " + q(out));
+    const auto r = run_peel("reconstruct " + shell_quoted(bad) + " -o " + shell_quoted(out));
     CHECK(r.exit_code == 1);
     CHECK(r.output.find("cli_bad.xy:3: expected a number, got \"foo\"") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(out));
 
     write_file(bad, "1 2\nnan 4\n");
-    const auto nan = run_peel("reconstruct " + q(bad) + " -o " + q(out));
+    const auto nan = run_peel("reconstruct " + shell_quoted(bad) + " -o " + shell_quoted(out));
     CHECK(nan.exit_code == 1);
     CHECK(nan.output.find("cli_bad.xy:2:") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(out));
@@ -126,20 +125,20 @@ TEST_CASE("bad input exits with 1, names file and line, and leaves no output", "
     spec.xs = spec.ys = {1, 2, 3};
     const std::string laz = temp_path("cli_bad.laz");
     write_file(laz, peel::testing::las_file(spec));
-    const auto refused = run_peel("reconstruct " + q(laz) + " -o " + q(out));
+    const auto refused = run_peel("reconstruct " + shell_quoted(laz) + " -o " + shell_quoted(out));
     CHECK(refused.exit_code == 1);
     CHECK(refused.output.find("cli_bad.laz: LAZ (compressed LAS) is not supported (the file name ends in .laz); "
                               "decompress it first, e.g. with laszip or pdal translate") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(out));
 
-    const auto missing = run_peel("reconstruct " + q(temp_path("no_such_file.xy")) + " -o " + q(out));
+    const auto missing = run_peel("reconstruct " + shell_quoted(temp_path("no_such_file.xy")) + " -o " + shell_quoted(out));
     CHECK(missing.exit_code == 1);
     CHECK(missing.output.find("no_such_file.xy") != std::string::npos);
 }
 
 TEST_CASE("an unwritable output path is a clear error and an old file survives", "[cli][errors]") {
     const std::string input = small_scene("cli_unwritable");
-    const auto r = run_peel("reconstruct " + q(input) + " -o /nonexistent-folder/out.edges");
+    const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o /nonexistent-folder/out.edges");
     CHECK(r.exit_code == 1);
     CHECK(r.output.find("/nonexistent-folder/out.edges") != std::string::npos);
 
@@ -147,7 +146,7 @@ TEST_CASE("an unwritable output path is a clear error and an old file survives",
     write_file(bad, "1 2\n3 x\n");
     const std::string keep = temp_path("cli_keep.edges");
     write_file(keep, "old\n");
-    CHECK(run_peel("reconstruct " + q(bad) + " -o " + q(keep)).exit_code == 1);
+    CHECK(run_peel("reconstruct " + shell_quoted(bad) + " -o " + shell_quoted(keep)).exit_code == 1);
     CHECK(read_file(keep) == "old\n");
     for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::path(keep).parent_path()))
         CHECK(entry.path().string().find(".peel-tmp-") == std::string::npos);
@@ -155,14 +154,14 @@ TEST_CASE("an unwritable output path is a clear error and an old file survives",
 
 TEST_CASE("mu and theta: parsed, reported, and the same bytes on every path", "[cli][noise]") {
     const std::string prefix = temp_path("cli_noisy");
-    REQUIRE(run_peel("generate figure8 --points 4000 --noise 1.5 --seed 2 -q -o " + q(prefix)).exit_code == 0);
+    REQUIRE(run_peel("generate figure8 --points 4000 --noise 1.5 --seed 2 -q -o " + shell_quoted(prefix)).exit_code == 0);
     const std::string input = prefix + ".xy";
     std::string first;
     for (const char* options : {"--tiles 1", "", "--threads 1 --tile-points 300"}) {
         const std::string out = temp_path("cli_noisy_out.edges");
         const std::string report = temp_path("cli_noisy_report.json");
-        const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " --mu auto --theta auto --report " +
-                                q(report) + " " + options);
+        const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --mu auto --theta auto --report " +
+                                shell_quoted(report) + " " + options);
         INFO(r.output);
         REQUIRE(r.exit_code == 0);
         CHECK(r.output.find("noise detected; mu ") != std::string::npos);
@@ -178,9 +177,9 @@ TEST_CASE("mu and theta: parsed, reported, and the same bytes on every path", "[
 
 TEST_CASE("simplify writes the retained points with ids and roles", "[cli][noise]") {
     const std::string prefix = temp_path("cli_simplify");
-    REQUIRE(run_peel("generate circles --points 3000 --noise 2 --seed 3 -q -o " + q(prefix)).exit_code == 0);
+    REQUIRE(run_peel("generate circles --points 3000 --noise 2 --seed 3 -q -o " + shell_quoted(prefix)).exit_code == 0);
     const std::string out = temp_path("cli_simplify_out.txt");
-    const auto r = run_peel("simplify " + q(prefix + ".xy") + " -o " + q(out) + " --mu 4x");
+    const auto r = run_peel("simplify " + shell_quoted(prefix + ".xy") + " -o " + shell_quoted(out) + " --mu 4x");
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     CHECK(r.output.find("points simplified away") != std::string::npos);
@@ -190,31 +189,31 @@ TEST_CASE("simplify writes the retained points with ids and roles", "[cli][noise
     CHECK(text.find(" kept\n") != std::string::npos);
     // The retained points read back as a point file (the header names x and y).
     const std::string again = temp_path("cli_simplify_again.edges");
-    CHECK(run_peel("reconstruct " + q(out) + " -o " + q(again) + " -q").exit_code == 0);
+    CHECK(run_peel("reconstruct " + shell_quoted(out) + " -o " + shell_quoted(again) + " -q").exit_code == 0);
 }
 
 TEST_CASE("mu and theta: bad values are usage errors", "[cli][errors][noise]") {
     const std::string input = small_scene("cli_bad_mu");
     const std::string out = temp_path("cli_bad_mu.edges");
     for (const char* options : {"--mu -3", "--mu abc", "--mu 4y", "--theta 2x", "--theta nan", "--mu"}) {
-        const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " " + options);
+        const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " " + options);
         INFO(options << ": " << r.output);
         CHECK(r.exit_code == 2);
         CHECK(r.output.find("peel: ") != std::string::npos);
     }
-    const auto r = run_peel("simplify " + q(input) + " -o " + q(out));
+    const auto r = run_peel("simplify " + shell_quoted(input) + " -o " + shell_quoted(out));
     CHECK(r.exit_code == 2);
     CHECK(r.output.find("--mu") != std::string::npos);
 }
 
 TEST_CASE("evaluate scores the truth against itself and a copy with one edge removed", "[cli][evaluate]") {
     const std::string prefix = temp_path("cli_eval");
-    REQUIRE(run_peel("generate circles --points 400 --seed 3 -q -o " + q(prefix)).exit_code == 0);
+    REQUIRE(run_peel("generate circles --points 400 --seed 3 -q -o " + shell_quoted(prefix)).exit_code == 0);
     const std::string truth = read_file(prefix + ".edges");
     const auto edges = static_cast<std::size_t>(std::count(truth.begin(), truth.end(), '\n'));
     REQUIRE(edges > 100);
-    const auto perfect = run_peel("evaluate --points " + q(prefix + ".xy") + " --truth " + q(prefix + ".edges") +
-                                  " " + q(prefix + ".edges") + " --json");
+    const auto perfect = run_peel("evaluate --points " + shell_quoted(prefix + ".xy") + " --truth " + shell_quoted(prefix + ".edges") +
+                                  " " + shell_quoted(prefix + ".edges") + " --json");
     INFO(perfect.output);
     REQUIRE(perfect.exit_code == 0);
     CHECK(perfect.output.find("\"precision\": 1, \"recall\": 1, \"f1\": 1") != std::string::npos);
@@ -222,7 +221,7 @@ TEST_CASE("evaluate scores the truth against itself and a copy with one edge rem
 
     const std::string minus_one = prefix + ".minus1.edges";
     write_file(minus_one, truth.substr(truth.find('\n') + 1));
-    const auto r = run_peel("evaluate -p " + q(prefix + ".xy") + " -t " + q(prefix + ".edges") + " " + q(minus_one));
+    const auto r = run_peel("evaluate -p " + shell_quoted(prefix + ".xy") + " -t " + shell_quoted(prefix + ".edges") + " " + shell_quoted(minus_one));
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     char expected[64];
@@ -234,8 +233,8 @@ TEST_CASE("evaluate scores the truth against itself and a copy with one edge rem
 
 TEST_CASE("evaluate: usage errors exit 2, bad files exit 1 naming file and line", "[cli][evaluate][errors]") {
     const std::string prefix = temp_path("cli_eval_err");
-    REQUIRE(run_peel("generate circles --points 200 --seed 1 -q -o " + q(prefix)).exit_code == 0);
-    const std::string xy = q(prefix + ".xy"), truth = q(prefix + ".edges");
+    REQUIRE(run_peel("generate circles --points 200 --seed 1 -q -o " + shell_quoted(prefix)).exit_code == 0);
+    const std::string xy = shell_quoted(prefix + ".xy"), truth = shell_quoted(prefix + ".edges");
     CHECK(run_peel("evaluate --points " + xy + " --truth " + truth).exit_code == 2);
     CHECK(run_peel("evaluate --truth " + truth + " " + truth).exit_code == 2);
     CHECK(run_peel("evaluate --points " + xy + " " + truth).exit_code == 2);
@@ -244,19 +243,19 @@ TEST_CASE("evaluate: usage errors exit 2, bad files exit 1 naming file and line"
     CHECK(help.exit_code == 0);
     CHECK(help.output.find("--truth") != std::string::npos);
 
-    const auto missing = run_peel("evaluate --points " + xy + " --truth " + truth + " " + q(temp_path("nope.edges")));
+    const auto missing = run_peel("evaluate --points " + xy + " --truth " + truth + " " + shell_quoted(temp_path("nope.edges")));
     CHECK(missing.exit_code == 1);
     CHECK(missing.output.find("nope.edges: cannot open") != std::string::npos);
 
     const std::string bad = temp_path("cli_eval_bad.edges");
     write_file(bad, "0 1\n1 2\n3 200\n");
-    const auto range = run_peel("evaluate --points " + xy + " --truth " + truth + " " + q(bad));
+    const auto range = run_peel("evaluate --points " + xy + " --truth " + truth + " " + shell_quoted(bad));
     CHECK(range.exit_code == 1);
     CHECK(range.output.find("cli_eval_bad.edges:3: point id 200 out of range (the point file has 200 points)") !=
           std::string::npos);
 
     write_file(bad, "0 1\nzero 2\n");
-    const auto word = run_peel("evaluate --points " + xy + " --truth " + q(bad) + " " + truth);
+    const auto word = run_peel("evaluate --points " + xy + " --truth " + shell_quoted(bad) + " " + truth);
     CHECK(word.exit_code == 1);
     CHECK(word.output.find("cli_eval_bad.edges:2: expected a point id") != std::string::npos);
 }
@@ -286,10 +285,10 @@ TEST_CASE("a .ply, .npy or .las input writes the same bytes as the same points a
     for (const char* ext : {"edges", "geojson", "ply"}) {
         INFO(ext);
         const std::string out = temp_path(std::string("cli_bin_out.") + ext);
-        const std::string golden = reconstruct_bytes(q(xy), out);
-        CHECK(reconstruct_bytes(q(npy), out) == golden);
-        CHECK(reconstruct_bytes(q(ply), out) == golden);
-        CHECK(reconstruct_bytes(q(las), out) == reconstruct_bytes(q(las_xy), out));
+        const std::string golden = reconstruct_bytes(shell_quoted(xy), out);
+        CHECK(reconstruct_bytes(shell_quoted(npy), out) == golden);
+        CHECK(reconstruct_bytes(shell_quoted(ply), out) == golden);
+        CHECK(reconstruct_bytes(shell_quoted(las), out) == reconstruct_bytes(shell_quoted(las_xy), out));
     }
 }
 
@@ -305,34 +304,34 @@ TEST_CASE("several inputs are read in order and ids continue across them", "[cli
     write_file(b, peel::testing::npy_file("<f8", "(" + std::to_string(second.size()) + ", 3)", false, 2,
                                           peel::testing::npy_rows(second, 3)));
     const std::string out = temp_path("cli_multi_out.edges");
-    CHECK(reconstruct_bytes(q(a) + " " + q(b), out) == read_file(temp_path("cli_multi.edges")));
+    CHECK(reconstruct_bytes(shell_quoted(a) + " " + shell_quoted(b), out) == read_file(temp_path("cli_multi.edges")));
     const std::string report = temp_path("cli_multi_report.json");
-    reconstruct_bytes(q(a) + " " + q(b), out, "--report " + q(report));
+    reconstruct_bytes(shell_quoted(a) + " " + shell_quoted(b), out, "--report " + shell_quoted(report));
     CHECK(read_file(report).find("\"inputs\": [" + std::string("\"") + a + "\", \"" + b + "\"]") != std::string::npos);
 
     std::filesystem::remove(out);
-    const auto missing = run_peel("reconstruct " + q(a) + " " + q(temp_path("cli_multi_none.npy")) + " -o " + q(out));
+    const auto missing = run_peel("reconstruct " + shell_quoted(a) + " " + shell_quoted(temp_path("cli_multi_none.npy")) + " -o " + shell_quoted(out));
     CHECK(missing.exit_code == 1);
     CHECK(missing.output.find("cli_multi_none.npy: cannot open") != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(out));
-    CHECK(run_peel("reconstruct -o " + q(out)).exit_code == 2);
+    CHECK(run_peel("reconstruct -o " + shell_quoted(out)).exit_code == 2);
 }
 
 TEST_CASE("the progress line is GDAL-style, forced by --progress, off by default off a terminal", "[cli][progress]") {
     const std::string input = small_scene("cli_progress");
     const std::string out = temp_path("cli_progress_out.edges");
-    const auto forced = run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q --progress");
+    const auto forced = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " -q --progress");
     CHECK(forced.exit_code == 0);
     CHECK(forced.output == kProgressLine);
-    const auto plain = run_peel("reconstruct " + q(input) + " -o " + q(out));
+    const auto plain = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out));
     CHECK(plain.exit_code == 0);
     CHECK(plain.output.find("0...10") == std::string::npos);
     CHECK(plain.output.find("output edges") != std::string::npos);
-    CHECK(run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q").output.empty());
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " -q").output.empty());
 
     const std::string bad = temp_path("cli_progress_bad.xy");
     write_file(bad, "1 2\nfoo 3\n");
-    const auto failed = run_peel("reconstruct " + q(bad) + " -o " + q(out) + " --progress");
+    const auto failed = run_peel("reconstruct " + shell_quoted(bad) + " -o " + shell_quoted(out) + " --progress");
     CHECK(failed.exit_code == 1);
     CHECK(failed.output == "0\npeel: " + bad + ":2: expected a number, got \"foo\"\n");
 }

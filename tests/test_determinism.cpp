@@ -15,28 +15,27 @@
 
 using peel::Point;
 using peel::testing::read_file;
+using peel::testing::shell_quoted;
 using peel::testing::run_peel;
 using peel::testing::temp_path;
 using peel::testing::write_file;
 
 namespace {
 
-// Quotes a path for the shell.
-std::string q(const std::string& path) { return "'" + path + "'"; }
 
 constexpr const char* kFormats[] = {"edges", "geojson", "geojsonl", "wkt", "csv", "svg", "obj", "ply"};
 
 // Generates a scene and returns the .xy path.
 std::string scene(const std::string& name, const std::string& spec) {
     const std::string prefix = temp_path(name);
-    const auto r = run_peel("generate " + spec + " -q -o " + q(prefix));
+    const auto r = run_peel("generate " + spec + " -q -o " + shell_quoted(prefix));
     REQUIRE(r.exit_code == 0);
     return prefix + ".xy";
 }
 
 // Runs reconstruct and returns the output bytes.
 std::string reconstruct_bytes(const std::string& input, const std::string& out, const std::string& options) {
-    const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q " + options);
+    const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " -q " + options);
     INFO(options << ": " << r.output);
     REQUIRE(r.exit_code == 0);
     return read_file(out);

@@ -31,6 +31,7 @@ using namespace peel;
 namespace fs = std::filesystem;
 using testing::read_file;
 using testing::run_peel;
+using testing::shell_quoted;
 using testing::temp_path;
 using testing::write_file;
 
@@ -43,8 +44,6 @@ Options paths(unsigned tiles, unsigned threads, std::size_t tile_points) {
     return o;
 }
 
-// Quotes a path for the shell.
-std::string q(const std::string& path) { return "'" + path + "'"; }
 
 // A generated scene's points.
 std::vector<Point> scene(const char* kind, std::size_t n, std::uint64_t seed) {
@@ -235,7 +234,7 @@ TEST_CASE("a truncated file or a broken last line is an error naming file and li
     for (const auto& [text, message] : cases) {
         write_file(input, text);
         fs::remove(out);
-        const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out));
+        const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out));
         INFO(text);
         CHECK(r.exit_code == 1);
         CHECK(r.output.find(message) != std::string::npos);
@@ -247,7 +246,7 @@ TEST_CASE("input from a pipe with a broken last line is an error naming the line
     const std::string out = temp_path("faults_pipe_out.edges");
     fs::remove(out);
     const std::string command = "printf '1 2\\n3 4\\n5' | '" + std::string(PEEL_BINARY) + "' reconstruct /dev/stdin -o " +
-                                q(out) + " 2>&1";
+                                shell_quoted(out) + " 2>&1";
     FILE* pipe = ::popen(command.c_str(), "r");
     REQUIRE(pipe != nullptr);
     std::string output;
@@ -314,7 +313,7 @@ TEST_CASE("unreadable inputs exit with 1 and name the file", "[faults][input]") 
     };
     for (const auto& [input, message] : cases) {
         fs::remove(out);
-        const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out));
+        const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out));
         INFO(input);
         CHECK(r.exit_code == 1);
         CHECK(r.output.find(input + ": " + message) != std::string::npos);
@@ -327,7 +326,7 @@ TEST_CASE("unreadable inputs exit with 1 and name the file", "[faults][input]") 
 TEST_CASE("a full disk is exit 1 naming the file, and leaves no partial or temporary file",
           "[faults][output]") {
     const std::string input = temp_path("faults_disk.xy");
-    REQUIRE(run_peel("generate mixed --points 60000 --seed 26 -q -o " + q(temp_path("faults_disk"))).exit_code == 0);
+    REQUIRE(run_peel("generate mixed --points 60000 --seed 26 -q -o " + shell_quoted(temp_path("faults_disk"))).exit_code == 0);
     const std::string dir = fresh_folder("faults_small_fs");
     const SmallFilesystem disk(dir, "1m");
     if (!disk.mounted()) {
@@ -338,7 +337,7 @@ TEST_CASE("a full disk is exit 1 naming the file, and leaves no partial or tempo
     for (const char* ext : {"geojson", "csv", "wkt", "svg"}) {
         const std::string out = dir + "/out." + ext;
         write_file(out, "old\n");
-        const auto r = run_peel("reconstruct " + q(input) + " -o " + q(out));
+        const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out));
         INFO(ext << ": " << r.output);
         CHECK(r.exit_code == 1);
         CHECK(r.output.find(out + ": write failed: No space left on device") != std::string::npos);
@@ -352,7 +351,7 @@ TEST_CASE("a full disk is exit 1 naming the file, and leaves no partial or tempo
 TEST_CASE("a run killed with SIGKILL leaves no output file", "[faults][output][kill]") {
     const std::string input = temp_path("faults_kill.xy");
     static const bool generated =  // once for both sections
-        run_peel("generate mixed --points 1000000 --seed 27 -q -o " + q(temp_path("faults_kill"))).exit_code == 0;
+        run_peel("generate mixed --points 1000000 --seed 27 -q -o " + shell_quoted(temp_path("faults_kill"))).exit_code == 0;
     REQUIRE(generated);
     const std::string dir = fs::canonical(fresh_folder("faults_kill_out")).string();
     const std::string out = dir + "/out.geojson";
@@ -399,7 +398,7 @@ TEST_CASE("a commit removes its target's temporaries left an hour ago, and nothi
     for (const std::string& name : {stale, dir + "/other.edges.peel-tmp-Old999", out + ".peel-tmp-TooLong7",
                                     out + ".peel-tmp-Short"})
         make_old(name, std::chrono::hours(2));
-    REQUIRE(run_peel("reconstruct " + q(input) + " -o " + q(out) + " -q").exit_code == 0);
+    REQUIRE(run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " -q").exit_code == 0);
     CHECK(read_file(out) == "0 1\n0 2\n");  // Step 1 drops the hypotenuse
     CHECK_FALSE(fs::exists(stale));
     CHECK(fs::exists(out + ".peel-tmp-Fresh1"));  // may belong to a run still writing

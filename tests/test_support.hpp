@@ -37,6 +37,9 @@ struct ProcessResult {
     std::string output;  // stdout and stderr together
 };
 
+// A path in single quotes, for the shell.
+inline std::string shell_quoted(const std::string& path) { return "'" + path + "'"; }
+
 // Runs the peel binary with the given shell-quoted argument string.
 ProcessResult run_peel(const std::string& arguments);
 
