@@ -49,7 +49,16 @@ void count_curves(Reconstruction& r) {
     stats.output_edges = r.edges.size();
 }
 
-// Runs the chosen path inside the current arena; summary comes back by id.
+// The plan of a run through Steps 1-2 to the curves, with the options' ϑ and chain filter.
+PathPlan full_plan(const Options& options) {
+    PathPlan plan;
+    plan.theta = options.theta;
+    plan.drop_chains = options.drop_chains;
+    return plan;
+}
+
+// Runs the chosen path inside the current arena and gives the noise verdict;
+// summary comes back by id.
 Reconstruction run_path(std::span<const Point> points, const Options& options, const PathPlan& plan,
                         StarSummary& summary) {
     Reconstruction r;
@@ -58,6 +67,7 @@ Reconstruction run_path(std::span<const Point> points, const Options& options, c
     if (options.tiles != 1) {
         try {
             run_tiled(points, options, plan, r, clock, summary);
+            r.stats.noise_detected = noise_verdict(r.stats);
             return r;
         } catch (const NotTileable&) {
             r = Reconstruction{};  // degenerate input: the global path is exact for anything
@@ -65,6 +75,7 @@ Reconstruction run_path(std::span<const Point> points, const Options& options, c
         }
     }
     run_global(points, plan, r, clock, summary);
+    r.stats.noise_detected = noise_verdict(r.stats);
     return r;
 }
 
@@ -113,7 +124,6 @@ Stars read_stars(std::span<const Point> points, const Options& options) {
     Stars stars;
     stars.base = run_path(points, options, plan, stars.summary);
     stars.vertices = ids_except(points.size(), stars.base.duplicates);
-    stars.base.stats.noise_detected = noise_verdict(stars.base.stats);
     return stars;
 }
 
@@ -157,11 +167,8 @@ Reconstruction reconstruct_retained(std::span<const Point> points, const Options
     Options inner = options;
     inner.mu = {};
     const std::vector<Point> retained_points = gather(points, s.retained);
-    PathPlan plan;
-    plan.theta = options.theta;
-    plan.drop_chains = options.drop_chains;
     StarSummary unused;
-    Reconstruction r = run_path(retained_points, inner, plan, unused);
+    Reconstruction r = run_path(retained_points, inner, full_plan(options), unused);
     rename_to(r, s.retained);
     return r;
 }
@@ -217,13 +224,8 @@ Stars read_stars_and_spacing(std::span<const Point> points, const Options& optio
 
 // The pipeline without μ; with the flower count of the input.
 Reconstruction run_plain(std::span<const Point> points, const Options& options) {
-    PathPlan plan;
-    plan.theta = options.theta;
-    plan.drop_chains = options.drop_chains;
     StarSummary unused;
-    Reconstruction r = run_path(points, options, plan, unused);
-    r.stats.noise_detected = noise_verdict(r.stats);
-    return r;
+    return run_path(points, options, full_plan(options), unused);
 }
 
 // Runs f inside an arena of the requested thread count.
