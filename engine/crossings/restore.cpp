@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "engine/noise/point_index.hpp"
 #include "peel/edge_order.hpp"
@@ -84,7 +85,7 @@ std::vector<Edge> restore_crossings(std::span<const Point> points, std::span<con
 double automatic_theta(std::span<const Point> points, std::span<const CurveEnd> ends) {
     std::vector<Point> at(ends.size());
     for (std::size_t i = 0; i < ends.size(); ++i) at[i] = points[ends[i].at];
-    const PointIndex index(at);
+    const PointIndex index(std::move(at));
     double theta = 0.0;
     std::vector<std::uint32_t> near;
     for (const CurveEnd& end : ends) {

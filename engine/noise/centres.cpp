@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <utility>
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -72,7 +73,7 @@ std::vector<std::uint8_t> covered_by_centres(std::span<const Point> points, std:
                                              std::span<const PointId> centres, double mu) {
     std::vector<Point> centre_points(centres.size());
     for (std::size_t i = 0; i < centres.size(); ++i) centre_points[i] = points[centres[i]];
-    const PointIndex index(centre_points);
+    const PointIndex index(std::move(centre_points));
     std::vector<std::uint8_t> covered(points.size(), 0);
     const double mu2 = mu * mu;
     tbb::parallel_for(std::size_t{0}, vertices.size(), [&](std::size_t i) {

@@ -53,8 +53,8 @@ struct PointIndex::Impl {
     std::unique_ptr<Tree> tree;
 };
 
-PointIndex::PointIndex(std::span<const Point> points) : impl_(std::make_unique<Impl>()) {
-    impl_->points.assign(points.begin(), points.end());
+PointIndex::PointIndex(std::vector<Point> points) : impl_(std::make_unique<Impl>()) {
+    impl_->points = std::move(points);
     if (impl_->points.empty()) return;
     // Point is two packed doubles: the copy doubles as FLANN's row-major N x 2 matrix.
     static_assert(sizeof(Point) == 2 * sizeof(double));

@@ -15,8 +15,8 @@ namespace peel {
 // the one double formula of the edge order; FLANN only narrows the search.
 class PointIndex {
 public:
-    // Indexes a copy of the points.
-    explicit PointIndex(std::span<const Point> points);
+    // Indexes the points (kept inside the index; move them in to avoid a copy).
+    explicit PointIndex(std::vector<Point> points);
     ~PointIndex();
     PointIndex(const PointIndex&) = delete;
     PointIndex& operator=(const PointIndex&) = delete;
