@@ -62,7 +62,10 @@ add_library(peel_engine STATIC
   engine/geometry/orientation.cpp
   engine/pipeline/global.cpp
   engine/pipeline/tiled.cpp
-  engine/pipeline/reconstruct.cpp)
+  engine/pipeline/reconstruct.cpp
+  engine/stream/spill.cpp
+  engine/stream/window.cpp
+  engine/stream/stream.cpp)
 add_library(peel::engine ALIAS peel_engine)
 set_target_properties(peel_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME peel_engine)
 target_include_directories(peel_engine
@@ -82,6 +85,7 @@ add_library(peel_io STATIC
   io/read/las_reader.cpp
   io/read/npy_reader.cpp
   io/read/read_points.cpp
+  io/read/point_stream.cpp
   io/write/atomic_file.cpp
   io/write/format.cpp
   io/write/write_edges.cpp

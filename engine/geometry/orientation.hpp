@@ -25,4 +25,13 @@ inline int orientation(const Point& a, const Point& b, const Point& c) {
     return orientation_exact(a, b, c);
 }
 
+// True when s would change the hull edge pq of a triangulation: s lies
+// strictly left of p->q (the outside, when p and q are the ccw and cw ends
+// of an infinite face's edge) or on the segment between p and q.
+inline bool beyond_hull_edge(const Point& p, const Point& q, const Point& s) {
+    const int side = orientation(p, q, s);
+    if (side != 0) return side > 0;
+    return lex_less(p, q) ? lex_less(p, s) && lex_less(s, q) : lex_less(q, s) && lex_less(s, p);
+}
+
 }  // namespace peel

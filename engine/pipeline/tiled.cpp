@@ -17,18 +17,6 @@
 namespace peel {
 namespace {
 
-constexpr double kPointsPerCell = 16.0;
-
-// Splits the grid into square blocks of cells holding about tile_points points each.
-std::vector<TileRect> make_tiles(const Grid& grid, double tile_points) {
-    const auto side = static_cast<std::uint32_t>(std::max(1.0, std::round(std::sqrt(tile_points / kPointsPerCell))));
-    std::vector<TileRect> tiles;
-    for (std::uint32_t y = 0; y < grid.ny; y += side)
-        for (std::uint32_t x = 0; x < grid.nx; x += side)
-            tiles.push_back(TileRect{x, y, std::min(grid.nx, x + side), std::min(grid.ny, y + side)});
-    return tiles;
-}
-
 // The target tile size implied by the options.
 double tile_points_of(const Options& options, std::size_t point_count) {
     if (options.tiles > 1) return std::max(1.0, double(point_count) / options.tiles);

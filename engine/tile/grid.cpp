@@ -13,19 +13,6 @@
 namespace peel {
 namespace {
 
-// Axis-aligned bounds of a point set.
-struct Bounds {
-    double min_x = INFINITY, min_y = INFINITY, max_x = -INFINITY, max_y = -INFINITY;
-    void add(const Point& p) {
-        min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x);
-        min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
-    }
-    void add(const Bounds& b) {
-        min_x = std::min(min_x, b.min_x), max_x = std::max(max_x, b.max_x);
-        min_y = std::min(min_y, b.min_y), max_y = std::max(max_y, b.max_y);
-    }
-};
-
 // Bounds of all points, in parallel.
 Bounds bounds_of(std::span<const Point> points) {
     return tbb::parallel_reduce(
@@ -35,24 +22,6 @@ Bounds bounds_of(std::span<const Point> points) {
             return b;
         },
         [](Bounds a, const Bounds& b) { a.add(b); return a; });
-}
-
-// A grid of about target_cells cells over the bounds.
-Grid make_grid(const Bounds& b, double target_cells) {
-    const double w = b.max_x - b.min_x, h = b.max_y - b.min_y;
-    if (!std::isfinite(w) || !std::isfinite(h) || !(w > 0) || !(h > 0))
-        throw NotTileable("degenerate or overflowing bounding box");
-    const double cell = std::sqrt(w / target_cells * h);
-    const double max_side = std::max(1.0, target_cells);
-    Grid g;
-    g.min_x = b.min_x, g.min_y = b.min_y;
-    g.nx = static_cast<std::uint32_t>(std::clamp(std::round(w / cell), 1.0, max_side));
-    g.ny = static_cast<std::uint32_t>(std::clamp(std::round(h / cell), 1.0, max_side));
-    g.cell_w = w / g.nx, g.cell_h = h / g.ny;
-    g.per_w = 1 / g.cell_w, g.per_h = 1 / g.cell_h;
-    if (!(g.cell_w > 1e-300) || !(g.cell_h > 1e-300) || !std::isfinite(g.per_w) || !std::isfinite(g.per_h))
-        throw NotTileable("cells too small to compute with");
-    return g;
 }
 
 // Counting sort of ids by cell into bins.xy / bins.id, in parallel over
@@ -149,6 +118,23 @@ void box_cells(CellBins& bins) {
 }
 
 }  // namespace
+
+Grid make_grid(const Bounds& b, double target_cells) {
+    const double w = b.max_x - b.min_x, h = b.max_y - b.min_y;
+    if (!std::isfinite(w) || !std::isfinite(h) || !(w > 0) || !(h > 0))
+        throw NotTileable("degenerate or overflowing bounding box");
+    const double cell = std::sqrt(w / target_cells * h);
+    const double max_side = std::max(1.0, target_cells);
+    Grid g;
+    g.min_x = b.min_x, g.min_y = b.min_y;
+    g.nx = static_cast<std::uint32_t>(std::clamp(std::round(w / cell), 1.0, max_side));
+    g.ny = static_cast<std::uint32_t>(std::clamp(std::round(h / cell), 1.0, max_side));
+    g.cell_w = w / g.nx, g.cell_h = h / g.ny;
+    g.per_w = 1 / g.cell_w, g.per_h = 1 / g.cell_h;
+    if (!(g.cell_w > 1e-300) || !(g.cell_h > 1e-300) || !std::isfinite(g.per_w) || !std::isfinite(g.per_h))
+        throw NotTileable("cells too small to compute with");
+    return g;
+}
 
 CellBins bin_points(std::span<const Point> points, double points_per_cell) {
     CellBins bins;

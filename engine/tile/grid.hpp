@@ -1,6 +1,8 @@
 // The cell grid of the tiled path: points binned into cells, duplicates folded per cell.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -38,6 +40,24 @@ struct Grid {
         return static_cast<std::uint32_t>(t);
     }
 };
+
+// Axis-aligned bounds of a point set (empty: min > max).
+struct Bounds {
+    double min_x = INFINITY, min_y = INFINITY, max_x = -INFINITY, max_y = -INFINITY;
+    // Grows the bounds to hold p.
+    void add(const Point& p) {
+        min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x);
+        min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
+    }
+    // Grows the bounds to hold b.
+    void add(const Bounds& b) {
+        min_x = std::min(min_x, b.min_x), max_x = std::max(max_x, b.max_x);
+        min_y = std::min(min_y, b.min_y), max_y = std::max(max_y, b.max_y);
+    }
+};
+
+// A grid of about target_cells square-ish cells over the bounds. Throws NotTileable.
+Grid make_grid(const Bounds& b, double target_cells);
 
 // The bounding box of the points in one cell (empty cells: min > max).
 struct CellBox {

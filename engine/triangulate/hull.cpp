@@ -32,7 +32,7 @@ double direction_score(const Point& p, int k) {
 }
 
 // The octagon of a point set, in parallel.
-Octagon octagon_of(const std::vector<Point>& xy) {
+Octagon octagon_of(std::span<const Point> xy) {
     const Octagon seed = {xy[0], xy[0], xy[0], xy[0], xy[0], xy[0], xy[0], xy[0]};
     return tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, xy.size(), 1 << 16), seed,
@@ -49,13 +49,6 @@ Octagon octagon_of(const std::vector<Point>& xy) {
         });
 }
 
-// True when p lies strictly inside the convex polygon ring (counter-clockwise).
-bool strictly_inside(const std::vector<Point>& ring, const Point& p) {
-    for (std::size_t i = 0; i < ring.size(); ++i)
-        if (orientation(ring[i], ring[(i + 1) % ring.size()], p) <= 0) return false;
-    return true;
-}
-
 // The octagon without repeated vertices; empty when it has no interior.
 std::vector<Point> filter_ring(const Octagon& o) {
     std::vector<Point> ring;
@@ -70,22 +63,40 @@ std::vector<Point> filter_ring(const Octagon& o) {
 
 }  // namespace
 
-HullEdges global_hull(const CellBins& bins) {
-    if (bins.xy.size() < 3) throw NotTileable("fewer than three distinct points");
-    const std::vector<Point> ring = filter_ring(octagon_of(bins.xy));
+bool strictly_inside(std::span<const Point> ring, const Point& p) {
+    for (std::size_t i = 0; i < ring.size(); ++i)
+        if (orientation(ring[i], ring[(i + 1) % ring.size()], p) <= 0) return false;
+    return true;
+}
+
+std::vector<Point> extreme_points(std::span<const Point> xy) {
+    if (xy.empty()) return {};
+    const Octagon o = octagon_of(xy);
+    return {o.begin(), o.end()};
+}
+
+std::vector<Point> extreme_octagon(std::span<const Point> xy) {
+    return xy.empty() ? std::vector<Point>{} : filter_ring(octagon_of(xy));
+}
+
+std::vector<Edge> hull_edges_of(std::span<const Point> xy) {
+    if (xy.size() < 3) throw NotTileable("fewer than three distinct points");
+    const std::vector<Point> ring = extreme_octagon(xy);
     std::vector<cgal::IdPoint> candidates;
-    for (std::size_t i = 0; i < bins.xy.size(); ++i)
-        if (ring.empty() || !strictly_inside(ring, bins.xy[i]))
-            candidates.emplace_back(cgal::Kernel::Point_2(bins.xy[i].x, bins.xy[i].y), static_cast<std::uint32_t>(i));
+    for (std::size_t i = 0; i < xy.size(); ++i)
+        if (ring.empty() || !strictly_inside(ring, xy[i]))
+            candidates.emplace_back(cgal::Kernel::Point_2(xy[i].x, xy[i].y), static_cast<std::uint32_t>(i));
     cgal::Delaunay dt;
     cgal::insert_distinct(dt, candidates);
     if (dt.dimension() < 2) throw NotTileable("all points are collinear");
-    std::vector<Edge> edges;  // vertex infos are bin positions here
+    std::vector<Edge> edges;  // vertex infos are indices into xy here
     auto f = dt.incident_faces(dt.infinite_vertex()), done = f;
     do {
         edges.push_back(cgal::edge_of(f, f->index(dt.infinite_vertex())));
     } while (++f != done);
-    return HullEdges(std::move(edges));
+    return edges;
 }
+
+HullEdges global_hull(const CellBins& bins) { return HullEdges(hull_edges_of(bins.xy)); }
 
 }  // namespace peel

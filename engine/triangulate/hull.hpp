@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "engine/tile/grid.hpp"
@@ -37,5 +38,20 @@ private:
 
 // The hull edges of the binned points, as bin positions. Throws NotTileable when all points are collinear.
 HullEdges global_hull(const CellBins& bins);
+
+// The hull edges (collinear hull points included) of distinct points, as
+// indices into xy. Throws NotTileable when there are fewer than three or all are collinear.
+std::vector<Edge> hull_edges_of(std::span<const Point> xy);
+
+// The points' extremes in eight directions (with repeats): the extremes of a
+// union are the extremes of its parts' extremes.
+std::vector<Point> extreme_points(std::span<const Point> xy);
+
+// The convex polygon (counter-clockwise) of the points' extremes in eight
+// directions; empty when it has no interior. Points strictly inside it are not on the hull.
+std::vector<Point> extreme_octagon(std::span<const Point> xy);
+
+// True when p lies strictly inside the counter-clockwise convex polygon ring.
+bool strictly_inside(std::span<const Point> ring, const Point& p);
 
 }  // namespace peel

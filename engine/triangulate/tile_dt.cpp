@@ -26,6 +26,8 @@ using Face = Delaunay::Face_handle;
 using Vertex = Delaunay::Vertex_handle;
 constexpr std::uint8_t kCertified = 1;     // face flags: circumdisk certified empty
 constexpr int kLongestShift = 1;          // bits 1-2: index of the longest edge (set by offer_edges)
+constexpr std::uint8_t kChecked = 8;      // bit 3: handed to the star check (cleared by offer_edges)
+constexpr std::uint8_t kCheckFailed = 16; // bit 4: the star check found the face not global
 
 // A conservative bounding square of a circumdisk: centre and padded radius.
 struct Disk {
@@ -60,15 +62,6 @@ Disk padded_circumdisk(Face f) {
     return disk;
 }
 
-// True when s would change the hull edge pq of a local triangulation: s lies
-// strictly outside it (left of p->q, p = ccw(i), q = cw(i) of the infinite face)
-// or on the segment between p and q.
-bool beyond_hull_edge(const Point& p, const Point& q, const Point& s) {
-    const int side = orientation(p, q, s);
-    if (side != 0) return side > 0;
-    return lex_less(p, q) ? lex_less(p, s) && lex_less(s, q) : lex_less(q, s) && lex_less(s, p);
-}
-
 // A local hull edge that is not on the global hull: points lie beyond it.
 struct HullGap {
     Point p, q;
@@ -77,8 +70,9 @@ struct HullGap {
 // Grows and certifies one tile's local triangulation.
 class TilePeeler {
 public:
-    TilePeeler(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch)
-        : bins_(bins), grid_(bins.grid), hull_(hull), points_(bins.xy), tile_(tile), scratch_(scratch) {}
+    TilePeeler(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch,
+               const StarCheck* check)
+        : bins_(bins), grid_(bins.grid), hull_(hull), points_(bins.xy), tile_(tile), scratch_(scratch), check_(check) {}
 
     // Triangulates, certifies and offers the owned vertices' G-edges.
     TileCounts run(ShortestTwo& shortest, StarSummary& summary) {
@@ -88,6 +82,7 @@ public:
         if (owned_.empty()) return counts_;
         grow_to_two_dimensions();
         certify();
+        if (check_) check_stars();
         offer_edges(shortest);
         summarize_owned(summary);
         counts_.triangulated = dt_.number_of_vertices();
@@ -402,6 +397,34 @@ private:
         }
     }
 
+    // Hands each face of the checked owned vertices' stars to the star check
+    // once, then each star's verdict.
+    void check_stars() {
+        for (Vertex v : owned_) {
+            if (!check_->checks(v->info())) continue;
+            bool global = true;
+            auto f = dt_.incident_faces(v), done = f;
+            do {
+                if (!(f->info().bits & kChecked)) {
+                    f->info().bits |= kChecked;
+                    if (!face_global(f)) f->info().bits |= kCheckFailed;
+                }
+                global &= !(f->info().bits & kCheckFailed);
+            } while (++f != done);
+            check_->star(v->info(), global);
+        }
+    }
+
+    // The star check's verdict on one face of a checked star.
+    bool face_global(Face f) const {
+        if (dt_.is_infinite(f)) {
+            const int i = f->index(dt_.infinite_vertex());
+            return check_->hull_edge(f->vertex(Delaunay::ccw(i))->info(), f->vertex(Delaunay::cw(i))->info());
+        }
+        const Disk d = padded_circumdisk(f);
+        return check_->face(d.cx, d.cy, d.r);
+    }
+
     // Scans the certified star of every owned vertex into summary.
     void summarize_owned(StarSummary& summary) {
         for (Vertex v : owned_)
@@ -417,6 +440,7 @@ private:
     std::span<const Point> points_;  // coordinates by bin position (the vertex info)
     TileRect tile_;
     TileScratch& scratch_;
+    const StarCheck* check_;  // the streaming path's window check, or null
     Delaunay dt_;
     std::vector<Vertex> owned_;
     std::uint32_t ring_ = 1;  // rings around the tile that are wholly inserted
@@ -425,9 +449,19 @@ private:
 
 }  // namespace
 
+// Splits the grid into square blocks of cells holding about tile_points points each.
+std::vector<TileRect> make_tiles(const Grid& grid, double tile_points) {
+    const auto side = static_cast<std::uint32_t>(std::max(1.0, std::round(std::sqrt(tile_points / kPointsPerCell))));
+    std::vector<TileRect> tiles;
+    for (std::uint32_t y = 0; y < grid.ny; y += side)
+        for (std::uint32_t x = 0; x < grid.nx; x += side)
+            tiles.push_back(TileRect{x, y, std::min(grid.nx, x + side), std::min(grid.ny, y + side)});
+    return tiles;
+}
+
 TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch,
-                     ShortestTwo& shortest, StarSummary& summary) {
-    return TilePeeler(bins, hull, tile, scratch).run(shortest, summary);
+                     ShortestTwo& shortest, StarSummary& summary, const StarCheck* check) {
+    return TilePeeler(bins, hull, tile, scratch, check).run(shortest, summary);
 }
 
 }  // namespace peel

@@ -20,6 +20,12 @@ struct TileRect {
     std::uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
+// Points per cell of the tiled path's grid.
+constexpr double kPointsPerCell = 16.0;
+
+// Splits the grid into square blocks of cells holding about tile_points points each.
+std::vector<TileRect> make_tiles(const Grid& grid, double tile_points);
+
 // Per-thread scratch: which cells (wholly) and which points the current tile has inserted.
 class TileScratch {
 public:
@@ -52,11 +58,29 @@ struct TileCounts {
     std::size_t flowers = 0;           // owned vertices whose star passes the flower test
 };
 
+// Checks, for the streaming path's windows, that a star certified against the
+// window's points is a global star: no circumdisk of its faces reaches a point
+// outside the window, and its edges on the window's hull are global hull edges.
+// Called concurrently from several tiles; each face once per tile.
+class StarCheck {
+public:
+    virtual ~StarCheck() = default;
+    // True when the star of the vertex at this bin position must be global.
+    virtual bool checks(PointId position) const = 0;
+    // True when a finite face of such a star, by its padded circumdisk (centre, radius), is global.
+    virtual bool face(double cx, double cy, double r) const = 0;
+    // True when an edge of such a star on the window's hull (bin positions) is a global hull edge.
+    virtual bool hull_edge(PointId p, PointId q) const = 0;
+    // Receives the verdict on the star of a checked vertex.
+    virtual void star(PointId position, bool global) const = 0;
+};
+
 // Decides the owned vertices of a tile, writing their two shortest G-neighbours
 // into shortest and their star facts into summary. Vertices are bin positions (spatially coherent memory); each
 // is owned by exactly one tile, so tiles never write the same entry. Throws
-// NotTileable when geometry overflows doubles.
+// NotTileable when geometry overflows doubles. With a star check, the stars it
+// checks are handed to it once certified.
 TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch,
-                     ShortestTwo& shortest, StarSummary& summary);
+                     ShortestTwo& shortest, StarSummary& summary, const StarCheck* check = nullptr);
 
 }  // namespace peel

@@ -69,9 +69,11 @@ inline IoError not_finite_error(const std::string& name, std::string_view word, 
 }
 
 // Fills points[i] = point_at(i) for every i in parallel; throws the
-// not-finite error of the first such record (word names a record: "vertex").
+// not-finite error of the first such record (word names a record: "vertex";
+// records are numbered from first_record + 1).
 template <class PointAt>
-void fill_points(std::vector<Point>& points, PointAt point_at, const std::string& name, std::string_view word) {
+void fill_points(std::vector<Point>& points, PointAt point_at, const std::string& name, std::string_view word,
+                 std::size_t first_record = 0) {
     std::atomic<std::size_t> first_bad{points.size()};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), kRecordGrain),
                       [&](const tbb::blocked_range<std::size_t>& r) {
@@ -90,7 +92,7 @@ void fill_points(std::vector<Point>& points, PointAt point_at, const std::string
                           }
                       });
     const std::size_t bad = first_bad.load();
-    if (bad < points.size()) throw not_finite_error(name, word, bad + 1, points[bad]);
+    if (bad < points.size()) throw not_finite_error(name, word, first_record + bad + 1, points[bad]);
 }
 
 }  // namespace peel::io::detail

@@ -16,26 +16,6 @@
 namespace peel::io::detail {
 namespace {
 
-// Builds the "cannot open" error for a path and an errno value.
-IoError open_error(const std::string& path, int error) {
-    return IoError(path, 0, std::string("cannot open: ") + std::strerror(error));
-}
-
-// An open read-only file descriptor, closed on scope exit.
-class FileHandle {
-public:
-    explicit FileHandle(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
-        if (fd_ < 0) throw open_error(path, errno);
-    }
-    ~FileHandle() { ::close(fd_); }
-    FileHandle(const FileHandle&) = delete;
-    FileHandle& operator=(const FileHandle&) = delete;
-
-    int fd() const { return fd_; }
-
-private:
-    int fd_;
-};
 
 // Asks for transparent huge pages under the whole 2 MiB pages of a buffer.
 void advise_huge_pages([[maybe_unused]] void* data, [[maybe_unused]] std::size_t bytes) {
@@ -47,7 +27,30 @@ void advise_huge_pages([[maybe_unused]] void* data, [[maybe_unused]] std::size_t
 #endif
 }
 
+// Builds the "cannot open" error for a path and an errno value.
+IoError open_error(const std::string& path, int error) {
+    return IoError(path, 0, std::string("cannot open: ") + std::strerror(error));
+}
+
 }  // namespace
+
+FileHandle::FileHandle(const std::string& path) : path_(path), fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+    if (fd_ < 0) throw open_error(path, errno);
+}
+
+FileHandle::~FileHandle() { ::close(fd_); }
+
+std::size_t FileHandle::read_at(std::uint64_t offset, char* out, std::size_t bytes) const {
+    std::size_t done = 0;
+    while (done < bytes) {
+        const ssize_t n = ::pread(fd_, out + done, bytes - done, static_cast<off_t>(offset + done));
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw IoError(path_, 0, std::string("read failed: ") + std::strerror(errno));
+        if (n == 0) break;
+        done += static_cast<std::size_t>(n);
+    }
+    return done;
+}
 
 // Reserves, advises, then sizes (the zeroing touches huge pages).
 std::vector<Point> point_buffer(std::size_t n) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -10,6 +11,23 @@
 #include "peel/types.hpp"
 
 namespace peel::io::detail {
+
+// An open read-only file, closed on scope exit. Throws IoError naming the path.
+class FileHandle {
+public:
+    explicit FileHandle(const std::string& path);
+    ~FileHandle();
+    FileHandle(const FileHandle&) = delete;
+    FileHandle& operator=(const FileHandle&) = delete;
+
+    int fd() const { return fd_; }
+    // Reads up to bytes at offset; returns how many (fewer only at the end of the file).
+    std::size_t read_at(std::uint64_t offset, char* out, std::size_t bytes) const;
+
+private:
+    std::string path_;
+    int fd_;
+};
 
 // A file's whole content, read-only, valid while the object lives. Throws
 // IoError naming the path when it cannot be opened or read.

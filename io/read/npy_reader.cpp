@@ -9,6 +9,7 @@
 #include "peel/io/error.hpp"
 #include "read/binary.hpp"
 #include "read/file_data.hpp"
+#include "read/npy_layout.hpp"
 
 namespace peel::io {
 namespace {
@@ -157,7 +158,7 @@ std::size_t check_header(const Header& h, const std::string& name) {
 // Fills the points from rows of cols values of type T in the given byte order.
 template <class T>
 std::vector<Point> rows_to_points(const char* base, std::size_t rows, std::size_t cols, bool big,
-                                  const std::string& name) {
+                                  const std::string& name, std::uint64_t first_row) {
     std::vector<Point> points = detail::point_buffer(rows);
     const std::size_t stride = cols * sizeof(T);
     detail::fill_points(
@@ -167,30 +168,48 @@ std::vector<Point> rows_to_points(const char* base, std::size_t rows, std::size_
             return Point{static_cast<double>(detail::load<T>(row, big)),
                          static_cast<double>(detail::load<T>(row + sizeof(T), big))};
         },
-        name, "record");
+        name, "record", first_row);
     return points;
 }
 
 }  // namespace
 
-// Header first, then a size check, then the rows in parallel.
-std::vector<Point> parse_npy_points(std::string_view data, const std::string& name) {
-    const Layout layout = read_layout(data, name);
-    const std::size_t value_size = check_header(layout.header, name);
-    const std::uint64_t rows = (*layout.header.shape)[0];
-    const std::uint64_t cols = (*layout.header.shape)[1];
-    const std::size_t available = data.size() - std::min(data.size(), layout.data_offset);
-    if (rows > available / (cols * value_size))
-        fail(name, "truncated: the header says " + std::to_string(rows) + " rows of " + std::to_string(cols) +
-                       " '" + layout.header.descr + "' values, the file holds " +
-                       std::to_string(available / (cols * value_size)));
-    const char* base = data.data() + layout.data_offset;
-    const bool big = layout.header.descr[0] == '>';
-    if (value_size == 4) return rows_to_points<float>(base, rows, cols, big, name);
-    return rows_to_points<double>(base, rows, cols, big, name);
+namespace detail {
+
+NpyLayout npy_layout(std::string_view head, const std::string& name) {
+    const Layout layout = read_layout(head, name);
+    NpyLayout out;
+    out.value_size = check_header(layout.header, name);
+    out.data_offset = layout.data_offset;
+    out.rows = (*layout.header.shape)[0];
+    out.cols = (*layout.header.shape)[1];
+    out.big = layout.header.descr[0] == '>';
+    out.descr = layout.header.descr;
+    return out;
 }
 
-// Maps the file and parses it.
+std::vector<Point> npy_rows(const char* base, std::size_t count, const NpyLayout& layout, const std::string& name,
+                            std::uint64_t first_row) {
+    if (layout.value_size == 4) return rows_to_points<float>(base, count, layout.cols, layout.big, name, first_row);
+    return rows_to_points<double>(base, count, layout.cols, layout.big, name, first_row);
+}
+
+std::string npy_truncated(const NpyLayout& layout, std::uint64_t rows_held) {
+    return "truncated: the header says " + std::to_string(layout.rows) + " rows of " + std::to_string(layout.cols) +
+           " '" + layout.descr + "' values, the file holds " + std::to_string(rows_held);
+}
+
+}  // namespace detail
+
+// Header first, then a size check, then the rows in parallel.
+std::vector<Point> parse_npy_points(std::string_view data, const std::string& name) {
+    const detail::NpyLayout layout = detail::npy_layout(data, name);
+    const std::size_t available = data.size() - std::min(data.size(), layout.data_offset);
+    if (layout.rows > available / layout.row_bytes()) fail(name, detail::npy_truncated(layout, available / layout.row_bytes()));
+    return detail::npy_rows(data.data() + layout.data_offset, layout.rows, layout, name, 0);
+}
+
+// Reads the file and parses it.
 std::vector<Point> read_npy_points(const std::string& path) {
     const detail::FileData file(path);
     return parse_npy_points(file.bytes(), path);

@@ -16,6 +16,7 @@
 
 #include "peel/io/error.hpp"
 #include "read/file_data.hpp"
+#include "read/text_pieces.hpp"
 
 namespace peel::io {
 namespace {
@@ -401,15 +402,57 @@ std::vector<Point> parse_chunked(std::string_view data, const Body& body, const 
     return points;
 }
 
+// Line breaks in text, counted as the line cursor counts them (CRLF, LF or CR).
+std::size_t line_breaks(std::string_view text) {
+    std::size_t breaks = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        if (text[i] == '\n') ++breaks;
+        else if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) ++breaks;
+    }
+    return breaks;
+}
+
+// Parses a body sequentially or in parallel chunks, by its size.
+std::vector<Point> parse_body(std::string_view data, const Body& body, const std::string& name) {
+    if (data.size() - body.begin < kParallelMin) return parse_sequential(data, body, name);
+    return parse_chunked(data, body, name);
+}
+
 }  // namespace
+
+namespace detail {
+
+// Where the next piece starts: its line number and the columns.
+struct TextPieces::State {
+    bool started = false;
+    std::size_t lines_before = 0;
+    Columns cols;
+};
+
+TextPieces::TextPieces(std::string name) : name_(std::move(name)), state_(std::make_unique<State>()) {}
+
+TextPieces::~TextPieces() = default;
+
+std::vector<Point> TextPieces::parse(std::string_view piece) {
+    State& st = *state_;
+    Body body{0, st.lines_before, st.cols};
+    if (!st.started) {
+        piece = skip_bom(piece);
+        body = *find_body_in(piece, true);
+        st.cols = body.cols, st.started = true;
+    }
+    std::vector<Point> points = parse_body(piece, body, name_);
+    st.lines_before += line_breaks(piece);
+    return points;
+}
+
+}  // namespace detail
 
 // Parses text point data line by line; the first content line may be a
 // header. Large inputs are parsed in chunks in parallel.
 std::vector<Point> parse_text_points(std::string_view data, const std::string& name) {
     data = skip_bom(data);
-    const Body body = find_body(data);
-    if (data.size() - body.begin < kParallelMin) return parse_sequential(data, body, name);
-    return parse_chunked(data, body, name);
+    return parse_body(data, find_body(data), name);
 }
 
 // Reads the whole file into memory, then parses it. read(2) rather than mmap:

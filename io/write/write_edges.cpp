@@ -1,4 +1,5 @@
 // The .edges format: one "i j" line per final edge, 0-based input ids.
+#include "peel/io/writers.hpp"
 #include "write/writers_internal.hpp"
 
 namespace peel::io::detail {
@@ -21,3 +22,13 @@ void write_edges_format(const std::string& path, const Reconstruction& result) {
 }
 
 }  // namespace peel::io::detail
+
+namespace peel::io {
+
+EdgeStreamWriter::EdgeStreamWriter(std::string path) : file_(std::move(path)) {}
+
+void EdgeStreamWriter::write(std::span<const Edge> edges) { detail::write_edge_lines(file_, edges); }
+
+void EdgeStreamWriter::commit() { file_.commit(); }
+
+}  // namespace peel::io

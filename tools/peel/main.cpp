@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <functional>
+#include <span>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -12,9 +14,11 @@
 #include "peel/generate/scenes.hpp"
 #include "peel/io/atomic_file.hpp"
 #include "peel/io/error.hpp"
+#include "peel/io/point_stream.hpp"
 #include "peel/io/read_points.hpp"
 #include "peel/io/writers.hpp"
 #include "peel/reconstruct.hpp"
+#include "peel/stream.hpp"
 #include "progress.hpp"
 #include "report.hpp"
 
@@ -70,6 +74,63 @@ void write_text_file(const std::string& path, const std::string& text) {
     file.commit();
 }
 
+// The memory budget in MiB: --memory, else 80 % of the physical memory.
+std::size_t memory_budget_mb(const cli::ReconstructArgs& args) {
+    if (args.memory_mb > 0) return args.memory_mb;
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page_size <= 0) return std::size_t{1} << 20;
+    return static_cast<std::size_t>(double(pages) * double(page_size) * 0.8 / double(1 << 20));
+}
+
+// Why the streaming path cannot run these arguments; empty when it can.
+std::string streaming_blocker(const cli::ReconstructArgs& args, io::Format format) {
+    if (format != io::Format::edges) return "the streaming path writes .edges only";
+    if (args.mu.on()) return "the streaming path has no --mu";
+    if (args.theta.on()) return "the streaming path has no --theta";
+    if (args.drop_chains) return "the streaming path has no --drop-chains";
+    if (args.tiles == 1) return "--tiles 1 asks for the global path";
+    return "";
+}
+
+// True when the run takes the streaming path: asked for, or the input would not fit the budget.
+bool use_streaming(const cli::ReconstructArgs& args, io::Format format) {
+    const std::string blocker = streaming_blocker(args, format);
+    if (args.stream) {
+        if (!blocker.empty()) throw cli::UsageError("--stream: " + blocker);
+        return true;
+    }
+    const std::uint64_t points = io::PointStream(args.inputs).estimated_points();
+    const double need_mb = double(points) * double(kInMemoryBytesPerPoint) / double(1 << 20);
+    const std::size_t budget = memory_budget_mb(args);
+    if (need_mb <= double(budget)) return false;
+    if (blocker.empty()) return true;
+    if (!args.quiet)
+        std::cerr << "peel: the input needs about " << std::size_t(need_mb) << " MiB in memory, over the budget of "
+                  << budget << " MiB, but " << blocker << ": running in memory\n";
+    return false;
+}
+
+// `peel reconstruct` on the streaming path: .edges out as the blocks finish.
+int run_streaming(const cli::ReconstructArgs& args, cli::ProgressLine& progress) {
+    const io::PointStream input(args.inputs);
+    StreamOptions options;
+    options.threads = args.threads;
+    options.tile_points = args.tile_points;
+    options.tmp_dir = args.tmp;
+    options.memory_mb = memory_budget_mb(args);
+    options.block_points = args.block_points;
+    options.progress = [&](double done) { progress.update(done); };
+    io::EdgeStreamWriter output(args.output);
+    const StreamStats stats = reconstruct_streaming(
+        [&](const std::function<void(std::span<const Point>)>& visit) { input.scan(visit); }, options,
+        [&](std::span<const Edge> edges) { output.write(edges); });
+    output.commit();
+    progress.finish();
+    if (!args.report.empty()) write_text_file(args.report, cli::stream_report_json(args, stats));
+    if (!args.quiet) std::cerr << cli::stream_summary_text(args, stats);
+    return kExitOk;
+}
+
 // `peel reconstruct`.
 int run_reconstruct(const std::vector<std::string_view>& argv) {
     const cli::ReconstructArgs args = cli::parse_reconstruct(argv);
@@ -80,6 +141,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     const bool show_progress = args.progress || (!args.quiet && ::isatty(STDERR_FILENO));
     cli::ProgressLine progress(show_progress ? stderr : nullptr);
     progress.update(0.0);
+    if (use_streaming(args, format)) return run_streaming(args, progress);
 
     auto t0 = std::chrono::steady_clock::now();
     const std::vector<Point> points =

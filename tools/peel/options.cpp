@@ -188,6 +188,18 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
         {"--progress", "", "", "show the progress line on stderr (default: only when stderr is a terminal)",
          [](A& a, std::string_view) { a.progress = true; },
          [](const A& a) { return a.progress ? "true" : "false"; }},
+        {"--stream", "", "", "take the out-of-core streaming path (.edges output, Steps 1-2 only) even when the "
+         "input fits in --memory; it starts by itself when the input would not fit",
+         [](A& a, std::string_view) { a.stream = true; }, [](const A& a) { return a.stream ? "true" : "false"; }},
+        {"--memory", "", "MB", "memory budget in MiB; inputs needing more stream through spill files "
+         "(0 = 80 % of the physical memory)",
+         [](A& a, std::string_view v) { a.memory_mb = parse_unsigned<std::size_t>("--memory", v); },
+         [](const A& a) { return std::to_string(a.memory_mb); }},
+        {"--tmp", "", "DIR", "folder for the streaming path's spill files (default: $TMPDIR or /tmp)",
+         [](A& a, std::string_view v) { a.tmp = v; }, [](const A& a) { return a.tmp; }},
+        {"--block-points", "", "N", "points per block of the streaming path (0 = from --memory)",
+         [](A& a, std::string_view v) { a.block_points = parse_unsigned<std::size_t>("--block-points", v); },
+         [](const A& a) { return std::to_string(a.block_points); }},
     };
     return table;
 }

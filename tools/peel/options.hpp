@@ -10,10 +10,12 @@
 #include <vector>
 
 #include "peel/reconstruct.hpp"
+#include "peel/stream.hpp"
 
 namespace peel::cli {
 
 using peel::Options;
+using peel::StreamOptions;
 
 // A command line the user got wrong (exit code 2).
 struct UsageError : std::runtime_error {
@@ -34,6 +36,10 @@ struct ReconstructArgs {
     std::string report;
     bool quiet = false;
     bool progress = false;  // --progress: the progress line even when stderr is not a terminal
+    bool stream = false;    // --stream: the streaming path even when the input fits the memory budget
+    std::string tmp;        // spill folder of the streaming path
+    std::size_t memory_mb = 0;  // memory budget; 0: 80 % of the physical memory
+    std::size_t block_points = StreamOptions{}.block_points;
 };
 
 // Arguments of `peel simplify`.

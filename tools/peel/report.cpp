@@ -59,37 +59,86 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"loose_ends", std::to_string(s.loose_ends)}};
 }
 
-// Sum of all stage times.
-double total_seconds(const Stats& s) {
-    double total = 0.0;
-    for (const StageTime& t : s.stages) total += t.seconds;
-    return total;
+
+// The streaming run's counts as (name, value) pairs, in report order.
+std::vector<std::pair<const char*, std::size_t>> stream_counts(const StreamStats& s) {
+    return {{"points_read", s.points},       {"duplicates", s.duplicates},
+            {"vertices", s.vertices},        {"output_edges", s.output_edges},
+            {"blocks", s.blocks},            {"windows", s.windows},
+            {"regrown_windows", s.regrown},  {"window_points", s.window_points},
+            {"largest_window", s.largest_window}, {"hull_vertices", s.hull_vertices},
+            {"spill_bytes", static_cast<std::size_t>(s.spill_bytes)},
+            {"fell_back_in_memory", s.fell_back ? 1u : 0u}};
 }
 
-}  // namespace
-
-std::string report_json(const ReconstructArgs& args, const Stats& stats) {
-    std::ostringstream out;
-    out.precision(6);
-    out << "{\n  \"command\": \"reconstruct\",\n  \"input\": " << quoted(args.inputs.front())
-        << ",\n  \"inputs\": [";
+// The report's opening: command, inputs and options.
+void report_head(std::ostringstream& out, const ReconstructArgs& args, bool streaming) {
+    out << "{\n  \"command\": \"reconstruct\",\n  \"path\": " << (streaming ? "\"streaming\"" : "\"in-memory\"")
+        << ",\n  \"input\": " << quoted(args.inputs.front()) << ",\n  \"inputs\": [";
     for (std::size_t i = 0; i < args.inputs.size(); ++i) out << (i ? ", " : "") << quoted(args.inputs[i]);
     out << "],\n  \"options\": {";
     const auto& table = reconstruct_options();
     for (std::size_t i = 0; i < table.size(); ++i)
         out << (i ? ", " : "") << quoted(table[i].name.substr(2)) << ": " << quoted(table[i].show(args));
     out << "},\n  \"counts\": {";
-    const auto rows = counts(stats);
+}
+
+// The counts object's members.
+void report_counts(std::ostringstream& out, const std::vector<std::pair<const char*, std::size_t>>& rows) {
     for (std::size_t i = 0; i < rows.size(); ++i)
         out << (i ? ", " : "") << "\n    " << quoted(rows[i].first) << ": " << rows[i].second;
+}
+
+// The seconds object and the closing brace.
+void report_seconds(std::ostringstream& out, const std::vector<StageTime>& stages, double total) {
+    out << "\n  },\n  \"seconds\": {";
+    for (std::size_t i = 0; i < stages.size(); ++i)
+        out << (i ? ", " : "") << "\n    " << quoted(stages[i].name) << ": " << stages[i].seconds;
+    out << (stages.empty() ? "" : ",") << "\n    \"total\": " << total << "\n  }\n}\n";
+}
+
+// Sum of stage times.
+double sum_of(const std::vector<StageTime>& stages) {
+    double total = 0.0;
+    for (const StageTime& t : stages) total += t.seconds;
+    return total;
+}
+
+}  // namespace
+
+std::string stream_report_json(const ReconstructArgs& args, const StreamStats& stats) {
+    std::ostringstream out;
+    out.precision(6);
+    report_head(out, args, true);
+    report_counts(out, stream_counts(stats));
+    report_seconds(out, stats.stages, sum_of(stats.stages));
+    return out.str();
+}
+
+std::string stream_summary_text(const ReconstructArgs& args, const StreamStats& stats) {
+    std::ostringstream out;
+    out.precision(3);
+    out << "peel: streaming: " << stats.points << " points (" << stats.duplicates << " duplicates), "
+        << stats.output_edges << " output edges";
+    if (stats.fell_back) out << " (degenerate input: ran in memory on the global path)";
+    out << "\npeel: " << stats.blocks << " blocks, " << stats.windows << " windows (" << stats.regrown
+        << " regrown), largest " << stats.largest_window << " points, " << stats.spill_bytes / (1 << 20)
+        << " MiB spilled\npeel: " << std::fixed << sum_of(stats.stages) << " s;";
+    for (const StageTime& t : stats.stages) out << " " << t.name << " " << t.seconds;
+    out << "\npeel: wrote " << args.output << "\n";
+    return out.str();
+}
+
+std::string report_json(const ReconstructArgs& args, const Stats& stats) {
+    std::ostringstream out;
+    out.precision(6);
+    report_head(out, args, false);
+    report_counts(out, counts(stats));
     out << "\n  },\n  \"noise_and_crossings\": {";
     const auto facts = stage_facts(stats);
     for (std::size_t i = 0; i < facts.size(); ++i)
         out << (i ? ", " : "") << "\n    " << quoted(facts[i].first) << ": " << facts[i].second;
-    out << "\n  },\n  \"seconds\": {";
-    for (std::size_t i = 0; i < stats.stages.size(); ++i)
-        out << (i ? ", " : "") << "\n    " << quoted(stats.stages[i].name) << ": " << stats.stages[i].seconds;
-    out << (stats.stages.empty() ? "" : ",") << "\n    \"total\": " << total_seconds(stats) << "\n  }\n}\n";
+    report_seconds(out, stats.stages, sum_of(stats.stages));
     return out.str();
 }
 
@@ -122,7 +171,7 @@ std::string summary_text(const ReconstructArgs& args, const Stats& stats) {
         << (stats.dropped_curves ? ", " + std::to_string(stats.dropped_curves) + " chains dropped" : std::string())
         << "\n" << noise_text(stats)
         << "peel: " << (stats.tiles ? std::to_string(stats.tiles) + " tiles, " : std::string("global path, "))
-        << std::fixed << total_seconds(stats) << " s;";
+        << std::fixed << sum_of(stats.stages) << " s;";
     for (const StageTime& t : stats.stages) out << " " << t.name << " " << t.seconds;
     out << "\npeel: wrote " << args.output << "\n";
     return out.str();

@@ -5,6 +5,7 @@
 
 #include "options.hpp"
 #include "peel/reconstruct.hpp"
+#include "peel/stream.hpp"
 
 namespace peel::cli {
 
@@ -13,6 +14,12 @@ std::string report_json(const ReconstructArgs& args, const Stats& stats);
 
 // The noise (and, when ϑ ran, crossing) lines of the summary.
 std::string noise_text(const Stats& stats);
+
+// The report of a streaming run.
+std::string stream_report_json(const ReconstructArgs& args, const StreamStats& stats);
+
+// The stderr summary of a streaming run.
+std::string stream_summary_text(const ReconstructArgs& args, const StreamStats& stats);
 
 // A few human lines about a run, for stderr.
 std::string summary_text(const ReconstructArgs& args, const Stats& stats);

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "peel/io/atomic_file.hpp"
 #include "peel/reconstruct.hpp"
 
 namespace peel::io {
@@ -32,6 +33,20 @@ void write_edge_list(const std::string& path, std::span<const Edge> edges);
 // Writes the points `simplify` retained as "x y id role" lines (role: centre or
 // kept), after a header line, in id order, atomically.
 void write_simplified(const std::string& path, std::span<const Point> points, const Reconstruction& simplified);
+
+// Writes "i j" edge lines as they come (the streaming path's output); the
+// file appears at commit(), and not at all when the writer is destroyed first.
+class EdgeStreamWriter {
+public:
+    explicit EdgeStreamWriter(std::string path);  // throws IoError when the folder is not writable
+    // Appends the edges. Throws IoError.
+    void write(std::span<const Edge> edges);
+    // Flushes and renames onto the path. Throws IoError (disk full included).
+    void commit();
+
+private:
+    AtomicFile file_;
+};
 
 // Writes points as "x y" lines atomically.
 void write_points(const std::string& path, std::span<const Point> points);

@@ -1,0 +1,69 @@
+// Spill storage of the streaming path: unnamed files in the temporary folder,
+// points kept per block in fixed-size pages.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "peel/types.hpp"
+
+namespace peel::stream {
+
+// A read-write file with no name in folder (O_TMPFILE, else a name unlinked at
+// once): the system removes it when it is closed, even after a kill.
+class SpillFile {
+public:
+    explicit SpillFile(const std::string& folder);  // throws std::runtime_error naming the folder
+    ~SpillFile();
+    SpillFile(const SpillFile&) = delete;
+    SpillFile& operator=(const SpillFile&) = delete;
+
+    // Appends bytes at the end; returns their offset. Throws on a short write (disk full).
+    std::uint64_t append(const void* data, std::size_t bytes);
+    // Reads bytes at offset into out. Throws on a short read.
+    void read(std::uint64_t offset, void* out, std::size_t bytes) const;
+    std::uint64_t size() const { return size_; }
+
+private:
+    std::string folder_;
+    int fd_ = -1;
+    std::uint64_t size_ = 0;
+};
+
+// A point and its input id, as spilled.
+struct SpilledPoint {
+    Point xy;
+    PointId id;
+};
+
+// Points appended per list (a block's own points, its halo), buffered in
+// memory a page at a time and read back list by list in append order.
+class PageStore {
+public:
+    PageStore(const std::string& folder, std::size_t lists);
+
+    // Appends a point to list k.
+    void add(std::size_t k, const SpilledPoint& p);
+    // Writes out the partly filled pages; call once, after the last add.
+    void flush();
+    // Points in list k.
+    std::uint64_t count(std::size_t k) const { return counts_[k]; }
+    // Calls visit with the points of list k, a page at a time, in append order.
+    void read(std::size_t k, const std::function<void(std::span<const SpilledPoint>)>& visit) const;
+    std::uint64_t bytes() const { return file_.size(); }
+
+private:
+    // Writes the buffer of list k as a page.
+    void write_page(std::size_t k);
+
+    SpillFile file_;
+    std::vector<std::vector<SpilledPoint>> buffers_;
+    std::vector<std::vector<std::uint64_t>> pages_;  // per list: page offsets (full pages but maybe the last)
+    std::vector<std::uint64_t> counts_;
+};
+
+}  // namespace peel::stream

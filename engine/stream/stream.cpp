@@ -1,0 +1,542 @@
+// The streaming path: a first pass learns the bounds, a second bins the points
+// into per-block page lists with halos; blocks are then peeled one window at a
+// time in row order, and their final edges merged from sorted runs.
+#include "peel/stream.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <iterator>
+#include <queue>
+#include <stdexcept>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
+
+#include "engine/stream/spill.hpp"
+#include "engine/stream/window.hpp"
+#include "engine/tile/grid.hpp"
+#include "engine/triangulate/hull.hpp"
+
+namespace peel {
+namespace stream {
+namespace {
+
+constexpr double kPointsPerOccupancyCell = 32.0;
+constexpr double kOccupancyCellsMax = double(1 << 24);
+constexpr std::size_t kCandidatesFirstCap = std::size_t{1} << 22;  // hull candidates kept before reducing
+constexpr std::size_t kBytesPerWindowPoint = 160;  // window memory per point (bins, scratch, choices, CGAL)
+constexpr std::size_t kBlockPointsMax = std::size_t{1} << 23;
+constexpr std::size_t kRunBatch = std::size_t{1} << 16;  // edges per merge read and per sink call
+
+// Wall-clock laps into the stats.
+class Laps {
+public:
+    explicit Laps(StreamStats& stats) : stats_(stats) {}
+    void lap(const char* name) {
+        const auto now = std::chrono::steady_clock::now();
+        stats_.stages.push_back({name, std::chrono::duration<double>(now - start_).count()});
+        start_ = now;
+    }
+
+private:
+    StreamStats& stats_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// What the first pass learns.
+struct FirstPass {
+    std::size_t points = 0;
+    Bounds bounds;
+    std::vector<Point> octagon;  // points strictly inside are not hull points
+};
+
+// Counts the points and finds their bounds and extreme octagon.
+FirstPass first_pass(const PointScan& scan) {
+    FirstPass pass;
+    std::vector<Point> extremes;
+    scan([&](std::span<const Point> chunk) {
+        pass.points += chunk.size();
+        for (const Point& p : chunk) pass.bounds.add(p);
+        const std::vector<Point> more = extreme_points(chunk);
+        extremes.insert(extremes.end(), more.begin(), more.end());
+        extremes = extreme_points(extremes);
+    });
+    pass.octagon = extreme_octagon(extremes);
+    return pass;
+}
+
+// The occupancy grid and the blocks of cells laid over it.
+struct Blocks {
+    Occupancy occupancy;
+    std::uint32_t side = 1;       // cells per block side
+    std::uint32_t nx = 1, ny = 1;  // blocks per row and column
+    std::uint32_t halo = 1;       // cells of halo around a block
+
+    std::size_t count() const { return std::size_t{nx} * ny; }
+    std::size_t block_of(std::uint32_t x, std::uint32_t y) const { return std::size_t{y / side} * nx + x / side; }
+    // The cells of block b.
+    CellRange cells(std::size_t b) const {
+        const auto bx = static_cast<std::uint32_t>(b % nx), by = static_cast<std::uint32_t>(b / nx);
+        const Grid& g = occupancy.grid;
+        return {bx * side, by * side, std::min(g.nx, (bx + 1) * side), std::min(g.ny, (by + 1) * side)};
+    }
+    // The range grown by k cells on every side, inside the grid.
+    CellRange grown(const CellRange& r, std::uint32_t k) const {
+        const Grid& g = occupancy.grid;
+        return {r.x0 > k ? r.x0 - k : 0, r.y0 > k ? r.y0 - k : 0, std::min(g.nx, r.x1 + k), std::min(g.ny, r.y1 + k)};
+    }
+    CellRange all() const { return {0, 0, occupancy.grid.nx, occupancy.grid.ny}; }
+};
+
+// Points per block from the options.
+std::size_t block_points_of(const StreamOptions& options) {
+    if (options.block_points > 0) return options.block_points;
+    const std::size_t budget = options.memory_mb * (std::size_t{1} << 20) / 2;  // half for the window
+    return std::clamp<std::size_t>(budget / kBytesPerWindowPoint, std::size_t{1} << 16, kBlockPointsMax);
+}
+
+// Lays the occupancy grid and the blocks over the bounds.
+Blocks make_blocks(const FirstPass& pass, std::size_t block_points) {
+    Blocks b;
+    const double cells = std::clamp(double(pass.points) / kPointsPerOccupancyCell, 1.0, kOccupancyCellsMax);
+    b.occupancy.grid = make_grid(pass.bounds, cells);
+    const Grid& g = b.occupancy.grid;
+    b.occupancy.count.assign(g.cell_count(), 0);
+    const double blocks = std::max(1.0, double(pass.points) / double(block_points));
+    b.side = static_cast<std::uint32_t>(std::max(1.0, std::round(std::sqrt(double(g.cell_count()) / blocks))));
+    b.nx = (g.nx + b.side - 1) / b.side, b.ny = (g.ny + b.side - 1) / b.side;
+    b.halo = std::max<std::uint32_t>(2, b.side / 32);
+    return b;
+}
+
+// Hull candidates: the points not strictly inside the octagon, with their ids,
+// reduced to the points on their hull whenever they grow large.
+class HullCandidates {
+public:
+    explicit HullCandidates(std::vector<Point> octagon) : octagon_(std::move(octagon)) {}
+
+    // False when p is surely not a hull point (strictly inside the octagon).
+    bool may_be_on_hull(const Point& p) const { return octagon_.empty() || !strictly_inside(octagon_, p); }
+
+    // Keeps a point that may be on the hull.
+    void add(const Point& p, PointId id) {
+        xy_.push_back(p), id_.push_back(id);
+        if (xy_.size() >= cap_) reduce();
+    }
+
+    // The global hull. Throws NotTileable (collinear input).
+    GlobalHull hull() {
+        distinct();
+        GlobalHull hull;
+        hull.edges = hull_edges_of(xy_);
+        std::vector<char> on_hull(xy_.size(), 0);
+        for (Edge& e : hull.edges) on_hull[e.a] = on_hull[e.b] = 1, e = make_edge(id_[e.a], id_[e.b]);
+        std::sort(hull.edges.begin(), hull.edges.end());
+        for (std::size_t k = 0; k < xy_.size(); ++k)
+            if (on_hull[k]) hull.vertices.push_back(xy_[k]);
+        return hull;
+    }
+
+private:
+    // Drops repeated coordinates, keeping the smallest id of each.
+    void distinct() {
+        std::vector<std::uint32_t> order(xy_.size());
+        for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) {
+            if (xy_[l].x != xy_[r].x) return xy_[l].x < xy_[r].x;
+            if (xy_[l].y != xy_[r].y) return xy_[l].y < xy_[r].y;
+            return id_[l] < id_[r];
+        });
+        std::vector<Point> xy;
+        std::vector<PointId> id;
+        for (std::uint32_t k : order)
+            if (xy.empty() || !(xy.back() == xy_[k])) xy.push_back(xy_[k]), id.push_back(id_[k]);
+        xy_.swap(xy), id_.swap(id);
+    }
+
+    // Keeps only the candidates on their own hull (the others are inside the global hull).
+    void reduce() {
+        distinct();
+        try {
+            std::vector<char> on_hull(xy_.size(), 0);
+            for (const Edge& e : hull_edges_of(xy_)) on_hull[e.a] = on_hull[e.b] = 1;
+            std::size_t out = 0;
+            for (std::size_t k = 0; k < xy_.size(); ++k)
+                if (on_hull[k]) xy_[out] = xy_[k], id_[out] = id_[k], ++out;
+            xy_.resize(out), id_.resize(out);
+        } catch (const NotTileable&) {
+            // collinear so far: nothing to drop yet
+        }
+        cap_ = std::max(cap_, 2 * xy_.size());
+    }
+
+    std::vector<Point> octagon_;
+    std::vector<Point> xy_;
+    std::vector<PointId> id_;
+    std::size_t cap_ = kCandidatesFirstCap;
+};
+
+// Spills every point into its block's list and the halo lists of the blocks
+// within the halo distance; counts the occupancy and keeps hull candidates.
+void second_pass(const PointScan& scan, Blocks& blocks, PageStore& store, HullCandidates& candidates) {
+    const Grid& g = blocks.occupancy.grid;
+    const std::size_t n_blocks = blocks.count();
+    std::vector<std::uint32_t> column, row;
+    std::vector<char> candidate;
+    PointId next_id = 0;
+    scan([&](std::span<const Point> chunk) {
+        column.resize(chunk.size()), row.resize(chunk.size()), candidate.resize(chunk.size());
+        tbb::parallel_for(std::size_t{0}, chunk.size(), [&](std::size_t i) {
+            column[i] = g.column(chunk[i].x), row[i] = g.row(chunk[i].y);
+            candidate[i] = candidates.may_be_on_hull(chunk[i]);
+        });
+        for (std::size_t i = 0; i < chunk.size(); ++i, ++next_id) {
+            const std::uint32_t x = column[i], y = row[i], h = blocks.halo;
+            std::uint32_t& count = blocks.occupancy.count[blocks.occupancy.cell(x, y)];
+            count += count != ~0u;
+            const SpilledPoint p{chunk[i], next_id};
+            const std::size_t own = blocks.block_of(x, y);
+            store.add(own, p);
+            const std::uint32_t bx0 = (x > h ? x - h : 0) / blocks.side, bx1 = std::min(blocks.nx - 1, (x + h) / blocks.side);
+            const std::uint32_t by0 = (y > h ? y - h : 0) / blocks.side, by1 = std::min(blocks.ny - 1, (y + h) / blocks.side);
+            for (std::uint32_t by = by0; by <= by1; ++by)
+                for (std::uint32_t bx = bx0; bx <= bx1; ++bx)
+                    if (std::size_t b = std::size_t{by} * blocks.nx + bx; b != own) store.add(n_blocks + b, p);
+            if (candidate[i]) candidates.add(chunk[i], next_id);
+        }
+    });
+    store.flush();
+}
+
+// The points of block b and its halo: the first window.
+Window first_window(const Blocks& blocks, const PageStore& store, std::size_t b) {
+    Window w;
+    const std::size_t n = store.count(b) + store.count(blocks.count() + b);
+    w.xy.reserve(n), w.id.reserve(n), w.own.reserve(n);
+    for (std::size_t list : {b, blocks.count() + b})
+        store.read(list, [&](std::span<const SpilledPoint> page) {
+            for (const SpilledPoint& p : page) w.xy.push_back(p.xy), w.id.push_back(p.id), w.own.push_back(list == b);
+        });
+    w.check = w.own;
+    w.loaded.base = blocks.grown(blocks.cells(b), blocks.halo);
+    return w;
+}
+
+// Appends to w the points of block list `list` that keep() accepts by their cell.
+template <class Keep>
+void append_from(Window& w, const Blocks& blocks, const PageStore& store, std::size_t list, std::size_t b, Keep keep) {
+    const Grid& g = blocks.occupancy.grid;
+    store.read(list, [&](std::span<const SpilledPoint> page) {
+        for (const SpilledPoint& p : page)
+            if (keep(g.column(p.xy.x), g.row(p.xy.y))) w.xy.push_back(p.xy), w.id.push_back(p.id), w.own.push_back(list == b), w.check.push_back(0);
+    });
+}
+
+// The blocks holding the given cells, ascending.
+std::vector<std::size_t> blocks_of_cells(const Blocks& blocks, std::span<const std::size_t> cells) {
+    std::vector<std::size_t> out;
+    const std::uint32_t nx = blocks.occupancy.grid.nx;
+    for (std::size_t c : cells) out.push_back(blocks.block_of(std::uint32_t(c % nx), std::uint32_t(c / nx)));
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+// Adds the points of the needed cells (none loaded yet) to the window.
+void load_cells(Window& w, const Blocks& blocks, const PageStore& store, std::size_t b,
+                const std::vector<std::size_t>& needed) {
+    for (std::size_t list : blocks_of_cells(blocks, needed))
+        append_from(w, blocks, store, list, b, [&](std::uint32_t x, std::uint32_t y) {
+            return std::binary_search(needed.begin(), needed.end(), blocks.occupancy.cell(x, y));
+        });
+    std::vector<std::size_t> extra;
+    std::merge(w.loaded.extra.begin(), w.loaded.extra.end(), needed.begin(), needed.end(), std::back_inserter(extra));
+    w.loaded.extra.swap(extra);
+}
+
+// Every point in the loaded cells, read from the blocks holding them.
+Window window_over(const Blocks& blocks, const PageStore& store, std::size_t b, LoadedCells loaded) {
+    std::erase_if(loaded.extra, [&](std::size_t c) {
+        return loaded.base.contains(std::uint32_t(c % blocks.occupancy.grid.nx), std::uint32_t(c / blocks.occupancy.grid.nx));
+    });
+    Window w;
+    w.loaded = std::move(loaded);
+    std::vector<std::size_t> lists;
+    const CellRange& r = loaded.base;
+    for (std::uint32_t by = r.y0 / blocks.side; by <= (r.y1 - 1) / blocks.side; ++by)
+        for (std::uint32_t bx = r.x0 / blocks.side; bx <= (r.x1 - 1) / blocks.side; ++bx)
+            lists.push_back(std::size_t{by} * blocks.nx + bx);
+    for (std::size_t list : blocks_of_cells(blocks, loaded.extra)) lists.push_back(list);
+    std::sort(lists.begin(), lists.end());
+    lists.erase(std::unique(lists.begin(), lists.end()), lists.end());
+    for (std::size_t list : lists)
+        append_from(w, blocks, store, list, b,
+                    [&](std::uint32_t x, std::uint32_t y) { return w.loaded.contains(blocks.occupancy, x, y); });
+    w.check = w.own;
+    return w;
+}
+
+// Sorted runs of final edges, one per block, in one spill file.
+class EdgeRuns {
+public:
+    explicit EdgeRuns(const std::string& folder) : file_(folder) {}
+
+    // Appends sorted edges as a run.
+    void add(const std::vector<Edge>& edges) {
+        if (edges.empty()) return;
+        runs_.push_back({file_.append(edges.data(), edges.size() * sizeof(Edge)), edges.size()});
+        total_ += edges.size();
+    }
+
+    // Merges the runs into sink in ascending order.
+    void merge(const EdgeSink& sink) const {
+        struct Cursor {
+            std::uint64_t offset;
+            std::size_t left;
+            std::vector<Edge> buffer;
+            std::size_t at = 0;
+        };
+        std::vector<Cursor> cursors;
+        for (const Run& r : runs_) cursors.push_back({r.offset, r.count, {}, 0});
+        const auto refill = [&](Cursor& c) {
+            const std::size_t n = std::min(c.left, kRunBatch / 8);
+            c.buffer.resize(n);
+            file_.read(c.offset, c.buffer.data(), n * sizeof(Edge));
+            c.offset += n * sizeof(Edge), c.left -= n, c.at = 0;
+        };
+        using Head = std::pair<Edge, std::size_t>;
+        std::priority_queue<Head, std::vector<Head>, std::greater<>> heads;
+        for (std::size_t k = 0; k < cursors.size(); ++k) refill(cursors[k]), heads.push({cursors[k].buffer[0], k});
+        std::vector<Edge> batch;
+        batch.reserve(kRunBatch);
+        while (!heads.empty()) {
+            const auto [edge, k] = heads.top();
+            heads.pop();
+            batch.push_back(edge);
+            if (batch.size() == kRunBatch) sink(batch), batch.clear();
+            Cursor& c = cursors[k];
+            if (++c.at == c.buffer.size()) {
+                if (c.left == 0) continue;
+                refill(c);
+            }
+            heads.push({c.buffer[c.at], k});
+        }
+        if (!batch.empty()) sink(batch);
+    }
+
+    std::size_t total() const { return total_; }
+    std::uint64_t bytes() const { return file_.size(); }
+
+private:
+    struct Run {
+        std::uint64_t offset;
+        std::size_t count;
+    };
+    SpillFile file_;
+    std::vector<Run> runs_;
+    std::size_t total_ = 0;
+};
+
+// Two-shortest choices across blocks, waiting for the other block.
+class CrossChoices {
+public:
+    explicit CrossChoices(std::size_t blocks) : toward_(blocks), done_(blocks, 0) {}
+
+    // Settles block b's choices towards other blocks: a choice that a processed
+    // block returned is a final edge (appended to edges); the others wait for their block.
+    void settle(std::size_t b, const std::vector<Choice>& choices, const Blocks& blocks, std::vector<Edge>& edges) {
+        std::vector<Edge>& waiting = toward_[b];
+        std::sort(waiting.begin(), waiting.end());
+        const Grid& g = blocks.occupancy.grid;
+        for (const Choice& c : choices) {
+            if (c.to_own) continue;
+            const std::size_t other = blocks.block_of(g.column(c.to_xy.x), g.row(c.to_xy.y));
+            const Edge e = make_edge(c.from, c.to);
+            if (!done_[other]) toward_[other].push_back(e);
+            else if (std::binary_search(waiting.begin(), waiting.end(), e)) edges.push_back(e);
+        }
+        std::vector<Edge>().swap(waiting);
+        done_[b] = 1;
+    }
+
+private:
+    std::vector<std::vector<Edge>> toward_;  // per block: choices made towards its vertices
+    std::vector<char> done_;
+};
+
+// The decided choices of one block's vertices.
+struct BlockChoices {
+    std::vector<Choice> choices;
+    std::size_t vertices = 0, duplicates = 0;
+};
+
+// Marks for checking the window's block points among the failed ids.
+void check_failed(Window& w, const std::vector<PointId>& failed) {
+    for (std::size_t k = 0; k < w.xy.size(); ++k)
+        w.check[k] = w.own[k] && std::binary_search(failed.begin(), failed.end(), w.id[k]);
+}
+
+// Peels block b, growing its window until every owned star is decided: by the
+// cells the undecided stars reach, or by a wider rectangle when the window is
+// degenerate. Later windows decide only the stars earlier ones could not.
+BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const GlobalHull& hull, std::size_t b,
+                        const StreamOptions& options, StreamStats& stats) {
+    BlockChoices block;
+    Window w = first_window(blocks, store, b);
+    std::uint32_t margin = blocks.halo;
+    bool first = true;
+    for (;;) {
+        ++stats.windows;
+        stats.window_points += w.xy.size();
+        stats.largest_window = std::max(stats.largest_window, w.xy.size());
+        try {
+            WindowOutcome out = peel_window(w, blocks.occupancy, hull, double(options.tile_points));
+            block.choices.insert(block.choices.end(), out.choices.begin(), out.choices.end());
+            block.vertices += out.decided;
+            if (first) block.duplicates = out.duplicates, first = false;
+            if (out.failed.empty()) return block;
+            load_cells(w, blocks, store, b, out.needed);
+            check_failed(w, out.failed);
+        } catch (const NotTileable&) {
+            if (w.loaded.base == blocks.all()) throw;
+            margin *= 2;
+            LoadedCells wider = w.loaded;
+            wider.base = blocks.grown(blocks.cells(b), margin);
+            const std::vector<std::uint8_t> checked = w.check;
+            std::vector<PointId> pending;
+            for (std::size_t k = 0; k < w.xy.size(); ++k)
+                if (checked[k]) pending.push_back(w.id[k]);
+            std::sort(pending.begin(), pending.end());
+            w = window_over(blocks, store, b, wider);
+            w.check.assign(w.xy.size(), 0);
+            check_failed(w, pending);
+        }
+        ++stats.regrown;
+    }
+}
+
+// The edges between the block's own vertices chosen at both ends.
+std::vector<Edge> mutual_inside(const std::vector<Choice>& choices) {
+    std::vector<Edge> chosen;
+    for (const Choice& c : choices)
+        if (c.to_own) chosen.push_back(make_edge(c.from, c.to));
+    tbb::parallel_sort(chosen.begin(), chosen.end());
+    std::vector<Edge> mutual;
+    for (std::size_t k = 1; k < chosen.size(); ++k)
+        if (chosen[k] == chosen[k - 1]) mutual.push_back(chosen[k]);
+    return mutual;
+}
+
+// Reads every point and runs the in-memory path: for degenerate input (collinear, overflowing).
+void run_in_memory(const PointScan& scan, const StreamOptions& options, const EdgeSink& sink, StreamStats& stats) {
+    std::vector<Point> points;
+    scan([&](std::span<const Point> chunk) { points.insert(points.end(), chunk.begin(), chunk.end()); });
+    Options in_memory;
+    in_memory.threads = options.threads;
+    in_memory.tile_points = options.tile_points;
+    const Reconstruction r = reconstruct(points, in_memory);
+    sink(r.edges);
+    stats.fell_back = true;
+    stats.vertices = r.stats.vertices, stats.duplicates = r.stats.duplicates, stats.output_edges = r.edges.size();
+}
+
+// The folder for spill files.
+std::string spill_folder(const StreamOptions& options) {
+    if (!options.tmp_dir.empty()) return options.tmp_dir;
+    const char* tmp = std::getenv("TMPDIR");
+    return tmp && *tmp ? tmp : "/tmp";
+}
+
+// Reports progress when asked.
+void report(const StreamOptions& options, double done) {
+    if (options.progress) options.progress(done);
+}
+
+// Peels every block in row order into runs.
+void peel_blocks(const Blocks& blocks, const PageStore& store, const GlobalHull& hull,
+                 const StreamOptions& options, EdgeRuns& runs, StreamStats& stats) {
+    CrossChoices cross(blocks.count());
+    std::uint64_t done = 0;
+    for (std::size_t b = 0; b < blocks.count(); ++b) {
+        if (store.count(b) == 0) continue;
+        ++stats.blocks;
+        const BlockChoices block = peel_block(blocks, store, hull, b, options, stats);
+        const std::vector<Edge> inside = mutual_inside(block.choices);
+        std::vector<Edge> across;
+        cross.settle(b, block.choices, blocks, across);
+        std::sort(across.begin(), across.end());
+        std::vector<Edge> edges;
+        edges.reserve(inside.size() + across.size());
+        std::merge(inside.begin(), inside.end(), across.begin(), across.end(), std::back_inserter(edges));
+        stats.vertices += block.vertices, stats.duplicates += block.duplicates;
+        runs.add(edges);
+        done += store.count(b);
+        report(options, 0.25 + 0.65 * double(done) / double(stats.points));
+    }
+}
+
+// The whole streaming run, inside the caller's arena.
+StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeSink& sink) {
+    StreamStats stats;
+    Laps laps(stats);
+    const FirstPass pass = first_pass(scan);
+    stats.points = pass.points;
+    laps.lap("bounds");
+    report(options, 0.1);
+    std::optional<Blocks> blocks;
+    try {
+        if (pass.points >= 3) blocks = make_blocks(pass, block_points_of(options));
+    } catch (const NotTileable&) {
+    }
+    if (!blocks) return run_in_memory(scan, options, sink, stats), stats;
+    const std::string folder = spill_folder(options);
+    PageStore store(folder, 2 * blocks->count());
+    HullCandidates candidates(pass.octagon);
+    second_pass(scan, *blocks, store, candidates);
+    stats.spill_bytes = store.bytes();
+    laps.lap("spill");
+    report(options, 0.25);
+    GlobalHull hull;
+    try {
+        hull = candidates.hull();
+    } catch (const NotTileable&) {
+        return run_in_memory(scan, options, sink, stats), stats;
+    }
+    stats.hull_vertices = hull.vertices.size();
+    laps.lap("hull");
+    EdgeRuns runs(folder);
+    try {
+        peel_blocks(*blocks, store, hull, options, runs, stats);
+    } catch (const NotTileable&) {
+        stats = StreamStats{};
+        stats.points = pass.points;
+        return run_in_memory(scan, options, sink, stats), stats;
+    }
+    stats.spill_bytes += runs.bytes();
+    laps.lap("blocks");
+    runs.merge(sink);
+    stats.output_edges = runs.total();
+    laps.lap("merge");
+    report(options, 1.0);
+    return stats;
+}
+
+}  // namespace
+}  // namespace stream
+
+StreamStats reconstruct_streaming(const PointScan& scan, const StreamOptions& options, const EdgeSink& sink) {
+    if (options.threads == 0) return stream::run(scan, options, sink);
+    const int threads = static_cast<int>(options.threads);
+    std::optional<tbb::global_control> allow;
+    if (threads > tbb::this_task_arena::max_concurrency())
+        allow.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    tbb::task_arena arena(threads);
+    return arena.execute([&] { return stream::run(scan, options, sink); });
+}
+
+}  // namespace peel

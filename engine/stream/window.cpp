@@ -1,0 +1,175 @@
+// A window through the tiled engine, with the star check that makes its
+// owned stars global (or says which cells to load first).
+#include "engine/stream/window.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "engine/geometry/orientation.hpp"
+#include "engine/peel/degree_constraint.hpp"
+#include "engine/triangulate/hull.hpp"
+#include "engine/triangulate/tile_dt.hpp"
+
+namespace peel::stream {
+namespace {
+
+// The star check of one window: a face is global when its padded circumdisk
+// reaches no occupied cell outside the loaded ones; an edge on the window's
+// hull when it is a global hull edge. Otherwise it records the cells to load:
+// the cells the disk reaches, or those of the global hull vertices beyond the edge.
+class WindowCheck final : public StarCheck {
+public:
+    WindowCheck(const Window& window, const CellBins& bins, const Occupancy& occupancy, const GlobalHull& hull)
+        : window_(window), bins_(bins), occupancy_(occupancy), hull_(hull), checked_(bins.xy.size()),
+          failed_(bins.xy.size(), 0) {
+        tbb::parallel_for(std::size_t{0}, bins.xy.size(), [&](std::size_t k) { checked_[k] = window.check[bins.id[k]]; });
+    }
+
+    bool checks(PointId position) const override { return checked_[position] != 0; }
+
+    bool face(double cx, double cy, double r) const override {
+        const Grid& g = occupancy_.grid;
+        const CellRange range{g.column(cx - r), g.row(cy - r), g.column(cx + r) + 1, g.row(cy + r) + 1};
+        if (window_.loaded.base.contains(range)) return true;
+        std::vector<std::size_t> reached;
+        for (std::uint32_t y = range.y0; y < range.y1; ++y)
+            for (std::uint32_t x = range.x0; x < range.x1; ++x)
+                if (occupancy_.count[occupancy_.cell(x, y)] > 0 && !window_.loaded.contains(occupancy_, x, y) &&
+                    disk_reaches_cell(cx, cy, r, x, y))
+                    reached.push_back(occupancy_.cell(x, y));
+        need(reached);
+        return reached.empty();
+    }
+
+    bool hull_edge(PointId p, PointId q) const override {
+        const Edge e = make_edge(window_.id[bins_.id[p]], window_.id[bins_.id[q]]);
+        if (std::binary_search(hull_.edges.begin(), hull_.edges.end(), e)) return true;
+        const Point &pp = bins_.xy[p], &qq = bins_.xy[q];
+        std::vector<std::size_t> cells;
+        for (const Point& s : hull_.vertices) {
+            const std::uint32_t x = occupancy_.grid.column(s.x), y = occupancy_.grid.row(s.y);
+            if (beyond_hull_edge(pp, qq, s) && !window_.loaded.contains(occupancy_, x, y))
+                cells.push_back(occupancy_.cell(x, y));
+        }
+        if (cells.empty()) throw std::logic_error("window hull edge off the global hull with every hull vertex loaded");
+        need(cells);
+        return false;
+    }
+
+    // Each vertex is owned by one tile, so the writes never meet.
+    void star(PointId position, bool global) const override { failed_[position] = !global; }
+
+    // True when the checked vertex at this position has a star that reaches past the window.
+    bool failed(PointId position) const { return failed_[position] != 0; }
+
+    // The cells to load, sorted, without repeats.
+    std::vector<std::size_t> needed() const {
+        std::vector<std::size_t> cells = needed_;
+        std::sort(cells.begin(), cells.end());
+        cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+        return cells;
+    }
+
+private:
+    // True unless the disk surely misses cell (x, y) (its rectangle, padded by a cell's rounding).
+    bool disk_reaches_cell(double cx, double cy, double r, std::uint32_t x, std::uint32_t y) const {
+        const Grid& g = occupancy_.grid;
+        const double pad_x = g.cell_w * 1e-6, pad_y = g.cell_h * 1e-6;
+        // The first and last columns and rows hold everything beyond the grid too (clamping).
+        const double lo_x = x == 0 ? -INFINITY : g.min_x + x * g.cell_w - pad_x;
+        const double hi_x = x + 1 == g.nx ? INFINITY : g.min_x + (x + 1) * g.cell_w + pad_x;
+        const double lo_y = y == 0 ? -INFINITY : g.min_y + y * g.cell_h - pad_y;
+        const double hi_y = y + 1 == g.ny ? INFINITY : g.min_y + (y + 1) * g.cell_h + pad_y;
+        const double dx = std::max({0.0, lo_x - cx, cx - hi_x}), dy = std::max({0.0, lo_y - cy, cy - hi_y});
+        return std::hypot(dx, dy) <= r * (1 + 1e-9);
+    }
+
+    // Records cells that must be loaded before the window's stars are global.
+    void need(const std::vector<std::size_t>& cells) const {
+        if (cells.empty()) return;
+        std::lock_guard lock(mutex_);
+        needed_.insert(needed_.end(), cells.begin(), cells.end());
+    }
+
+    const Window& window_;
+    const CellBins& bins_;
+    const Occupancy& occupancy_;
+    const GlobalHull& hull_;
+    mutable std::mutex mutex_;
+    mutable std::vector<std::size_t> needed_;
+    std::vector<std::uint8_t> checked_;         // by bin position: window.check
+    mutable std::vector<std::uint8_t> failed_;  // by bin position
+};
+
+// True when some point of the tile's cells is checked in this window.
+bool tile_has_checked(const CellBins& bins, const Window& window, const TileRect& t) {
+    for (std::uint32_t y = t.y0; y < t.y1; ++y)
+        for (std::uint32_t k = bins.start[y * bins.grid.nx + t.x0]; k < bins.start[y * bins.grid.nx + t.x1]; ++k)
+            if (window.check[bins.id[k]]) return true;
+    return false;
+}
+
+// The tiles of the window's grid that hold checked points.
+std::vector<TileRect> checked_tiles(const CellBins& bins, const Window& window, double tile_points) {
+    std::vector<TileRect> tiles;
+    for (const TileRect& t : make_tiles(bins.grid, tile_points))
+        if (tile_has_checked(bins, window, t)) tiles.push_back(t);
+    return tiles;
+}
+
+// Runs the tiles in parallel; returns the points they triangulated.
+std::size_t run_tiles(const CellBins& bins, const HullEdges& hull, const std::vector<TileRect>& tiles,
+                      const WindowCheck& check, ShortestTwo& shortest) {
+    StarSummary summary;
+    summary.prepare(StarNeeds{}, bins.xy.size());
+    std::atomic<std::size_t> triangulated{0};
+    tbb::enumerable_thread_specific<TileScratch> scratch(
+        [&] { return TileScratch(bins.grid.cell_count(), bins.xy.size()); });
+    tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t t) {
+        triangulated += peel_tile(bins, hull, tiles[t], scratch.local(), shortest, summary, &check).triangulated;
+    });
+    return triangulated;
+}
+
+// The choices of the checked vertices with global stars, and the failed ones.
+void collect_choices(const CellBins& bins, const Window& window, const WindowCheck& check,
+                     const ShortestTwo& shortest, WindowOutcome& out) {
+    const auto id = [&](PointId k) { return window.id[bins.id[k]]; };
+    for (PointId k = 0; k < bins.xy.size(); ++k) {
+        if (!check.checks(k)) continue;
+        if (check.failed(k)) {
+            out.failed.push_back(id(k));
+            continue;
+        }
+        ++out.decided;
+        for (PointId c : {shortest.first(k), shortest.second(k)})
+            if (c != ShortestTwo::kNone) out.choices.push_back(Choice{id(k), id(c), bins.xy[c], window.own[bins.id[c]] != 0});
+    }
+    std::sort(out.failed.begin(), out.failed.end());
+    for (PointId d : bins.duplicates) out.duplicates += window.check[d];
+}
+
+}  // namespace
+
+WindowOutcome peel_window(const Window& window, const Occupancy& occupancy, const GlobalHull& global,
+                          double tile_points) {
+    const CellBins bins = bin_points(window.xy, kPointsPerCell);
+    const HullEdges hull = global_hull(bins);  // the window's own hull; the check compares with the global one
+    WindowOutcome out;
+    const std::vector<TileRect> tiles = checked_tiles(bins, window, tile_points);
+    const WindowCheck check(window, bins, occupancy, global);
+    ShortestTwo shortest(bins.xy.size());
+    out.triangulated = run_tiles(bins, hull, tiles, check, shortest);
+    out.tiles = tiles.size();
+    out.needed = check.needed();
+    collect_choices(bins, window, check, shortest, out);
+    return out;
+}
+
+}  // namespace peel::stream

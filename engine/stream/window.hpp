@@ -1,0 +1,87 @@
+// One window of the streaming path: a block's points and the points around
+// it, triangulated by the tiled engine, with every owned star checked global.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/tile/grid.hpp"
+#include "peel/types.hpp"
+
+namespace peel::stream {
+
+// A rectangle of occupancy cells [x0, x1) x [y0, y1).
+struct CellRange {
+    std::uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+
+    bool empty() const { return x0 >= x1 || y0 >= y1; }
+    bool contains(std::uint32_t x, std::uint32_t y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+    bool contains(const CellRange& r) const { return r.x0 >= x0 && r.x1 <= x1 && r.y0 >= y0 && r.y1 <= y1; }
+    // The smallest range holding both.
+    CellRange joined(const CellRange& r) const {
+        if (empty()) return r;
+        if (r.empty()) return *this;
+        return {std::min(x0, r.x0), std::min(y0, r.y0), std::max(x1, r.x1), std::max(y1, r.y1)};
+    }
+    bool operator==(const CellRange&) const = default;
+};
+
+// A coarse grid over the whole input with the number of points in every cell:
+// what the streaming path knows of the points outside a window.
+struct Occupancy {
+    Grid grid;
+    std::vector<std::uint32_t> count;  // per cell (clamped at 2^32 - 1)
+
+    std::size_t cell(std::uint32_t x, std::uint32_t y) const { return std::size_t{y} * grid.nx + x; }
+};
+
+// The occupancy cells a window holds every point of: a rectangle and single cells beyond it.
+struct LoadedCells {
+    CellRange base;
+    std::vector<std::size_t> extra;  // sorted cell indices outside base
+
+    bool contains(const Occupancy& o, std::uint32_t x, std::uint32_t y) const {
+        return base.contains(x, y) || std::binary_search(extra.begin(), extra.end(), o.cell(x, y));
+    }
+};
+
+// The global hull: its edges as sorted input-id pairs, and its vertices.
+struct GlobalHull {
+    std::vector<Edge> edges;
+    std::vector<Point> vertices;
+};
+
+// The points of a window, with their input ids; own marks the block's points,
+// check those whose stars this window decides (the block's, less those decided before).
+struct Window {
+    std::vector<Point> xy;
+    std::vector<PointId> id;
+    std::vector<std::uint8_t> own;
+    std::vector<std::uint8_t> check;
+    LoadedCells loaded;  // every input point in these cells is in the window
+};
+
+// A decided vertex's choice of one of its two shortest G-neighbours (Step 2).
+struct Choice {
+    PointId from, to;  // input ids
+    Point to_xy;
+    bool to_own;       // the neighbour is in the block too
+};
+
+// What peel_window found.
+struct WindowOutcome {
+    std::vector<Choice> choices;      // of the checked vertices whose stars are global
+    std::vector<PointId> failed;      // checked vertices (input ids, ascending) whose stars reach past the window
+    std::vector<std::size_t> needed;  // unloaded occupied cells their stars reach (sorted)
+    std::size_t decided = 0, duplicates = 0, tiles = 0, triangulated = 0;
+};
+
+// Triangulates the window with the tiled engine (tiles of about tile_points
+// points) and checks every owned star against the occupancy and the global
+// hull. Throws NotTileable on degenerate windows.
+WindowOutcome peel_window(const Window& window, const Occupancy& occupancy, const GlobalHull& hull,
+                          double tile_points);
+
+}  // namespace peel::stream

@@ -1,0 +1,31 @@
+// Point files read a chunk at a time, for the streaming path.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "peel/types.hpp"
+
+namespace peel::io {
+
+// Reads point files in order in chunks: NPY and text in bounded memory (a
+// few tens of MB), PLY and LAS a whole file at a time. Ids continue across files.
+class PointStream {
+public:
+    explicit PointStream(std::vector<std::string> paths);
+
+    // Calls visit with consecutive chunks of points. Throws IoError naming the file and line or record.
+    void scan(const std::function<void(std::span<const Point>)>& visit) const;
+
+    // The number of points: from the header where the format has one, else
+    // from the file size at about 20 bytes a line.
+    std::uint64_t estimated_points() const;
+
+private:
+    std::vector<std::string> paths_;
+};
+
+}  // namespace peel::io

@@ -1,0 +1,130 @@
+// Chunked reading: NPY rows and text lines in pieces, other formats whole.
+#include "peel/io/point_stream.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "peel/io/error.hpp"
+#include "peel/io/read_points.hpp"
+#include "read/file_data.hpp"
+#include "read/npy_layout.hpp"
+#include "read/text_pieces.hpp"
+
+namespace peel::io {
+namespace {
+
+constexpr std::size_t kPieceBytes = std::size_t{32} << 20;  // bytes read at a time
+constexpr std::size_t kHeadBytes = std::size_t{1} << 16;    // enough for any NPY header peel accepts
+constexpr std::uint64_t kTextBytesPerPoint = 20;
+
+// The first bytes of a file.
+std::string head_of(const detail::FileHandle& file, std::size_t bytes) {
+    std::string head(bytes, '\0');
+    head.resize(file.read_at(0, head.data(), bytes));
+    return head;
+}
+
+// Size of a regular file in bytes (0 for anything else).
+std::uint64_t size_of(const std::string& path) {
+    struct stat info {};
+    if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return 0;
+    return static_cast<std::uint64_t>(info.st_size);
+}
+
+// Streams the rows of an NPY file in pieces.
+void scan_npy(const std::string& path, const std::function<void(std::span<const Point>)>& visit) {
+    const detail::FileHandle file(path);
+    const detail::NpyLayout layout = detail::npy_layout(head_of(file, kHeadBytes), path);
+    const std::size_t row_bytes = layout.row_bytes();
+    const std::size_t rows_per_piece = std::max<std::size_t>(1, kPieceBytes / row_bytes);
+    std::unique_ptr<char[]> buffer(new char[rows_per_piece * row_bytes]);
+    for (std::uint64_t row = 0; row < layout.rows;) {
+        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(rows_per_piece, layout.rows - row));
+        const std::size_t got = file.read_at(layout.data_offset + row * row_bytes, buffer.get(), want * row_bytes);
+        if (got < want * row_bytes)
+            throw IoError(path, 0, detail::npy_truncated(layout, row + got / row_bytes));
+        visit(detail::npy_rows(buffer.get(), want, layout, path, row));
+        row += want;
+    }
+}
+
+// The end of the last whole line in text (0 if none): just past its last '\n'.
+std::size_t whole_lines(std::string_view text) {
+    const std::size_t last = text.find_last_of('\n');
+    return last == std::string_view::npos ? 0 : last + 1;
+}
+
+// Streams the lines of a text file in pieces that end at line breaks.
+void scan_text(const std::string& path, const std::function<void(std::span<const Point>)>& visit) {
+    const detail::FileHandle file(path);
+    detail::TextPieces pieces(path);
+    std::string buffer;
+    std::uint64_t offset = 0;
+    for (;;) {
+        const std::size_t kept = buffer.size();
+        buffer.resize(kept + kPieceBytes);
+        const std::size_t got = file.read_at(offset, buffer.data() + kept, kPieceBytes);
+        offset += got;
+        buffer.resize(kept + got);
+        const bool at_end = got == 0;
+        const std::size_t cut = at_end ? buffer.size() : whole_lines(buffer);
+        if (cut == 0 && !at_end) continue;  // a line longer than a piece: read on
+        if (cut > 0) {
+            const std::vector<Point> points = pieces.parse(std::string_view(buffer).substr(0, cut));
+            if (!points.empty()) visit(points);
+        }
+        if (at_end) return;
+        buffer.erase(0, cut);
+    }
+}
+
+// Reads a file whole and hands it over in pieces of a million points.
+void scan_whole(const std::string& path, const std::function<void(std::span<const Point>)>& visit) {
+    const std::vector<Point> points = read_point_file(path);
+    const std::span<const Point> all(points);
+    for (std::size_t at = 0; at < all.size(); at += std::size_t{1} << 20)
+        visit(all.subspan(at, std::min(all.size() - at, std::size_t{1} << 20)));
+}
+
+// The format of a file from its first bytes and its name.
+InputFormat format_of(const std::string& path) {
+    const detail::FileHandle file(path);
+    return detect_input_format(head_of(file, 8), path);
+}
+
+}  // namespace
+
+PointStream::PointStream(std::vector<std::string> paths) : paths_(std::move(paths)) {}
+
+void PointStream::scan(const std::function<void(std::span<const Point>)>& visit) const {
+    for (const std::string& path : paths_) {
+        switch (format_of(path)) {
+            case InputFormat::npy: scan_npy(path, visit); break;
+            case InputFormat::text: scan_text(path, visit); break;
+            default: scan_whole(path, visit); break;
+        }
+    }
+}
+
+std::uint64_t PointStream::estimated_points() const {
+    std::uint64_t total = 0;
+    for (const std::string& path : paths_) {
+        const std::uint64_t size = size_of(path);
+        if (size == 0) continue;  // pipes and unreadable paths: the reader reports them
+        try {
+            if (format_of(path) == InputFormat::npy) {
+                const detail::FileHandle file(path);
+                total += detail::npy_layout(head_of(file, kHeadBytes), path).rows;
+                continue;
+            }
+        } catch (const IoError&) {
+            // a broken header: the reader reports it
+        }
+        total += size / kTextBytesPerPoint;
+    }
+    return total;
+}
+
+}  // namespace peel::io

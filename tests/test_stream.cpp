@@ -1,0 +1,164 @@
+// The streaming path writes the in-memory path's edges, edge for edge, on the hard cases.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include "peel/generate/scenes.hpp"
+#include "peel/reconstruct.hpp"
+#include "peel/stream.hpp"
+#include "test_support.hpp"
+
+using namespace peel;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A scan over points in chunks of the given size.
+PointScan scan_of(const std::vector<Point>& points, std::size_t chunk) {
+    return [&points, chunk](const std::function<void(std::span<const Point>)>& visit) {
+        const std::span<const Point> all(points);
+        for (std::size_t at = 0; at < all.size(); at += chunk) visit(all.subspan(at, std::min(chunk, all.size() - at)));
+    };
+}
+
+// An empty folder for spill files.
+std::string spill_folder() {
+    const std::string dir = testing::temp_path("stream_spill_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+// The edges and stats of a streaming run.
+std::pair<std::vector<Edge>, StreamStats> streamed(const std::vector<Point>& points, std::size_t block_points,
+                                                   unsigned threads, std::size_t chunk = 1777) {
+    StreamOptions options;
+    options.block_points = block_points;
+    options.threads = threads;
+    options.tile_points = 1000;
+    options.tmp_dir = spill_folder();
+    std::vector<Edge> edges;
+    const StreamStats stats = reconstruct_streaming(scan_of(points, chunk), options, [&](std::span<const Edge> batch) {
+        REQUIRE((edges.empty() || batch.empty() || edges.back() < batch.front()));
+        edges.insert(edges.end(), batch.begin(), batch.end());
+    });
+    CHECK(fs::is_empty(options.tmp_dir));  // unnamed spill files: nothing is left behind
+    return {edges, stats};
+}
+
+// Requires the streaming edges to equal the in-memory ones at each block size and thread count.
+void require_streaming_equals_memory(const std::vector<Point>& points, std::initializer_list<std::size_t> block_sizes,
+                                     std::initializer_list<unsigned> thread_counts = {1, 2}) {
+    const Reconstruction memory = reconstruct(points);
+    for (std::size_t block_points : block_sizes) {
+        for (unsigned threads : thread_counts) {
+            const auto [edges, stats] = streamed(points, block_points, threads);
+            INFO(points.size() << " points, " << block_points << " points a block, " << threads << " threads, "
+                               << stats.blocks << " blocks, " << stats.regrown << " regrown windows");
+            REQUIRE(edges == memory.edges);
+            CHECK(stats.points == points.size());
+            CHECK(stats.output_edges == memory.edges.size());
+            CHECK(stats.duplicates == memory.stats.duplicates);
+            CHECK(stats.vertices == memory.stats.vertices);
+        }
+    }
+}
+
+// A generated scene's points.
+std::vector<Point> scene(const char* kind, std::size_t n, std::uint64_t seed, double noise = 0, double outliers = 0) {
+    return generate::generate_scene({kind, n, seed, noise, outliers}).points;
+}
+
+}  // namespace
+
+TEST_CASE("streaming equals in memory on every scene kind", "[stream]") {
+    for (auto kind : generate::scene_kinds()) {
+        INFO(kind);
+        require_streaming_equals_memory(scene(kind.data(), 20000, 5), {600, 5000}, {2});
+    }
+}
+
+TEST_CASE("streaming equals in memory with outliers, noise and far outliers", "[stream][outliers]") {
+    for (double outliers : {0.2, 0.6}) require_streaming_equals_memory(scene("mixed", 20000, 6, 0.0, outliers), {700, 6000});
+    require_streaming_equals_memory(scene("mixed", 20000, 7, 2.0, 0.05), {900});
+    require_streaming_equals_memory(scene("mixed", 5000, 10, 0.0, 0.9), {300, 2000});
+    auto points = scene("circles", 10000, 9);
+    for (const Point& far : {Point{-1e5, 3e4}, Point{2e5, -7e4}, Point{5e2, 9e5}}) points.push_back(far);
+    require_streaming_equals_memory(points, {500, 3000});
+}
+
+TEST_CASE("streaming equals in memory for a dense cluster inside a sparse field", "[stream][cluster]") {
+    auto points = scene("mixed", 4000, 11, 0.0, 0.95);
+    for (const Point& p : scene("circles", 20000, 12)) points.push_back({500 + p.x * 1e-3, 500 + p.y * 1e-3});
+    require_streaming_equals_memory(points, {400, 5000});
+}
+
+TEST_CASE("streaming equals in memory on shuffled lattices and collinear runs", "[stream][lattice]") {
+    std::vector<Point> lattice;
+    for (int x = 0; x <= 100; ++x)
+        for (int y = 0; y <= 100; ++y) lattice.push_back({double(x), double(y)});
+    require_streaming_equals_memory(testing::permuted(lattice, testing::permutation(lattice.size(), 3)), {300, 3000});
+    std::vector<Point> runs = scene("arcs", 6000, 13);
+    double lo = INFINITY, hi = -INFINITY;
+    for (const Point& p : runs) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+    for (int line = 0; line <= 8; ++line)
+        for (int k = 0; k < 300; ++k) runs.push_back({lo + (hi - lo) * line / 8.0, lo + (hi - lo) * k / 300.0});
+    require_streaming_equals_memory(runs, {400, 2000});
+}
+
+TEST_CASE("streaming equals in memory on shuffled input", "[stream][order]") {
+    const auto points = scene("mixed", 15000, 18, 0.0, 0.1);
+    require_streaming_equals_memory(testing::permuted(points, testing::permutation(points.size(), 19)), {800}, {1, 2});
+}
+
+TEST_CASE("streaming equals in memory with duplicates, empty blocks and degenerate input", "[stream][degenerate]") {
+    auto points = scene("nested", 8000, 14);
+    const std::size_t n = points.size();
+    for (std::size_t i = 0; i < n; i += 5) points.push_back(points[i]);
+    require_streaming_equals_memory(points, {500, 3000});
+    std::vector<Point> two;
+    for (const Point& p : scene("circles", 3000, 15)) two.push_back(p), two.push_back({p.x + 1e5, p.y + 1e5});
+    require_streaming_equals_memory(two, {400});
+    for (std::size_t k : {0, 1, 2, 3, 4, 7}) require_streaming_equals_memory(scene("mixed", k, 16), {1, 300}, {1});
+    std::vector<Point> collinear;
+    for (int i = 0; i < 500; ++i) collinear.push_back({i * 0.5, i * 0.25});
+    require_streaming_equals_memory(collinear, {50});
+    CHECK(streamed(collinear, 50, 1).second.fell_back);
+}
+
+TEST_CASE("streaming equals in memory for tiny and huge coordinates", "[stream][scale]") {
+    const auto base = scene("mixed", 6000, 17, 0.0, 0.1);
+    for (double s : {1e-150, 1e150, 1e-300, 1e300}) {
+        std::vector<Point> scaled;
+        for (const Point& p : base) scaled.push_back({p.x * s, p.y * s});
+        INFO("scale " << s);
+        require_streaming_equals_memory(scaled, {700}, {2});
+    }
+}
+
+TEST_CASE("streaming errors name the spill folder and leave nothing behind", "[stream][errors]") {
+    const auto points = scene("mixed", 3000, 20);
+    StreamOptions options;
+    options.block_points = 500;
+    options.tmp_dir = testing::temp_path("no/such/folder");
+    const auto sink = [](std::span<const Edge>) {};
+    REQUIRE_THROWS_WITH(reconstruct_streaming(scan_of(points, 1000), options, sink),
+                        Catch::Contains("spill file in " + options.tmp_dir));
+    // A scan that fails in its second pass: the error passes through, the folder stays empty.
+    options.tmp_dir = spill_folder();
+    int passes = 0;
+    const PointScan failing = [&](const std::function<void(std::span<const Point>)>& visit) {
+        ++passes;
+        visit(std::span<const Point>(points).first(1000));
+        if (passes == 2) throw std::runtime_error("input went away");
+        visit(std::span<const Point>(points).subspan(1000));
+    };
+    REQUIRE_THROWS_WITH(reconstruct_streaming(failing, options, sink), "input went away");
+    CHECK(fs::is_empty(options.tmp_dir));
+}
