@@ -335,3 +335,52 @@ TEST_CASE("the progress line is GDAL-style, forced by --progress, off by default
     CHECK(failed.exit_code == 1);
     CHECK(failed.output == "0\npeel: " + bad + ":2: expected a number, got \"foo\"\n");
 }
+
+TEST_CASE("the streaming path writes the in-memory bytes from text, NPY and several files", "[cli][stream]") {
+    const std::string prefix = temp_path("cli_stream");
+    REQUIRE(run_peel("generate mixed --points 40000 --outliers 0.1 --seed 31 -q -o " + shell_quoted(prefix)).exit_code == 0);
+    REQUIRE(run_peel("generate mixed --points 40000 --outliers 0.1 --seed 31 --npy --no-truth -q -o " +
+                     shell_quoted(prefix)).exit_code == 0);
+    const std::string text = shell_quoted(prefix + ".xy"), npy = shell_quoted(prefix + ".npy");
+    const std::string out = temp_path("cli_stream_out.edges");
+    const std::string memory = reconstruct_bytes(text, out);
+    CHECK(reconstruct_bytes(text, out, "--stream --block-points 3000") == memory);
+    CHECK(reconstruct_bytes(npy, out, "--stream --block-points 5000 --threads 1") == memory);
+    // Too big for a 1 MiB budget: streams by itself, and says so in the report.
+    const std::string report = temp_path("cli_stream_report.json");
+    CHECK(reconstruct_bytes(npy, out, "--memory 1 --report " + shell_quoted(report)) == memory);
+    CHECK(read_file(report).find("\"path\": \"streaming\"") != std::string::npos);
+    // Ids continue across files on the streaming path too.
+    const std::string two = temp_path("cli_stream_two.edges");
+    const std::string in_memory = reconstruct_bytes(text + " " + npy, two);
+    CHECK(reconstruct_bytes(text + " " + npy, two, "--stream --block-points 4000") == in_memory);
+}
+
+TEST_CASE("the streaming path refuses what it cannot do and names bad spill folders", "[cli][stream][errors]") {
+    const std::string input = small_scene("cli_stream_err");
+    const std::string out = temp_path("cli_stream_err.geojson");
+    std::filesystem::remove(out);
+    auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream");
+    CHECK(r.exit_code == 2);
+    CHECK(r.output.find("--stream: the streaming path writes .edges only") != std::string::npos);
+    const std::string edges = temp_path("cli_stream_err.edges");
+    std::filesystem::remove(edges);
+    for (const char* option : {"--mu 2x", "--theta auto", "--drop-chains", "--tiles 1"}) {
+        r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(edges) + " --stream " + option);
+        INFO(option << ": " << r.output);
+        CHECK(r.exit_code == 2);
+    }
+    // Over budget but not streamable: runs in memory and says why.
+    const std::string big = temp_path("cli_stream_big");
+    REQUIRE(run_peel("generate mixed --points 30000 --seed 5 -q -o " + shell_quoted(big)).exit_code == 0);
+    r = run_peel("reconstruct " + shell_quoted(big + ".xy") + " -o " + shell_quoted(out) + " --memory 1");
+    CHECK(r.exit_code == 0);
+    CHECK(r.output.find("over the budget of 1 MiB, but the streaming path writes .edges only: running in memory") !=
+          std::string::npos);
+    const std::string missing = temp_path("cli_no_such_spill_folder");
+    r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(edges) + " --stream --tmp " +
+                 shell_quoted(missing));
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("spill file in " + missing) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(edges));
+}

@@ -348,6 +348,27 @@ TEST_CASE("a full disk is exit 1 naming the file, and leaves no partial or tempo
     }
 }
 
+TEST_CASE("a full spill disk is exit 1 naming the spill folder, and leaves nothing behind", "[faults][stream]") {
+    const std::string input = temp_path("faults_spill.xy");
+    REQUIRE(run_peel("generate mixed --points 200000 --seed 28 -q -o " + shell_quoted(temp_path("faults_spill"))).exit_code == 0);
+    const std::string dir = fresh_folder("faults_small_spill");
+    const SmallFilesystem disk(dir, "1m");
+    if (!disk.mounted()) {
+        WARN("cannot mount a 1 MB tmpfs here (needs root and CAP_SYS_ADMIN): a full spill disk not checked");
+        return;
+    }
+    const std::string out = temp_path("faults_spill_out.edges");
+    fs::remove(out);
+    const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream --tmp " +
+                            shell_quoted(dir));
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find("spill file in " + dir + ": write failed") != std::string::npos);
+    CHECK(r.output.find("No space left on device") != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+    CHECK(fs::is_empty(dir));
+}
+
 TEST_CASE("a run killed with SIGKILL leaves no output file", "[faults][output][kill]") {
     const std::string input = temp_path("faults_kill.xy");
     static const bool generated =  // once for both sections

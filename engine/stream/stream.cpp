@@ -349,12 +349,11 @@ public:
 
     // Settles block b's choices towards other blocks: a choice that a processed
     // block returned is a final edge (appended to edges); the others wait for their block.
-    void settle(std::size_t b, const std::vector<Choice>& choices, const Blocks& blocks, std::vector<Edge>& edges) {
+    void settle(std::size_t b, const std::vector<CrossChoice>& choices, const Blocks& blocks, std::vector<Edge>& edges) {
         std::vector<Edge>& waiting = toward_[b];
         std::sort(waiting.begin(), waiting.end());
         const Grid& g = blocks.occupancy.grid;
-        for (const Choice& c : choices) {
-            if (c.to_own) continue;
+        for (const CrossChoice& c : choices) {
             const std::size_t other = blocks.block_of(g.column(c.to_xy.x), g.row(c.to_xy.y));
             const Edge e = make_edge(c.from, c.to);
             if (!done_[other]) toward_[other].push_back(e);
@@ -369,11 +368,18 @@ private:
     std::vector<char> done_;
 };
 
-// The decided choices of one block's vertices.
+// One block's final inside edges, its deferred and cross-block choices.
 struct BlockChoices {
-    std::vector<Choice> choices;
+    std::vector<Edge> edges, deferred;
+    std::vector<CrossChoice> cross;
     std::size_t vertices = 0, duplicates = 0;
 };
+
+// Appends the elements of from to to.
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+}
 
 // Marks for checking the window's block points among the failed ids.
 void check_failed(Window& w, const std::vector<PointId>& failed) {
@@ -396,7 +402,9 @@ BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const Glob
         stats.largest_window = std::max(stats.largest_window, w.xy.size());
         try {
             WindowOutcome out = peel_window(w, blocks.occupancy, hull, double(options.tile_points));
-            block.choices.insert(block.choices.end(), out.choices.begin(), out.choices.end());
+            if (block.edges.empty()) block.edges = std::move(out.edges);
+            else append(block.edges, out.edges);
+            append(block.deferred, out.deferred), append(block.cross, out.cross);
             block.vertices += out.decided;
             if (first) block.duplicates = out.duplicates, first = false;
             if (out.failed.empty()) return block;
@@ -420,15 +428,12 @@ BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const Glob
     }
 }
 
-// The edges between the block's own vertices chosen at both ends.
-std::vector<Edge> mutual_inside(const std::vector<Choice>& choices) {
-    std::vector<Edge> chosen;
-    for (const Choice& c : choices)
-        if (c.to_own) chosen.push_back(make_edge(c.from, c.to));
-    tbb::parallel_sort(chosen.begin(), chosen.end());
+// The deferred choices made at both ends: each appears twice.
+std::vector<Edge> mutual_deferred(std::vector<Edge> deferred) {
+    std::sort(deferred.begin(), deferred.end());
     std::vector<Edge> mutual;
-    for (std::size_t k = 1; k < chosen.size(); ++k)
-        if (chosen[k] == chosen[k - 1]) mutual.push_back(chosen[k]);
+    for (std::size_t k = 1; k < deferred.size(); ++k)
+        if (deferred[k] == deferred[k - 1]) mutual.push_back(deferred[k]);
     return mutual;
 }
 
@@ -465,14 +470,11 @@ void peel_blocks(const Blocks& blocks, const PageStore& store, const GlobalHull&
     for (std::size_t b = 0; b < blocks.count(); ++b) {
         if (store.count(b) == 0) continue;
         ++stats.blocks;
-        const BlockChoices block = peel_block(blocks, store, hull, b, options, stats);
-        const std::vector<Edge> inside = mutual_inside(block.choices);
-        std::vector<Edge> across;
-        cross.settle(b, block.choices, blocks, across);
-        std::sort(across.begin(), across.end());
-        std::vector<Edge> edges;
-        edges.reserve(inside.size() + across.size());
-        std::merge(inside.begin(), inside.end(), across.begin(), across.end(), std::back_inserter(edges));
+        BlockChoices block = peel_block(blocks, store, hull, b, options, stats);
+        std::vector<Edge>& edges = block.edges;
+        append(edges, mutual_deferred(std::move(block.deferred)));
+        cross.settle(b, block.cross, blocks, edges);
+        tbb::parallel_sort(edges.begin(), edges.end());
         stats.vertices += block.vertices, stats.duplicates += block.duplicates;
         runs.add(edges);
         done += store.count(b);

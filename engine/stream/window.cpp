@@ -137,10 +137,11 @@ std::size_t run_tiles(const CellBins& bins, const HullEdges& hull, const std::ve
     return triangulated;
 }
 
-// The choices of the checked vertices with global stars, and the failed ones.
+// Sorts the decided vertices' choices into final edges, deferred and cross-block ones; lists the failed vertices.
 void collect_choices(const CellBins& bins, const Window& window, const WindowCheck& check,
                      const ShortestTwo& shortest, WindowOutcome& out) {
     const auto id = [&](PointId k) { return window.id[bins.id[k]]; };
+    const auto decided = [&](PointId k) { return check.checks(k) && !check.failed(k); };
     for (PointId k = 0; k < bins.xy.size(); ++k) {
         if (!check.checks(k)) continue;
         if (check.failed(k)) {
@@ -148,8 +149,12 @@ void collect_choices(const CellBins& bins, const Window& window, const WindowChe
             continue;
         }
         ++out.decided;
-        for (PointId c : {shortest.first(k), shortest.second(k)})
-            if (c != ShortestTwo::kNone) out.choices.push_back(Choice{id(k), id(c), bins.xy[c], window.own[bins.id[c]] != 0});
+        for (PointId c : {shortest.first(k), shortest.second(k)}) {
+            if (c == ShortestTwo::kNone) continue;
+            if (!window.own[bins.id[c]]) out.cross.push_back(CrossChoice{id(k), id(c), bins.xy[c]});
+            else if (!decided(c)) out.deferred.push_back(make_edge(id(k), id(c)));
+            else if (id(k) < id(c) && shortest.keeps(c, k)) out.edges.push_back(Edge{id(k), id(c)});
+        }
     }
     std::sort(out.failed.begin(), out.failed.end());
     for (PointId d : bins.duplicates) out.duplicates += window.check[d];

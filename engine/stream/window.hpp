@@ -63,16 +63,17 @@ struct Window {
     LoadedCells loaded;  // every input point in these cells is in the window
 };
 
-// A decided vertex's choice of one of its two shortest G-neighbours (Step 2).
-struct Choice {
+// A decided vertex's choice of a G-neighbour in another block (Step 2 across blocks).
+struct CrossChoice {
     PointId from, to;  // input ids
     Point to_xy;
-    bool to_own;       // the neighbour is in the block too
 };
 
 // What peel_window found.
 struct WindowOutcome {
-    std::vector<Choice> choices;      // of the checked vertices whose stars are global
+    std::vector<Edge> edges;          // final: between block vertices decided here, chosen at both ends
+    std::vector<Edge> deferred;       // a decided vertex's choice of a block vertex decided in another window
+    std::vector<CrossChoice> cross;   // decided vertices' choices of vertices outside the block
     std::vector<PointId> failed;      // checked vertices (input ids, ascending) whose stars reach past the window
     std::vector<std::size_t> needed;  // unloaded occupied cells their stars reach (sorted)
     std::size_t decided = 0, duplicates = 0, tiles = 0, triangulated = 0;

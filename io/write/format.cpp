@@ -1,6 +1,8 @@
 // Output format names, the write_result dispatch, and helpers shared by the writers.
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <cctype>
 #include <utility>
 
@@ -99,6 +101,32 @@ void write_points(const std::string& path, std::span<const Point> points) {
     for (const Point& p : points) {
         detail::write_xy(out, p, " ");
         out.write("\n");
+    }
+    out.commit();
+}
+
+// An NPY 1.0 header for an (n, 2) little-endian float64 array, padded to 64 bytes.
+std::string npy_header(std::size_t n) {
+    std::string dict = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + std::to_string(n) + ", 2), }";
+    const std::size_t unpadded = 10 + dict.size() + 1;
+    dict.append((64 - unpadded % 64) % 64, ' ');
+    dict.push_back('\n');
+    const auto len = static_cast<std::uint16_t>(dict.size());
+    std::string header = "\x93NUMPY\x01";
+    header.push_back('\0');
+    header.push_back(static_cast<char>(len & 0xff)), header.push_back(static_cast<char>(len >> 8));
+    return header + dict;
+}
+
+// Header, then the coordinates as raw little-endian doubles (peel::Point is two doubles).
+void write_points_npy(const std::string& path, std::span<const Point> points) {
+    static_assert(sizeof(Point) == 16 && std::endian::native == std::endian::little);
+    AtomicFile out(path);
+    out.write(npy_header(points.size()));
+    const std::size_t step = std::size_t{1} << 16;
+    for (std::size_t at = 0; at < points.size(); at += step) {
+        const std::size_t n = std::min(step, points.size() - at);
+        out.write(std::string_view(reinterpret_cast<const char*>(points.data() + at), n * sizeof(Point)));
     }
     out.commit();
 }

@@ -195,11 +195,15 @@ int run_generate(const std::vector<std::string_view>& argv) {
     } catch (const std::invalid_argument& e) {
         throw cli::UsageError(e.what());
     }
-    io::write_points(args.prefix + ".xy", scene.points);
-    io::write_edge_list(args.prefix + ".edges", scene.truth);
-    if (!args.quiet)
-        std::cerr << "peel: wrote " << args.prefix << ".xy (" << scene.points.size() << " points) and "
-                  << args.prefix << ".edges (" << scene.truth.size() << " truth edges)\n";
+    const std::string points_path = args.prefix + (args.npy ? ".npy" : ".xy");
+    if (args.npy) io::write_points_npy(points_path, scene.points);
+    else io::write_points(points_path, scene.points);
+    if (!args.no_truth) io::write_edge_list(args.prefix + ".edges", scene.truth);
+    if (!args.quiet) {
+        std::cerr << "peel: wrote " << points_path << " (" << scene.points.size() << " points)";
+        if (!args.no_truth) std::cerr << " and " << args.prefix << ".edges (" << scene.truth.size() << " truth edges)";
+        std::cerr << "\n";
+    }
     return kExitOk;
 }
 

@@ -235,6 +235,10 @@ const std::vector<OptionSpec<GenerateArgs>>& generate_options() {
         {"--outliers", "", "F", "fraction of points scattered uniformly (0 <= F < 1)",
          [](A& a, std::string_view v) { a.outliers = parse_double("--outliers", v); },
          [](const A& a) { return show_double(a.outliers); }},
+        {"--npy", "", "", "write the points as PREFIX.npy (float64, shape (N, 2)) instead of PREFIX.xy",
+         [](A& a, std::string_view) { a.npy = true; }, [](const A& a) { return a.npy ? "true" : "false"; }},
+        {"--no-truth", "", "", "do not write PREFIX.edges",
+         [](A& a, std::string_view) { a.no_truth = true; }, [](const A& a) { return a.no_truth ? "true" : "false"; }},
         {"--quiet", "-q", "", "print nothing on success",
          [](A& a, std::string_view) { a.quiet = true; }, [](const A& a) { return a.quiet ? "true" : "false"; }},
     };

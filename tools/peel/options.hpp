@@ -61,6 +61,8 @@ struct GenerateArgs {
     std::uint64_t seed = 1;
     double noise = 0.0;
     double outliers = 0.0;
+    bool npy = false;       // --npy: points as PREFIX.npy instead of PREFIX.xy
+    bool no_truth = false;  // --no-truth: skip PREFIX.edges
     bool quiet = false;
 };
 

@@ -51,4 +51,7 @@ private:
 // Writes points as "x y" lines atomically.
 void write_points(const std::string& path, std::span<const Point> points);
 
+// Writes points as an NPY array of shape (N, 2), float64, atomically.
+void write_points_npy(const std::string& path, std::span<const Point> points);
+
 }  // namespace peel::io
