@@ -14,6 +14,7 @@
 #include "peel/io/las_reader.hpp"
 #include "peel/io/npy_reader.hpp"
 #include "peel/io/ply_reader.hpp"
+#include "peel/io/point_stream.hpp"
 #include "peel/io/read_points.hpp"
 #include "peel/io/text_reader.hpp"
 
@@ -496,4 +497,68 @@ TEST_CASE("truncated and corrupted files raise IoError and nothing else", "[read
     spec.laszip_vlr = false;
     check_robust(las, peel::testing::las_file(spec));
     check_robust(npy, peel::testing::npy_file(">f4", "(4, 3)", false, 2, peel::testing::npy_rows(kPoints, 3)));
+}
+
+// ---------------------------------------------------------------- chunked reading (the streaming path)
+
+namespace {
+
+// All points a point stream yields, with piece_bytes per read.
+std::vector<Point> streamed_points(const std::vector<std::string>& paths, std::size_t piece_bytes) {
+    std::vector<Point> out;
+    peel::io::PointStream(paths, piece_bytes).scan([&](std::span<const Point> chunk) {
+        out.insert(out.end(), chunk.begin(), chunk.end());
+    });
+    return out;
+}
+
+// A text file of n points with a header, comments, blank lines and CRLF endings.
+std::string awkward_text(std::size_t n) {
+    std::string text = "# made by the tests\r\nx,y,z\r\n";
+    for (std::size_t i = 0; i < n; ++i) {
+        text += std::to_string(double(i) * 0.5) + "," + std::to_string(double(i % 97) - 3.25) + ",1\r\n";
+        if (i % 100 == 7) text += "\r\n# a comment line\r\n";
+    }
+    return text;
+}
+
+}  // namespace
+
+TEST_CASE("the point stream reads text and NPY in pieces exactly as the whole-file readers", "[readers][stream]") {
+    const std::string text = write_temp("stream_awkward.csv", awkward_text(5000));
+    std::vector<Point> grid;
+    for (int i = 0; i < 3000; ++i) grid.push_back({i * 0.25, -i * 1.5});
+    const std::string npy =
+        write_temp("stream.npy", peel::testing::npy_file("<f8", "(3000, 2)", false, 1, peel::testing::npy_rows(grid, 2)));
+    const std::vector<std::string> both{text, npy};
+    const std::vector<Point> whole = peel::io::read_points(both);
+    REQUIRE(whole.size() == 8000);
+    for (std::size_t piece : {std::size_t{64}, std::size_t{1000}, std::size_t{4096}, std::size_t{1} << 25}) {
+        INFO(piece << " bytes a piece");
+        CHECK(streamed_points(both, piece) == whole);
+    }
+    CHECK(peel::io::PointStream({npy}).estimated_points() == 3000);
+}
+
+TEST_CASE("the point stream names the file and the line of a bad line deep in a text file", "[readers][stream]") {
+    std::string text = awkward_text(3000);
+    const std::size_t at = text.find("\n1000.000000,");
+    REQUIRE(at != std::string::npos);
+    text.replace(at + 1, 4, "10x0");
+    const std::string path = write_temp("stream_bad.csv", text);
+    std::string expected;
+    try {
+        peel::io::read_points({path});
+    } catch (const IoError& e) {
+        expected = e.what();
+    }
+    REQUIRE_FALSE(expected.empty());
+    for (std::size_t piece : {100, 5000}) {
+        INFO(piece << " bytes a piece");
+        REQUIRE_THROWS_WITH(streamed_points({path}, piece), expected);
+    }
+    const std::vector<Point> ten(10, Point{1, 2});
+    const std::string cut =
+        write_temp("stream_cut.npy", peel::testing::npy_file("<f8", "(30, 2)", false, 1, peel::testing::npy_rows(ten, 2)));
+    REQUIRE_THROWS_WITH(streamed_points({cut}, 64), Catch::Contains("truncated: the header says 30 rows"));
 }

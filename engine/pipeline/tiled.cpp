@@ -7,6 +7,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
 
 #include "engine/peel/degree_constraint.hpp"
 #include "engine/pipeline/stages.hpp"
@@ -49,14 +50,18 @@ void curves_as_ids(Reconstruction& r, std::span<const PointId> id) {
 // Runs every tile in parallel and, when asked, joins their choices into edges between bin positions.
 // The per-thread scratch and the choices are freed before the curves are built.
 std::vector<Edge> peel_tiles(const CellBins& bins, const HullEdges& hull, const std::vector<TileRect>& tiles,
-                             bool join, Totals& totals, StageClock& clock, StarSummary& summary,
-                             SpacingHistogram& spacing) {
+                             const Options& options, bool join, Totals& totals, StageClock& clock,
+                             StarSummary& summary, SpacingHistogram& spacing) {
     ShortestTwo shortest(bins.xy.size());
     {
         tbb::enumerable_thread_specific<TileScratch> scratch(
             [&] { return TileScratch(bins.grid.cell_count(), bins.xy.size()); });
+        std::atomic<std::size_t> done{0};
         tbb::parallel_for(std::size_t{0}, tiles.size(), [&](std::size_t t) {
             totals.add(peel_tile(bins, hull, tiles[t], scratch.local(), shortest, summary));
+            const std::size_t finished = ++done;
+            if (options.progress && tbb::this_task_arena::current_thread_index() == 0)
+                options.progress(double(finished) / double(tiles.size()));
         });
         for (const TileScratch& s : scratch) spacing.merge(s.spacing);
     }
@@ -97,7 +102,7 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     needs.nearest |= plan.theta.on();
     by_position.prepare(needs, bins.xy.size());
     SpacingHistogram spacing;
-    r.edges = peel_tiles(bins, hull, tiles, plan.curves, totals, clock, by_position, spacing);  // on bin positions; ids come back at the end
+    r.edges = peel_tiles(bins, hull, tiles, options, plan.curves, totals, clock, by_position, spacing);  // on bin positions; ids come back at the end
     std::vector<CellBox>().swap(bins.box);
     clock.lap("join");
     if (plan.curves) {

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -11,8 +12,8 @@
 namespace peel::stream {
 namespace {
 
-// Points per page: 4096 points of 20 bytes, 80 KiB a page.
-constexpr std::size_t kPagePoints = 4096;
+// Points per page: at most 4096 points of 20 bytes (80 KiB), at least 64.
+constexpr std::size_t kPagePointsMax = 4096, kPagePointsMin = 64;
 constexpr std::size_t kRecordBytes = sizeof(double) * 2 + sizeof(PointId);
 
 // Throws the error of a spill file operation, with errno's text.
@@ -84,15 +85,18 @@ void SpillFile::read(std::uint64_t offset, void* out, std::size_t bytes) const {
     }
 }
 
-PageStore::PageStore(const std::string& folder, std::size_t lists)
-    : file_(folder), buffers_(lists), pages_(lists), counts_(lists, 0) {}
+PageStore::PageStore(const std::string& folder, std::size_t lists, std::size_t buffer_bytes)
+    : file_(folder),
+      page_points_(std::clamp(buffer_bytes / std::max<std::size_t>(1, lists) / sizeof(SpilledPoint), kPagePointsMin,
+                              kPagePointsMax)),
+      buffers_(lists), pages_(lists), counts_(lists, 0) {}
 
 void PageStore::add(std::size_t k, const SpilledPoint& p) {
     std::vector<SpilledPoint>& buffer = buffers_[k];
-    if (buffer.capacity() == 0) buffer.reserve(kPagePoints);
+    if (buffer.capacity() == 0) buffer.reserve(page_points_);
     buffer.push_back(p);
     ++counts_[k];
-    if (buffer.size() == kPagePoints) write_page(k);
+    if (buffer.size() == page_points_) write_page(k);
 }
 
 void PageStore::write_page(std::size_t k) {
@@ -114,7 +118,7 @@ void PageStore::read(std::size_t k, const std::function<void(std::span<const Spi
     std::vector<SpilledPoint> points;
     std::uint64_t left = counts_[k];
     for (std::uint64_t offset : pages_[k]) {
-        const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(left, kPagePoints));
+        const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(left, page_points_));
         bytes.resize(n * kRecordBytes);
         file_.read(offset, bytes.data(), bytes.size());
         unpack(bytes, points);

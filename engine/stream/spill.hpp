@@ -44,7 +44,8 @@ struct SpilledPoint {
 // memory a page at a time and read back list by list in append order.
 class PageStore {
 public:
-    PageStore(const std::string& folder, std::size_t lists);
+    // Page buffers take at most about buffer_bytes together (pages of 64 to 4096 points).
+    PageStore(const std::string& folder, std::size_t lists, std::size_t buffer_bytes);
 
     // Appends a point to list k.
     void add(std::size_t k, const SpilledPoint& p);
@@ -61,6 +62,7 @@ private:
     void write_page(std::size_t k);
 
     SpillFile file_;
+    std::size_t page_points_;
     std::vector<std::vector<SpilledPoint>> buffers_;
     std::vector<std::vector<std::uint64_t>> pages_;  // per list: page offsets (full pages but maybe the last)
     std::vector<std::uint64_t> counts_;

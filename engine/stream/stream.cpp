@@ -32,6 +32,8 @@ constexpr std::size_t kCandidatesFirstCap = std::size_t{1} << 22;  // hull candi
 constexpr std::size_t kBytesPerWindowPoint = 160;  // window memory per point (bins, scratch, choices, CGAL)
 constexpr std::size_t kBlockPointsMax = std::size_t{1} << 23;
 constexpr std::size_t kRunBatch = std::size_t{1} << 16;  // edges per merge read and per sink call
+constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of the spill together
+constexpr double kBlocksMax = 65536;
 
 // Wall-clock laps into the stats.
 class Laps {
@@ -107,7 +109,7 @@ Blocks make_blocks(const FirstPass& pass, std::size_t block_points) {
     b.occupancy.grid = make_grid(pass.bounds, cells);
     const Grid& g = b.occupancy.grid;
     b.occupancy.count.assign(g.cell_count(), 0);
-    const double blocks = std::max(1.0, double(pass.points) / double(block_points));
+    const double blocks = std::clamp(double(pass.points) / double(block_points), 1.0, kBlocksMax);
     b.side = static_cast<std::uint32_t>(std::max(1.0, std::round(std::sqrt(double(g.cell_count()) / blocks))));
     b.nx = (g.nx + b.side - 1) / b.side, b.ny = (g.ny + b.side - 1) / b.side;
     b.halo = std::max<std::uint32_t>(2, b.side / 32);
@@ -497,7 +499,7 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
     }
     if (!blocks) return run_in_memory(scan, options, sink, stats), stats;
     const std::string folder = spill_folder(options);
-    PageStore store(folder, 2 * blocks->count());
+    PageStore store(folder, 2 * blocks->count(), kPageBufferBytes);
     HullCandidates candidates(pass.octagon);
     second_pass(scan, *blocks, store, candidates);
     stats.spill_bytes = store.bytes();

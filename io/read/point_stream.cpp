@@ -15,7 +15,6 @@
 namespace peel::io {
 namespace {
 
-constexpr std::size_t kPieceBytes = std::size_t{32} << 20;  // bytes read at a time
 constexpr std::size_t kHeadBytes = std::size_t{1} << 16;    // enough for any NPY header peel accepts
 constexpr std::uint64_t kTextBytesPerPoint = 20;
 
@@ -34,11 +33,12 @@ std::uint64_t size_of(const std::string& path) {
 }
 
 // Streams the rows of an NPY file in pieces.
-void scan_npy(const std::string& path, const std::function<void(std::span<const Point>)>& visit) {
+void scan_npy(const std::string& path, std::size_t piece_bytes,
+              const std::function<void(std::span<const Point>)>& visit) {
     const detail::FileHandle file(path);
     const detail::NpyLayout layout = detail::npy_layout(head_of(file, kHeadBytes), path);
     const std::size_t row_bytes = layout.row_bytes();
-    const std::size_t rows_per_piece = std::max<std::size_t>(1, kPieceBytes / row_bytes);
+    const std::size_t rows_per_piece = std::max<std::size_t>(1, piece_bytes / row_bytes);
     std::unique_ptr<char[]> buffer(new char[rows_per_piece * row_bytes]);
     for (std::uint64_t row = 0; row < layout.rows;) {
         const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(rows_per_piece, layout.rows - row));
@@ -57,15 +57,16 @@ std::size_t whole_lines(std::string_view text) {
 }
 
 // Streams the lines of a text file in pieces that end at line breaks.
-void scan_text(const std::string& path, const std::function<void(std::span<const Point>)>& visit) {
+void scan_text(const std::string& path, std::size_t piece_bytes,
+               const std::function<void(std::span<const Point>)>& visit) {
     const detail::FileHandle file(path);
     detail::TextPieces pieces(path);
     std::string buffer;
     std::uint64_t offset = 0;
     for (;;) {
         const std::size_t kept = buffer.size();
-        buffer.resize(kept + kPieceBytes);
-        const std::size_t got = file.read_at(offset, buffer.data() + kept, kPieceBytes);
+        buffer.resize(kept + piece_bytes);
+        const std::size_t got = file.read_at(offset, buffer.data() + kept, piece_bytes);
         offset += got;
         buffer.resize(kept + got);
         const bool at_end = got == 0;
@@ -96,13 +97,14 @@ InputFormat format_of(const std::string& path) {
 
 }  // namespace
 
-PointStream::PointStream(std::vector<std::string> paths) : paths_(std::move(paths)) {}
+PointStream::PointStream(std::vector<std::string> paths, std::size_t piece_bytes)
+    : paths_(std::move(paths)), piece_bytes_(std::max<std::size_t>(piece_bytes, 64)) {}
 
 void PointStream::scan(const std::function<void(std::span<const Point>)>& visit) const {
     for (const std::string& path : paths_) {
         switch (format_of(path)) {
-            case InputFormat::npy: scan_npy(path, visit); break;
-            case InputFormat::text: scan_text(path, visit); break;
+            case InputFormat::npy: scan_npy(path, piece_bytes_, visit); break;
+            case InputFormat::text: scan_text(path, piece_bytes_, visit); break;
             default: scan_whole(path, visit); break;
         }
     }

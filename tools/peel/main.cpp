@@ -30,8 +30,9 @@ constexpr int kExitOk = 0;
 constexpr int kExitIo = 1;
 constexpr int kExitUsage = 2;
 
-// Where each stage ends on the progress line: reading, reconstructing, writing.
+// Where each stage ends on the progress line: reading, the tiles, reconstructing, writing.
 constexpr double kReadEnd = 0.2;
+constexpr double kTilesEnd = 0.8;
 constexpr double kReconstructEnd = 0.9;
 
 constexpr const char* kMainHelp =
@@ -155,6 +156,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.mu = args.mu;
     options.theta = args.theta;
     options.drop_chains = args.drop_chains;
+    options.progress = [&](double done) { progress.update(kReadEnd + done * (kTilesEnd - kReadEnd)); };
     Reconstruction result = reconstruct(points, options);
     result.stats.stages.insert(result.stats.stages.begin(), StageTime{"read", read_seconds});
     progress.update(kReconstructEnd);

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@ struct Options {
     StageParameter mu;            // noise simplification with the μ-disc (DESIGN 2.7)
     StageParameter theta;         // self-intersection restoration with ϑ (DESIGN 2.6)
     bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper)
+    std::function<void(double)> progress;  // if set: the fraction of tiles done, from the calling thread
 };
 
 // Wall time of one pipeline stage.

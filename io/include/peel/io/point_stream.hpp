@@ -1,6 +1,7 @@
 // Point files read a chunk at a time, for the streaming path.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -15,7 +16,8 @@ namespace peel::io {
 // few tens of MB), PLY and LAS a whole file at a time. Ids continue across files.
 class PointStream {
 public:
-    explicit PointStream(std::vector<std::string> paths);
+    // piece_bytes: how much is read at a time (NPY rows, text lines).
+    explicit PointStream(std::vector<std::string> paths, std::size_t piece_bytes = std::size_t{32} << 20);
 
     // Calls visit with consecutive chunks of points. Throws IoError naming the file and line or record.
     void scan(const std::function<void(std::span<const Point>)>& visit) const;
@@ -26,6 +28,7 @@ public:
 
 private:
     std::vector<std::string> paths_;
+    std::size_t piece_bytes_;
 };
 
 }  // namespace peel::io
