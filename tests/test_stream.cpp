@@ -161,4 +161,10 @@ TEST_CASE("streaming errors name the spill folder and leave nothing behind", "[s
     };
     REQUIRE_THROWS_WITH(reconstruct_streaming(failing, options, sink), "input went away");
     CHECK(fs::is_empty(options.tmp_dir));
+    // An input that grows between the passes is an error, not a silently different result.
+    passes = 0;
+    const PointScan growing = [&](const std::function<void(std::span<const Point>)>& visit) {
+        visit(std::span<const Point>(points).first(++passes == 1 ? 2000 : 3000));
+    };
+    REQUIRE_THROWS_WITH(reconstruct_streaming(growing, options, sink), Catch::Contains("changed between"));
 }

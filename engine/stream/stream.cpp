@@ -185,13 +185,16 @@ private:
 
 // Spills every point into its block's list and the halo lists of the blocks
 // within the halo distance; counts the occupancy and keeps hull candidates.
-void second_pass(const PointScan& scan, Blocks& blocks, PageStore& store, HullCandidates& candidates) {
+void second_pass(const PointScan& scan, std::size_t points, Blocks& blocks, PageStore& store,
+                 HullCandidates& candidates) {
+    const auto changed = [] { return std::runtime_error("the input changed between the streaming path's two passes"); };
     const Grid& g = blocks.occupancy.grid;
     const std::size_t n_blocks = blocks.count();
     std::vector<std::uint32_t> column, row;
     std::vector<char> candidate;
     PointId next_id = 0;
     scan([&](std::span<const Point> chunk) {
+        if (chunk.size() > points - next_id) throw changed();
         column.resize(chunk.size()), row.resize(chunk.size()), candidate.resize(chunk.size());
         tbb::parallel_for(std::size_t{0}, chunk.size(), [&](std::size_t i) {
             column[i] = g.column(chunk[i].x), row[i] = g.row(chunk[i].y);
@@ -212,6 +215,7 @@ void second_pass(const PointScan& scan, Blocks& blocks, PageStore& store, HullCa
             if (candidate[i]) candidates.add(chunk[i], next_id);
         }
     });
+    if (next_id != points) throw changed();
     store.flush();
 }
 
@@ -489,6 +493,7 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
     StreamStats stats;
     Laps laps(stats);
     const FirstPass pass = first_pass(scan);
+    if (pass.points >= std::size_t{0xffffffffu}) throw std::invalid_argument("too many points for 32-bit ids");
     stats.points = pass.points;
     laps.lap("bounds");
     report(options, 0.1);
@@ -501,7 +506,7 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
     const std::string folder = spill_folder(options);
     PageStore store(folder, 2 * blocks->count(), kPageBufferBytes);
     HullCandidates candidates(pass.octagon);
-    second_pass(scan, *blocks, store, candidates);
+    second_pass(scan, pass.points, *blocks, store, candidates);
     stats.spill_bytes = store.bytes();
     laps.lap("spill");
     report(options, 0.25);
