@@ -45,6 +45,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 sys.dont_write_bytecode = True  # no bench/__pycache__ (the pool's workers import this file too)
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from benchlib import replace_readme_section  # noqa: E402
 from svgplot import bar_plot_svg, line_plot, line_plot_svg, write_grid  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -644,17 +645,6 @@ def write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel, results=
     return intro + "\n\n" + "\n".join(readme)
 
 
-def refresh_readme(body):
-    readme = ROOT / "README.md"
-    text = readme.read_text()
-    begin, end = "<!-- bench:noise -->", "<!-- /bench:noise -->"
-    if begin not in text:
-        return
-    head, rest = text.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    readme.write_text(head + begin + "\n" + body + "\n\n" + end + tail)
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true",
@@ -677,7 +667,7 @@ def main():
                              raw["runtime"], peel, results)
         print(body)
         if raw["cmd"] == "python3 bench/noise.py" and results == RESULTS:
-            refresh_readme(body)
+            replace_readme_section("noise", body)
         return
     t0 = time.perf_counter()
 
@@ -700,7 +690,7 @@ def main():
     print(body)
     print(f"results in {results}")
     if not args.quick and results == RESULTS:
-        refresh_readme(body)
+        replace_readme_section("noise", body)
 
 
 if __name__ == "__main__":

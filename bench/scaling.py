@@ -18,24 +18,14 @@ import pathlib
 import subprocess
 import sys
 import tempfile
-import time
 
+sys.dont_write_bytecode = True  # no bench/__pycache__
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from benchlib import machine_line, replace_readme_section, run_measured  # noqa: E402
 from svgplot import line_plot  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "bench" / "results"
-
-
-def run_measured(cmd):
-    """Runs cmd; returns (wall seconds, peak RSS in MiB)."""
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t0
-    if os.waitstatus_to_exitcode(status) != 0:
-        sys.exit(f"failed: {' '.join(cmd)}\n{proc.stderr.read().decode()}")
-    return wall, usage.ru_maxrss / 1024.0
 
 
 def thread_counts(spec):
@@ -155,18 +145,6 @@ def markdown(rows):
     return "\n".join(lines)
 
 
-def refresh_readme(table, cmd):
-    readme = ROOT / "README.md"
-    text = readme.read_text()
-    begin, end = "<!-- bench:scaling -->", "<!-- /bench:scaling -->"
-    if begin not in text:
-        return
-    head, rest = text.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    body = f"\n`{cmd}` on this machine ({os.cpu_count()} cores), Release build:\n\n{table}\n\n"
-    readme.write_text(head + begin + body + end + tail)
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--max-points", type=int, default=4_000_000)
@@ -182,7 +160,7 @@ def main():
     table = write_outputs(rows, threads)
     print(table)
     cmd = f"python3 bench/scaling.py --max-points {args.max_points} --threads {args.threads}"
-    refresh_readme(table, cmd)
+    replace_readme_section("scaling", machine_line(cmd) + "\n\n" + table)
 
 
 if __name__ == "__main__":

@@ -1,11 +1,13 @@
 // libFuzzer target: decodes the bytes into a small point set, reconstructs it
-// on the global path and on the tiled path at tiny tile sizes and several
-// thread counts, and aborts when a result breaks an invariant or differs.
+// on the global path, on the tiled path at tiny tile sizes and several thread
+// counts, and on the streaming path with blocks of a few points, and aborts
+// when a result breaks an invariant or differs.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <span>
 #include <string_view>
@@ -16,6 +18,7 @@
 #include "peel/io/error.hpp"
 #include "peel/io/text_reader.hpp"
 #include "peel/reconstruct.hpp"
+#include "peel/stream.hpp"
 
 namespace {
 
@@ -186,9 +189,27 @@ void check_same(const Reconstruction& a, const Reconstruction& b) {
 }
 
 // The tiled runs compared with the global one: tiny tiles and several thread counts.
-constexpr peel::Options kTiledRuns[] = {
+const peel::Options kTiledRuns[] = {
     {0, 1, 1}, {0, 2, 3}, {0, 3, 24}, {7, 2, 8192}, {0, 4, 8192},
 };
+
+// Aborts unless the streaming path, with blocks of a few points, writes the global edges.
+void check_streaming(const std::vector<Point>& points, const Reconstruction& global) {
+    for (std::size_t block_points : {1, 5, 40}) {
+        peel::StreamOptions options;
+        options.block_points = block_points;
+        options.tile_points = 3;
+        options.threads = 2;
+        std::vector<peel::Edge> edges;
+        peel::reconstruct_streaming(
+            [&](const std::function<void(std::span<const Point>)>& visit) {
+                for (std::size_t at = 0; at < points.size(); at += 7)
+                    visit(std::span<const Point>(points).subspan(at, std::min<std::size_t>(7, points.size() - at)));
+            },
+            options, [&](std::span<const peel::Edge> batch) { edges.insert(edges.end(), batch.begin(), batch.end()); });
+        require(edges == global.edges);
+    }
+}
 
 }  // namespace
 
@@ -198,5 +219,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const Reconstruction global = peel::reconstruct(points, peel::Options{1, 1, 8192});
     check_invariants(points, global);
     for (const peel::Options& options : kTiledRuns) check_same(global, peel::reconstruct(points, options));
+    check_streaming(points, global);
     return 0;
 }

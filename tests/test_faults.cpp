@@ -28,6 +28,7 @@
 extern char** environ;
 
 using namespace peel;
+using testing::scene;
 namespace fs = std::filesystem;
 using testing::read_file;
 using testing::run_peel;
@@ -42,12 +43,6 @@ Options paths(unsigned tiles, unsigned threads, std::size_t tile_points) {
     Options o;
     o.tiles = tiles, o.threads = threads, o.tile_points = tile_points;
     return o;
-}
-
-
-// A generated scene's points.
-std::vector<Point> scene(const char* kind, std::size_t n, std::uint64_t seed) {
-    return generate::generate_scene({kind, n, seed, 0.0, 0.0}).points;
 }
 
 // Requires valid invariants on the global path and the same result on the tiled path.

@@ -15,6 +15,7 @@
 #include "test_support.hpp"
 
 using namespace peel;
+using testing::scene;
 namespace fs = std::filesystem;
 
 namespace {
@@ -68,11 +69,6 @@ void require_streaming_equals_memory(const std::vector<Point>& points, std::init
             CHECK(stats.vertices == memory.stats.vertices);
         }
     }
-}
-
-// A generated scene's points.
-std::vector<Point> scene(const char* kind, std::size_t n, std::uint64_t seed, double noise = 0, double outliers = 0) {
-    return generate::generate_scene({kind, n, seed, noise, outliers}).points;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Shared test helpers.
 #include "test_support.hpp"
 
+#include "peel/generate/scenes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -181,6 +183,10 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
            s.curve_ends == t.curve_ends && s.crossing_edges == t.crossing_edges && s.junctions == t.junctions &&
            s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices &&
            s.dropped_curves == t.dropped_curves && s.dropped_edges == t.dropped_edges;
+}
+
+std::vector<Point> scene(const char* kind, std::size_t n, std::uint64_t seed, double noise, double outliers) {
+    return generate::generate_scene({kind, n, seed, noise, outliers}).points;
 }
 
 std::vector<PointId> permutation(std::size_t n, std::uint64_t seed) {

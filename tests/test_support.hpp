@@ -19,6 +19,9 @@ void verify_reconstruction(std::span<const Point> points, const Reconstruction& 
 // duplicates and counts (times and tiling counts aside).
 bool same_result(const Reconstruction& a, const Reconstruction& b);
 
+// The points of a generated scene.
+std::vector<Point> scene(const char* kind, std::size_t n, std::uint64_t seed, double noise = 0, double outliers = 0);
+
 // A random permutation of 0..n-1 (deterministic for a seed).
 std::vector<PointId> permutation(std::size_t n, std::uint64_t seed);
 

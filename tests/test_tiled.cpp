@@ -9,6 +9,7 @@
 #include "test_support.hpp"
 
 using namespace peel;
+using testing::scene;
 
 namespace {
 
@@ -32,11 +33,6 @@ void require_tiled_equals_global(const std::vector<Point>& points, std::initiali
             REQUIRE(testing::same_result(g, t));
         }
     }
-}
-
-// A generated scene's points.
-std::vector<Point> scene(const char* kind, std::size_t n, std::uint64_t seed, double noise = 0, double outliers = 0) {
-    return generate::generate_scene({kind, n, seed, noise, outliers}).points;
 }
 
 }  // namespace

@@ -1,0 +1,37 @@
+"""Pieces the benchmarks share: a measured run and the README section they refresh."""
+
+import os
+import pathlib
+import subprocess
+import sys
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+
+
+def run_measured(cmd):
+    """Runs cmd; returns (wall seconds, peak RSS in MiB); exits with its stderr when it fails."""
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit(f"failed: {' '.join(cmd)}\n{proc.stderr.read().decode()}")
+    return wall, usage.ru_maxrss / 1024.0
+
+
+def replace_readme_section(name, body):
+    """Puts body between the README's <!-- bench:name --> and <!-- /bench:name --> markers."""
+    readme = ROOT / "README.md"
+    text = readme.read_text()
+    begin, end = f"<!-- bench:{name} -->", f"<!-- /bench:{name} -->"
+    if begin not in text:
+        return
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    readme.write_text(head + begin + "\n" + body + "\n\n" + end + tail)
+
+
+def machine_line(cmd):
+    """The line that opens a measured table: the command and the machine."""
+    return f"`{cmd}` on this machine ({os.cpu_count()} cores), Release build:"
