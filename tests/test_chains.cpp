@@ -1,5 +1,7 @@
 // The spurious-chain filter: what it drops, and the same result on every path.
 #include <algorithm>
+#include <cmath>
+#include <iterator>
 
 #include <catch2/catch.hpp>
 
@@ -49,6 +51,20 @@ TEST_CASE("chains: pieces joined at restored crossings are one component and sta
     CHECK(r.edges == reconstruct(s.points, plain).edges);
 }
 
+// The ids of the vertices on truth curves, sorted.
+std::vector<PointId> truth_vertices(const std::vector<Edge>& truth) {
+    std::vector<PointId> ids;
+    for (const Edge& e : truth) ids.push_back(e.a), ids.push_back(e.b);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    return ids;
+}
+
+// Fraction of the truth edges found.
+double recall(const std::vector<Edge>& output, const std::vector<Edge>& truth) {
+    return precision(truth, output);
+}
+
 TEST_CASE("chains: outlier chains go, the curves stay, and every path agrees", "[chains][tiled]") {
     for (double outliers : {0.2, 0.6}) {
         const auto s = generate::generate_scene({"mixed", 20000, 3, 0.0, outliers});
@@ -56,10 +72,8 @@ TEST_CASE("chains: outlier chains go, the curves stay, and every path agrees", "
         const Reconstruction global = reconstruct(s.points, filtered(1));
         testing::verify_reconstruction(s.points, global);
         CHECK(global.stats.dropped_curves > 0);
-        CHECK(global.stats.output_edges + global.stats.dropped_edges == plain.stats.output_edges);
         CHECK(precision(global.edges, s.truth) > precision(plain.edges, s.truth) + 0.1);
-        // Only dropped edges are missing: the kept ones are all plain output edges.
-        CHECK(std::includes(plain.edges.begin(), plain.edges.end(), global.edges.begin(), global.edges.end()));
+        CHECK(recall(global.edges, s.truth) >= recall(plain.edges, s.truth));
         for (std::size_t tile_points : {300, 3000})
             for (unsigned threads : {1u, 3u})
                 REQUIRE(testing::same_result(global, reconstruct(s.points, filtered(0, tile_points, threads))));
@@ -68,4 +82,74 @@ TEST_CASE("chains: outlier chains go, the curves stay, and every path agrees", "
         const Reconstruction moved = reconstruct(shuffled, filtered(0, 2000));
         REQUIRE(testing::edge_geometry(shuffled, moved.edges) == testing::edge_geometry(s.points, global.edges));
     }
+}
+
+TEST_CASE("chains: spurs are outliers off the truth curves, isolated, and the same on every path", "[chains][tiled]") {
+    std::size_t outliers = 0;
+    for (std::uint64_t seed : {1, 2, 3}) {
+        const auto s = generate::generate_scene({"mixed", 10000, seed, 0.0, 0.6});
+        const Reconstruction global = reconstruct(s.points, filtered(1));
+        testing::verify_reconstruction(s.points, global);
+        const std::vector<PointId> on_curves = truth_vertices(s.truth);
+        std::vector<PointId> wrong;
+        std::set_intersection(global.outliers.begin(), global.outliers.end(), on_curves.begin(), on_curves.end(),
+                              std::back_inserter(wrong));
+        CHECK(wrong.empty());
+        outliers += global.outliers.size();
+        REQUIRE(testing::same_result(global, reconstruct(s.points, filtered(0, 500, 2))));
+    }
+    CHECK(outliers > 0);
+}
+
+TEST_CASE("chains: an outlier that broke a circle is taken out and the circle closes", "[chains][tiled]") {
+    constexpr int kSamples = 40;
+    std::vector<Point> points;
+    std::vector<Edge> circle;
+    for (int i = 0; i < kSamples; ++i) {
+        const double a = 2.0 * 3.14159265358979323846 * i / kSamples;
+        points.push_back({10.0 * std::cos(a), 10.0 * std::sin(a)});
+        circle.push_back(make_edge(PointId(i), PointId((i + 1) % kSamples)));
+    }
+    std::sort(circle.begin(), circle.end());
+    const double spacing = 2.0 * 10.0 * std::sin(3.14159265358979323846 / kSamples);
+    points.push_back({10.0 + 0.9 * spacing, 0.0});  // outside sample 0, nearer to it than its neighbours are
+    const PointId outlier = kSamples;
+    Options plain_options = filtered(1);
+    plain_options.drop_chains = false;
+    const Reconstruction plain = reconstruct(points, plain_options);
+    REQUIRE(plain.edges != circle);  // the outlier took one of sample 0's edges
+    const Reconstruction global = reconstruct(points, filtered(1));
+    testing::verify_reconstruction(points, global);
+    CHECK(global.edges == circle);
+    CHECK(global.outliers == std::vector<PointId>{outlier});
+    CHECK(global.isolated == std::vector<PointId>{outlier});
+    CHECK(global.stats.outliers == 1);
+    CHECK(global.stats.outlier_rounds == 1);
+    CHECK(global.stats.closed_curves == 1);
+    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
+}
+
+TEST_CASE("chains: tiny and empty inputs with the filter", "[chains]") {
+    for (std::size_t n : {0, 1, 2, 3, 9}) {
+        std::vector<Point> line;
+        for (std::size_t i = 0; i < n; ++i) line.push_back({double(i), 0.0});
+        const Reconstruction r = reconstruct(line, filtered(1));
+        testing::verify_reconstruction(line, r);
+        CHECK(r.outliers.empty());
+        CHECK(testing::same_result(r, reconstruct(line, filtered(0))));
+    }
+}
+
+TEST_CASE("chains: with mu the outliers come from the retained set, the same on every path", "[chains][noise][tiled]") {
+    const auto s = generate::generate_scene({"circles", 8000, 4, 1.0, 0.3});
+    Options o = filtered(1);
+    o.mu = {StageParameter::Mode::automatic, 0.0};
+    const Reconstruction global = reconstruct(s.points, o);
+    testing::verify_reconstruction(s.points, global);
+    std::vector<PointId> both;
+    std::set_intersection(global.outliers.begin(), global.outliers.end(), global.removed.begin(), global.removed.end(),
+                          std::back_inserter(both));
+    CHECK(both.empty());
+    o.tiles = 0, o.tile_points = 400, o.threads = 2;
+    REQUIRE(testing::same_result(global, reconstruct(s.points, o)));
 }

@@ -175,6 +175,29 @@ TEST_CASE("mu and theta: parsed, reported, and the same bytes on every path", "[
     }
 }
 
+TEST_CASE("drop-chains: outliers reported, and the same bytes on every path", "[cli][chains]") {
+    const std::string prefix = temp_path("cli_outliers");
+    const std::string scene = "generate mixed --points 6000 --outliers 0.6 --seed 1 -q -o ";
+    REQUIRE(run_peel(scene + shell_quoted(prefix)).exit_code == 0);
+    std::string first;
+    for (const char* options : {"--tiles 1", "", "--threads 1 --tile-points 300"}) {
+        const std::string out = temp_path("cli_outliers_out.csv");
+        const std::string report = temp_path("cli_outliers_report.json");
+        const auto r = run_peel("reconstruct " + shell_quoted(prefix + ".xy") + " -o " + shell_quoted(out) +
+                                " --drop-chains --report " + shell_quoted(report) + " " + options);
+        INFO(r.output);
+        REQUIRE(r.exit_code == 0);
+        CHECK(r.output.find("chains dropped (") != std::string::npos);
+        CHECK(r.output.find("taken out as outliers in ") != std::string::npos);
+        const std::string json = read_file(report);
+        for (const char* key : {"\"dropped_curves\"", "\"outliers\"", "\"outlier_rounds\""})
+            CHECK(json.find(key) != std::string::npos);
+        CHECK(json.find("\"outliers\": 0,") == std::string::npos);
+        if (first.empty()) first = read_file(out);
+        else CHECK(read_file(out) == first);
+    }
+}
+
 TEST_CASE("simplify writes the retained points with ids and roles", "[cli][noise]") {
     const std::string prefix = temp_path("cli_simplify");
     REQUIRE(run_peel("generate circles --points 3000 --noise 2 --seed 3 -q -o " + shell_quoted(prefix)).exit_code == 0);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <numeric>
 #include <random>
@@ -56,10 +57,18 @@ std::vector<char> skipped_ids(std::size_t n, const Reconstruction& r) {
     return skipped;
 }
 
-// The Delaunay edges of the vertices the final graph was built on (all, or μ's retained set).
+// Marks the ids the final Steps 1-2 did not see: the skipped ids and the outliers (isolated vertices).
+std::vector<char> unseen_ids(std::size_t n, const Reconstruction& r) {
+    std::vector<char> unseen = skipped_ids(n, r);
+    for (PointId d : r.outliers) unseen[d] = 1;
+    return unseen;
+}
+
+// The Delaunay edges of the vertices the final graph was built on (all, or without
+// μ's removed points and the outliers).
 std::vector<Edge> retained_delaunay_edges(std::span<const Point> points, const Reconstruction& r) {
-    if (r.removed.empty()) return delaunay_edges(points);
-    const auto skipped = skipped_ids(points.size(), r);
+    if (r.removed.empty() && r.outliers.empty()) return delaunay_edges(points);
+    const auto skipped = unseen_ids(points.size(), r);
     std::vector<PointId> ids;
     std::vector<Point> kept;
     for (PointId i = 0; i < points.size(); ++i)
@@ -74,7 +83,7 @@ std::vector<Edge> retained_delaunay_edges(std::span<const Point> points, const R
 void verify_edges(std::span<const Point> points, const Reconstruction& r) {
     REQUIRE(std::is_sorted(r.edges.begin(), r.edges.end()));
     REQUIRE(std::adjacent_find(r.edges.begin(), r.edges.end()) == r.edges.end());
-    const auto skipped = skipped_ids(points.size(), r);
+    const auto skipped = unseen_ids(points.size(), r);
     const auto bad_edge = [&](const Edge& e) {
         return e.a >= e.b || e.b >= points.size() || skipped[e.a] || skipped[e.b];
     };
@@ -146,6 +155,10 @@ void verify_stats(std::span<const Point> points, const Reconstruction& r) {
     REQUIRE(s.centres == r.centres.size());
     REQUIRE(std::is_sorted(r.removed.begin(), r.removed.end()));
     REQUIRE(std::is_sorted(r.centres.begin(), r.centres.end()));
+    REQUIRE(s.outliers == r.outliers.size());
+    REQUIRE(std::adjacent_find(r.outliers.begin(), r.outliers.end(), std::greater_equal<>()) == r.outliers.end());
+    REQUIRE(std::includes(r.isolated.begin(), r.isolated.end(), r.outliers.begin(), r.outliers.end()));
+    REQUIRE((s.outlier_rounds == 0) == r.outliers.empty());
     REQUIRE(s.flower_vertices <= s.vertices);
     REQUIRE(s.dense_flower_vertices <= s.dense_vertices);
     REQUIRE(s.isolated_points == r.isolated.size());
@@ -180,7 +193,8 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
            s.mu == t.mu && s.median_spacing == t.median_spacing && s.theta == t.theta &&
            s.curve_ends == t.curve_ends && s.crossing_edges == t.crossing_edges && s.junctions == t.junctions &&
            s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices &&
-           s.dropped_curves == t.dropped_curves && s.dropped_edges == t.dropped_edges;
+           s.dropped_curves == t.dropped_curves && s.dropped_edges == t.dropped_edges && a.outliers == b.outliers &&
+           s.outliers == t.outliers && s.outlier_rounds == t.outlier_rounds;
 }
 
 std::vector<PointId> permutation(std::size_t n, std::uint64_t seed) {

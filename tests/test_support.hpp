@@ -12,11 +12,11 @@ namespace peel::testing {
 
 // Checks every invariant of a reconstruction with Catch assertions: edges
 // sorted and valid, degree <= 2, every edge a Delaunay edge, curves that cover
-// exactly the edges, isolated points, orientation by depth, nesting, stats.
+// exactly the edges, isolated points (outliers among them), orientation by depth, nesting, stats.
 void verify_reconstruction(std::span<const Point> points, const Reconstruction& r);
 
 // True when two reconstructions have the same edges, curves, isolated points,
-// duplicates and counts (times and tiling counts aside).
+// outliers, duplicates and counts (times and tiling counts aside).
 bool same_result(const Reconstruction& a, const Reconstruction& b);
 
 // A random permutation of 0..n-1 (deterministic for a seed).

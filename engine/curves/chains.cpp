@@ -2,6 +2,8 @@
 #include "engine/curves/chains.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -62,6 +64,16 @@ std::vector<std::size_t> components(const Curves& curves) {
     return parent;
 }
 
+// Degree of every vertex in the edges, saturated at 3.
+std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<const Edge> edges) {
+    std::vector<std::uint8_t> degree(point_count, 0);
+    for (const Edge& e : edges) {
+        degree[e.a] = static_cast<std::uint8_t>(std::min(degree[e.a] + 1, 3));
+        degree[e.b] = static_cast<std::uint8_t>(std::min(degree[e.b] + 1, 3));
+    }
+    return degree;
+}
+
 }  // namespace
 
 std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> points) {
@@ -95,6 +107,52 @@ std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curve
     kept.reserve(edges.size() - dropped.size());
     std::set_difference(edges.begin(), edges.end(), dropped.begin(), dropped.end(), std::back_inserter(kept));
     return kept;
+}
+
+std::vector<EndAndNeighbour> spur_candidates(std::size_t point_count, std::span<const Edge> edges) {
+    const std::vector<std::uint8_t> degree = capped_degrees(point_count, edges);
+    std::vector<EndAndNeighbour> candidates;
+    for (const Edge& e : edges) {
+        if (degree[e.a] == 1 && degree[e.b] == 2) candidates.push_back({e.a, e.b});
+        if (degree[e.b] == 1 && degree[e.a] == 2) candidates.push_back({e.b, e.a});
+    }
+    std::sort(candidates.begin(), candidates.end(), [](const auto& l, const auto& r) { return l.end < r.end; });
+    return candidates;
+}
+
+// The neighbours in `edges` of each of the sorted vertices `of` (two at most kept per vertex).
+std::vector<std::array<PointId, 2>> neighbours_of(std::span<const PointId> of, std::span<const Edge> edges) {
+    constexpr PointId kNone = std::numeric_limits<PointId>::max();
+    std::vector<std::array<PointId, 2>> out(of.size(), {kNone, kNone});
+    const auto add = [&](PointId v, PointId w) {
+        const auto it = std::lower_bound(of.begin(), of.end(), v);
+        if (it == of.end() || *it != v) return;
+        auto& slot = out[std::size_t(it - of.begin())];
+        (slot[0] == kNone ? slot[0] : slot[1]) = w;
+    };
+    for (const Edge& e : edges) add(e.a, e.b), add(e.b, e.a);
+    return out;
+}
+
+std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const EndAndNeighbour> candidates,
+                                     std::span<const Edge> edges, std::span<const Edge> probe) {
+    std::vector<PointId> hubs;
+    for (const EndAndNeighbour& c : candidates) hubs.push_back(c.neighbour);
+    std::sort(hubs.begin(), hubs.end());
+    hubs.erase(std::unique(hubs.begin(), hubs.end()), hubs.end());
+    const auto before = neighbours_of(hubs, edges), after = neighbours_of(hubs, probe);
+    constexpr PointId kNone = std::numeric_limits<PointId>::max();
+    std::vector<PointId> spurs;
+    for (const EndAndNeighbour& c : candidates) {
+        const std::size_t h = std::size_t(std::lower_bound(hubs.begin(), hubs.end(), c.neighbour) - hubs.begin());
+        const PointId prev = before[h][0] == c.end ? before[h][1] : before[h][0];
+        const auto& now = after[h];
+        if (now[1] == kNone || (now[0] != prev && now[1] != prev)) continue;
+        const PointId next = now[0] == prev ? now[1] : now[0];
+        const Point& hub = points[c.neighbour];
+        if (turn(points[prev], hub, points[next]) < turn(points[prev], hub, points[c.end])) spurs.push_back(c.end);
+    }
+    return spurs;
 }
 
 }  // namespace peel

@@ -26,4 +26,19 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
 // The edges minus those walked by the flagged curves (edges sorted; result sorted).
 std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curves, const std::vector<char>& drop);
 
+// A curve end (a vertex of degree 1) and its one neighbour.
+struct EndAndNeighbour {
+    PointId end = 0, neighbour = 0;
+};
+
+// Spur candidates: the vertices of degree 1 whose neighbour has degree 2, by end id.
+// An outlier that took a Step-2 edge from a curve sample hangs off the curve like this.
+std::vector<EndAndNeighbour> spur_candidates(std::size_t point_count, std::span<const Edge> edges);
+
+// The candidate ends that a smoother curve replaces: in `probe` (the edges of a
+// reconstruction without the candidates) the end's neighbour has degree 2 and
+// turns less towards its new neighbour than it turned towards the end (ascending).
+std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const EndAndNeighbour> candidates,
+                                     std::span<const Edge> edges, std::span<const Edge> probe);
+
 }  // namespace peel

@@ -3,6 +3,7 @@
 #include "peel/reconstruct.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <chrono>
 #include <limits>
 #include <string>
@@ -108,6 +109,101 @@ void rename_to(Reconstruction& r, std::span<const PointId> ids) {
     for (PointId& p : r.isolated) p = ids[p];
 }
 
+// Rounds of the outlier loop (--drop-chains): each finds the spurs of the last
+// reconstruction and reconstructs without them (bench/quality.py measures them).
+constexpr std::size_t kOutlierRounds = 3;
+
+// Steps 1-2, ϑ and curves on the vertices with the given ids (ascending), renamed to input ids.
+Reconstruction reconstruct_ids(std::span<const Point> points, const Options& options, std::span<const PointId> ids) {
+    Options inner = options;
+    inner.mu = {};
+    const std::vector<Point> subset = gather(points, ids);
+    StarSummary unused;
+    Reconstruction r = run_path(subset, inner, full_plan(options), unused);
+    rename_to(r, ids);
+    return r;
+}
+
+// The ids of `from` that are not in `without` (both ascending).
+std::vector<PointId> ids_minus(std::span<const PointId> from, std::span<const PointId> without) {
+    std::vector<PointId> out;
+    out.reserve(from.size());
+    std::set_difference(from.begin(), from.end(), without.begin(), without.end(), std::back_inserter(out));
+    return out;
+}
+
+// The ids in either list (both ascending).
+std::vector<PointId> ids_union(std::span<const PointId> a, std::span<const PointId> b) {
+    std::vector<PointId> out;
+    out.reserve(a.size() + b.size());
+    std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+    return out;
+}
+
+// Adds the work of a later pass (points triangulated, its time as the "outliers" stage) to s.
+void add_pass_time(Stats& s, const Stats& pass) {
+    s.triangulated_points += pass.triangulated_points, s.certification_rounds += pass.certification_rounds;
+    double seconds = 0.0;
+    for (const StageTime& t : pass.stages) seconds += t.seconds;
+    if (s.stages.empty() || s.stages.back().name != "outliers") s.stages.push_back({"outliers", 0.0});
+    s.stages.back().seconds += seconds;
+}
+
+// Takes the graph, the curves and their counts from a later pass into r, which
+// keeps the counts of its input (points, vertices, flowers, noise verdict).
+void adopt_pass(Reconstruction& r, Reconstruction&& pass) {
+    r.edges = std::move(pass.edges), r.curves = std::move(pass.curves), r.isolated = std::move(pass.isolated);
+    Stats& s = r.stats;
+    const Stats& p = pass.stats;
+    s.delaunay_edges = p.delaunay_edges, s.step1_edges = p.step1_edges, s.output_edges = p.output_edges;
+    s.closed_curves = p.closed_curves, s.open_curves = p.open_curves, s.holes = p.holes;
+    s.theta = p.theta, s.curve_ends = p.curve_ends, s.crossing_edges = p.crossing_edges;
+    s.junctions = p.junctions, s.loose_ends = p.loose_ends;
+    s.dropped_curves = p.dropped_curves, s.dropped_edges = p.dropped_edges;
+    add_pass_time(s, p);
+}
+
+// The ends of the spur candidates, ascending.
+std::vector<PointId> ends_of(std::span<const EndAndNeighbour> candidates) {
+    std::vector<PointId> ends(candidates.size());
+    for (std::size_t i = 0; i < candidates.size(); ++i) ends[i] = candidates[i].end;
+    return ends;
+}
+
+// The spurs of r (a reconstruction of the vertices `ids`): the candidate ends
+// whose neighbour, with all candidates left out, goes on along a curve that
+// turns less than it turned towards the end (engine/curves/chains.hpp).
+std::vector<PointId> find_spurs(std::span<const Point> points, const Options& options, std::span<const PointId> ids,
+                                Reconstruction& r) {
+    const std::vector<EndAndNeighbour> candidates = spur_candidates(points.size(), r.edges);
+    if (candidates.empty()) return {};
+    Reconstruction probe = reconstruct_ids(points, options, ids_minus(ids, ends_of(candidates)));
+    add_pass_time(r.stats, probe.stats);
+    return confirmed_spurs(points, candidates, r.edges, probe.edges);
+}
+
+// With the chain filter: takes spurs (outliers hanging off curves) out and
+// reconstructs the rest of r's vertices (ids, ascending) again, until no spur is
+// found or after kOutlierRounds rounds. The outliers become isolated points.
+// Each pass reconstructs a subset, so every path agrees on the result.
+void remove_outliers(std::span<const Point> points, const Options& options, std::vector<PointId> ids,
+                     Reconstruction& r) {
+    if (!options.drop_chains) return;
+    std::vector<PointId> outliers;
+    for (std::size_t round = 0; round < kOutlierRounds; ++round) {
+        const std::vector<PointId> spurs = find_spurs(points, options, ids, r);
+        if (spurs.empty()) break;
+        ids = ids_minus(ids, spurs);
+        outliers = ids_union(outliers, spurs);
+        adopt_pass(r, reconstruct_ids(points, options, ids));
+        ++r.stats.outlier_rounds;
+    }
+    r.isolated = ids_union(r.isolated, outliers);
+    r.stats.isolated_points = r.isolated.size();
+    r.stats.outliers = outliers.size();
+    r.outliers = std::move(outliers);
+}
+
 // The first pass of the μ stage: the input's stars, without Steps 1-2.
 struct Stars {
     Reconstruction base;   // duplicates, vertex and flower counts, stage times
@@ -162,14 +258,10 @@ void record_selection(const Stars& stars, const Selection& s, Reconstruction& r)
     st.mu = s.mu, st.centres = s.centres.size(), st.simplified_away = s.removed.size();
 }
 
-// Steps 1-2, ϑ and curves on the retained vertices, renamed to input ids.
+// Steps 1-2, ϑ and curves on the retained vertices, renamed to input ids; outliers taken out when asked.
 Reconstruction reconstruct_retained(std::span<const Point> points, const Options& options, const Selection& s) {
-    Options inner = options;
-    inner.mu = {};
-    const std::vector<Point> retained_points = gather(points, s.retained);
-    StarSummary unused;
-    Reconstruction r = run_path(retained_points, inner, full_plan(options), unused);
-    rename_to(r, s.retained);
+    Reconstruction r = reconstruct_ids(points, options, s.retained);
+    remove_outliers(points, options, s.retained, r);
     return r;
 }
 
@@ -225,7 +317,9 @@ Stars read_stars_and_spacing(std::span<const Point> points, const Options& optio
 // The pipeline without μ; with the flower count of the input.
 Reconstruction run_plain(std::span<const Point> points, const Options& options) {
     StarSummary unused;
-    return run_path(points, options, full_plan(options), unused);
+    Reconstruction r = run_path(points, options, full_plan(options), unused);
+    if (options.drop_chains) remove_outliers(points, options, ids_except(points.size(), r.duplicates), r);
+    return r;
 }
 
 // Runs f inside an arena of the requested thread count.

@@ -30,7 +30,8 @@ std::vector<std::pair<const char*, std::size_t>> counts(const Stats& s) {
             {"holes", s.holes},              {"isolated_points", s.isolated_points},
             {"tiles", s.tiles},              {"triangulated_points", s.triangulated_points},
             {"certification_rounds", s.certification_rounds}, {"dropped_curves", s.dropped_curves},
-            {"dropped_edges", s.dropped_edges}};
+            {"dropped_edges", s.dropped_edges}, {"outliers", s.outliers},
+            {"outlier_rounds", s.outlier_rounds}};
 }
 
 // The noise and crossing facts as (name, JSON value) pairs, in report order.
@@ -57,6 +58,13 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"crossing_edges", std::to_string(s.crossing_edges)},
             {"junctions", std::to_string(s.junctions)},
             {"loose_ends", std::to_string(s.loose_ends)}};
+}
+
+// The outlier note of the summary: how many isolated points --drop-chains took out, in how many rounds.
+std::string outlier_text(const Stats& s) {
+    if (s.outlier_rounds == 0) return "";
+    return " (" + std::to_string(s.outliers) + " of the isolated points taken out as outliers in " +
+           std::to_string(s.outlier_rounds) + (s.outlier_rounds == 1 ? " round)" : " rounds)");
 }
 
 // Sum of all stage times.
@@ -120,6 +128,7 @@ std::string summary_text(const ReconstructArgs& args, const Stats& stats) {
         << "peel: " << stats.closed_curves << " closed curves (" << stats.holes << " holes), "
         << stats.open_curves << " open curves, " << stats.isolated_points << " isolated points"
         << (stats.dropped_curves ? ", " + std::to_string(stats.dropped_curves) + " chains dropped" : std::string())
+        << outlier_text(stats)
         << "\n" << noise_text(stats)
         << "peel: " << (stats.tiles ? std::to_string(stats.tiles) + " tiles, " : std::string("global path, "))
         << std::fixed << total_seconds(stats) << " s;";

@@ -30,7 +30,8 @@ struct Options {
     std::size_t tile_points = 8192;  // target points per tile of the tiled path
     StageParameter mu;            // noise simplification with the μ-disc (DESIGN 2.7)
     StageParameter theta;         // self-intersection restoration with ϑ (DESIGN 2.6)
-    bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper)
+    bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper), take
+                                  // the vertices left isolated out as outliers and reconstruct the rest again
 };
 
 // Wall time of one pipeline stage.
@@ -70,6 +71,8 @@ struct Stats {
     std::size_t loose_ends = 0;       // vertices of degree 1 left after ϑ
     std::size_t dropped_curves = 0;   // curves the spurious-chain filter removed
     std::size_t dropped_edges = 0;    // their edges
+    std::size_t outliers = 0;         // vertices taken out as outliers (--drop-chains)
+    std::size_t outlier_rounds = 0;   // reconstructions after the first, each without the outliers found so far
     std::vector<StageTime> stages;
 };
 
@@ -81,6 +84,8 @@ struct Reconstruction {
     std::vector<PointId> duplicates;  // ids whose coordinates repeat a smaller id, ascending
     std::vector<PointId> centres;     // μ: the selected flower centres, ascending
     std::vector<PointId> removed;     // μ: vertices simplified away, ascending
+    std::vector<PointId> outliers;    // --drop-chains: vertices left out of the final Steps 1-2, ascending;
+                                      // they have no edge and are among the isolated points
     Stats stats;
 };
 
