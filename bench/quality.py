@@ -22,6 +22,7 @@ import pathlib
 import random
 import re
 import shlex
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -31,10 +32,15 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "bench" / "results"
 DATA = ROOT.parent / "shared" / "benchmark-data"
 SVG_DIR = DATA / "sampling2d" / "data"
-AUTHORS = [DATA / "peeling_the_longest" / "Reconstruct" / "Input_Files" / f
-           for f in ("Figure16.txt", "Figure10.txt", "Figure15.txt", "Figure18a.txt", "Figure18c.txt")] + \
-          [DATA / "peeling_the_longest" / "Noise_Removal" / "Input_Files" / "Figure21a.txt"] + \
-          [DATA / "crawl_through_neighbors" / "Input_Files" / f for f in ("Fig1.txt", "Fig7.txt")]
+PEEL_INPUTS = DATA / "peeling_the_longest" / "Reconstruct" / "Input_Files"
+CRAWL_INPUTS = DATA / "crawl_through_neighbors" / "Input_Files"
+NOISE_INPUTS = DATA / "peeling_the_longest" / "Noise_Removal" / "Input_Files"
+AUTHORS = [PEEL_INPUTS / f for f in ("Figure16.txt", "Figure10.txt", "Figure15.txt", "Figure14k.txt", "Figure17h.txt",
+                                     "Figure18a.txt", "Figure18b.txt", "Figure18c.txt")] + \
+          [NOISE_INPUTS / "Figure21a.txt"] + [CRAWL_INPUTS / f for f in ("Fig1.txt", "Fig7.txt")]
+# The authors' inputs with outliers, by the paper's captions (figures 14k-l, 15, the last row of 17, 18).
+OUTLIER_INPUTS = {"Figure14k.txt", "Figure14l.txt", "Figure15.txt", "Figure17h.txt", "Figure18a.txt",
+                  "Figure18b.txt", "Figure18c.txt"}
 METHODS = ("peel", "otr", "alpha")
 OTR_KEEP = "0.5,0.35,0.25,0.15,0.1"
 
@@ -336,18 +342,60 @@ PICTURE_LABELS = {"mixed n=1000", "mixed 40% outliers seed 1", "circles band 2.0
                   "f2 n=1200 noise 0.5"}
 
 
+def author_args(path):
+    """The peel arguments for one of the authors' inputs: --mu auto on the noise figures, --theta auto else."""
+    return "--mu auto" if "Noise" in str(path) else "--theta auto"
+
+
+def run_drop_chains(prefix, args, available):
+    """peel with --drop-chains added to args on prefix.xy; returns the edges path (None without the option)."""
+    extra, _ = resolve_peel_args("--drop-chains", available)
+    if not extra:
+        return None
+    out = prefix + ".peel-dc.edges"
+    run([ARGS.peel, "reconstruct", prefix + ".xy", "-o", out, "-q"] + args + extra)
+    return out
+
+
 def authors(tmp, available):
-    """Pictures of the authors' figure inputs (no truth): peel, OTR (keep 0.2), alpha (optimal alpha)."""
+    """Pictures of the authors' figure inputs (no truth): peel, OTR (keep 0.2), alpha (optimal alpha), and
+    peel --drop-chains on the inputs with outliers."""
     rows = []
     for k, path in enumerate(p for p in AUTHORS if p.exists()):
         prefix = os.path.join(tmp, f"authors{k}")
         write_scene(prefix, read_xy(path), [])
-        wanted = "--mu auto" if "Noise" in str(path) else "--theta auto"
-        args, _ = resolve_peel_args(wanted, available)
+        args, _ = resolve_peel_args(author_args(path), available)
         results = run_methods(prefix, args, False)
-        rows.append((f"{path.parent.parent.name}/{path.name}", prefix, {m: v[0] for m, v in results.items()}))
+        edges = {m: v[0] for m, v in results.items()}
+        if path.name in OUTLIER_INPUTS:
+            edges["peel-dc"] = run_drop_chains(prefix, args, available)
+        rows.append((f"{path.parent.parent.name}/{path.name}", prefix, edges))
         if ARGS.quick and k >= 2:
             break
+    return rows
+
+
+def all_authors(tmp, available):
+    """peel on every one of the authors' public inputs (the Peel and Crawl folders): (label, prefix, edges) with
+    the --drop-chains result too where the input has outliers or the filter changes the output."""
+    files = [p for folder in (PEEL_INPUTS, NOISE_INPUTS, CRAWL_INPUTS) if folder.is_dir()
+             for p in sorted(folder.glob("*.txt"), key=lambda f: (len(f.stem), f.stem))]
+    rows = []
+    for k, path in enumerate(files):
+        pts = read_xy(path)
+        if len(pts) < 3:
+            continue
+        prefix = os.path.join(tmp, f"all{k}")
+        write_scene(prefix, pts, [])
+        args, note = resolve_peel_args(author_args(path), available)
+        run([ARGS.peel, "reconstruct", prefix + ".xy", "-o", prefix + ".peel.edges", "-q"] + args)
+        edges = {"peel": prefix + ".peel.edges"}
+        dc = run_drop_chains(prefix, args, available)
+        changed = dc and pathlib.Path(dc).read_text() != pathlib.Path(edges["peel"]).read_text()
+        if dc and (path.name in OUTLIER_INPUTS and path.parent == PEEL_INPUTS or changed):
+            edges["peel-dc"] = dc
+        folder = {CRAWL_INPUTS: "crawl", NOISE_INPUTS: "peel-noise"}.get(path.parent, "peel")
+        rows.append((f"{folder}/{path.stem} {note}", prefix, edges))
     return rows
 
 
@@ -402,23 +450,57 @@ def panel(pts, edges, x0, y0, size, colour, show_points):
 
 
 def sheet(path, title, rows):
-    """rows: (label, prefix, {method: edges path}); columns input | peel | OTR | alpha shape."""
+    """rows: (label, prefix, {method: edges path}); columns input | peel | OTR | alpha shape, and
+    peel --drop-chains where a row has it."""
     size, head = 230, 40
-    heads = ["input (subsampled)", "peel", "OTR (CGAL)", "alpha shape (CGAL)"]
-    w, h = 4 * size + 50, head + len(rows) * (size + 22)
+    columns = (("peel", "#1f4e9c"), ("otr", "#2a9d4b"), ("alpha", "#d9711c"), ("peel-dc", "#6a3d9a"))
+    heads = ["input (subsampled)", "peel", "OTR (CGAL)", "alpha shape (CGAL)", "peel --drop-chains"]
+    ncols = 5 if any(edges.get("peel-dc") for _, _, edges in rows) else 4
+    w, h = ncols * (size + 10) + 10, head + len(rows) * (size + 22)
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="12">',
            f'<rect width="{w}" height="{h}" fill="white"/>', f'<text x="10" y="18" font-size="15">{title}</text>']
-    for c, name in enumerate(heads):
+    for c, name in enumerate(heads[:ncols]):
         out.append(f'<text x="{10 + c * (size + 10) + size / 2}" y="34" text-anchor="middle">{name}</text>')
     for r, (label, prefix, edges) in enumerate(rows):
         y = head + r * (size + 22)
         pts = read_xy(prefix + ".xy")
         out.append(f'<text x="10" y="{y + 13}">{label}</text>')
         out += panel(pts, [], 10, y + 18, size, "", True)
-        for c, (m, colour) in enumerate((("peel", "#1f4e9c"), ("otr", "#2a9d4b"), ("alpha", "#d9711c"))):
-            out += panel(pts, read_edges(edges[m]), 10 + (c + 1) * (size + 10), y + 18, size, colour, False)
+        for c, (m, colour) in enumerate(columns[:ncols - 1]):
+            if edges.get(m):
+                out += panel(pts, read_edges(edges[m]), 10 + (c + 1) * (size + 10), y + 18, size, colour, False)
     out.append("</svg>")
     pathlib.Path(path).write_text("\n".join(out) + "\n")
+    to_png(path)
+
+
+def grid_sheet(path, title, rows, per_row=8):
+    """A compact sheet of peel panels, per_row to a line: each input's peel result, and its
+    --drop-chains result (purple) in the next panel where the row has one."""
+    size, head = 150, 30
+    panels = [(label, prefix, m, edges[m]) for label, prefix, edges in rows for m in ("peel", "peel-dc") if m in edges]
+    lines = (len(panels) + per_row - 1) // per_row
+    w, h = per_row * (size + 8) + 8, head + lines * (size + 20)
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" font-family="sans-serif" font-size="10">',
+           f'<rect width="{w}" height="{h}" fill="white"/>', f'<text x="8" y="18" font-size="14">{title}</text>']
+    for k, (label, prefix, m, edges) in enumerate(panels):
+        x, y = 8 + (k % per_row) * (size + 8), head + (k // per_row) * (size + 20)
+        name = label.split(" ")[0] + (" --drop-chains" if m == "peel-dc" else "")
+        out.append(f'<text x="{x}" y="{y + 11}">{name}</text>')
+        out += panel(read_xy(prefix + ".xy"), read_edges(edges), x, y + 14, size,
+                     "#6a3d9a" if m == "peel-dc" else "#1f4e9c", False)
+    out.append("</svg>")
+    pathlib.Path(path).write_text("\n".join(out) + "\n")
+    to_png(path)
+
+
+def to_png(svg):
+    """Writes a PNG beside the SVG with rsvg-convert; says so when the tool is missing."""
+    tool = shutil.which("rsvg-convert")
+    if not tool:
+        print(f"note: rsvg-convert not found, no PNG for {svg}", flush=True)
+        return
+    run([tool, "-b", "white", "-o", str(svg)[:-4] + ".png", str(svg)])
 
 
 # ---- tables ----------------------------------------------------------------------------------
@@ -452,17 +534,21 @@ def median(vals):
 
 
 def summary_table(rows):
-    lines = ["| experiment | level | inputs | peel args | mean F1 peel / OTR / α | median RMS peel / OTR / α | "
-             "median Hausdorff peel / OTR / α | closed-curve count right, peel / OTR / α |",
-             "|---|---|---:|---|---|---|---|---|"]
+    lines = ["| experiment | level | inputs | peel args | mean F1 peel / OTR / α | peel precision / recall (min-max) | "
+             "median RMS peel / OTR / α | median Hausdorff peel / OTR / α | closed-curve count right, peel / OTR / α |",
+             "|---|---|---:|---|---|---|---|---|---|"]
     for exp, level in dict.fromkeys((r["experiment"], r["level"]) for r in rows):
         by = {m: [r for r in rows if (r["experiment"], r["level"], r["method"]) == (exp, level, m)] for m in METHODS}
         note = "; ".join(sorted({r["peel_args"] for r in by["peel"]}))
         f1 = " / ".join(fmt(sum(r["f1"] for r in by[m]) / len(by[m])) for m in METHODS)
+        span = lambda k: fmt(min(r[k] for r in by["peel"]), 4) + (  # noqa: E731
+            "" if len(by["peel"]) < 2 else "-" + fmt(max(r[k] for r in by["peel"]), 4))
+        pr = f"{span('precision')} / {span('recall')}"
         rms = " / ".join(fmt(median(r["rms_rel"] for r in by[m]), 3) for m in METHODS)
         hd = " / ".join(fmt(median(r["hausdorff_rel"] for r in by[m]), 2) for m in METHODS)
         ok = " / ".join(str(sum(r["found_closed"] == r["truth_closed"] for r in by[m])) for m in METHODS)
-        lines.append(f"| {exp} | {level} | {len(by['peel'])} | {note} | {f1} | {rms} | {hd} | {ok} of {len(by['peel'])} |")
+        lines.append(f"| {exp} | {level} | {len(by['peel'])} | {note} | {f1} | {pr} | {rms} | {hd} | "
+                     f"{ok} of {len(by['peel'])} |")
     return "\n".join(lines)
 
 
@@ -485,9 +571,11 @@ def write_outputs(rows, cmd):
               "from run to run; peel and the alpha shape are deterministic.")
     summary = summary_table(rows)
     md = ["# Quality benchmark", "", legend, "", "## Summary", "", summary, "", "## Every input", "",
-          detail_table(rows), "", "Pictures: `quality-synthetic.svg` (inputs with truth), "
-          "`quality-authors.svg` (the authors' figure inputs, no truth: OTR keeps 20 % of the vertices, "
-          "the alpha shape uses find_optimal_alpha(1))."]
+          detail_table(rows), "", "Pictures (SVG, and PNG beside each when rsvg-convert is there): "
+          "`quality-synthetic.svg` (inputs with truth), `quality-authors.svg` (the authors' figure inputs, no "
+          "truth: OTR keeps 20 % of the vertices, the alpha shape uses find_optimal_alpha(1); peel --drop-chains "
+          "on the inputs with outliers), `quality-authors-all.svg` (peel on every input of the Peel and Crawl "
+          "folders, with --drop-chains on the inputs with outliers and wherever it changes the output)."]
     (RESULTS / "quality.md").write_text("\n".join(md) + "\n")
     return legend, summary
 
@@ -552,6 +640,10 @@ def main():
         sheet(RESULTS / "quality-synthetic.svg", "inputs with ground truth: input | peel | OTR | alpha shape",
               list(pictures.values()))
         sheet(RESULTS / "quality-authors.svg", "the authors' figure inputs (no truth)", authors(tmp, available))
+        if not ARGS.quick:
+            grid_sheet(RESULTS / "quality-authors-all.svg", "peel on every input of the Peel and Crawl folders "
+                       "(blue; purple: --drop-chains, on the inputs with outliers and where it changes the output)",
+                       all_authors(tmp, available))
     cmd = "python3 bench/quality.py" + (" --quick" if ARGS.quick else "") + \
           "".join(f" --peel-args {shlex.quote(a)}" for a in ARGS.peel_args)
     legend, summary = write_outputs(rows, cmd)
