@@ -35,6 +35,7 @@ TEST_CASE("chains: clean generated curves lose nothing", "[chains]") {
         const Reconstruction r = reconstruct(s.points, filtered(0));
         testing::verify_reconstruction(s.points, r);
         CHECK(r.stats.dropped_curves == 0);
+        CHECK(r.outliers.empty());
         CHECK(r.edges == s.truth);
     }
 }

@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include <tbb/parallel_for.h>
@@ -74,6 +74,28 @@ std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<cons
     return degree;
 }
 
+constexpr PointId kNoVertex = std::numeric_limits<PointId>::max();
+
+// Up to two neighbours of a vertex and its degree (saturated at 3).
+struct Neighbours {
+    std::array<PointId, 2> ids{kNoVertex, kNoVertex};
+    std::uint8_t degree = 0;
+};
+
+// The neighbours in `edges` of each of the sorted vertices `of`.
+std::vector<Neighbours> neighbours_of(std::span<const PointId> of, std::span<const Edge> edges) {
+    std::vector<Neighbours> out(of.size());
+    const auto add = [&](PointId v, PointId w) {
+        const auto it = std::lower_bound(of.begin(), of.end(), v);
+        if (it == of.end() || *it != v) return;
+        Neighbours& n = out[std::size_t(it - of.begin())];
+        if (n.degree < 2) n.ids[n.degree] = w;
+        n.degree = static_cast<std::uint8_t>(std::min(n.degree + 1, 3));
+    };
+    for (const Edge& e : edges) add(e.a, e.b), add(e.b, e.a);
+    return out;
+}
+
 }  // namespace
 
 std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> points) {
@@ -120,34 +142,19 @@ std::vector<EndAndNeighbour> spur_candidates(std::size_t point_count, std::span<
     return candidates;
 }
 
-// The neighbours in `edges` of each of the sorted vertices `of` (two at most kept per vertex).
-std::vector<std::array<PointId, 2>> neighbours_of(std::span<const PointId> of, std::span<const Edge> edges) {
-    constexpr PointId kNone = std::numeric_limits<PointId>::max();
-    std::vector<std::array<PointId, 2>> out(of.size(), {kNone, kNone});
-    const auto add = [&](PointId v, PointId w) {
-        const auto it = std::lower_bound(of.begin(), of.end(), v);
-        if (it == of.end() || *it != v) return;
-        auto& slot = out[std::size_t(it - of.begin())];
-        (slot[0] == kNone ? slot[0] : slot[1]) = w;
-    };
-    for (const Edge& e : edges) add(e.a, e.b), add(e.b, e.a);
-    return out;
-}
-
 std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const EndAndNeighbour> candidates,
                                      std::span<const Edge> edges, std::span<const Edge> probe) {
     std::vector<PointId> hubs;
     for (const EndAndNeighbour& c : candidates) hubs.push_back(c.neighbour);
     std::sort(hubs.begin(), hubs.end());
     hubs.erase(std::unique(hubs.begin(), hubs.end()), hubs.end());
-    const auto before = neighbours_of(hubs, edges), after = neighbours_of(hubs, probe);
-    constexpr PointId kNone = std::numeric_limits<PointId>::max();
+    const std::vector<Neighbours> before = neighbours_of(hubs, edges), after = neighbours_of(hubs, probe);
     std::vector<PointId> spurs;
     for (const EndAndNeighbour& c : candidates) {
         const std::size_t h = std::size_t(std::lower_bound(hubs.begin(), hubs.end(), c.neighbour) - hubs.begin());
-        const PointId prev = before[h][0] == c.end ? before[h][1] : before[h][0];
-        const auto& now = after[h];
-        if (now[1] == kNone || (now[0] != prev && now[1] != prev)) continue;
+        const PointId prev = before[h].ids[0] == c.end ? before[h].ids[1] : before[h].ids[0];
+        const auto& now = after[h].ids;
+        if (after[h].degree != 2 || (now[0] != prev && now[1] != prev)) continue;
         const PointId next = now[0] == prev ? now[1] : now[0];
         const Point& hub = points[c.neighbour];
         if (turn(points[prev], hub, points[next]) < turn(points[prev], hub, points[c.end])) spurs.push_back(c.end);
