@@ -131,34 +131,55 @@ std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curve
     return kept;
 }
 
-std::vector<EndAndNeighbour> spur_candidates(std::size_t point_count, std::span<const Edge> edges) {
+std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<const Edge> edges, std::size_t length) {
     const std::vector<std::uint8_t> degree = capped_degrees(point_count, edges);
-    std::vector<EndAndNeighbour> candidates;
-    for (const Edge& e : edges) {
-        if (degree[e.a] == 1 && degree[e.b] == 2) candidates.push_back({e.a, e.b});
-        if (degree[e.b] == 1 && degree[e.a] == 2) candidates.push_back({e.b, e.a});
+    std::vector<SpurCandidate> candidates;
+    for (const Edge& e : edges)
+        for (PointId v : {e.a, e.b})
+            if (degree[v] == 1) candidates.push_back({{v}, 1, 0});
+    for (std::size_t step = 1; step <= length && !candidates.empty(); ++step) {
+        std::vector<PointId> lasts;
+        for (const SpurCandidate& c : candidates) lasts.push_back(c.tail[c.length - 1]);
+        std::sort(lasts.begin(), lasts.end());
+        lasts.erase(std::unique(lasts.begin(), lasts.end()), lasts.end());
+        const std::vector<Neighbours> around = neighbours_of(lasts, edges);
+        std::vector<SpurCandidate> longer;
+        for (SpurCandidate c : candidates) {
+            const PointId last = c.tail[c.length - 1];
+            const auto at = std::lower_bound(lasts.begin(), lasts.end(), last);
+            const Neighbours& n = around[std::size_t(at - lasts.begin())];
+            const PointId next = c.length > 1 && n.ids[0] == c.tail[c.length - 2] ? n.ids[1] : n.ids[0];
+            if (next == kNoVertex || degree[next] != 2) continue;
+            if (step == length) c.hub = next;
+            else c.tail[c.length++] = next;
+            longer.push_back(c);
+        }
+        candidates = std::move(longer);
     }
-    std::sort(candidates.begin(), candidates.end(), [](const auto& l, const auto& r) { return l.end < r.end; });
     return candidates;
 }
 
-std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const EndAndNeighbour> candidates,
+std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const SpurCandidate> candidates,
                                      std::span<const Edge> edges, std::span<const Edge> probe) {
     std::vector<PointId> hubs;
-    for (const EndAndNeighbour& c : candidates) hubs.push_back(c.neighbour);
+    for (const SpurCandidate& c : candidates) hubs.push_back(c.hub);
     std::sort(hubs.begin(), hubs.end());
     hubs.erase(std::unique(hubs.begin(), hubs.end()), hubs.end());
     const std::vector<Neighbours> before = neighbours_of(hubs, edges), after = neighbours_of(hubs, probe);
     std::vector<PointId> spurs;
-    for (const EndAndNeighbour& c : candidates) {
-        const std::size_t h = std::size_t(std::lower_bound(hubs.begin(), hubs.end(), c.neighbour) - hubs.begin());
-        const PointId prev = before[h].ids[0] == c.end ? before[h].ids[1] : before[h].ids[0];
+    for (const SpurCandidate& c : candidates) {
+        const std::size_t h = std::size_t(std::lower_bound(hubs.begin(), hubs.end(), c.hub) - hubs.begin());
+        const PointId attach = c.tail[c.length - 1];
+        const PointId prev = before[h].ids[0] == attach ? before[h].ids[1] : before[h].ids[0];
         const auto& now = after[h].ids;
         if (after[h].degree != 2 || (now[0] != prev && now[1] != prev)) continue;
         const PointId next = now[0] == prev ? now[1] : now[0];
-        const Point& hub = points[c.neighbour];
-        if (turn(points[prev], hub, points[next]) < turn(points[prev], hub, points[c.end])) spurs.push_back(c.end);
+        const Point& hub = points[c.hub];
+        if (turn(points[prev], hub, points[next]) < turn(points[prev], hub, points[attach]))
+            spurs.insert(spurs.end(), c.tail.begin(), c.tail.begin() + std::ptrdiff_t(c.length));
     }
+    std::sort(spurs.begin(), spurs.end());
+    spurs.erase(std::unique(spurs.begin(), spurs.end()), spurs.end());
     return spurs;
 }
 

@@ -8,6 +8,7 @@
 // that ϑ did not restore) is dropped too, which is why the filter is opt-in.
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -26,19 +27,27 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
 // The edges minus those walked by the flagged curves (edges sorted; result sorted).
 std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curves, const std::vector<char>& drop);
 
-// A curve end (a vertex of degree 1) and its one neighbour.
-struct EndAndNeighbour {
-    PointId end = 0, neighbour = 0;
+// Spurs are tails of at most this many vertices.
+constexpr std::size_t kMaxSpurLength = 2;
+
+// A spur candidate: the last vertices of an open curve (its end first) and the
+// vertex of degree 2 they hang from.
+struct SpurCandidate {
+    std::array<PointId, kMaxSpurLength> tail{};
+    std::size_t length = 0;
+    PointId hub = 0;
 };
 
-// Spur candidates: the vertices of degree 1 whose neighbour has degree 2, by end id.
+// The spur candidates of one length: every vertex of degree 1 with the
+// length - 1 vertices of degree 2 after it, hanging from a vertex of degree 2.
 // An outlier that took a Step-2 edge from a curve sample hangs off the curve like this.
-std::vector<EndAndNeighbour> spur_candidates(std::size_t point_count, std::span<const Edge> edges);
+std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<const Edge> edges, std::size_t length);
 
-// The candidate ends that a smoother curve replaces: in `probe` (the edges of a
-// reconstruction without the candidates) the end's neighbour has degree 2 and
-// turns less towards its new neighbour than it turned towards the end (ascending).
-std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const EndAndNeighbour> candidates,
+// The tail vertices (ascending) of the candidates that a smoother curve
+// replaces: in `probe` (the edges of a reconstruction without every candidate's
+// tail) the hub has degree 2, keeps its other neighbour, and turns less
+// towards its new neighbour than it turned towards the tail.
+std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const SpurCandidate> candidates,
                                      std::span<const Edge> edges, std::span<const Edge> probe);
 
 }  // namespace peel

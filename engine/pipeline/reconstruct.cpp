@@ -163,23 +163,31 @@ void adopt_pass(Reconstruction& r, Reconstruction&& pass) {
     add_pass_time(s, p);
 }
 
-// The ends of the spur candidates, ascending.
-std::vector<PointId> ends_of(std::span<const EndAndNeighbour> candidates) {
-    std::vector<PointId> ends(candidates.size());
-    for (std::size_t i = 0; i < candidates.size(); ++i) ends[i] = candidates[i].end;
-    return ends;
+// The tail vertices of the spur candidates, ascending.
+std::vector<PointId> tails_of(std::span<const SpurCandidate> candidates) {
+    std::vector<PointId> tails;
+    for (const SpurCandidate& c : candidates)
+        tails.insert(tails.end(), c.tail.begin(), c.tail.begin() + std::ptrdiff_t(c.length));
+    std::sort(tails.begin(), tails.end());
+    tails.erase(std::unique(tails.begin(), tails.end()), tails.end());
+    return tails;
 }
 
-// The spurs of r (a reconstruction of the vertices `ids`): the candidate ends
-// whose neighbour, with all candidates left out, goes on along a curve that
-// turns less than it turned towards the end (engine/curves/chains.hpp).
+// The spurs of r (a reconstruction of the vertices `ids`), shortest first: the
+// candidate tails whose hub, with all candidate tails of that length left out,
+// goes on along a curve that turns less than it turned towards the tail
+// (engine/curves/chains.hpp).
 std::vector<PointId> find_spurs(std::span<const Point> points, const Options& options, std::span<const PointId> ids,
                                 Reconstruction& r) {
-    const std::vector<EndAndNeighbour> candidates = spur_candidates(points.size(), r.edges);
-    if (candidates.empty()) return {};
-    Reconstruction probe = reconstruct_ids(points, options, ids_minus(ids, ends_of(candidates)));
-    add_pass_time(r.stats, probe.stats);
-    return confirmed_spurs(points, candidates, r.edges, probe.edges);
+    for (std::size_t length = 1; length <= kMaxSpurLength; ++length) {
+        const std::vector<SpurCandidate> candidates = spur_candidates(points.size(), r.edges, length);
+        if (candidates.empty()) continue;
+        Reconstruction probe = reconstruct_ids(points, options, ids_minus(ids, tails_of(candidates)));
+        add_pass_time(r.stats, probe.stats);
+        std::vector<PointId> spurs = confirmed_spurs(points, candidates, r.edges, probe.edges);
+        if (!spurs.empty()) return spurs;
+    }
+    return {};
 }
 
 // With the chain filter: takes spurs (outliers hanging off curves) out and
