@@ -110,8 +110,11 @@ void rename_to(Reconstruction& r, std::span<const PointId> ids) {
 }
 
 // Rounds of the outlier loop (--drop-chains): each finds the spurs of the last
-// reconstruction and reconstructs without them (bench/quality.py measures them).
-constexpr std::size_t kOutlierRounds = 3;
+// reconstruction and reconstructs without them. A third round changed nothing
+// measurable on bench/quality.py's outlier scenes or a 1M-point one and cost
+// as much again; probing both tail lengths at once was cheaper but took out
+// curve samples on dense outliers.
+constexpr std::size_t kOutlierRounds = 2;
 
 // Steps 1-2, ϑ and curves on the vertices with the given ids (ascending), renamed to input ids.
 Reconstruction reconstruct_ids(std::span<const Point> points, const Options& options, std::span<const PointId> ids) {
