@@ -2,8 +2,10 @@
 #include "engine/curves/chains.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include <tbb/parallel_for.h>
@@ -62,6 +64,38 @@ std::vector<std::size_t> components(const Curves& curves) {
     return parent;
 }
 
+// Degree of every vertex in the edges, saturated at 3.
+std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<const Edge> edges) {
+    std::vector<std::uint8_t> degree(point_count, 0);
+    for (const Edge& e : edges) {
+        degree[e.a] = static_cast<std::uint8_t>(std::min(degree[e.a] + 1, 3));
+        degree[e.b] = static_cast<std::uint8_t>(std::min(degree[e.b] + 1, 3));
+    }
+    return degree;
+}
+
+constexpr PointId kNoVertex = std::numeric_limits<PointId>::max();
+
+// Up to two neighbours of a vertex and its degree (saturated at 3).
+struct Neighbours {
+    std::array<PointId, 2> ids{kNoVertex, kNoVertex};
+    std::uint8_t degree = 0;
+};
+
+// The neighbours in `edges` of each of the sorted vertices `of`.
+std::vector<Neighbours> neighbours_of(std::span<const PointId> of, std::span<const Edge> edges) {
+    std::vector<Neighbours> out(of.size());
+    const auto add = [&](PointId v, PointId w) {
+        const auto it = std::lower_bound(of.begin(), of.end(), v);
+        if (it == of.end() || *it != v) return;
+        Neighbours& n = out[std::size_t(it - of.begin())];
+        if (n.degree < 2) n.ids[n.degree] = w;
+        n.degree = static_cast<std::uint8_t>(std::min(n.degree + 1, 3));
+    };
+    for (const Edge& e : edges) add(e.a, e.b), add(e.b, e.a);
+    return out;
+}
+
 }  // namespace
 
 std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> points) {
@@ -95,6 +129,58 @@ std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curve
     kept.reserve(edges.size() - dropped.size());
     std::set_difference(edges.begin(), edges.end(), dropped.begin(), dropped.end(), std::back_inserter(kept));
     return kept;
+}
+
+std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<const Edge> edges, std::size_t length) {
+    const std::vector<std::uint8_t> degree = capped_degrees(point_count, edges);
+    std::vector<SpurCandidate> candidates;
+    for (const Edge& e : edges)
+        for (PointId v : {e.a, e.b})
+            if (degree[v] == 1) candidates.push_back({{v}, 1, 0});
+    for (std::size_t step = 1; step <= length && !candidates.empty(); ++step) {
+        std::vector<PointId> lasts;
+        for (const SpurCandidate& c : candidates) lasts.push_back(c.tail[c.length - 1]);
+        std::sort(lasts.begin(), lasts.end());
+        lasts.erase(std::unique(lasts.begin(), lasts.end()), lasts.end());
+        const std::vector<Neighbours> around = neighbours_of(lasts, edges);
+        std::vector<SpurCandidate> longer;
+        for (SpurCandidate c : candidates) {
+            const PointId last = c.tail[c.length - 1];
+            const auto at = std::lower_bound(lasts.begin(), lasts.end(), last);
+            const Neighbours& n = around[std::size_t(at - lasts.begin())];
+            const PointId next = c.length > 1 && n.ids[0] == c.tail[c.length - 2] ? n.ids[1] : n.ids[0];
+            if (next == kNoVertex || degree[next] != 2) continue;
+            if (step == length) c.hub = next;
+            else c.tail[c.length++] = next;
+            longer.push_back(c);
+        }
+        candidates = std::move(longer);
+    }
+    return candidates;
+}
+
+std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const SpurCandidate> candidates,
+                                     std::span<const Edge> edges, std::span<const Edge> probe) {
+    std::vector<PointId> hubs;
+    for (const SpurCandidate& c : candidates) hubs.push_back(c.hub);
+    std::sort(hubs.begin(), hubs.end());
+    hubs.erase(std::unique(hubs.begin(), hubs.end()), hubs.end());
+    const std::vector<Neighbours> before = neighbours_of(hubs, edges), after = neighbours_of(hubs, probe);
+    std::vector<PointId> spurs;
+    for (const SpurCandidate& c : candidates) {
+        const std::size_t h = std::size_t(std::lower_bound(hubs.begin(), hubs.end(), c.hub) - hubs.begin());
+        const PointId attach = c.tail[c.length - 1];
+        const PointId prev = before[h].ids[0] == attach ? before[h].ids[1] : before[h].ids[0];
+        const auto& now = after[h].ids;
+        if (after[h].degree != 2 || (now[0] != prev && now[1] != prev)) continue;
+        const PointId next = now[0] == prev ? now[1] : now[0];
+        const Point& hub = points[c.hub];
+        if (turn(points[prev], hub, points[next]) < turn(points[prev], hub, points[attach]))
+            spurs.insert(spurs.end(), c.tail.begin(), c.tail.begin() + std::ptrdiff_t(c.length));
+    }
+    std::sort(spurs.begin(), spurs.end());
+    spurs.erase(std::unique(spurs.begin(), spurs.end()), spurs.end());
+    return spurs;
 }
 
 }  // namespace peel
