@@ -28,6 +28,10 @@ import sys
 import tempfile
 import time
 
+sys.dont_write_bytecode = True  # no bench/__pycache__
+sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from benchlib import replace_readme_section  # noqa: E402
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "bench" / "results"
 DATA = ROOT.parent / "shared" / "benchmark-data"
@@ -580,17 +584,6 @@ def write_outputs(rows, cmd):
     return legend, summary
 
 
-def refresh_readme(legend, summary):
-    readme = ROOT / "README.md"
-    text = readme.read_text()
-    begin, end = "<!-- bench:quality -->", "<!-- /bench:quality -->"
-    if begin not in text:
-        return
-    head, rest = text.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    readme.write_text(head + begin + f"\n{legend}\n\n{summary}\n\n" + end + tail)
-
-
 # ---- the CTest smoke check -----------------------------------------------------------------
 
 def smoke():
@@ -650,7 +643,7 @@ def main():
     print(summary)
     print(f"{len(rows)} results in {time.perf_counter() - t0:.0f} s")
     if not ARGS.quick:
-        refresh_readme(legend, summary)
+        replace_readme_section("quality", f"{legend}\n\n{summary}")
 
 
 ARGS = None
