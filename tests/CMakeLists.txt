@@ -44,3 +44,5 @@ add_dependencies(test_determinism peel)
 peel_add_test(test_faults test_faults.cpp test_support.cpp)
 add_dependencies(test_faults peel)
 peel_add_test(test_stream test_stream.cpp test_support.cpp)
+# test_stream checks the hull filter of the streaming path's second pass, an engine-internal header.
+target_include_directories(test_stream PRIVATE ${CMAKE_SOURCE_DIR})

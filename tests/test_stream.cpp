@@ -9,6 +9,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "engine/geometry/orientation.hpp"
+#include "engine/triangulate/hull.hpp"
 #include "peel/generate/scenes.hpp"
 #include "peel/reconstruct.hpp"
 #include "peel/stream.hpp"
@@ -163,4 +165,22 @@ TEST_CASE("streaming errors name the spill folder and leave nothing behind", "[s
         visit(std::span<const Point>(points).first(++passes == 1 ? 2000 : 3000));
     };
     REQUIRE_THROWS_WITH(reconstruct_streaming(growing, options, sink), Catch::Contains("changed between"));
+}
+
+TEST_CASE("the hull filter's fan test agrees with the linear test, on the ring's edges too", "[stream][hull]") {
+    std::vector<Point> lattice;
+    for (int x = 0; x <= 12; ++x)
+        for (int y = 0; y <= 12; ++y)
+            if ((x - 6) * (x - 6) + (y - 6) * (y - 6) <= 36) lattice.push_back({double(x), double(y)});
+    for (const auto& points : {lattice, scene("mixed", 2000, 21, 0.0, 0.5), scene("circles", 300, 22)}) {
+        const std::vector<Point> ring = convex_ring(points);
+        REQUIRE(ring.size() >= 3);
+        for (std::size_t i = 0; i < ring.size(); ++i)  // strictly convex, counter-clockwise
+            REQUIRE(orientation(ring[i], ring[(i + 1) % ring.size()], ring[(i + 2) % ring.size()]) > 0);
+        std::vector<Point> probes = points;
+        for (int x = -2; x <= 14; ++x)
+            for (int y = -2; y <= 14; ++y) probes.push_back({x * 0.5, y * 0.5});
+        for (const Point& p : probes) REQUIRE(strictly_inside_fan(ring, p) == strictly_inside(ring, p));
+    }
+    CHECK(convex_ring(std::vector<Point>{{0, 0}, {1, 1}, {2, 2}, {1, 1}}).empty());
 }

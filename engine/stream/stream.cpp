@@ -28,7 +28,7 @@ namespace {
 
 constexpr double kPointsPerOccupancyCell = 32.0;
 constexpr double kOccupancyCellsMax = double(1 << 24);
-constexpr std::size_t kCandidatesFirstCap = std::size_t{1} << 22;  // hull candidates kept before reducing
+constexpr std::size_t kCandidatesFirstCap = std::size_t{1} << 20;  // hull candidates kept before reducing
 constexpr std::size_t kBytesPerWindowPoint = 160;  // window memory per point (bins, scratch, choices, CGAL)
 constexpr std::size_t kBlockPointsMax = std::size_t{1} << 23;
 constexpr std::size_t kRunBatch = std::size_t{1} << 16;  // edges per merge read and per sink call
@@ -68,7 +68,7 @@ FirstPass first_pass(const PointScan& scan) {
         extremes.insert(extremes.end(), more.begin(), more.end());
         extremes = extreme_points(extremes);
     });
-    pass.octagon = extreme_octagon(extremes);
+    pass.octagon = convex_ring(extremes);
     return pass;
 }
 
@@ -116,18 +116,22 @@ Blocks make_blocks(const FirstPass& pass, std::size_t block_points) {
     return b;
 }
 
-// Hull candidates: the points not strictly inside the octagon, with their ids,
-// reduced to the points on their hull whenever they grow large.
+// Hull candidates: the points not strictly inside the filter polygon (the
+// octagon of extremes, then the hull of the candidates kept so far), with
+// their ids; reduced to the points on their own hull when they grow large.
 class HullCandidates {
 public:
-    explicit HullCandidates(std::vector<Point> octagon) : octagon_(std::move(octagon)) {}
+    explicit HullCandidates(std::vector<Point> octagon) : filter_(std::move(octagon)) {}
 
-    // False when p is surely not a hull point (strictly inside the octagon).
-    bool may_be_on_hull(const Point& p) const { return octagon_.empty() || !strictly_inside(octagon_, p); }
+    // False when p is surely not a hull point (strictly inside the filter polygon).
+    bool may_be_on_hull(const Point& p) const { return filter_.empty() || !strictly_inside_fan(filter_, p); }
 
     // Keeps a point that may be on the hull.
-    void add(const Point& p, PointId id) {
-        xy_.push_back(p), id_.push_back(id);
+    void add(const Point& p, PointId id) { xy_.push_back(p), id_.push_back(id); }
+
+    // Reduces the candidates when they have grown large; call between chunks
+    // (the filter polygon changes).
+    void settle() {
         if (xy_.size() >= cap_) reduce();
     }
 
@@ -171,13 +175,14 @@ private:
             for (std::size_t k = 0; k < xy_.size(); ++k)
                 if (on_hull[k]) xy_[out] = xy_[k], id_[out] = id_[k], ++out;
             xy_.resize(out), id_.resize(out);
+            if (std::vector<Point> ring = convex_ring(xy_); !ring.empty()) filter_ = std::move(ring);
         } catch (const NotTileable&) {
             // collinear so far: nothing to drop yet
         }
         cap_ = std::max(cap_, 2 * xy_.size());
     }
 
-    std::vector<Point> octagon_;
+    std::vector<Point> filter_;
     std::vector<Point> xy_;
     std::vector<PointId> id_;
     std::size_t cap_ = kCandidatesFirstCap;
@@ -214,6 +219,7 @@ void second_pass(const PointScan& scan, std::size_t points, Blocks& blocks, Page
                     if (std::size_t b = std::size_t{by} * blocks.nx + bx; b != own) store.add(n_blocks + b, p);
             if (candidate[i]) candidates.add(chunk[i], next_id);
         }
+        candidates.settle();
     });
     if (next_id != points) throw changed();
     store.flush();

@@ -2,6 +2,7 @@
 // CGAL triangulates the rest, and the edges facing the infinite vertex are the hull.
 #include "engine/triangulate/hull.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include <tbb/blocked_range.h>
@@ -67,6 +68,36 @@ bool strictly_inside(std::span<const Point> ring, const Point& p) {
     for (std::size_t i = 0; i < ring.size(); ++i)
         if (orientation(ring[i], ring[(i + 1) % ring.size()], p) <= 0) return false;
     return true;
+}
+
+std::vector<Point> convex_ring(std::span<const Point> xy) {
+    std::vector<Point> sorted(xy.begin(), xy.end());
+    std::sort(sorted.begin(), sorted.end(), lex_less);
+    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    if (sorted.size() < 3) return {};
+    std::vector<Point> ring(2 * sorted.size());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < sorted.size(); ++i) {  // lower chain
+        while (k >= 2 && orientation(ring[k - 2], ring[k - 1], sorted[i]) <= 0) --k;
+        ring[k++] = sorted[i];
+    }
+    for (std::size_t i = sorted.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+        while (k >= lower && orientation(ring[k - 2], ring[k - 1], sorted[i]) <= 0) --k;
+        ring[k++] = sorted[i];
+    }
+    ring.resize(k - 1);  // the last point repeats the first
+    return ring.size() >= 3 ? ring : std::vector<Point>{};
+}
+
+bool strictly_inside_fan(std::span<const Point> ring, const Point& p) {
+    const std::size_t n = ring.size();
+    if (n < 3 || orientation(ring[0], ring[1], p) <= 0 || orientation(ring[0], ring[n - 1], p) >= 0) return false;
+    std::size_t lo = 1, hi = n - 1;  // p is left of ray 0->lo and right of ray 0->hi
+    while (hi - lo > 1) {
+        const std::size_t mid = (lo + hi) / 2;
+        (orientation(ring[0], ring[mid], p) >= 0 ? lo : hi) = mid;
+    }
+    return orientation(ring[lo], ring[hi], p) > 0;
 }
 
 std::vector<Point> extreme_points(std::span<const Point> xy) {

@@ -51,7 +51,15 @@ std::vector<Point> extreme_points(std::span<const Point> xy);
 // directions; empty when it has no interior. Points strictly inside it are not on the hull.
 std::vector<Point> extreme_octagon(std::span<const Point> xy);
 
-// True when p lies strictly inside the counter-clockwise convex polygon ring.
+// True when p lies strictly inside the counter-clockwise convex polygon ring (linear in its size).
 bool strictly_inside(std::span<const Point> ring, const Point& p);
+
+// The strictly convex hull of points, counter-clockwise (collinear points left out);
+// empty when it has no interior.
+std::vector<Point> convex_ring(std::span<const Point> xy);
+
+// True when p lies strictly inside the counter-clockwise strictly convex
+// ring, in logarithmic time (a binary search over the fan from ring[0]).
+bool strictly_inside_fan(std::span<const Point> ring, const Point& p);
 
 }  // namespace peel
