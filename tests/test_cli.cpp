@@ -373,6 +373,9 @@ TEST_CASE("the streaming path writes the in-memory bytes from text, NPY and seve
     const std::string report = temp_path("cli_stream_report.json");
     CHECK(reconstruct_bytes(npy, out, "--memory 1 --report " + shell_quoted(report)) == memory);
     CHECK(read_file(report).find("\"path\": \"streaming\"") != std::string::npos);
+    // .obj streams too: the points as the first pass reads them, then the edges.
+    const std::string obj = temp_path("cli_stream_out.obj");
+    CHECK(reconstruct_bytes(npy, obj, "--stream --block-points 4000") == reconstruct_bytes(npy, obj));
     // Ids continue across files on the streaming path too.
     const std::string two = temp_path("cli_stream_two.edges");
     const std::string in_memory = reconstruct_bytes(text + " " + npy, two);
@@ -385,7 +388,7 @@ TEST_CASE("the streaming path refuses what it cannot do and names bad spill fold
     std::filesystem::remove(out);
     auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream");
     CHECK(r.exit_code == 2);
-    CHECK(r.output.find("--stream: the streaming path writes .edges only") != std::string::npos);
+    CHECK(r.output.find("--stream: the streaming path writes .edges and .obj only") != std::string::npos);
     const std::string edges = temp_path("cli_stream_err.edges");
     std::filesystem::remove(edges);
     for (const char* option : {"--mu 2x", "--theta auto", "--drop-chains", "--tiles 1"}) {
@@ -398,7 +401,7 @@ TEST_CASE("the streaming path refuses what it cannot do and names bad spill fold
     REQUIRE(run_peel("generate mixed --points 30000 --seed 5 -q -o " + shell_quoted(big)).exit_code == 0);
     r = run_peel("reconstruct " + shell_quoted(big + ".xy") + " -o " + shell_quoted(out) + " --memory 1");
     CHECK(r.exit_code == 0);
-    CHECK(r.output.find("over the budget of 1 MiB, but the streaming path writes .edges only: running in memory") !=
+    CHECK(r.output.find("over the budget of 1 MiB, but the streaming path writes .edges and .obj only: running in memory") !=
           std::string::npos);
     const std::string missing = temp_path("cli_no_such_spill_folder");
     r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(edges) + " --stream --tmp " +

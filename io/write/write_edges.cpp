@@ -1,4 +1,4 @@
-// The .edges format: one "i j" line per final edge, 0-based input ids.
+// The .edges format: one "i j" line per final edge, 0-based input ids; and the streaming writer.
 #include "peel/io/writers.hpp"
 #include "write/writers_internal.hpp"
 
@@ -25,10 +25,17 @@ void write_edges_format(const std::string& path, const Reconstruction& result) {
 
 namespace peel::io {
 
-EdgeStreamWriter::EdgeStreamWriter(std::string path) : file_(std::move(path)) {}
+StreamWriter::StreamWriter(std::string path, Format format) : file_(std::move(path)), format_(format) {}
 
-void EdgeStreamWriter::write(std::span<const Edge> edges) { detail::write_edge_lines(file_, edges); }
+void StreamWriter::write_points(std::span<const Point> points) {
+    if (format_ == Format::obj) detail::write_obj_vertices(file_, points);
+}
 
-void EdgeStreamWriter::commit() { file_.commit(); }
+void StreamWriter::write_edges(std::span<const Edge> edges) {
+    if (format_ == Format::obj) detail::write_obj_lines(file_, edges);
+    else detail::write_edge_lines(file_, edges);
+}
+
+void StreamWriter::commit() { file_.commit(); }
 
 }  // namespace peel::io

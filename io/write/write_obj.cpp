@@ -3,21 +3,31 @@
 
 namespace peel::io::detail {
 
-// Vertex k is input point k-1, so "l" lines are the output ids plus one.
-void write_obj(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
-    AtomicFile out(path);
+// "v x y 0" per point.
+void write_obj_vertices(AtomicFile& out, std::span<const Point> points) {
     for (const Point& p : points) {
         out.write("v ");
         write_xy(out, p, " ");
         out.write(" 0\n");
     }
-    for (const Edge& e : result.edges) {
+}
+
+// "l i j" per edge: vertex k is input point k-1, so the ids plus one.
+void write_obj_lines(AtomicFile& out, std::span<const Edge> edges) {
+    for (const Edge& e : edges) {
         out.write("l ");
         out.write_number(static_cast<unsigned long long>(e.a) + 1);
         out.write(" ");
         out.write_number(static_cast<unsigned long long>(e.b) + 1);
         out.write("\n");
     }
+}
+
+// The points, then the edges.
+void write_obj(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
+    AtomicFile out(path);
+    write_obj_vertices(out, points);
+    write_obj_lines(out, result.edges);
     out.commit();
 }
 

@@ -31,6 +31,12 @@ void write_xy(AtomicFile& out, const Point& p, std::string_view sep);
 void write_coords(AtomicFile& out, std::span<const PointId> ids, std::span<const Point> points,
                   const CoordStyle& style, bool closed);
 
+// Writes one "v x y 0" line per point (.obj).
+void write_obj_vertices(AtomicFile& out, std::span<const Point> points);
+
+// Writes one "l i j" line per edge, 1-based (.obj).
+void write_obj_lines(AtomicFile& out, std::span<const Edge> edges);
+
 // Writes one "i j" line per edge.
 void write_edge_lines(AtomicFile& out, std::span<const Edge> edges);
 

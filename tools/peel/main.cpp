@@ -85,7 +85,7 @@ std::size_t memory_budget_mb(const cli::ReconstructArgs& args) {
 
 // Why the streaming path cannot run these arguments; empty when it can.
 std::string streaming_blocker(const cli::ReconstructArgs& args, io::Format format) {
-    if (format != io::Format::edges) return "the streaming path writes .edges only";
+    if (!io::StreamWriter::supports(format)) return "the streaming path writes .edges and .obj only";
     if (args.mu.on()) return "the streaming path has no --mu";
     if (args.theta.on()) return "the streaming path has no --theta";
     if (args.drop_chains) return "the streaming path has no --drop-chains";
@@ -111,8 +111,9 @@ bool use_streaming(const cli::ReconstructArgs& args, io::Format format) {
     return false;
 }
 
-// `peel reconstruct` on the streaming path: .edges out as the blocks finish.
-int run_streaming(const cli::ReconstructArgs& args, cli::ProgressLine& progress) {
+// `peel reconstruct` on the streaming path: the points (.obj) as the first pass
+// reads them, the edges as the merge of the blocks' runs yields them.
+int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::ProgressLine& progress) {
     const io::PointStream input(args.inputs);
     StreamOptions options;
     options.threads = args.threads;
@@ -121,10 +122,17 @@ int run_streaming(const cli::ReconstructArgs& args, cli::ProgressLine& progress)
     options.memory_mb = memory_budget_mb(args);
     options.block_points = args.block_points;
     options.progress = [&](double done) { progress.update(done); };
-    io::EdgeStreamWriter output(args.output);
-    const StreamStats stats = reconstruct_streaming(
-        [&](const std::function<void(std::span<const Point>)>& visit) { input.scan(visit); }, options,
-        [&](std::span<const Edge> edges) { output.write(edges); });
+    io::StreamWriter output(args.output, format);
+    bool first_pass = true;
+    const auto scan = [&](const std::function<void(std::span<const Point>)>& visit) {
+        input.scan([&](std::span<const Point> chunk) {
+            if (first_pass) output.write_points(chunk);
+            visit(chunk);
+        });
+        first_pass = false;
+    };
+    const StreamStats stats =
+        reconstruct_streaming(scan, options, [&](std::span<const Edge> edges) { output.write_edges(edges); });
     output.commit();
     progress.finish();
     if (!args.report.empty()) write_text_file(args.report, cli::stream_report_json(args, stats));
@@ -142,7 +150,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     const bool show_progress = args.progress || (!args.quiet && ::isatty(STDERR_FILENO));
     cli::ProgressLine progress(show_progress ? stderr : nullptr);
     progress.update(0.0);
-    if (use_streaming(args, format)) return run_streaming(args, progress);
+    if (use_streaming(args, format)) return run_streaming(args, format, progress);
 
     auto t0 = std::chrono::steady_clock::now();
     const std::vector<Point> points =

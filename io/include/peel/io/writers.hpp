@@ -34,18 +34,25 @@ void write_edge_list(const std::string& path, std::span<const Edge> edges);
 // kept), after a header line, in id order, atomically.
 void write_simplified(const std::string& path, std::span<const Point> points, const Reconstruction& simplified);
 
-// Writes "i j" edge lines as they come (the streaming path's output); the
+// Writes a streaming run's output as it comes: .edges ("i j" lines) or .obj
+// (every point as a "v x y 0" line first, then "l i j" lines, 1-based). The
 // file appears at commit(), and not at all when the writer is destroyed first.
-class EdgeStreamWriter {
+class StreamWriter {
 public:
-    explicit EdgeStreamWriter(std::string path);  // throws IoError when the folder is not writable
-    // Appends the edges. Throws IoError.
-    void write(std::span<const Edge> edges);
+    // True for the formats this writer can stream.
+    static bool supports(Format f) { return f == Format::edges || f == Format::obj; }
+
+    StreamWriter(std::string path, Format format);  // throws IoError when the folder is not writable
+    // Appends points in id order, all before the first edge (.obj; ignored for .edges).
+    void write_points(std::span<const Point> points);
+    // Appends edges. Throws IoError.
+    void write_edges(std::span<const Edge> edges);
     // Flushes and renames onto the path. Throws IoError (disk full included).
     void commit();
 
 private:
     AtomicFile file_;
+    Format format_;
 };
 
 // Writes points as "x y" lines atomically.
