@@ -89,8 +89,10 @@ public:
     void add_infinite() { on_hull_ = true; }
 
     // Takes finite Delaunay neighbour q into account.
-    void add(PointId q) {
-        const EdgeKey key = edge_key(points_[v_], points_[q]);
+    void add(PointId q) { add(q, edge_key(points_[v_], points_[q])); }
+
+    // Takes finite Delaunay neighbour q into account, key being edge_key of v and q.
+    void add(PointId q, const EdgeKey& key) {
         if (count_ == 0 || key.length2 < min2_) min2_ = key.length2;
         if (count_ == 0 || key.length2 > max2_) max2_ = key.length2;
         ++count_;

@@ -25,7 +25,6 @@ using cgal::Delaunay;
 using Face = Delaunay::Face_handle;
 using Vertex = Delaunay::Vertex_handle;
 constexpr std::uint8_t kCertified = 1;     // face flags: circumdisk certified empty
-constexpr int kLongestShift = 1;          // bits 1-2: index of the longest edge (set by offer_edges)
 
 // A conservative bounding square of a circumdisk: centre and padded radius.
 struct Disk {
@@ -379,37 +378,92 @@ private:
         return dt_.side_of_oriented_circle(f, cgal::Kernel::Point_2(s.x, s.y), true) == CGAL::ON_POSITIVE_SIDE;
     }
 
-    // Step 1 on every local face, then each Delaunay edge once: a surviving
-    // edge is offered to its owned ends. Counts the edges whose smaller end it owns.
+    // Step 1 and the two-shortest choice of Step 2 for every owned vertex, from
+    // its certified star alone (DESIGN 2.4-2.5): a spoke is removed iff it is the
+    // longest edge of one of the two finite faces beside it. Each spoke key is
+    // computed once and also feeds the star facts that summarize_owned stores.
     void offer_edges(ShortestTwo& shortest) {
-        for (Face f : dt_.finite_face_handles())
-            f->info().bits = static_cast<std::uint8_t>((f->info().bits & kCertified) |
-                                                       (cgal::longest_edge_index(f, points_) << kLongestShift));
-        for (Face f : dt_.finite_face_handles()) {
-            for (int i = 0; i < 3; ++i) {
-                const Face g = f->neighbor(i);
-                const bool g_finite = !dt_.is_infinite(g);
-                if (g_finite && &*g < &*f) continue;  // the edge is visited from g
-                const PointId a = f->vertex(Delaunay::cw(i))->info(), b = f->vertex(Delaunay::ccw(i))->info();
-                const bool owns_a = owns(points_[a]), owns_b = owns(points_[b]);
-                if (!owns_a && !owns_b) continue;
-                const bool removed = longest_of(f) == i || (g_finite && longest_of(g) == dt_.mirror_index(f, i));
-                if (a < b ? owns_a : owns_b) counts_.delaunay_edges++, counts_.step1_edges += !removed;
-                if (removed) continue;
-                if (owns_a) shortest.offer(points_, a, b);
-                if (owns_b) shortest.offer(points_, b, a);
+        stars_.reserve(owned_.size());
+        for (Vertex v : owned_) stars_.push_back(peel_star(v, shortest));
+    }
+
+    // Peels v's star: sets its two shortest G-neighbours, counts the edges whose smaller end it is, returns its scan.
+    StarScan peel_star(Vertex v, ShortestTwo& shortest) {
+        gather_spokes(v);
+        mark_longest_spokes();
+        const PointId at = v->info();
+        StarScan scan(points_, at);
+        NearestTwo kept;
+        for (const Spoke& s : spokes_) {
+            if (s.to == kInfiniteSpoke) {
+                scan.add_infinite();
+                continue;
+            }
+            scan.add(s.to, s.key);
+            if (at < s.to) counts_.delaunay_edges++, counts_.step1_edges += !s.removed;
+            if (!s.removed) kept.offer(s.to, s.key);
+        }
+        shortest.assign(at, kept.first, kept.second);
+        return scan;
+    }
+
+    // Fills spokes_ with v's neighbours in counterclockwise order: spoke j and
+    // spoke j+1 (cyclically) bound the j-th incident face.
+    void gather_spokes(Vertex v) {
+        spokes_.clear();
+        const Point& centre = points_[v->info()];
+        auto f = dt_.incident_faces(v), done = f;
+        do {
+            const Vertex a = f->vertex(Delaunay::ccw(f->index(v)));
+            if (dt_.is_infinite(a)) spokes_.push_back(Spoke{kInfiniteSpoke, {}, false});
+            else spokes_.push_back(Spoke{a->info(), edge_key(centre, points_[a->info()]), false});
+        } while (++f != done);
+    }
+
+    // Marks the spokes that are the longest edge of a finite face of the star.
+    void mark_longest_spokes() {
+        const std::size_t degree = spokes_.size();
+        for (std::size_t j = 0; j < degree; ++j) {
+            Spoke& s = spokes_[j];
+            Spoke& t = spokes_[j + 1 == degree ? 0 : j + 1];
+            if (s.to == kInfiniteSpoke || t.to == kInfiniteSpoke) continue;
+            const EdgeKey rim = edge_key(points_[s.to], points_[t.to]);
+            if (shorter(t.key, s.key)) {
+                if (shorter(rim, s.key)) s.removed = true;
+            } else if (shorter(rim, t.key)) {
+                t.removed = true;
             }
         }
     }
 
-    // Scans the certified star of every owned vertex into summary.
+    // Stores the star facts that offer_edges scanned for every owned vertex.
     void summarize_owned(StarSummary& summary) {
-        for (Vertex v : owned_)
-            counts_.flowers += cgal::scan_star(dt_, v, points_).store(summary, v->info(), scratch_.spacing);
+        for (std::size_t k = 0; k < owned_.size(); ++k)
+            counts_.flowers += stars_[k].store(summary, owned_[k]->info(), scratch_.spacing);
     }
 
-    // The longest edge index of a finite face stored by offer_edges.
-    static int longest_of(Face f) { return (f->info().bits >> kLongestShift) & 3; }
+    // One spoke of an owned vertex's star: the neighbour, the spoke's key, whether Step 1 removes it.
+    struct Spoke {
+        PointId to;  // kInfiniteSpoke: the infinite vertex
+        EdgeKey key;
+        bool removed;
+    };
+    static constexpr PointId kInfiniteSpoke = ShortestTwo::kNone;
+
+    // The two shortest spokes offered so far, by the edge order (as ShortestTwo::offer keeps them).
+    struct NearestTwo {
+        PointId first = ShortestTwo::kNone, second = ShortestTwo::kNone;
+        EdgeKey first_key{}, second_key{};
+        // Offers neighbour q whose spoke has key.
+        void offer(PointId q, const EdgeKey& key) {
+            if (first == ShortestTwo::kNone || shorter(key, first_key)) {
+                second = first, second_key = first_key;
+                first = q, first_key = key;
+            } else if (second == ShortestTwo::kNone || shorter(key, second_key)) {
+                second = q, second_key = key;
+            }
+        }
+    };
 
     const CellBins& bins_;
     const Grid& grid_;
@@ -419,6 +473,8 @@ private:
     TileScratch& scratch_;
     Delaunay dt_;
     std::vector<Vertex> owned_;
+    std::vector<StarScan> stars_;  // by owned_ index: the scans offer_edges made
+    std::vector<Spoke> spokes_;    // the star being peeled
     std::uint32_t ring_ = 1;  // rings around the tile that are wholly inserted
     TileCounts counts_;
 };
