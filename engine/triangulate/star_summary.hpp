@@ -80,28 +80,62 @@ inline FlowerCensus census(const SpacingHistogram& h) {
     return c;
 }
 
+// True when edge pq, of squared length pq2, is shorter than edge rs, of squared
+// length rs2 (both from squared_length): the same answer as shorter() on their
+// edge keys, which compares squared lengths first; the keys are built only on a tie.
+inline bool shorter_by_length(const Point& p, const Point& q, double pq2, const Point& r, const Point& s, double rs2) {
+    if (pq2 != rs2) return pq2 < rs2;
+    return shorter(edge_key(p, q), edge_key(r, s));
+}
+
+// The two shortest edges from a fixed vertex v among those offered, by the edge order.
+class NearestTwo {
+public:
+    NearestTwo(std::span<const Point> points, PointId v) : points_(points), v_(v) {}
+
+    // Offers neighbour q, length2 being squared_length(v, q).
+    void offer(PointId q, double length2) {
+        if (first_ == ShortestTwo::kNone || closer(q, length2, first_, first2_)) {
+            second_ = first_, second2_ = first2_;
+            first_ = q, first2_ = length2;
+        } else if (second_ == ShortestTwo::kNone || closer(q, length2, second_, second2_)) {
+            second_ = q, second2_ = length2;
+        }
+    }
+
+    PointId first() const { return first_; }
+    PointId second() const { return second_; }
+
+private:
+    // True when edge vq (squared length q2) is shorter than edge vr (squared length r2).
+    bool closer(PointId q, double q2, PointId r, double r2) const {
+        const Point& v = points_[v_];
+        return shorter_by_length(v, points_[q], q2, v, points_[r], r2);
+    }
+
+    std::span<const Point> points_;
+    PointId v_;
+    PointId first_ = ShortestTwo::kNone, second_ = ShortestTwo::kNone;
+    double first2_ = 0.0, second2_ = 0.0;
+};
+
 // Accumulates one vertex's star, one finite neighbour at a time.
 class StarScan {
 public:
-    StarScan(std::span<const Point> points, PointId v) : points_(points), v_(v) {}
+    StarScan(std::span<const Point> points, PointId v) : points_(points), v_(v), nearest_(points, v) {}
 
     // Notes that the star is open: v is on the convex hull.
     void add_infinite() { on_hull_ = true; }
 
     // Takes finite Delaunay neighbour q into account.
-    void add(PointId q) { add(q, edge_key(points_[v_], points_[q])); }
+    void add(PointId q) { add(q, squared_length(points_[v_], points_[q])); }
 
-    // Takes finite Delaunay neighbour q into account, key being edge_key of v and q.
-    void add(PointId q, const EdgeKey& key) {
-        if (count_ == 0 || key.length2 < min2_) min2_ = key.length2;
-        if (count_ == 0 || key.length2 > max2_) max2_ = key.length2;
+    // Takes finite Delaunay neighbour q into account, length2 being squared_length(v, q).
+    void add(PointId q, double length2) {
+        if (count_ == 0 || length2 < min2_) min2_ = length2;
+        if (count_ == 0 || length2 > max2_) max2_ = length2;
         ++count_;
-        if (first_ == ShortestTwo::kNone || shorter(key, first_key_)) {
-            second_ = first_, second_key_ = first_key_;
-            first_ = q, first_key_ = key;
-        } else if (second_ == ShortestTwo::kNone || shorter(key, second_key_)) {
-            second_ = q, second_key_ = key;
-        }
+        nearest_.offer(q, length2);
     }
 
     // The flower test: longest / shortest incident edge < 2, in squared lengths.
@@ -115,7 +149,7 @@ public:
         // about noise, so the verdict's histogram leaves them out.
         if (count_ > 0 && !on_hull_) histogram.add(min2_, is_flower);
         if (!summary.flower.empty()) summary.flower[at] = is_flower;
-        if (!summary.nearest.empty()) summary.nearest[at] = first_, summary.second[at] = second_;
+        if (!summary.nearest.empty()) summary.nearest[at] = nearest_.first(), summary.second[at] = nearest_.second();
         return is_flower;
     }
 
@@ -125,8 +159,7 @@ private:
     std::size_t count_ = 0;
     bool on_hull_ = false;
     double min2_ = 0.0, max2_ = 0.0;
-    PointId first_ = ShortestTwo::kNone, second_ = ShortestTwo::kNone;
-    EdgeKey first_key_{}, second_key_{};
+    NearestTwo nearest_;
 };
 
 }  // namespace peel

@@ -393,17 +393,17 @@ private:
         mark_longest_spokes();
         const PointId at = v->info();
         StarScan scan(points_, at);
-        NearestTwo kept;
+        NearestTwo kept(points_, at);
         for (const Spoke& s : spokes_) {
             if (s.to == kInfiniteSpoke) {
                 scan.add_infinite();
                 continue;
             }
-            scan.add(s.to, s.key);
+            scan.add(s.to, s.length2);
             if (at < s.to) counts_.delaunay_edges++, counts_.step1_edges += !s.removed;
-            if (!s.removed) kept.offer(s.to, s.key);
+            if (!s.removed) kept.offer(s.to, s.length2);
         }
-        shortest.assign(at, kept.first, kept.second);
+        shortest.assign(at, kept.first(), kept.second());
         return scan;
     }
 
@@ -411,26 +411,29 @@ private:
     // spoke j+1 (cyclically) bound the j-th incident face.
     void gather_spokes(Vertex v) {
         spokes_.clear();
-        const Point& centre = points_[v->info()];
+        centre_ = v->info();
+        const Point& centre = points_[centre_];
         auto f = dt_.incident_faces(v), done = f;
         do {
             const Vertex a = f->vertex(Delaunay::ccw(f->index(v)));
-            if (dt_.is_infinite(a)) spokes_.push_back(Spoke{kInfiniteSpoke, {}, false});
-            else spokes_.push_back(Spoke{a->info(), edge_key(centre, points_[a->info()]), false});
+            if (dt_.is_infinite(a)) spokes_.push_back(Spoke{kInfiniteSpoke, 0.0, false});
+            else spokes_.push_back(Spoke{a->info(), squared_length(centre, points_[a->info()]), false});
         } while (++f != done);
     }
 
     // Marks the spokes that are the longest edge of a finite face of the star.
     void mark_longest_spokes() {
         const std::size_t degree = spokes_.size();
+        const Point& c = points_[centre_];
         for (std::size_t j = 0; j < degree; ++j) {
             Spoke& s = spokes_[j];
             Spoke& t = spokes_[j + 1 == degree ? 0 : j + 1];
             if (s.to == kInfiniteSpoke || t.to == kInfiniteSpoke) continue;
-            const EdgeKey rim = edge_key(points_[s.to], points_[t.to]);
-            if (shorter(t.key, s.key)) {
-                if (shorter(rim, s.key)) s.removed = true;
-            } else if (shorter(rim, t.key)) {
+            const Point &ps = points_[s.to], &pt = points_[t.to];
+            const double rim2 = squared_length(ps, pt);
+            if (shorter_by_length(c, pt, t.length2, c, ps, s.length2)) {
+                if (shorter_by_length(ps, pt, rim2, c, ps, s.length2)) s.removed = true;
+            } else if (shorter_by_length(ps, pt, rim2, c, pt, t.length2)) {
                 t.removed = true;
             }
         }
@@ -442,28 +445,13 @@ private:
             counts_.flowers += stars_[k].store(summary, owned_[k]->info(), scratch_.spacing);
     }
 
-    // One spoke of an owned vertex's star: the neighbour, the spoke's key, whether Step 1 removes it.
+    // One spoke of an owned vertex's star: the neighbour, the spoke's squared length, whether Step 1 removes it.
     struct Spoke {
         PointId to;  // kInfiniteSpoke: the infinite vertex
-        EdgeKey key;
+        double length2;
         bool removed;
     };
     static constexpr PointId kInfiniteSpoke = ShortestTwo::kNone;
-
-    // The two shortest spokes offered so far, by the edge order (as ShortestTwo::offer keeps them).
-    struct NearestTwo {
-        PointId first = ShortestTwo::kNone, second = ShortestTwo::kNone;
-        EdgeKey first_key{}, second_key{};
-        // Offers neighbour q whose spoke has key.
-        void offer(PointId q, const EdgeKey& key) {
-            if (first == ShortestTwo::kNone || shorter(key, first_key)) {
-                second = first, second_key = first_key;
-                first = q, first_key = key;
-            } else if (second == ShortestTwo::kNone || shorter(key, second_key)) {
-                second = q, second_key = key;
-            }
-        }
-    };
 
     const CellBins& bins_;
     const Grid& grid_;
@@ -475,6 +463,7 @@ private:
     std::vector<Vertex> owned_;
     std::vector<StarScan> stars_;  // by owned_ index: the scans offer_edges made
     std::vector<Spoke> spokes_;    // the star being peeled
+    PointId centre_ = 0;           // its centre
     std::uint32_t ring_ = 1;  // rings around the tile that are wholly inserted
     TileCounts counts_;
 };
