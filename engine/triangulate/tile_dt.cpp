@@ -44,12 +44,15 @@ Disk padded_circumdisk(Face f) {
         bx = std::scalbn(bx, -scale), by = std::scalbn(by, -scale), qx = std::scalbn(qx, -scale), qy = std::scalbn(qy, -scale);
     const double b2 = bx * bx + by * by, q2 = qx * qx + qy * qy;
     const double d = 2 * (bx * qy - by * qx);
-    const double ux = (qy * b2 - by * q2) / d, uy = (bx * q2 - qx * b2) / d;
+    // One division: multiplying by 1/d adds two roundings (a few 1e-16 of |u|)
+    // to u, far inside the 1e-12 * condition * numerators / |d| >= 1e-12 |u| below.
+    const double inv_d = 1 / d, inv_abs_d = std::fabs(inv_d);
+    const double ux = (qy * b2 - by * q2) * inv_d, uy = (bx * q2 - qx * b2) * inv_d;
     const double r = std::sqrt(ux * ux + uy * uy);
     // Condition of d times the size of the numerators bounds the error of u.
-    const double condition = 2 * (std::fabs(bx * qy) + std::fabs(by * qx)) / std::fabs(d);
+    const double condition = 2 * (std::fabs(bx * qy) + std::fabs(by * qx)) * inv_abs_d;
     const double numerators = (std::fabs(qy) + std::fabs(qx)) * b2 + (std::fabs(by) + std::fabs(bx)) * q2;
-    const double error = 1e-12 * condition * numerators / std::fabs(d) + 1e-12 * r;
+    const double error = 1e-12 * condition * numerators * inv_abs_d + 1e-12 * r;
     const auto unscale = [scale](double v) { return scale == 0 ? v : std::scalbn(v, scale); };
     const double cx = p.x() + unscale(ux), cy = p.y() + unscale(uy);
     const double padding = unscale(error) + 1e-15 * (std::fabs(cx) + std::fabs(cy) + std::fabs(p.x()) + std::fabs(p.y()));
@@ -300,7 +303,7 @@ private:
         const Disk d = padded_circumdisk(f);
         const std::uint32_t c0 = grid_.column(d.cx - d.r), c1 = grid_.column(d.cx + d.r);
         const std::uint32_t r0 = grid_.row(d.cy - d.r), r1 = grid_.row(d.cy + d.r);
-        if (within_inserted_rings(c0, r0) && within_inserted_rings(c1, r1)) return true;
+        if (within_inserted_rings(c0, r0, c1, r1)) return true;
         return !for_cells_by_ring(c0, r0, c1, r1, [&](std::uint32_t c) {
             if (scratch_.cell_inserted(c) || bins_.empty_cell(c) || cell_outside(d, c)) return false;
             for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
@@ -352,9 +355,11 @@ private:
                         std::max({0.0, b.min_y - d.cy, d.cy - b.max_y}));
     }
 
-    // True when cell (col, row) lies in the rings around the tile that are wholly inserted.
-    bool within_inserted_rings(std::uint32_t col, std::uint32_t row) const {
-        return ring_of_cell(col, row) <= ring_;
+    // True when the cells [c0, c1] x [r0, r1] lie in the rings around the tile that are wholly inserted.
+    bool within_inserted_rings(std::uint32_t c0, std::uint32_t r0, std::uint32_t c1, std::uint32_t r1) const {
+        const long ring = ring_;
+        return long(c0) >= long(tile_.x0) - ring && long(c1) < long(tile_.x1) + ring && long(r0) >= long(tile_.y0) - ring &&
+               long(r1) < long(tile_.y1) + ring;
     }
 
     // False when s is surely outside the padded disk (a cheap filter before the exact test).
