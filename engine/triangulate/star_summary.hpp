@@ -103,7 +103,9 @@ public:
         }
     }
 
+    // The shortest neighbour offered, ShortestTwo::kNone if none.
     PointId first() const { return first_; }
+    // The second shortest, ShortestTwo::kNone if fewer than two.
     PointId second() const { return second_; }
 
 private:
