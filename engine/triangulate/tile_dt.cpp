@@ -25,9 +25,8 @@ using cgal::Delaunay;
 using Face = Delaunay::Face_handle;
 using Vertex = Delaunay::Vertex_handle;
 constexpr std::uint8_t kCertified = 1;     // face flags: circumdisk certified empty
-constexpr int kLongestShift = 1;          // bits 1-2: index of the longest edge (set by offer_edges)
-constexpr std::uint8_t kChecked = 8;      // bit 3: handed to the star check (cleared by offer_edges)
-constexpr std::uint8_t kCheckFailed = 16; // bit 4: the star check found the face not global
+constexpr std::uint8_t kChecked = 8;      // handed to the star check (each tile has its own triangulation)
+constexpr std::uint8_t kCheckFailed = 16; // the star check found the face not global
 
 // A conservative bounding square of a circumdisk: centre and padded radius.
 struct Disk {
@@ -47,12 +46,15 @@ Disk padded_circumdisk(Face f) {
         bx = std::scalbn(bx, -scale), by = std::scalbn(by, -scale), qx = std::scalbn(qx, -scale), qy = std::scalbn(qy, -scale);
     const double b2 = bx * bx + by * by, q2 = qx * qx + qy * qy;
     const double d = 2 * (bx * qy - by * qx);
-    const double ux = (qy * b2 - by * q2) / d, uy = (bx * q2 - qx * b2) / d;
+    // One division: multiplying by 1/d adds two roundings (a few 1e-16 of |u|)
+    // to u, far inside the 1e-12 * condition * numerators / |d| >= 1e-12 |u| below.
+    const double inv_d = 1 / d, inv_abs_d = std::fabs(inv_d);
+    const double ux = (qy * b2 - by * q2) * inv_d, uy = (bx * q2 - qx * b2) * inv_d;
     const double r = std::sqrt(ux * ux + uy * uy);
     // Condition of d times the size of the numerators bounds the error of u.
-    const double condition = 2 * (std::fabs(bx * qy) + std::fabs(by * qx)) / std::fabs(d);
+    const double condition = 2 * (std::fabs(bx * qy) + std::fabs(by * qx)) * inv_abs_d;
     const double numerators = (std::fabs(qy) + std::fabs(qx)) * b2 + (std::fabs(by) + std::fabs(bx)) * q2;
-    const double error = 1e-12 * condition * numerators / std::fabs(d) + 1e-12 * r;
+    const double error = 1e-12 * condition * numerators * inv_abs_d + 1e-12 * r;
     const auto unscale = [scale](double v) { return scale == 0 ? v : std::scalbn(v, scale); };
     const double cx = p.x() + unscale(ux), cy = p.y() + unscale(uy);
     const double padding = unscale(error) + 1e-15 * (std::fabs(cx) + std::fabs(cy) + std::fabs(p.x()) + std::fabs(p.y()));
@@ -296,7 +298,7 @@ private:
         const Disk d = padded_circumdisk(f);
         const std::uint32_t c0 = grid_.column(d.cx - d.r), c1 = grid_.column(d.cx + d.r);
         const std::uint32_t r0 = grid_.row(d.cy - d.r), r1 = grid_.row(d.cy + d.r);
-        if (within_inserted_rings(c0, r0) && within_inserted_rings(c1, r1)) return true;
+        if (within_inserted_rings(c0, r0, c1, r1)) return true;
         return !for_cells_by_ring(c0, r0, c1, r1, [&](std::uint32_t c) {
             if (scratch_.cell_inserted(c) || bins_.empty_cell(c) || cell_outside(d, c)) return false;
             for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
@@ -348,9 +350,11 @@ private:
                         std::max({0.0, b.min_y - d.cy, d.cy - b.max_y}));
     }
 
-    // True when cell (col, row) lies in the rings around the tile that are wholly inserted.
-    bool within_inserted_rings(std::uint32_t col, std::uint32_t row) const {
-        return ring_of_cell(col, row) <= ring_;
+    // True when the cells [c0, c1] x [r0, r1] lie in the rings around the tile that are wholly inserted.
+    bool within_inserted_rings(std::uint32_t c0, std::uint32_t r0, std::uint32_t c1, std::uint32_t r1) const {
+        const long ring = ring_;
+        return long(c0) >= long(tile_.x0) - ring && long(c1) < long(tile_.x1) + ring && long(r0) >= long(tile_.y0) - ring &&
+               long(r1) < long(tile_.y1) + ring;
     }
 
     // False when s is surely outside the padded disk (a cheap filter before the exact test).
@@ -374,25 +378,63 @@ private:
         return dt_.side_of_oriented_circle(f, cgal::Kernel::Point_2(s.x, s.y), true) == CGAL::ON_POSITIVE_SIDE;
     }
 
-    // Step 1 on every local face, then each Delaunay edge once: a surviving
-    // edge is offered to its owned ends. Counts the edges whose smaller end it owns.
+    // Step 1 and the two-shortest choice of Step 2 for every owned vertex, from
+    // its certified star alone (DESIGN 2.4-2.5): a spoke is removed iff it is the
+    // longest edge of one of the two finite faces beside it. Each spoke key is
+    // computed once and also feeds the star facts that summarize_owned stores.
     void offer_edges(ShortestTwo& shortest) {
-        for (Face f : dt_.finite_face_handles())
-            f->info().bits = static_cast<std::uint8_t>((f->info().bits & kCertified) |
-                                                       (cgal::longest_edge_index(f, points_) << kLongestShift));
-        for (Face f : dt_.finite_face_handles()) {
-            for (int i = 0; i < 3; ++i) {
-                const Face g = f->neighbor(i);
-                const bool g_finite = !dt_.is_infinite(g);
-                if (g_finite && &*g < &*f) continue;  // the edge is visited from g
-                const PointId a = f->vertex(Delaunay::cw(i))->info(), b = f->vertex(Delaunay::ccw(i))->info();
-                const bool owns_a = owns(points_[a]), owns_b = owns(points_[b]);
-                if (!owns_a && !owns_b) continue;
-                const bool removed = longest_of(f) == i || (g_finite && longest_of(g) == dt_.mirror_index(f, i));
-                if (a < b ? owns_a : owns_b) counts_.delaunay_edges++, counts_.step1_edges += !removed;
-                if (removed) continue;
-                if (owns_a) shortest.offer(points_, a, b);
-                if (owns_b) shortest.offer(points_, b, a);
+        stars_.reserve(owned_.size());
+        for (Vertex v : owned_) stars_.push_back(peel_star(v, shortest));
+    }
+
+    // Peels v's star: sets its two shortest G-neighbours, counts the edges whose smaller end it is, returns its scan.
+    StarScan peel_star(Vertex v, ShortestTwo& shortest) {
+        gather_spokes(v);
+        mark_longest_spokes();
+        const PointId at = v->info();
+        StarScan scan(points_, at);
+        NearestTwo kept(points_, at);
+        for (const Spoke& s : spokes_) {
+            if (s.to == kInfiniteSpoke) {
+                scan.add_infinite();
+                continue;
+            }
+            scan.add(s.to, s.length2);
+            if (at < s.to) counts_.delaunay_edges++, counts_.step1_edges += !s.removed;
+            if (!s.removed) kept.offer(s.to, s.length2);
+        }
+        shortest.assign(at, kept.first(), kept.second());
+        return scan;
+    }
+
+    // Fills spokes_ with v's neighbours in counterclockwise order: spoke j and
+    // spoke j+1 (cyclically) bound the j-th incident face.
+    void gather_spokes(Vertex v) {
+        spokes_.clear();
+        centre_ = v->info();
+        const Point& centre = points_[centre_];
+        auto f = dt_.incident_faces(v), done = f;
+        do {
+            const Vertex a = f->vertex(Delaunay::ccw(f->index(v)));
+            if (dt_.is_infinite(a)) spokes_.push_back(Spoke{kInfiniteSpoke, 0.0, false});
+            else spokes_.push_back(Spoke{a->info(), squared_length(centre, points_[a->info()]), false});
+        } while (++f != done);
+    }
+
+    // Marks the spokes that are the longest edge of a finite face of the star.
+    void mark_longest_spokes() {
+        const std::size_t degree = spokes_.size();
+        const Point& c = points_[centre_];
+        for (std::size_t j = 0; j < degree; ++j) {
+            Spoke& s = spokes_[j];
+            Spoke& t = spokes_[j + 1 == degree ? 0 : j + 1];
+            if (s.to == kInfiniteSpoke || t.to == kInfiniteSpoke) continue;
+            const Point &ps = points_[s.to], &pt = points_[t.to];
+            const double rim2 = squared_length(ps, pt);
+            if (shorter_by_length(c, pt, t.length2, c, ps, s.length2)) {
+                if (shorter_by_length(ps, pt, rim2, c, ps, s.length2)) s.removed = true;
+            } else if (shorter_by_length(ps, pt, rim2, c, pt, t.length2)) {
+                t.removed = true;
             }
         }
     }
@@ -425,14 +467,19 @@ private:
         return check_->face(d.cx, d.cy, d.r);
     }
 
-    // Scans the certified star of every owned vertex into summary.
+    // Stores the star facts that offer_edges scanned for every owned vertex.
     void summarize_owned(StarSummary& summary) {
-        for (Vertex v : owned_)
-            counts_.flowers += cgal::scan_star(dt_, v, points_).store(summary, v->info(), scratch_.spacing);
+        for (std::size_t k = 0; k < owned_.size(); ++k)
+            counts_.flowers += stars_[k].store(summary, owned_[k]->info(), scratch_.spacing);
     }
 
-    // The longest edge index of a finite face stored by offer_edges.
-    static int longest_of(Face f) { return (f->info().bits >> kLongestShift) & 3; }
+    // One spoke of an owned vertex's star: the neighbour, the spoke's squared length, whether Step 1 removes it.
+    struct Spoke {
+        PointId to;  // kInfiniteSpoke: the infinite vertex
+        double length2;
+        bool removed;
+    };
+    static constexpr PointId kInfiniteSpoke = ShortestTwo::kNone;
 
     const CellBins& bins_;
     const Grid& grid_;
@@ -443,6 +490,9 @@ private:
     const StarCheck* check_;  // the streaming path's window check, or null
     Delaunay dt_;
     std::vector<Vertex> owned_;
+    std::vector<StarScan> stars_;  // by owned_ index: the scans offer_edges made
+    std::vector<Spoke> spokes_;    // the star being peeled
+    PointId centre_ = 0;           // its centre
     std::uint32_t ring_ = 1;  // rings around the tile that are wholly inserted
     TileCounts counts_;
 };
