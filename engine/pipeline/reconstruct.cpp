@@ -8,17 +8,15 @@
 #include <limits>
 #include <string>
 #include <utility>
-#include <optional>
 #include <stdexcept>
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "engine/crossings/restore.hpp"
 #include "engine/curves/assemble.hpp"
 #include "engine/curves/chains.hpp"
 #include "engine/noise/centres.hpp"
+#include "engine/pipeline/arena.hpp"
 #include "engine/pipeline/stages.hpp"
 #include "engine/points/dedup.hpp"
 #include "engine/tile/grid.hpp"
@@ -64,7 +62,7 @@ Reconstruction run_path(std::span<const Point> points, const Options& options, c
                         StarSummary& summary) {
     Reconstruction r;
     r.stats.points = points.size();
-    StageClock clock(r.stats);
+    StageClock clock(r.stats.stages);
     if (options.tiles != 1) {
         try {
             run_tiled(points, options, plan, r, clock, summary);
@@ -333,19 +331,6 @@ Reconstruction run_plain(std::span<const Point> points, const Options& options) 
     return r;
 }
 
-// Runs f inside an arena of the requested thread count.
-template <class F>
-Reconstruction in_arena(const Options& options, F f) {
-    if (options.threads == 0) return f();
-    const int threads = static_cast<int>(options.threads);
-    // More threads than cores is allowed (oversubscription), as in the oneTBB examples.
-    std::optional<tbb::global_control> allow;
-    if (threads > tbb::this_task_arena::max_concurrency())
-        allow.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    tbb::task_arena arena(threads);
-    return arena.execute(f);
-}
-
 // Rejects inputs and parameters the engine cannot take.
 void check_request(std::span<const Point> points, const Options& options) {
     if (points.size() >= std::size_t{0xffffffffu}) throw std::invalid_argument("too many points for 32-bit ids");
@@ -404,7 +389,7 @@ bool noise_verdict(const Stats& stats) {
 
 Reconstruction reconstruct(std::span<const Point> points, const Options& options) {
     check_request(points, options);
-    return in_arena(options, [&] {
+    return run_in_arena(options.threads, [&] {
         if (!options.mu.on()) return run_plain(points, options);
         return simplify_and_reconstruct(points, options, read_stars_and_spacing(points, options)).second;
     });
@@ -413,7 +398,7 @@ Reconstruction reconstruct(std::span<const Point> points, const Options& options
 Reconstruction simplify(std::span<const Point> points, const Options& options) {
     check_request(points, options);
     if (!options.mu.on()) throw std::invalid_argument("simplify needs mu");
-    return in_arena(options, [&] {
+    return run_in_arena(options.threads, [&] {
         const Stars stars = read_stars_and_spacing(points, options);
         if (options.mu.mode == StageParameter::Mode::automatic) {
             Reconstruction r = simplify_and_reconstruct(points, options, stars).second;

@@ -10,20 +10,20 @@
 
 namespace peel {
 
-// Measures the wall time of consecutive stages into Stats::stages.
+// Measures the wall time of consecutive stages into a list of stage times.
 class StageClock {
 public:
-    explicit StageClock(Stats& stats) : stats_(stats), start_(now()) {}
+    explicit StageClock(std::vector<StageTime>& stages) : stages_(stages), start_(now()) {}
     // Ends the running stage under the given name and starts the next one.
     void lap(const char* name) {
         const auto t = now();
-        stats_.stages.push_back({name, std::chrono::duration<double>(t - start_).count()});
+        stages_.push_back({name, std::chrono::duration<double>(t - start_).count()});
         start_ = t;
     }
 
 private:
     static std::chrono::steady_clock::time_point now() { return std::chrono::steady_clock::now(); }
-    Stats& stats_;
+    std::vector<StageTime>& stages_;
     std::chrono::steady_clock::time_point start_;
 };
 

@@ -4,7 +4,6 @@
 #include "peel/stream.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
@@ -12,11 +11,11 @@
 #include <queue>
 #include <stdexcept>
 
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
-#include <tbb/task_arena.h>
 
+#include "engine/pipeline/arena.hpp"
+#include "engine/pipeline/stages.hpp"
 #include "engine/stream/spill.hpp"
 #include "engine/stream/window.hpp"
 #include "engine/tile/grid.hpp"
@@ -34,21 +33,6 @@ constexpr std::size_t kBlockPointsMax = std::size_t{1} << 23;
 constexpr std::size_t kRunBatch = std::size_t{1} << 16;  // edges per merge read and per sink call
 constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of the spill together
 constexpr double kBlocksMax = 65536;
-
-// Wall-clock laps into the stats.
-class Laps {
-public:
-    explicit Laps(StreamStats& stats) : stats_(stats) {}
-    void lap(const char* name) {
-        const auto now = std::chrono::steady_clock::now();
-        stats_.stages.push_back({name, std::chrono::duration<double>(now - start_).count()});
-        start_ = now;
-    }
-
-private:
-    StreamStats& stats_;
-    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 // What the first pass learns.
 struct FirstPass {
@@ -497,7 +481,7 @@ void peel_blocks(const Blocks& blocks, const PageStore& store, const GlobalHull&
 // The whole streaming run, inside the caller's arena.
 StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeSink& sink) {
     StreamStats stats;
-    Laps laps(stats);
+    StageClock laps(stats.stages);
     const FirstPass pass = first_pass(scan);
     if (pass.points >= std::size_t{0xffffffffu}) throw std::invalid_argument("too many points for 32-bit ids");
     stats.points = pass.points;
@@ -545,13 +529,7 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
 }  // namespace stream
 
 StreamStats reconstruct_streaming(const PointScan& scan, const StreamOptions& options, const EdgeSink& sink) {
-    if (options.threads == 0) return stream::run(scan, options, sink);
-    const int threads = static_cast<int>(options.threads);
-    std::optional<tbb::global_control> allow;
-    if (threads > tbb::this_task_arena::max_concurrency())
-        allow.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    tbb::task_arena arena(threads);
-    return arena.execute([&] { return stream::run(scan, options, sink); });
+    return run_in_arena(options.threads, [&] { return stream::run(scan, options, sink); });
 }
 
 }  // namespace peel
