@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "engine/noise/point_index.hpp"
+#include "engine/peel/degree_constraint.hpp"
 #include "peel/edge_order.hpp"
 
 namespace peel {
@@ -35,16 +36,6 @@ double theta_needed(std::span<const Point> points, const CurveEnd& end) {
     double theta = ratio;
     while (!proposal_accepted(points, end, theta)) theta = std::nextafter(theta, 2 * theta + 1);
     return theta;
-}
-
-// Degree of every vertex, capped at 3 (0, 1, 2, or "a junction").
-std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<const Edge> edges) {
-    std::vector<std::uint8_t> degree(point_count, 0);
-    for (const Edge& e : edges) {
-        degree[e.a] = static_cast<std::uint8_t>(std::min(degree[e.a] + 1, 3));
-        degree[e.b] = static_cast<std::uint8_t>(std::min(degree[e.b] + 1, 3));
-    }
-    return degree;
 }
 
 }  // namespace

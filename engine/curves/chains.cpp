@@ -10,6 +10,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "engine/peel/degree_constraint.hpp"
+
 namespace peel {
 namespace {
 
@@ -62,16 +64,6 @@ std::vector<std::size_t> components(const Curves& curves) {
         if (ends[i].first == ends[i - 1].first) parent[find(ends[i].second)] = find(ends[i - 1].second);
     for (std::size_t c = 0; c < curves.size(); ++c) parent[c] = find(c);
     return parent;
-}
-
-// Degree of every vertex in the edges, saturated at 3.
-std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<const Edge> edges) {
-    std::vector<std::uint8_t> degree(point_count, 0);
-    for (const Edge& e : edges) {
-        degree[e.a] = static_cast<std::uint8_t>(std::min(degree[e.a] + 1, 3));
-        degree[e.b] = static_cast<std::uint8_t>(std::min(degree[e.b] + 1, 3));
-    }
-    return degree;
 }
 
 constexpr PointId kNoVertex = std::numeric_limits<PointId>::max();

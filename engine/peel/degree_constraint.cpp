@@ -48,4 +48,13 @@ std::vector<Edge> apply_degree_constraint(std::span<const Point> points, std::sp
     return mutual_edges(shortest);
 }
 
+std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<const Edge> edges) {
+    std::vector<std::uint8_t> degree(point_count, 0);
+    for (const Edge& e : edges) {
+        degree[e.a] = static_cast<std::uint8_t>(std::min(degree[e.a] + 1, 3));
+        degree[e.b] = static_cast<std::uint8_t>(std::min(degree[e.b] + 1, 3));
+    }
+    return degree;
+}
+
 }  // namespace peel

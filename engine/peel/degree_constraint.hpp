@@ -2,6 +2,7 @@
 // one of the two shortest G-edges at both of its endpoints.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <vector>
@@ -46,6 +47,9 @@ private:
 
 // The edges kept at both endpoints, sorted.
 std::vector<Edge> mutual_edges(const ShortestTwo& shortest);
+
+// Degree of every vertex in the edges, capped at 3 (0, 1, 2, or "a junction").
+std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<const Edge> edges);
 
 // Keeps the edges of graph that are among the two shortest at both endpoints; sorted.
 std::vector<Edge> apply_degree_constraint(std::span<const Point> points, std::span<const Edge> graph);
