@@ -209,20 +209,6 @@ void second_pass(const PointScan& scan, std::size_t points, Blocks& blocks, Page
     store.flush();
 }
 
-// The points of block b and its halo: the first window.
-Window first_window(const Blocks& blocks, const PageStore& store, std::size_t b) {
-    Window w;
-    const std::size_t n = store.count(b) + store.count(blocks.count() + b);
-    w.xy.reserve(n), w.id.reserve(n), w.own.reserve(n);
-    for (std::size_t list : {b, blocks.count() + b})
-        store.read(list, [&](std::span<const SpilledPoint> page) {
-            for (const SpilledPoint& p : page) w.xy.push_back(p.xy), w.id.push_back(p.id), w.own.push_back(list == b);
-        });
-    w.check = w.own;
-    w.loaded.base = blocks.grown(blocks.cells(b), blocks.halo);
-    return w;
-}
-
 // Appends to w the points of block list `list` that keep() accepts by their cell.
 template <class Keep>
 void append_from(Window& w, const Blocks& blocks, const PageStore& store, std::size_t list, std::size_t b, Keep keep) {
@@ -231,6 +217,18 @@ void append_from(Window& w, const Blocks& blocks, const PageStore& store, std::s
         for (const SpilledPoint& p : page)
             if (keep(g.column(p.xy.x), g.row(p.xy.y))) w.xy.push_back(p.xy), w.id.push_back(p.id), w.own.push_back(list == b), w.check.push_back(0);
     });
+}
+
+// The points of block b and its halo: the first window.
+Window first_window(const Blocks& blocks, const PageStore& store, std::size_t b) {
+    Window w;
+    const std::size_t n = store.count(b) + store.count(blocks.count() + b);
+    w.xy.reserve(n), w.id.reserve(n), w.own.reserve(n), w.check.reserve(n);
+    for (std::size_t list : {b, blocks.count() + b})
+        append_from(w, blocks, store, list, b, [](std::uint32_t, std::uint32_t) { return true; });
+    w.check = w.own;
+    w.loaded.base = blocks.grown(blocks.cells(b), blocks.halo);
+    return w;
 }
 
 // The blocks holding the given cells, ascending.
@@ -255,7 +253,7 @@ void load_cells(Window& w, const Blocks& blocks, const PageStore& store, std::si
     w.loaded.extra.swap(extra);
 }
 
-// Every point in the loaded cells, read from the blocks holding them.
+// Every point in the loaded cells, read from the blocks holding them (none checked yet).
 Window window_over(const Blocks& blocks, const PageStore& store, std::size_t b, LoadedCells loaded) {
     std::erase_if(loaded.extra, [&](std::size_t c) {
         return loaded.base.contains(std::uint32_t(c % blocks.occupancy.grid.nx), std::uint32_t(c / blocks.occupancy.grid.nx));
@@ -263,17 +261,16 @@ Window window_over(const Blocks& blocks, const PageStore& store, std::size_t b, 
     Window w;
     w.loaded = std::move(loaded);
     std::vector<std::size_t> lists;
-    const CellRange& r = loaded.base;
+    const CellRange& r = w.loaded.base;
     for (std::uint32_t by = r.y0 / blocks.side; by <= (r.y1 - 1) / blocks.side; ++by)
         for (std::uint32_t bx = r.x0 / blocks.side; bx <= (r.x1 - 1) / blocks.side; ++bx)
             lists.push_back(std::size_t{by} * blocks.nx + bx);
-    for (std::size_t list : blocks_of_cells(blocks, loaded.extra)) lists.push_back(list);
+    for (std::size_t list : blocks_of_cells(blocks, w.loaded.extra)) lists.push_back(list);
     std::sort(lists.begin(), lists.end());
     lists.erase(std::unique(lists.begin(), lists.end()), lists.end());
     for (std::size_t list : lists)
         append_from(w, blocks, store, list, b,
                     [&](std::uint32_t x, std::uint32_t y) { return w.loaded.contains(blocks.occupancy, x, y); });
-    w.check = w.own;
     return w;
 }
 
@@ -411,13 +408,11 @@ BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const Glob
             margin *= 2;
             LoadedCells wider = w.loaded;
             wider.base = blocks.grown(blocks.cells(b), margin);
-            const std::vector<std::uint8_t> checked = w.check;
             std::vector<PointId> pending;
             for (std::size_t k = 0; k < w.xy.size(); ++k)
-                if (checked[k]) pending.push_back(w.id[k]);
+                if (w.check[k]) pending.push_back(w.id[k]);
             std::sort(pending.begin(), pending.end());
-            w = window_over(blocks, store, b, wider);
-            w.check.assign(w.xy.size(), 0);
+            w = window_over(blocks, store, b, std::move(wider));
             check_failed(w, pending);
         }
         ++stats.regrown;
