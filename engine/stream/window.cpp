@@ -33,15 +33,15 @@ public:
 
     bool checks(PointId position) const override { return checked_[position] != 0; }
 
-    bool face(double cx, double cy, double r) const override {
+    bool face(const Disk& d) const override {
         const Grid& g = occupancy_.grid;
-        const CellRange range{g.column(cx - r), g.row(cy - r), g.column(cx + r) + 1, g.row(cy + r) + 1};
+        const CellRange range{g.column(d.cx - d.r), g.row(d.cy - d.r), g.column(d.cx + d.r) + 1, g.row(d.cy + d.r) + 1};
         if (window_.loaded.base.contains(range)) return true;
         std::vector<std::size_t> reached;
         for (std::uint32_t y = range.y0; y < range.y1; ++y)
             for (std::uint32_t x = range.x0; x < range.x1; ++x)
                 if (occupancy_.count[occupancy_.cell(x, y)] > 0 && !window_.loaded.contains(occupancy_, x, y) &&
-                    disk_reaches_cell(cx, cy, r, x, y))
+                    disk_reaches_cell(d, x, y))
                     reached.push_back(occupancy_.cell(x, y));
         need(reached);
         return reached.empty();
@@ -78,7 +78,7 @@ public:
 
 private:
     // True unless the disk surely misses cell (x, y) (its rectangle, padded by a cell's rounding).
-    bool disk_reaches_cell(double cx, double cy, double r, std::uint32_t x, std::uint32_t y) const {
+    bool disk_reaches_cell(const Disk& d, std::uint32_t x, std::uint32_t y) const {
         const Grid& g = occupancy_.grid;
         const double pad_x = g.cell_w * 1e-6, pad_y = g.cell_h * 1e-6;
         // The first and last columns and rows hold everything beyond the grid too (clamping).
@@ -86,8 +86,7 @@ private:
         const double hi_x = x + 1 == g.nx ? INFINITY : g.min_x + (x + 1) * g.cell_w + pad_x;
         const double lo_y = y == 0 ? -INFINITY : g.min_y + y * g.cell_h - pad_y;
         const double hi_y = y + 1 == g.ny ? INFINITY : g.min_y + (y + 1) * g.cell_h + pad_y;
-        const double dx = std::max({0.0, lo_x - cx, cx - hi_x}), dy = std::max({0.0, lo_y - cy, cy - hi_y});
-        return std::hypot(dx, dy) <= r * (1 + 1e-9);
+        return disk_reaches_box(d, lo_x, lo_y, hi_x, hi_y);
     }
 
     // Records cells that must be loaded before the window's stars are global.

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/geometry/disk.hpp"
 #include "engine/geometry/orientation.hpp"
 #include "engine/triangulate/cgal_types.hpp"
 
@@ -27,11 +28,6 @@ using Vertex = Delaunay::Vertex_handle;
 constexpr std::uint8_t kCertified = 1;     // face flags: circumdisk certified empty
 constexpr std::uint8_t kChecked = 8;      // handed to the star check (each tile has its own triangulation)
 constexpr std::uint8_t kCheckFailed = 16; // the star check found the face not global
-
-// A conservative bounding square of a circumdisk: centre and padded radius.
-struct Disk {
-    double cx, cy, r;
-};
 
 // The circumdisk of a finite face, padded by a bound on its rounding error.
 // Coordinates are taken relative to one vertex and scaled by a power of two,
@@ -346,8 +342,7 @@ private:
     // True when the bounding box of the cell's points surely misses the padded disk.
     bool cell_outside(const Disk& d, std::uint32_t c) const {
         const CellBox& b = bins_.box[c];
-        return !reaches(d, std::max({0.0, b.min_x - d.cx, d.cx - b.max_x}),
-                        std::max({0.0, b.min_y - d.cy, d.cy - b.max_y}));
+        return !disk_reaches_box(d, b.min_x, b.min_y, b.max_x, b.max_y);
     }
 
     // True when the cells [c0, c1] x [r0, r1] lie in the rings around the tile that are wholly inserted.
@@ -358,20 +353,7 @@ private:
     }
 
     // False when s is surely outside the padded disk (a cheap filter before the exact test).
-    static bool within(const Disk& d, const Point& s) { return reaches(d, s.x - d.cx, s.y - d.cy); }
-
-    // False when the offset (dx, dy) from the disk's centre surely lies outside
-    // the padded disk. Far from 1 the offset and the radius are scaled by a
-    // power of two first, so that squares neither underflow nor overflow.
-    static bool reaches(const Disk& d, double dx, double dy) {
-        double r = d.r;
-        if (!(r > 1e-140 && r < 1e140)) {
-            if (!(r > 0)) return true;
-            const int e = std::ilogb(r);
-            dx = std::scalbn(dx, -e), dy = std::scalbn(dy, -e), r = std::scalbn(r, -e);
-        }
-        return dx * dx + dy * dy <= r * r * (1 + 1e-9);
-    }
+    static bool within(const Disk& d, const Point& s) { return disk_reaches(d, s.x - d.cx, s.y - d.cy); }
 
     // Exact, perturbed in-circle test (CGAL's, as used by the triangulation itself).
     bool inside_circumcircle(Face f, const Point& s) const {
@@ -463,8 +445,7 @@ private:
             const int i = f->index(dt_.infinite_vertex());
             return check_->hull_edge(f->vertex(Delaunay::ccw(i))->info(), f->vertex(Delaunay::cw(i))->info());
         }
-        const Disk d = padded_circumdisk(f);
-        return check_->face(d.cx, d.cy, d.r);
+        return check_->face(padded_circumdisk(f));
     }
 
     // Stores the star facts that offer_edges scanned for every owned vertex.

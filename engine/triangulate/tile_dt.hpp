@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/geometry/disk.hpp"
 #include "engine/peel/degree_constraint.hpp"
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
@@ -67,8 +68,8 @@ public:
     virtual ~StarCheck() = default;
     // True when the star of the vertex at this bin position must be global.
     virtual bool checks(PointId position) const = 0;
-    // True when a finite face of such a star, by its padded circumdisk (centre, radius), is global.
-    virtual bool face(double cx, double cy, double r) const = 0;
+    // True when a finite face of such a star, by its padded circumdisk, is global.
+    virtual bool face(const Disk& disk) const = 0;
     // True when an edge of such a star on the window's hull (bin positions) is a global hull edge.
     virtual bool hull_edge(PointId p, PointId q) const = 0;
     // Receives the verdict on the star of a checked vertex.
