@@ -34,6 +34,12 @@ IoError open_error(const std::string& path, int error) {
 
 }  // namespace
 
+std::uint64_t regular_file_size(const std::string& path) {
+    struct stat info {};
+    if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return 0;
+    return static_cast<std::uint64_t>(info.st_size);
+}
+
 FileHandle::FileHandle(const std::string& path) : path_(path), fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
     if (fd_ < 0) throw open_error(path, errno);
 }

@@ -29,6 +29,9 @@ private:
     int fd_;
 };
 
+// Size of a regular file in bytes; 0 for anything else (pipes, folders) or on error.
+std::uint64_t regular_file_size(const std::string& path);
+
 // A file's whole content, read-only, valid while the object lives. Throws
 // IoError naming the path when it cannot be opened or read.
 // read(2) rather than mmap: a mapped file that another process truncates

@@ -1,8 +1,6 @@
 // Chunked reading: NPY rows and text lines in pieces, other formats whole.
 #include "peel/io/point_stream.hpp"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <memory>
 
@@ -23,13 +21,6 @@ std::string head_of(const detail::FileHandle& file, std::size_t bytes) {
     std::string head(bytes, '\0');
     head.resize(file.read_at(0, head.data(), bytes));
     return head;
-}
-
-// Size of a regular file in bytes (0 for anything else).
-std::uint64_t size_of(const std::string& path) {
-    struct stat info {};
-    if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return 0;
-    return static_cast<std::uint64_t>(info.st_size);
 }
 
 // Streams the rows of an NPY file in pieces.
@@ -113,7 +104,7 @@ void PointStream::scan(const std::function<void(std::span<const Point>)>& visit)
 std::uint64_t PointStream::estimated_points() const {
     std::uint64_t total = 0;
     for (const std::string& path : paths_) {
-        const std::uint64_t size = size_of(path);
+        const std::uint64_t size = detail::regular_file_size(path);
         if (size == 0) continue;  // pipes and unreadable paths: the reader reports them
         try {
             if (format_of(path) == InputFormat::npy) {

@@ -1,8 +1,6 @@
 // Format detection and the multi-file entry point.
 #include "peel/io/read_points.hpp"
 
-#include <sys/stat.h>
-
 #include <cctype>
 
 #include "peel/io/las_reader.hpp"
@@ -23,13 +21,6 @@ std::string extension_of(std::string_view path) {
     std::string ext(name.substr(dot + 1));
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return ext;
-}
-
-// Size of a regular file in bytes; 0 for anything else (pipes) or on error.
-std::uint64_t file_size(const std::string& path) {
-    struct stat info {};
-    if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return 0;
-    return static_cast<std::uint64_t>(info.st_size);
 }
 
 // Parses data in format f.
@@ -79,7 +70,7 @@ std::vector<Point> read_point_file(const std::string& path) {
 std::vector<Point> read_points(const std::vector<std::string>& paths, const std::function<void(double)>& progress) {
     std::vector<std::uint64_t> sizes;
     std::uint64_t total = 0;
-    for (const std::string& path : paths) total += sizes.emplace_back(file_size(path));
+    for (const std::string& path : paths) total += sizes.emplace_back(detail::regular_file_size(path));
     std::vector<Point> points;
     std::uint64_t done = 0;
     for (std::size_t i = 0; i < paths.size(); ++i) {
