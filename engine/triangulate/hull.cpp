@@ -106,13 +106,9 @@ std::vector<Point> extreme_points(std::span<const Point> xy) {
     return {o.begin(), o.end()};
 }
 
-std::vector<Point> extreme_octagon(std::span<const Point> xy) {
-    return xy.empty() ? std::vector<Point>{} : filter_ring(octagon_of(xy));
-}
-
 std::vector<Edge> hull_edges_of(std::span<const Point> xy) {
     if (xy.size() < 3) throw NotTileable("fewer than three distinct points");
-    const std::vector<Point> ring = extreme_octagon(xy);
+    const std::vector<Point> ring = filter_ring(octagon_of(xy));
     std::vector<cgal::IdPoint> candidates;
     for (std::size_t i = 0; i < xy.size(); ++i)
         if (ring.empty() || !strictly_inside(ring, xy[i]))

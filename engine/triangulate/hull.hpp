@@ -47,10 +47,6 @@ std::vector<Edge> hull_edges_of(std::span<const Point> xy);
 // union are the extremes of its parts' extremes.
 std::vector<Point> extreme_points(std::span<const Point> xy);
 
-// The convex polygon (counter-clockwise) of the points' extremes in eight
-// directions; empty when it has no interior. Points strictly inside it are not on the hull.
-std::vector<Point> extreme_octagon(std::span<const Point> xy);
-
 // True when p lies strictly inside the counter-clockwise convex polygon ring (linear in its size).
 bool strictly_inside(std::span<const Point> ring, const Point& p);
 
