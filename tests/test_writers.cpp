@@ -824,6 +824,27 @@ TEST_CASE("AtomicFile commits exact bytes, numbers and large content", "[writers
     CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
 }
 
+TEST_CASE("AtomicFile overwrites bytes in place, buffered or already flushed", "[writers][atomic]") {
+    const std::string path = tmp_path("overwrite.txt");
+    std::string expected(3000000, 'x');  // several buffer flushes
+    {
+        io::AtomicFile out(path);
+        out.write(expected);
+        out.overwrite(0, "head");
+        out.overwrite(1500000, "middle");
+        out.write("tail");
+        out.overwrite(expected.size(), "TA");  // bytes still in the buffer
+        out.write("!");
+        CHECK_THROWS_AS(out.overwrite(expected.size() + 4, "xy"), std::out_of_range);
+        out.commit();
+        CHECK_THROWS_AS(out.overwrite(0, "late"), io::IoError);
+    }
+    expected.replace(0, 4, "head");
+    expected.replace(1500000, 6, "middle");
+    expected += "TAil!";
+    CHECK(slurp(path) == expected);
+}
+
 TEST_CASE("AtomicFile leaves an existing file untouched when not committed", "[writers][atomic]") {
     const std::string path = tmp_path("keep.txt");
     plant(path, "old contents\n");

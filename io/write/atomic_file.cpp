@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 #include <system_error>
 #include <utility>
 
@@ -38,6 +39,18 @@ constexpr auto kStaleAge = std::chrono::hours(1);
 // Raises the error every failed write, flush, sync or close reports.
 [[noreturn]] void throw_write_failed(const std::string& path, int error) {
     throw IoError(path, 0, "write failed: " + error_text(error));
+}
+
+// Writes all of bytes at offset of fd, retrying short writes; 0, or the errno of the failure.
+int write_at(int fd, std::uint64_t offset, std::string_view bytes) {
+    while (!bytes.empty()) {
+        const ssize_t written = ::pwrite(fd, bytes.data(), bytes.size(), static_cast<off_t>(offset));
+        if (written < 0 && errno == EINTR) continue;
+        if (written <= 0) return written < 0 ? errno : EIO;
+        bytes.remove_prefix(static_cast<std::size_t>(written));
+        offset += static_cast<std::uint64_t>(written);
+    }
+    return 0;
 }
 
 // The folder a path's file lives in.
@@ -139,6 +152,7 @@ AtomicFile::~AtomicFile() {
 // Buffers bytes, handing them to the file once the buffer is full.
 void AtomicFile::write(std::string_view bytes) {
     buffer_.append(bytes);
+    size_ += bytes.size();
     if (buffer_.size() >= kBufferSize) flush_buffer();
 }
 
@@ -164,6 +178,16 @@ void AtomicFile::flush_buffer() {
     const std::size_t written = std::fwrite(buffer_.data(), 1, buffer_.size(), file_);
     if (written != buffer_.size()) throw_write_failed(path_, errno ? errno : EIO);
     buffer_.clear();
+}
+
+// Hands the buffer to the file, then writes bytes at offset (pwrite: the
+// appending position stays at the end).
+void AtomicFile::overwrite(std::uint64_t offset, std::string_view bytes) {
+    if (offset > size_ || bytes.size() > size_ - offset)
+        throw std::out_of_range("AtomicFile::overwrite: past the bytes written to " + path_);
+    if (file_ == nullptr) throw IoError(path_, 0, "write failed: output already closed");
+    flush_buffer();
+    if (const int error = write_at(::fileno(file_), offset, bytes)) throw_write_failed(path_, error);
 }
 
 // Flush, fsync, name an unnamed temporary, close (each checked), then

@@ -1,6 +1,7 @@
 // An output file that appears only when complete: write to a temporary, then rename.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -30,6 +31,9 @@ public:
     void write_number(double value);
     // Appends an unsigned integer.
     void write_number(unsigned long long value);
+    // Replaces bytes already written, from offset on (a header whose counts come
+    // last). Flushes first; throws IoError on failure, std::out_of_range past the end.
+    void overwrite(std::uint64_t offset, std::string_view bytes);
     // Flushes, fsyncs and renames onto the final path. Throws IoError on failure.
     void commit();
 
@@ -46,6 +50,7 @@ private:
     std::string tmp_path_;
     std::FILE* file_ = nullptr;
     std::string buffer_;
+    std::uint64_t size_ = 0;  // bytes written so far, buffered ones included
     bool committed_ = false;
 };
 
