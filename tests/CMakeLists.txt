@@ -18,6 +18,8 @@ set(PEEL_TEST_LIBS peel::io peel::engine peel::generate)
 peel_add_test(test_text_reader test_text_reader.cpp)
 peel_add_test(test_readers test_readers.cpp binary_fixtures.cpp)
 peel_add_test(test_writers test_writers.cpp)
+# test_writers checks the .ply header function for counts no test could write, an io-internal header.
+target_include_directories(test_writers PRIVATE ${CMAKE_SOURCE_DIR})
 peel_add_test(test_generate test_generate.cpp)
 peel_add_test(test_engine test_engine.cpp test_support.cpp)
 peel_add_test(test_tiled test_tiled.cpp test_support.cpp)

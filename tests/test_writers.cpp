@@ -11,15 +11,19 @@
 #include <fstream>
 #include <charconv>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "peel/io/atomic_file.hpp"
 #include "peel/io/error.hpp"
 #include "peel/io/ply_reader.hpp"
 #include "peel/io/writers.hpp"
+// The .ply header function itself: only through it can a test reach the uint variant (2^31 points).
+#include "io/write/writers_internal.hpp"
 
 namespace fs = std::filesystem;
 using namespace peel;
@@ -362,6 +366,13 @@ Reconstruction square_result() {
     return r;
 }
 
+// The header of a .ply: its bytes through "end_header\n".
+std::string ply_header_of(const std::string& bytes) {
+    const std::size_t end = bytes.find("end_header\n");
+    REQUIRE(end != std::string::npos);
+    return bytes.substr(0, end + 11);
+}
+
 // Lowers RLIMIT_FSIZE for the process while it lives, so file writes fail like a full disk.
 class FileSizeLimit {
 public:
@@ -606,8 +617,9 @@ TEST_CASE(".ply is binary little endian: the points as doubles, the edges as int
     const std::string bytes = slurp(path);
     const std::string header =
         "ply\nformat binary_little_endian 1.0\n"
-        "comment peel: input points (vertex) and output edges (0-based vertex ids)\n"
-        "element vertex 16\nproperty double x\nproperty double y\n"
+        "comment peel: input points (vertex) and output edges (0-based vertex ids)" +
+        std::string(18 + 18 + 2, ' ') +  // what the counts leave of 20 digits each, and "int" of "uint"
+        "\nelement vertex 16\nproperty double x\nproperty double y\n"
         "element edge 13\nproperty int vertex1\nproperty int vertex2\nend_header\n";
     REQUIRE(bytes.substr(0, header.size()) == header);
     REQUIRE(bytes.size() == header.size() + 16 * 16 + 13 * 8);
@@ -618,6 +630,47 @@ TEST_CASE(".ply is binary little endian: the points as doubles, the edges as int
         std::memcpy(ab, edges + 8 * k, 8);
         CHECK(Edge{static_cast<PointId>(ab[0]), static_cast<PointId>(ab[1])} == s.result.edges[k]);
     }
+}
+
+TEST_CASE(".ply headers have one length whatever the counts and the id width", "[writers][ply]") {
+    const std::size_t length = io::detail::ply_header(0, 0, false).size();
+    const std::uint64_t most = std::numeric_limits<std::uint64_t>::max();
+    for (const auto& [vertices, edges, wide] : std::vector<std::tuple<std::uint64_t, std::uint64_t, bool>>{
+             {0, 0, true}, {16, 13, false}, {1, 0, false}, {0, 123456789, false},
+             {std::uint64_t{1} << 31, 3000000000, true}, {most, most, true}, {most, 0, false}}) {
+        INFO(vertices << " " << edges << " " << wide);
+        const std::string header = io::detail::ply_header(vertices, edges, wide);
+        CHECK(header.size() == length);
+        // Valid PLY: only the comment line carries the padding, every other line single-spaced.
+        const std::vector<std::string> lines = lines_of(header);
+        REQUIRE(lines.size() == 10);
+        for (std::size_t k = 0; k < lines.size(); ++k) {
+            if (k == 2) continue;
+            CHECK(lines[k].find("  ") == std::string::npos);
+            CHECK(lines[k].back() != ' ');
+        }
+        CHECK(lines[2].rfind("comment peel: ", 0) == 0);
+        CHECK(lines[3] == "element vertex " + std::to_string(vertices));
+        CHECK(lines[6] == "element edge " + std::to_string(edges));
+        CHECK(lines[7] == std::string(wide ? "property uint vertex1" : "property int vertex1"));
+    }
+    CHECK_FALSE(io::detail::ply_wide_ids(0x7fffffff));
+    CHECK(io::detail::ply_wide_ids(std::uint64_t{1} << 31));
+}
+
+TEST_CASE(".ply of no edges, and of no points, has the header of the same length", "[writers][ply]") {
+    const Sample s;
+    const std::string path = tmp_path("lengths.ply");
+    io::write_result(path, Format::ply, s.points, s.result);
+    const std::size_t length = ply_header_of(slurp(path)).size();
+    io::write_result(path, Format::ply, s.points, Reconstruction{});
+    const std::string no_edges = slurp(path);
+    CHECK(ply_header_of(no_edges).size() == length);
+    CHECK(no_edges.size() == length + 16 * 16);
+    CHECK(io::read_ply_points(path) == s.points);
+    io::write_result(path, Format::ply, {}, Reconstruction{});
+    CHECK(slurp(path).size() == length);
+    CHECK(io::read_ply_points(path).empty());
 }
 
 TEST_CASE(".geojson of an empty result has no features and no MultiPoint", "[writers][geojson]") {

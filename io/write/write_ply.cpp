@@ -11,6 +11,9 @@ namespace peel::io::detail {
 
 namespace {
 
+// Characters the header leaves each count: the digits of the largest 64-bit count.
+constexpr std::size_t kCountDigits = 20;
+
 // Appends the little-endian bytes of an arithmetic value.
 template <class T>
 char* put_le(char* at, T value) {
@@ -19,32 +22,49 @@ char* put_le(char* at, T value) {
     return at + sizeof value;
 }
 
-// The header; ids are int unless some id exceeds INT32_MAX, then uint.
-std::string header_of(std::size_t vertices, std::size_t edges, bool wide) {
-    const std::string id = wide ? "uint" : "int";
-    return "ply\nformat binary_little_endian 1.0\n"
-           "comment peel: input points (vertex) and output edges (0-based vertex ids)\n"
-           "element vertex " + std::to_string(vertices) + "\nproperty double x\nproperty double y\n"
-           "element edge " + std::to_string(edges) + "\nproperty " + id + " vertex1\nproperty " + id +
-           " vertex2\nend_header\n";
-}
-
 }  // namespace
 
-// Header, then one 16-byte record per point and one 8-byte record per edge.
-void write_ply(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
-    AtomicFile out(path);
-    const bool wide = points.size() > std::size_t{0x7fffffff};
-    out.write(header_of(points.size(), result.edges.size(), wide));
+// uint from 2^31 points on, as the .ply writer has always done.
+bool ply_wide_ids(std::uint64_t vertices) { return vertices > std::uint64_t{0x7fffffff}; }
+
+// The header, of one length whatever the counts and the id width.
+std::string ply_header(std::uint64_t vertices, std::uint64_t edges, bool wide_ids) {
+    const std::string v = std::to_string(vertices), e = std::to_string(edges);
+    const std::string id = wide_ids ? "uint" : "int";
+    // The comment line ends in the spaces the counts (short of 20 digits each) and "int"
+    // (twice one short of "uint") leave: the streaming writer reserves the header before
+    // it knows the counts, and writes it over the reservation at the end.
+    const std::size_t pad = 2 * kCountDigits - v.size() - e.size() + 2 * (4 - id.size());
+    return "ply\nformat binary_little_endian 1.0\n"
+           "comment peel: input points (vertex) and output edges (0-based vertex ids)" + std::string(pad, ' ') +
+           "\nelement vertex " + v + "\nproperty double x\nproperty double y\n"
+           "element edge " + e + "\nproperty " + id + " vertex1\nproperty " + id + " vertex2\nend_header\n";
+}
+
+// x, y as little-endian doubles: 16 bytes per point.
+void write_ply_vertices(AtomicFile& out, std::span<const Point> points) {
     char record[16];
     for (const Point& p : points) {
         put_le(put_le(record, p.x), p.y);
         out.write(std::string_view(record, 16));
     }
-    for (const Edge& e : result.edges) {
-        put_le(put_le(record, e.a), e.b);  // uint32 ids; as int they are the same bytes below 2^31
+}
+
+// a, b as little-endian 32-bit ids: 8 bytes per edge (as int they are the same bytes below 2^31).
+void write_ply_edges(AtomicFile& out, std::span<const Edge> edges) {
+    char record[8];
+    for (const Edge& e : edges) {
+        put_le(put_le(record, e.a), e.b);
         out.write(std::string_view(record, 8));
     }
+}
+
+// Header, then one 16-byte record per point and one 8-byte record per edge.
+void write_ply(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
+    AtomicFile out(path);
+    out.write(ply_header(points.size(), result.edges.size(), ply_wide_ids(points.size())));
+    write_ply_vertices(out, points);
+    write_ply_edges(out, result.edges);
     out.commit();
 }
 

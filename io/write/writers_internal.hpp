@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
@@ -39,6 +40,18 @@ void write_obj_lines(AtomicFile& out, std::span<const Edge> edges);
 
 // Writes one "i j" line per edge.
 void write_edge_lines(AtomicFile& out, std::span<const Edge> edges);
+
+// True when the edge ids of a .ply over this many vertices are uint rather than int.
+bool ply_wide_ids(std::uint64_t vertices);
+
+// The .ply header; of one length whatever the counts and the id width.
+std::string ply_header(std::uint64_t vertices, std::uint64_t edges, bool wide_ids);
+
+// Writes one 16-byte record (x, y) per point (.ply).
+void write_ply_vertices(AtomicFile& out, std::span<const Point> points);
+
+// Writes one 8-byte record (vertex1, vertex2) per edge (.ply).
+void write_ply_edges(AtomicFile& out, std::span<const Edge> edges);
 
 // True when curve c is a closed curve at odd depth (a hole).
 bool is_hole(const Curves& curves, std::size_t c);
