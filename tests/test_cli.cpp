@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "binary_fixtures.hpp"
+#include "peel/io/ply_reader.hpp"
 #include "peel/io/text_reader.hpp"
 #include "peel/io/writers.hpp"
 #include "test_support.hpp"
@@ -373,13 +374,23 @@ TEST_CASE("the streaming path writes the in-memory bytes from text, NPY and seve
     const std::string report = temp_path("cli_stream_report.json");
     CHECK(reconstruct_bytes(npy, out, "--memory 1 --report " + shell_quoted(report)) == memory);
     CHECK(read_file(report).find("\"path\": \"streaming\"") != std::string::npos);
-    // .obj streams too: the points as the first pass reads them, then the edges.
-    const std::string obj = temp_path("cli_stream_out.obj");
-    CHECK(reconstruct_bytes(npy, obj, "--stream --block-points 4000") == reconstruct_bytes(npy, obj));
+    // .obj and .ply stream too: the points as the first pass reads them, then the edges (and
+    // the .ply header, reserved at the start, written over with the counts at the end).
+    for (const char* ext : {"obj", "ply"}) {
+        INFO(ext);
+        const std::string both = temp_path(std::string("cli_stream_out.") + ext);
+        const std::string in_memory = reconstruct_bytes(npy, both);
+        CHECK(reconstruct_bytes(npy, both, "--tiles 1") == in_memory);
+        CHECK(reconstruct_bytes(npy, both, "--stream --block-points 4000") == in_memory);
+        CHECK(reconstruct_bytes(text, both, "--stream --block-points 3000 --threads 1") == in_memory);
+    }
+    CHECK(peel::io::read_ply_points(temp_path("cli_stream_out.ply")) == peel::io::read_text_points(prefix + ".xy"));
     // Ids continue across files on the streaming path too.
-    const std::string two = temp_path("cli_stream_two.edges");
-    const std::string in_memory = reconstruct_bytes(text + " " + npy, two);
-    CHECK(reconstruct_bytes(text + " " + npy, two, "--stream --block-points 4000") == in_memory);
+    for (const char* ext : {"edges", "ply"}) {
+        const std::string two = temp_path(std::string("cli_stream_two.") + ext);
+        const std::string in_memory = reconstruct_bytes(text + " " + npy, two);
+        CHECK(reconstruct_bytes(text + " " + npy, two, "--stream --block-points 4000") == in_memory);
+    }
 }
 
 TEST_CASE("the streaming path refuses what it cannot do and names bad spill folders", "[cli][stream][errors]") {
@@ -388,7 +399,7 @@ TEST_CASE("the streaming path refuses what it cannot do and names bad spill fold
     std::filesystem::remove(out);
     auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream");
     CHECK(r.exit_code == 2);
-    CHECK(r.output.find("--stream: the streaming path writes .edges and .obj only") != std::string::npos);
+    CHECK(r.output.find("--stream: the streaming path writes .edges, .obj and .ply only") != std::string::npos);
     const std::string edges = temp_path("cli_stream_err.edges");
     std::filesystem::remove(edges);
     for (const char* option : {"--mu 2x", "--theta auto", "--drop-chains", "--tiles 1"}) {
@@ -401,8 +412,8 @@ TEST_CASE("the streaming path refuses what it cannot do and names bad spill fold
     REQUIRE(run_peel("generate mixed --points 30000 --seed 5 -q -o " + shell_quoted(big)).exit_code == 0);
     r = run_peel("reconstruct " + shell_quoted(big + ".xy") + " -o " + shell_quoted(out) + " --memory 1");
     CHECK(r.exit_code == 0);
-    CHECK(r.output.find("over the budget of 1 MiB, but the streaming path writes .edges and .obj only: running in memory") !=
-          std::string::npos);
+    CHECK(r.output.find("over the budget of 1 MiB, but the streaming path writes .edges, .obj and .ply only: "
+                        "running in memory") != std::string::npos);
     const std::string missing = temp_path("cli_no_such_spill_folder");
     r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(edges) + " --stream --tmp " +
                  shell_quoted(missing));

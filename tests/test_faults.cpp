@@ -341,6 +341,14 @@ TEST_CASE("a full disk is exit 1 naming the file, and leaves no partial or tempo
         CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 1);
         fs::remove(out);
     }
+    // The streaming path's .ply (1.4 MB of records) fills it as it goes; the spill folder is elsewhere.
+    const std::string out = dir + "/out.ply";
+    const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream --tmp " +
+                            shell_quoted(fresh_folder("faults_disk_spill")));
+    INFO(r.output);
+    CHECK(r.exit_code == 1);
+    CHECK(r.output.find(out + ": write failed: No space left on device") != std::string::npos);
+    CHECK(fs::is_empty(dir));
 }
 
 TEST_CASE("a full spill disk is exit 1 naming the spill folder, and leaves nothing behind", "[faults][stream]") {

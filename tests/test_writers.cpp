@@ -366,6 +366,17 @@ Reconstruction square_result() {
     return r;
 }
 
+// Writes points and edges through a StreamWriter, a few at a time, and commits.
+void stream_result(const std::string& path, Format f, std::span<const Point> points, std::span<const Edge> edges,
+                   std::size_t batch) {
+    io::StreamWriter out(path, f);
+    for (std::size_t i = 0; i < points.size(); i += batch)
+        out.write_points(points.subspan(i, std::min(batch, points.size() - i)));
+    for (std::size_t i = 0; i < edges.size(); i += batch)
+        out.write_edges(edges.subspan(i, std::min(batch, edges.size() - i)));
+    out.commit();
+}
+
 // The header of a .ply: its bytes through "end_header\n".
 std::string ply_header_of(const std::string& bytes) {
     const std::size_t end = bytes.find("end_header\n");
@@ -671,6 +682,67 @@ TEST_CASE(".ply of no edges, and of no points, has the header of the same length
     io::write_result(path, Format::ply, {}, Reconstruction{});
     CHECK(slurp(path).size() == length);
     CHECK(io::read_ply_points(path).empty());
+}
+
+// ---------------------------------------------------------------- the streaming writer
+
+TEST_CASE("StreamWriter writes the bytes of write_result for every format it streams", "[writers][stream]") {
+    const Sample s;
+    for (Format f : kAllFormats) {
+        if (!io::StreamWriter::supports(f)) continue;
+        INFO(io::format_name(f));
+        const std::string whole = tmp_path("whole." + std::string(io::format_name(f)));
+        io::write_result(whole, f, s.points, s.result);
+        for (const std::size_t batch : {std::size_t{1}, std::size_t{5}, std::size_t{100}}) {
+            const std::string streamed = tmp_path("streamed." + std::string(io::format_name(f)));
+            stream_result(streamed, f, s.points, s.result.edges, batch);
+            CHECK(slurp(streamed) == slurp(whole));
+            CHECK(temporaries_in(fs::path(streamed).parent_path()) == 0);
+        }
+        // Nothing at all: a .ply is still its header with both counts 0.
+        io::write_result(whole, f, {}, Reconstruction{});
+        const std::string empty = tmp_path("empty." + std::string(io::format_name(f)));
+        stream_result(empty, f, {}, {}, 1);
+        CHECK(slurp(empty) == slurp(whole));
+    }
+    CHECK(io::StreamWriter::supports(Format::ply));
+    CHECK_FALSE(io::StreamWriter::supports(Format::geojson));
+}
+
+TEST_CASE("a streamed .ply reads back through the PLY reader, over several buffer flushes",
+          "[writers][stream][ply]") {
+    std::vector<Point> points(200000);  // 3.2 MB of vertex records: the reserved header is long flushed
+    std::vector<Edge> edges;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        points[i] = {static_cast<double>(i) * 0.25, std::cos(static_cast<double>(i))};
+        if (i > 0) edges.push_back({static_cast<PointId>(i - 1), static_cast<PointId>(i)});
+    }
+    const std::string path = tmp_path("long.ply");
+    stream_result(path, Format::ply, points, edges, 4096);
+    CHECK(io::read_ply_points(path) == points);
+    const std::string bytes = slurp(path);
+    const std::string header = ply_header_of(bytes);
+    CHECK(header.find("\nelement vertex 200000\n") != std::string::npos);
+    CHECK(header.find("\nelement edge 199999\n") != std::string::npos);
+    REQUIRE(bytes.size() == header.size() + 16 * points.size() + 8 * edges.size());
+    std::uint32_t last[2];
+    std::memcpy(last, bytes.data() + bytes.size() - 8, 8);
+    CHECK(last[0] == 199998u);
+    CHECK(last[1] == 199999u);
+}
+
+TEST_CASE("StreamWriter leaves no file when it is not committed, and refuses points after edges",
+          "[writers][stream]") {
+    const Sample s;
+    const std::string path = tmp_path("uncommitted.ply");
+    {
+        io::StreamWriter out(path, Format::ply);
+        out.write_points(s.points);
+        out.write_edges(s.result.edges);
+        CHECK_THROWS_AS(out.write_points(s.points), std::logic_error);
+    }
+    CHECK_FALSE(fs::exists(path));
+    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
 }
 
 TEST_CASE(".geojson of an empty result has no features and no MultiPoint", "[writers][geojson]") {
@@ -1020,6 +1092,13 @@ TEST_CASE("every writer fails cleanly when the disk fills half way", "[writers][
         {
             FileSizeLimit limit(65536);
             CHECK_THROWS_WITH(io::write_result(path, f, points, r), Catch::Contains("write failed"));
+        }
+        CHECK_FALSE(fs::exists(path));
+        CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+        if (!io::StreamWriter::supports(f)) continue;
+        {
+            FileSizeLimit limit(65536);
+            CHECK_THROWS_WITH(stream_result(path, f, points, r.edges, 10000), Catch::Contains("write failed"));
         }
         CHECK_FALSE(fs::exists(path));
         CHECK(temporaries_in(fs::path(path).parent_path()) == 0);

@@ -85,7 +85,7 @@ std::size_t memory_budget_mb(const cli::ReconstructArgs& args) {
 
 // Why the streaming path cannot run these arguments; empty when it can.
 std::string streaming_blocker(const cli::ReconstructArgs& args, io::Format format) {
-    if (!io::StreamWriter::supports(format)) return "the streaming path writes .edges and .obj only";
+    if (!io::StreamWriter::supports(format)) return "the streaming path writes .edges, .obj and .ply only";
     if (args.mu.on()) return "the streaming path has no --mu";
     if (args.theta.on()) return "the streaming path has no --theta";
     if (args.drop_chains) return "the streaming path has no --drop-chains";
@@ -111,7 +111,7 @@ bool use_streaming(const cli::ReconstructArgs& args, io::Format format) {
     return false;
 }
 
-// `peel reconstruct` on the streaming path: the points (.obj) as the first pass
+// `peel reconstruct` on the streaming path: the points (.obj, .ply) as the first pass
 // reads them, the edges as the merge of the blocks' runs yields them.
 int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::ProgressLine& progress) {
     const io::PointStream input(args.inputs);

@@ -1,6 +1,7 @@
 // Writers for reconstruction results, chosen by file extension or name.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -34,25 +35,31 @@ void write_edge_list(const std::string& path, std::span<const Edge> edges);
 // kept), after a header line, in id order, atomically.
 void write_simplified(const std::string& path, std::span<const Point> points, const Reconstruction& simplified);
 
-// Writes a streaming run's output as it comes: .edges ("i j" lines) or .obj
-// (every point as a "v x y 0" line first, then "l i j" lines, 1-based). The
-// file appears at commit(), and not at all when the writer is destroyed first.
+// Writes a streaming run's output as it comes: .edges ("i j" lines), .obj
+// (every point as a "v x y 0" line first, then "l i j" lines, 1-based) or .ply
+// (a header of fixed length reserved first, the point and edge records, then
+// the header with the real counts written over the reservation at commit()):
+// the bytes of write_result. The file appears at commit(), and not at all
+// when the writer is destroyed first.
 class StreamWriter {
 public:
     // True for the formats this writer can stream.
-    static bool supports(Format f) { return f == Format::edges || f == Format::obj; }
+    static bool supports(Format f) { return f == Format::edges || f == Format::obj || f == Format::ply; }
 
     StreamWriter(std::string path, Format format);  // throws IoError when the folder is not writable
-    // Appends points in id order, all before the first edge (.obj; ignored for .edges).
+    // Appends points in id order, all before the first edge (.obj, .ply; ignored for .edges).
     void write_points(std::span<const Point> points);
     // Appends edges. Throws IoError.
     void write_edges(std::span<const Edge> edges);
-    // Flushes and renames onto the path. Throws IoError (disk full included).
+    // Completes the header (.ply), flushes and renames onto the path. Throws IoError (disk full included).
     void commit();
 
 private:
     AtomicFile file_;
     Format format_;
+    std::uint64_t points_ = 0;  // written so far
+    std::uint64_t edges_ = 0;
+    bool edges_begun_ = false;
 };
 
 // Writes points as "x y" lines atomically.
