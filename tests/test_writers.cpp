@@ -11,15 +11,19 @@
 #include <fstream>
 #include <charconv>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "peel/io/atomic_file.hpp"
 #include "peel/io/error.hpp"
 #include "peel/io/ply_reader.hpp"
 #include "peel/io/writers.hpp"
+// The .ply header function itself: only through it can a test reach the uint variant (2^31 points).
+#include "io/write/writers_internal.hpp"
 
 namespace fs = std::filesystem;
 using namespace peel;
@@ -362,6 +366,24 @@ Reconstruction square_result() {
     return r;
 }
 
+// Writes points and edges through a StreamWriter, a few at a time, and commits.
+void stream_result(const std::string& path, Format f, std::span<const Point> points, std::span<const Edge> edges,
+                   std::size_t batch) {
+    io::StreamWriter out(path, f);
+    for (std::size_t i = 0; i < points.size(); i += batch)
+        out.write_points(points.subspan(i, std::min(batch, points.size() - i)));
+    for (std::size_t i = 0; i < edges.size(); i += batch)
+        out.write_edges(edges.subspan(i, std::min(batch, edges.size() - i)));
+    out.commit();
+}
+
+// The header of a .ply: its bytes through "end_header\n".
+std::string ply_header_of(const std::string& bytes) {
+    const std::size_t end = bytes.find("end_header\n");
+    REQUIRE(end != std::string::npos);
+    return bytes.substr(0, end + 11);
+}
+
 // Lowers RLIMIT_FSIZE for the process while it lives, so file writes fail like a full disk.
 class FileSizeLimit {
 public:
@@ -606,8 +628,9 @@ TEST_CASE(".ply is binary little endian: the points as doubles, the edges as int
     const std::string bytes = slurp(path);
     const std::string header =
         "ply\nformat binary_little_endian 1.0\n"
-        "comment peel: input points (vertex) and output edges (0-based vertex ids)\n"
-        "element vertex 16\nproperty double x\nproperty double y\n"
+        "comment peel: input points (vertex) and output edges (0-based vertex ids)" +
+        std::string(18 + 18 + 2, ' ') +  // what the counts leave of 20 digits each, and "int" of "uint"
+        "\nelement vertex 16\nproperty double x\nproperty double y\n"
         "element edge 13\nproperty int vertex1\nproperty int vertex2\nend_header\n";
     REQUIRE(bytes.substr(0, header.size()) == header);
     REQUIRE(bytes.size() == header.size() + 16 * 16 + 13 * 8);
@@ -618,6 +641,108 @@ TEST_CASE(".ply is binary little endian: the points as doubles, the edges as int
         std::memcpy(ab, edges + 8 * k, 8);
         CHECK(Edge{static_cast<PointId>(ab[0]), static_cast<PointId>(ab[1])} == s.result.edges[k]);
     }
+}
+
+TEST_CASE(".ply headers have one length whatever the counts and the id width", "[writers][ply]") {
+    const std::size_t length = io::detail::ply_header(0, 0, false).size();
+    const std::uint64_t most = std::numeric_limits<std::uint64_t>::max();
+    for (const auto& [vertices, edges, wide] : std::vector<std::tuple<std::uint64_t, std::uint64_t, bool>>{
+             {0, 0, true}, {16, 13, false}, {1, 0, false}, {0, 123456789, false},
+             {std::uint64_t{1} << 31, 3000000000, true}, {most, most, true}, {most, 0, false}}) {
+        INFO(vertices << " " << edges << " " << wide);
+        const std::string header = io::detail::ply_header(vertices, edges, wide);
+        CHECK(header.size() == length);
+        // Valid PLY: only the comment line carries the padding, every other line single-spaced.
+        const std::vector<std::string> lines = lines_of(header);
+        REQUIRE(lines.size() == 10);
+        for (std::size_t k = 0; k < lines.size(); ++k) {
+            if (k == 2) continue;
+            CHECK(lines[k].find("  ") == std::string::npos);
+            CHECK(lines[k].back() != ' ');
+        }
+        CHECK(lines[2].rfind("comment peel: ", 0) == 0);
+        CHECK(lines[3] == "element vertex " + std::to_string(vertices));
+        CHECK(lines[6] == "element edge " + std::to_string(edges));
+        CHECK(lines[7] == std::string(wide ? "property uint vertex1" : "property int vertex1"));
+    }
+    CHECK_FALSE(io::detail::ply_wide_ids(0x7fffffff));
+    CHECK(io::detail::ply_wide_ids(std::uint64_t{1} << 31));
+}
+
+TEST_CASE(".ply of no edges, and of no points, has the header of the same length", "[writers][ply]") {
+    const Sample s;
+    const std::string path = tmp_path("lengths.ply");
+    io::write_result(path, Format::ply, s.points, s.result);
+    const std::size_t length = ply_header_of(slurp(path)).size();
+    io::write_result(path, Format::ply, s.points, Reconstruction{});
+    const std::string no_edges = slurp(path);
+    CHECK(ply_header_of(no_edges).size() == length);
+    CHECK(no_edges.size() == length + 16 * 16);
+    CHECK(io::read_ply_points(path) == s.points);
+    io::write_result(path, Format::ply, {}, Reconstruction{});
+    CHECK(slurp(path).size() == length);
+    CHECK(io::read_ply_points(path).empty());
+}
+
+// ---------------------------------------------------------------- the streaming writer
+
+TEST_CASE("StreamWriter writes the bytes of write_result for every format it streams", "[writers][stream]") {
+    const Sample s;
+    for (Format f : kAllFormats) {
+        if (!io::StreamWriter::supports(f)) continue;
+        INFO(io::format_name(f));
+        const std::string whole = tmp_path("whole." + std::string(io::format_name(f)));
+        io::write_result(whole, f, s.points, s.result);
+        for (const std::size_t batch : {std::size_t{1}, std::size_t{5}, std::size_t{100}}) {
+            const std::string streamed = tmp_path("streamed." + std::string(io::format_name(f)));
+            stream_result(streamed, f, s.points, s.result.edges, batch);
+            CHECK(slurp(streamed) == slurp(whole));
+            CHECK(temporaries_in(fs::path(streamed).parent_path()) == 0);
+        }
+        // Nothing at all: a .ply is still its header with both counts 0.
+        io::write_result(whole, f, {}, Reconstruction{});
+        const std::string empty = tmp_path("empty." + std::string(io::format_name(f)));
+        stream_result(empty, f, {}, {}, 1);
+        CHECK(slurp(empty) == slurp(whole));
+    }
+    CHECK(io::StreamWriter::supports(Format::ply));
+    CHECK_FALSE(io::StreamWriter::supports(Format::geojson));
+}
+
+TEST_CASE("a streamed .ply reads back through the PLY reader, over several buffer flushes",
+          "[writers][stream][ply]") {
+    std::vector<Point> points(200000);  // 3.2 MB of vertex records: the reserved header is long flushed
+    std::vector<Edge> edges;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        points[i] = {static_cast<double>(i) * 0.25, std::cos(static_cast<double>(i))};
+        if (i > 0) edges.push_back({static_cast<PointId>(i - 1), static_cast<PointId>(i)});
+    }
+    const std::string path = tmp_path("long.ply");
+    stream_result(path, Format::ply, points, edges, 4096);
+    CHECK(io::read_ply_points(path) == points);
+    const std::string bytes = slurp(path);
+    const std::string header = ply_header_of(bytes);
+    CHECK(header.find("\nelement vertex 200000\n") != std::string::npos);
+    CHECK(header.find("\nelement edge 199999\n") != std::string::npos);
+    REQUIRE(bytes.size() == header.size() + 16 * points.size() + 8 * edges.size());
+    std::uint32_t last[2];
+    std::memcpy(last, bytes.data() + bytes.size() - 8, 8);
+    CHECK(last[0] == 199998u);
+    CHECK(last[1] == 199999u);
+}
+
+TEST_CASE("StreamWriter leaves no file when it is not committed, and refuses points after edges",
+          "[writers][stream]") {
+    const Sample s;
+    const std::string path = tmp_path("uncommitted.ply");
+    {
+        io::StreamWriter out(path, Format::ply);
+        out.write_points(s.points);
+        out.write_edges(s.result.edges);
+        CHECK_THROWS_AS(out.write_points(s.points), std::logic_error);
+    }
+    CHECK_FALSE(fs::exists(path));
+    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
 }
 
 TEST_CASE(".geojson of an empty result has no features and no MultiPoint", "[writers][geojson]") {
@@ -824,6 +949,27 @@ TEST_CASE("AtomicFile commits exact bytes, numbers and large content", "[writers
     CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
 }
 
+TEST_CASE("AtomicFile overwrites bytes in place, buffered or already flushed", "[writers][atomic]") {
+    const std::string path = tmp_path("overwrite.txt");
+    std::string expected(3000000, 'x');  // several buffer flushes
+    {
+        io::AtomicFile out(path);
+        out.write(expected);
+        out.overwrite(0, "head");
+        out.overwrite(1500000, "middle");
+        out.write("tail");
+        out.overwrite(expected.size(), "TA");  // bytes still in the buffer
+        out.write("!");
+        CHECK_THROWS_AS(out.overwrite(expected.size() + 4, "xy"), std::out_of_range);
+        out.commit();
+        CHECK_THROWS_AS(out.overwrite(0, "late"), io::IoError);
+    }
+    expected.replace(0, 4, "head");
+    expected.replace(1500000, 6, "middle");
+    expected += "TAil!";
+    CHECK(slurp(path) == expected);
+}
+
 TEST_CASE("AtomicFile leaves an existing file untouched when not committed", "[writers][atomic]") {
     const std::string path = tmp_path("keep.txt");
     plant(path, "old contents\n");
@@ -946,6 +1092,13 @@ TEST_CASE("every writer fails cleanly when the disk fills half way", "[writers][
         {
             FileSizeLimit limit(65536);
             CHECK_THROWS_WITH(io::write_result(path, f, points, r), Catch::Contains("write failed"));
+        }
+        CHECK_FALSE(fs::exists(path));
+        CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+        if (!io::StreamWriter::supports(f)) continue;
+        {
+            FileSizeLimit limit(65536);
+            CHECK_THROWS_WITH(stream_result(path, f, points, r.edges, 10000), Catch::Contains("write failed"));
         }
         CHECK_FALSE(fs::exists(path));
         CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
