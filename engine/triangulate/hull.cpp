@@ -6,6 +6,7 @@
 #include <array>
 
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
 #include "engine/geometry/orientation.hpp"
@@ -62,6 +63,21 @@ std::vector<Point> filter_ring(const Octagon& o) {
     return ring;
 }
 
+// The points not strictly inside the ring (all when it is empty), in index
+// order: filtered in parallel chunks, joined in chunk order.
+std::vector<cgal::IdPoint> hull_candidates(std::span<const Point> xy, const std::vector<Point>& ring) {
+    constexpr std::size_t kChunk = 1 << 16;
+    std::vector<std::vector<cgal::IdPoint>> chunks((xy.size() + kChunk - 1) / kChunk);
+    tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t c) {
+        for (std::size_t i = c * kChunk; i < std::min(xy.size(), (c + 1) * kChunk); ++i)
+            if (ring.empty() || !strictly_inside(ring, xy[i]))
+                chunks[c].emplace_back(cgal::Kernel::Point_2(xy[i].x, xy[i].y), static_cast<std::uint32_t>(i));
+    });
+    std::vector<cgal::IdPoint> candidates;
+    for (const auto& chunk : chunks) candidates.insert(candidates.end(), chunk.begin(), chunk.end());
+    return candidates;
+}
+
 }  // namespace
 
 bool strictly_inside(std::span<const Point> ring, const Point& p) {
@@ -108,11 +124,7 @@ std::vector<Point> extreme_points(std::span<const Point> xy) {
 
 std::vector<Edge> hull_edges_of(std::span<const Point> xy) {
     if (xy.size() < 3) throw NotTileable("fewer than three distinct points");
-    const std::vector<Point> ring = filter_ring(octagon_of(xy));
-    std::vector<cgal::IdPoint> candidates;
-    for (std::size_t i = 0; i < xy.size(); ++i)
-        if (ring.empty() || !strictly_inside(ring, xy[i]))
-            candidates.emplace_back(cgal::Kernel::Point_2(xy[i].x, xy[i].y), static_cast<std::uint32_t>(i));
+    std::vector<cgal::IdPoint> candidates = hull_candidates(xy, filter_ring(octagon_of(xy)));
     cgal::Delaunay dt;
     cgal::insert_distinct(dt, candidates);
     if (dt.dimension() < 2) throw NotTileable("all points are collinear");
