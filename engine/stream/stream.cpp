@@ -4,8 +4,6 @@
 #include "peel/stream.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <iterator>
 #include <queue>
@@ -18,6 +16,7 @@
 #include "engine/pipeline/stages.hpp"
 #include "engine/stream/spill.hpp"
 #include "engine/stream/window.hpp"
+#include "engine/triangulate/tile_dt.hpp"
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
 
@@ -241,18 +240,6 @@ std::vector<std::size_t> blocks_of_cells(const Blocks& blocks, std::span<const s
     return out;
 }
 
-// Adds the points of the needed cells (none loaded yet) to the window.
-void load_cells(Window& w, const Blocks& blocks, const PageStore& store, std::size_t b,
-                const std::vector<std::size_t>& needed) {
-    for (std::size_t list : blocks_of_cells(blocks, needed))
-        append_from(w, blocks, store, list, b, [&](std::uint32_t x, std::uint32_t y) {
-            return std::binary_search(needed.begin(), needed.end(), blocks.occupancy.cell(x, y));
-        });
-    std::vector<std::size_t> extra;
-    std::merge(w.loaded.extra.begin(), w.loaded.extra.end(), needed.begin(), needed.end(), std::back_inserter(extra));
-    w.loaded.extra.swap(extra);
-}
-
 // Every point in the loaded cells, read from the blocks holding them (none checked yet).
 Window window_over(const Blocks& blocks, const PageStore& store, std::size_t b, LoadedCells loaded) {
     std::erase_if(loaded.extra, [&](std::size_t c) {
@@ -260,11 +247,13 @@ Window window_over(const Blocks& blocks, const PageStore& store, std::size_t b, 
     });
     Window w;
     w.loaded = std::move(loaded);
+    w.loaded.index(blocks.occupancy);
     std::vector<std::size_t> lists;
     const CellRange& r = w.loaded.base;
-    for (std::uint32_t by = r.y0 / blocks.side; by <= (r.y1 - 1) / blocks.side; ++by)
-        for (std::uint32_t bx = r.x0 / blocks.side; bx <= (r.x1 - 1) / blocks.side; ++bx)
-            lists.push_back(std::size_t{by} * blocks.nx + bx);
+    if (!r.empty())
+        for (std::uint32_t by = r.y0 / blocks.side; by <= (r.y1 - 1) / blocks.side; ++by)
+            for (std::uint32_t bx = r.x0 / blocks.side; bx <= (r.x1 - 1) / blocks.side; ++bx)
+                lists.push_back(std::size_t{by} * blocks.nx + bx);
     for (std::size_t list : blocks_of_cells(blocks, w.loaded.extra)) lists.push_back(list);
     std::sort(lists.begin(), lists.end());
     lists.erase(std::unique(lists.begin(), lists.end()), lists.end());
@@ -380,41 +369,64 @@ void check_failed(Window& w, const std::vector<PointId>& failed) {
         w.check[k] = w.own[k] && std::binary_search(failed.begin(), failed.end(), w.id[k]);
 }
 
-// Peels block b, growing its window until every owned star is decided: by the
-// cells the undecided stars reach, or by a wider rectangle when the window is
-// degenerate. Later windows decide only the stars earlier ones could not.
+// The tile size for a window: few checked points (a regrown window) get
+// one-cell tiles, so only the cells around them are triangulated.
+double tile_points_for(const Window& w, const StreamOptions& options) {
+    const auto checked = static_cast<std::size_t>(std::count(w.check.begin(), w.check.end(), std::uint8_t{1}));
+    return checked * 8 < w.xy.size() ? kPointsPerCell : double(options.tile_points);
+}
+
+// The cells of the window after one whose stars failed: after the first
+// window only the cells the failed stars reach and need (a small window);
+// after a later one those added to its cells, so the windows grow and the
+// loop ends.
+LoadedCells next_cells(const LoadedCells& loaded, const WindowOutcome& out, bool after_block_window) {
+    LoadedCells next;
+    if (!after_block_window) next = loaded;
+    std::vector<std::size_t> cells, all;
+    std::set_union(out.reach.begin(), out.reach.end(), out.needed.begin(), out.needed.end(), std::back_inserter(cells));
+    std::set_union(next.extra.begin(), next.extra.end(), cells.begin(), cells.end(), std::back_inserter(all));
+    next.extra.swap(all);
+    return next;
+}
+
+// Peels block b, growing its window until every owned star is decided: a
+// small window around the stars that reach past the first one, grown by the
+// cells they still need, or a wider rectangle when a window is degenerate.
+// Later windows decide only the stars earlier ones could not.
 BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const GlobalHull& hull, std::size_t b,
                         const StreamOptions& options, StreamStats& stats) {
     BlockChoices block;
     Window w = first_window(blocks, store, b);
     std::uint32_t margin = blocks.halo;
-    bool first = true;
+    bool spans_block = true;  // the window holds the whole block and its halo
     for (;;) {
         ++stats.windows;
         stats.window_points += w.xy.size();
         stats.largest_window = std::max(stats.largest_window, w.xy.size());
+        std::vector<PointId> pending;
         try {
-            WindowOutcome out = peel_window(w, blocks.occupancy, hull, double(options.tile_points));
+            WindowOutcome out = peel_window(w, blocks.occupancy, hull, tile_points_for(w, options));
             if (block.edges.empty()) block.edges = std::move(out.edges);
             else append(block.edges, out.edges);
             append(block.deferred, out.deferred), append(block.cross, out.cross);
-            block.vertices += out.decided;
-            if (first) block.duplicates = out.duplicates, first = false;
+            block.vertices += out.decided, block.duplicates += out.duplicates;
             if (out.failed.empty()) return block;
-            load_cells(w, blocks, store, b, out.needed);
-            check_failed(w, out.failed);
+            w = window_over(blocks, store, b, next_cells(w.loaded, out, spans_block));
+            spans_block = false;
+            pending = std::move(out.failed);
         } catch (const NotTileable&) {
             if (w.loaded.base == blocks.all()) throw;
-            margin *= 2;
+            if (spans_block) margin *= 2;  // a small window goes back to the block's rectangle, with its cells
             LoadedCells wider = w.loaded;
             wider.base = blocks.grown(blocks.cells(b), margin);
-            std::vector<PointId> pending;
             for (std::size_t k = 0; k < w.xy.size(); ++k)
                 if (w.check[k]) pending.push_back(w.id[k]);
             std::sort(pending.begin(), pending.end());
             w = window_over(blocks, store, b, std::move(wider));
-            check_failed(w, pending);
+            spans_block = true;
         }
+        check_failed(w, pending);
         ++stats.regrown;
     }
 }

@@ -34,18 +34,13 @@ public:
     bool checks(PointId position) const override { return checked_[position] != 0; }
 
     bool face(const Disk& d) const override {
-        const Grid& g = occupancy_.grid;
-        const CellRange range{g.column(d.cx - d.r), g.row(d.cy - d.r), g.column(d.cx + d.r) + 1, g.row(d.cy + d.r) + 1};
-        if (window_.loaded.base.contains(range)) return true;
-        std::vector<std::size_t> reached;
-        for (std::uint32_t y = range.y0; y < range.y1; ++y)
-            for (std::uint32_t x = range.x0; x < range.x1; ++x)
-                if (occupancy_.count[occupancy_.cell(x, y)] > 0 && !window_.loaded.contains(occupancy_, x, y) &&
-                    disk_reaches_cell(d, x, y))
-                    reached.push_back(occupancy_.cell(x, y));
-        need(reached);
+        if (window_.loaded.base.contains(range_of(d))) return true;
+        const std::vector<std::size_t> reached = occupied_cells_reached(d, false);
+        record(reached, needed_);
         return reached.empty();
     }
+
+    void failed_star_face(const Disk& d) const override { record(occupied_cells_reached(d, true), reach_); }
 
     bool hull_edge(PointId p, PointId q) const override {
         const Edge e = make_edge(window_.id[bins_.id[p]], window_.id[bins_.id[q]]);
@@ -58,7 +53,7 @@ public:
                 cells.push_back(occupancy_.cell(x, y));
         }
         if (cells.empty()) throw std::logic_error("window hull edge off the global hull with every hull vertex loaded");
-        need(cells);
+        record(cells, needed_);
         return false;
     }
 
@@ -69,14 +64,36 @@ public:
     bool failed(PointId position) const { return failed_[position] != 0; }
 
     // The cells to load, sorted, without repeats.
-    std::vector<std::size_t> needed() const {
-        std::vector<std::size_t> cells = needed_;
+    std::vector<std::size_t> needed() const { return sorted_unique(needed_); }
+
+    // The occupied cells the failed stars' circumdisks reach, loaded or not, sorted, without repeats.
+    std::vector<std::size_t> reach() const { return sorted_unique(reach_); }
+
+private:
+    static std::vector<std::size_t> sorted_unique(std::vector<std::size_t> cells) {
         std::sort(cells.begin(), cells.end());
         cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
         return cells;
     }
 
-private:
+    // The occupancy cells the disk's bounding box covers.
+    CellRange range_of(const Disk& d) const {
+        const Grid& g = occupancy_.grid;
+        return {g.column(d.cx - d.r), g.row(d.cy - d.r), g.column(d.cx + d.r) + 1, g.row(d.cy + d.r) + 1};
+    }
+
+    // The occupied cells the disk reaches: all of them, or only those not loaded.
+    std::vector<std::size_t> occupied_cells_reached(const Disk& d, bool loaded_too) const {
+        const CellRange range = range_of(d);
+        std::vector<std::size_t> reached;
+        for (std::uint32_t y = range.y0; y < range.y1; ++y)
+            for (std::uint32_t x = range.x0; x < range.x1; ++x)
+                if (occupancy_.count[occupancy_.cell(x, y)] > 0 &&
+                    (loaded_too || !window_.loaded.contains(occupancy_, x, y)) && disk_reaches_cell(d, x, y))
+                    reached.push_back(occupancy_.cell(x, y));
+        return reached;
+    }
+
     // True unless the disk surely misses cell (x, y) (its rectangle, padded by a cell's rounding).
     bool disk_reaches_cell(const Disk& d, std::uint32_t x, std::uint32_t y) const {
         const Grid& g = occupancy_.grid;
@@ -89,11 +106,11 @@ private:
         return disk_reaches_box(d, lo_x, lo_y, hi_x, hi_y);
     }
 
-    // Records cells that must be loaded before the window's stars are global.
-    void need(const std::vector<std::size_t>& cells) const {
+    // Adds cells to one of the lists the tiles share.
+    void record(const std::vector<std::size_t>& cells, std::vector<std::size_t>& list) const {
         if (cells.empty()) return;
         std::lock_guard lock(mutex_);
-        needed_.insert(needed_.end(), cells.begin(), cells.end());
+        list.insert(list.end(), cells.begin(), cells.end());
     }
 
     const Window& window_;
@@ -101,7 +118,8 @@ private:
     const Occupancy& occupancy_;
     const GlobalHull& hull_;
     mutable std::mutex mutex_;
-    mutable std::vector<std::size_t> needed_;
+    mutable std::vector<std::size_t> needed_;  // unloaded cells that failing faces and hull edges reach
+    mutable std::vector<std::size_t> reach_;   // every occupied cell the failed stars' faces reach
     std::vector<std::uint8_t> checked_;         // by bin position: window.check
     mutable std::vector<std::uint8_t> failed_;  // by bin position
 };
@@ -136,12 +154,13 @@ std::size_t run_tiles(const CellBins& bins, const HullEdges& hull, const std::ve
     return triangulated;
 }
 
-// Sorts the decided vertices' choices into final edges, deferred and cross-block ones; lists the failed vertices.
-void collect_choices(const CellBins& bins, const Window& window, const WindowCheck& check,
-                     const ShortestTwo& shortest, WindowOutcome& out) {
+// Sorts the choices of the decided vertices at bin positions [begin, end)
+// into final edges, deferred and cross-block ones; lists the failed vertices.
+void collect_range(const CellBins& bins, const Window& window, const WindowCheck& check, const ShortestTwo& shortest,
+                   PointId begin, PointId end, WindowOutcome& out) {
     const auto id = [&](PointId k) { return window.id[bins.id[k]]; };
     const auto decided = [&](PointId k) { return check.checks(k) && !check.failed(k); };
-    for (PointId k = 0; k < bins.xy.size(); ++k) {
+    for (PointId k = begin; k < end; ++k) {
         if (!check.checks(k)) continue;
         if (check.failed(k)) {
             out.failed.push_back(id(k));
@@ -154,6 +173,24 @@ void collect_choices(const CellBins& bins, const Window& window, const WindowChe
             else if (!decided(c)) out.deferred.push_back(make_edge(id(k), id(c)));
             else if (id(k) < id(c) && shortest.keeps(c, k)) out.edges.push_back(Edge{id(k), id(c)});
         }
+    }
+}
+
+// collect_range over all positions, in parallel chunks joined in position order.
+void collect_choices(const CellBins& bins, const Window& window, const WindowCheck& check,
+                     const ShortestTwo& shortest, WindowOutcome& out) {
+    constexpr std::size_t kChunk = 1 << 16;
+    std::vector<WindowOutcome> parts((bins.xy.size() + kChunk - 1) / kChunk);
+    tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t p) {
+        const auto end = static_cast<PointId>(std::min(bins.xy.size(), (p + 1) * kChunk));
+        collect_range(bins, window, check, shortest, static_cast<PointId>(p * kChunk), end, parts[p]);
+    });
+    for (const WindowOutcome& part : parts) {
+        out.failed.insert(out.failed.end(), part.failed.begin(), part.failed.end());
+        out.cross.insert(out.cross.end(), part.cross.begin(), part.cross.end());
+        out.deferred.insert(out.deferred.end(), part.deferred.begin(), part.deferred.end());
+        out.edges.insert(out.edges.end(), part.edges.begin(), part.edges.end());
+        out.decided += part.decided;
     }
     std::sort(out.failed.begin(), out.failed.end());
     for (PointId d : bins.duplicates) out.duplicates += window.check[d];
@@ -172,6 +209,7 @@ WindowOutcome peel_window(const Window& window, const Occupancy& occupancy, cons
     out.triangulated = run_tiles(bins, hull, tiles, check, shortest);
     out.tiles = tiles.size();
     out.needed = check.needed();
+    out.reach = check.reach();
     collect_choices(bins, window, check, shortest, out);
     return out;
 }

@@ -41,9 +41,19 @@ struct Occupancy {
 struct LoadedCells {
     CellRange base;
     std::vector<std::size_t> extra;  // sorted cell indices outside base
+    std::vector<std::uint64_t> bits;  // extra as one bit per occupancy cell (see index), or empty
 
+    // Builds the bit set of the extra cells: every point of a window's lists is tested against it.
+    void index(const Occupancy& o) {
+        bits.assign(extra.empty() ? 0 : (o.count.size() + 63) / 64, 0);
+        for (std::size_t c : extra) bits[c / 64] |= std::uint64_t{1} << (c % 64);
+    }
     bool contains(const Occupancy& o, std::uint32_t x, std::uint32_t y) const {
-        return base.contains(x, y) || std::binary_search(extra.begin(), extra.end(), o.cell(x, y));
+        if (base.contains(x, y)) return true;
+        if (extra.empty()) return false;
+        const std::size_t c = o.cell(x, y);
+        if (!bits.empty()) return (bits[c / 64] >> (c % 64)) & 1;
+        return std::binary_search(extra.begin(), extra.end(), c);
     }
 };
 
@@ -76,6 +86,7 @@ struct WindowOutcome {
     std::vector<CrossChoice> cross;   // decided vertices' choices of vertices outside the block
     std::vector<PointId> failed;      // checked vertices (input ids, ascending) whose stars reach past the window
     std::vector<std::size_t> needed;  // unloaded occupied cells their stars reach (sorted)
+    std::vector<std::size_t> reach;   // every occupied cell their stars' circumdisks reach (sorted)
     std::size_t decided = 0, duplicates = 0, tiles = 0, triangulated = 0;
 };
 

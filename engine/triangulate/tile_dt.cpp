@@ -436,7 +436,16 @@ private:
                 global &= !(f->info().bits & kCheckFailed);
             } while (++f != done);
             check_->star(v->info(), global);
+            if (!global) report_failed_star(v);
         }
+    }
+
+    // Hands the circumdisks of a star that is not global to the star check.
+    void report_failed_star(Vertex v) const {
+        auto f = dt_.incident_faces(v), done = f;
+        do {
+            if (!dt_.is_infinite(f)) check_->failed_star_face(padded_circumdisk(f));
+        } while (++f != done);
     }
 
     // The star check's verdict on one face of a checked star.

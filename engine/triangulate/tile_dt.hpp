@@ -74,6 +74,8 @@ public:
     virtual bool hull_edge(PointId p, PointId q) const = 0;
     // Receives the verdict on the star of a checked vertex.
     virtual void star(PointId position, bool global) const = 0;
+    // Receives the padded circumdisk of every finite face of a star that is not global.
+    virtual void failed_star_face(const Disk& disk) const = 0;
 };
 
 // Decides the owned vertices of a tile, writing their two shortest G-neighbours
