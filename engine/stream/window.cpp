@@ -154,24 +154,37 @@ std::size_t run_tiles(const CellBins& bins, const HullEdges& hull, const std::ve
     return triangulated;
 }
 
+// The window's input ids and block flags by bin position: collect_range reads
+// them for each vertex and its choices, and the window's own order is the
+// input's (random in space).
+struct ByPosition {
+    std::vector<PointId> id;
+    std::vector<std::uint8_t> own;
+
+    ByPosition(const CellBins& bins, const Window& window) : id(bins.xy.size()), own(bins.xy.size()) {
+        tbb::parallel_for(std::size_t{0}, bins.xy.size(), [&](std::size_t k) {
+            id[k] = window.id[bins.id[k]], own[k] = window.own[bins.id[k]];
+        });
+    }
+};
+
 // Sorts the choices of the decided vertices at bin positions [begin, end)
 // into final edges, deferred and cross-block ones; lists the failed vertices.
-void collect_range(const CellBins& bins, const Window& window, const WindowCheck& check, const ShortestTwo& shortest,
+void collect_range(const CellBins& bins, const ByPosition& at, const WindowCheck& check, const ShortestTwo& shortest,
                    PointId begin, PointId end, WindowOutcome& out) {
-    const auto id = [&](PointId k) { return window.id[bins.id[k]]; };
     const auto decided = [&](PointId k) { return check.checks(k) && !check.failed(k); };
     for (PointId k = begin; k < end; ++k) {
         if (!check.checks(k)) continue;
         if (check.failed(k)) {
-            out.failed.push_back(id(k));
+            out.failed.push_back(at.id[k]);
             continue;
         }
         ++out.decided;
         for (PointId c : {shortest.first(k), shortest.second(k)}) {
             if (c == ShortestTwo::kNone) continue;
-            if (!window.own[bins.id[c]]) out.cross.push_back(CrossChoice{id(k), id(c), bins.xy[c]});
-            else if (!decided(c)) out.deferred.push_back(make_edge(id(k), id(c)));
-            else if (id(k) < id(c) && shortest.keeps(c, k)) out.edges.push_back(Edge{id(k), id(c)});
+            if (!at.own[c]) out.cross.push_back(CrossChoice{at.id[k], at.id[c], bins.xy[c]});
+            else if (!decided(c)) out.deferred.push_back(make_edge(at.id[k], at.id[c]));
+            else if (at.id[k] < at.id[c] && shortest.keeps(c, k)) out.edges.push_back(Edge{at.id[k], at.id[c]});
         }
     }
 }
@@ -180,10 +193,11 @@ void collect_range(const CellBins& bins, const Window& window, const WindowCheck
 void collect_choices(const CellBins& bins, const Window& window, const WindowCheck& check,
                      const ShortestTwo& shortest, WindowOutcome& out) {
     constexpr std::size_t kChunk = 1 << 16;
+    const ByPosition at(bins, window);
     std::vector<WindowOutcome> parts((bins.xy.size() + kChunk - 1) / kChunk);
     tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t p) {
         const auto end = static_cast<PointId>(std::min(bins.xy.size(), (p + 1) * kChunk));
-        collect_range(bins, window, check, shortest, static_cast<PointId>(p * kChunk), end, parts[p]);
+        collect_range(bins, at, check, shortest, static_cast<PointId>(p * kChunk), end, parts[p]);
     });
     for (const WindowOutcome& part : parts) {
         out.failed.insert(out.failed.end(), part.failed.begin(), part.failed.end());
