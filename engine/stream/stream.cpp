@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/parallel_sort.h>
 
 #include "engine/pipeline/arena.hpp"
@@ -275,40 +276,20 @@ public:
         total_ += edges.size();
     }
 
-    // Merges the runs into sink in ascending order.
+    // Merges the runs into sink in ascending order: the merge of one batch
+    // overlaps the sink's formatting and writing of the one before.
     void merge(const EdgeSink& sink) const {
-        struct Cursor {
-            std::uint64_t offset;
-            std::size_t left;
-            std::vector<Edge> buffer;
-            std::size_t at = 0;
-        };
-        std::vector<Cursor> cursors;
-        for (const Run& r : runs_) cursors.push_back({r.offset, r.count, {}, 0});
-        const auto refill = [&](Cursor& c) {
-            const std::size_t n = std::min(c.left, kRunBatch / 8);
-            c.buffer.resize(n);
-            file_.read(c.offset, c.buffer.data(), n * sizeof(Edge));
-            c.offset += n * sizeof(Edge), c.left -= n, c.at = 0;
-        };
-        using Head = std::pair<Edge, std::size_t>;
-        std::priority_queue<Head, std::vector<Head>, std::greater<>> heads;
-        for (std::size_t k = 0; k < cursors.size(); ++k) refill(cursors[k]), heads.push({cursors[k].buffer[0], k});
-        std::vector<Edge> batch;
-        batch.reserve(kRunBatch);
-        while (!heads.empty()) {
-            const auto [edge, k] = heads.top();
-            heads.pop();
-            batch.push_back(edge);
-            if (batch.size() == kRunBatch) sink(batch), batch.clear();
-            Cursor& c = cursors[k];
-            if (++c.at == c.buffer.size()) {
-                if (c.left == 0) continue;
-                refill(c);
-            }
-            heads.push({c.buffer[c.at], k});
-        }
-        if (!batch.empty()) sink(batch);
+        Merger merger(*this);
+        tbb::parallel_pipeline(
+            4,
+            tbb::make_filter<void, std::vector<Edge>>(tbb::filter_mode::serial_in_order,
+                                                      [&](tbb::flow_control& control) {
+                                                          std::vector<Edge> batch = merger.next();
+                                                          if (batch.empty()) control.stop();
+                                                          return batch;
+                                                      }) &
+                tbb::make_filter<std::vector<Edge>, void>(tbb::filter_mode::serial_in_order,
+                                                          [&](const std::vector<Edge>& batch) { sink(batch); }));
     }
 
     std::size_t total() const { return total_; }
@@ -319,6 +300,52 @@ private:
         std::uint64_t offset;
         std::size_t count;
     };
+
+    // A k-way merge of the runs, a batch at a time.
+    class Merger {
+    public:
+        explicit Merger(const EdgeRuns& runs) : file_(runs.file_) {
+            for (const Run& r : runs.runs_) cursors_.push_back({r.offset, r.count, {}, 0});
+            for (std::size_t k = 0; k < cursors_.size(); ++k) refill(cursors_[k]), heads_.push({cursors_[k].buffer[0], k});
+        }
+
+        // The next kRunBatch edges in ascending order (fewer at the end; none when done).
+        std::vector<Edge> next() {
+            std::vector<Edge> batch;
+            batch.reserve(kRunBatch);
+            while (!heads_.empty() && batch.size() < kRunBatch) {
+                const auto [edge, k] = heads_.top();
+                heads_.pop();
+                batch.push_back(edge);
+                Cursor& c = cursors_[k];
+                if (++c.at == c.buffer.size()) {
+                    if (c.left == 0) continue;
+                    refill(c);
+                }
+                heads_.push({c.buffer[c.at], k});
+            }
+            return batch;
+        }
+
+    private:
+        struct Cursor {
+            std::uint64_t offset;
+            std::size_t left;
+            std::vector<Edge> buffer;
+            std::size_t at = 0;
+        };
+        void refill(Cursor& c) {
+            const std::size_t n = std::min(c.left, kRunBatch / 8);
+            c.buffer.resize(n);
+            file_.read(c.offset, c.buffer.data(), n * sizeof(Edge));
+            c.offset += n * sizeof(Edge), c.left -= n, c.at = 0;
+        }
+        using Head = std::pair<Edge, std::size_t>;
+        const SpillFile& file_;
+        std::vector<Cursor> cursors_;
+        std::priority_queue<Head, std::vector<Head>, std::greater<>> heads_;
+    };
+
     SpillFile file_;
     std::vector<Run> runs_;
     std::size_t total_ = 0;
