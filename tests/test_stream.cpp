@@ -181,6 +181,19 @@ TEST_CASE("the hull filter's fan test agrees with the linear test, on the ring's
         for (int x = -2; x <= 14; ++x)
             for (int y = -2; y <= 14; ++y) probes.push_back({x * 0.5, y * 0.5});
         for (const Point& p : probes) REQUIRE(strictly_inside_fan(ring, p) == strictly_inside(ring, p));
+        // The inner box prefilter: every point it holds is strictly inside, and it holds most interior ones.
+        const InnerBox box = inner_box(ring);
+        std::size_t inside = 0, in_box = 0;
+        for (const Point& p : probes) {
+            inside += strictly_inside(ring, p), in_box += box.contains(p);
+            if (box.contains(p)) REQUIRE(strictly_inside(ring, p));
+        }
+        CHECK(in_box * 3 >= inside);
     }
     CHECK(convex_ring(std::vector<Point>{{0, 0}, {1, 1}, {2, 2}, {1, 1}}).empty());
+    // On a sliver of extreme coordinates the box holds only inside points; no ring gives a box that holds nothing.
+    const std::vector<Point> sliver{{0, 0}, {1e300, 1e-300}, {-1e300, 1e-300}};
+    for (const Point& p : {Point{0, 1e-301}, Point{0, -1e-301}, Point{5e299, 1e-300}, Point{-9e299, 9.5e-301}})
+        if (inner_box(sliver).contains(p)) CHECK(strictly_inside(sliver, p));
+    CHECK_FALSE(inner_box(std::vector<Point>{}).contains({0, 0}));
 }

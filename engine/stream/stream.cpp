@@ -105,10 +105,12 @@ Blocks make_blocks(const FirstPass& pass, std::size_t block_points) {
 // their ids; reduced to the points on their own hull when they grow large.
 class HullCandidates {
 public:
-    explicit HullCandidates(std::vector<Point> octagon) : filter_(std::move(octagon)) {}
+    explicit HullCandidates(std::vector<Point> octagon) : filter_(std::move(octagon)), box_(inner_box(filter_)) {}
 
     // False when p is surely not a hull point (strictly inside the filter polygon).
-    bool may_be_on_hull(const Point& p) const { return filter_.empty() || !strictly_inside_fan(filter_, p); }
+    bool may_be_on_hull(const Point& p) const {
+        return filter_.empty() || (!box_.contains(p) && !strictly_inside_fan(filter_, p));
+    }
 
     // Keeps a point that may be on the hull.
     void add(const Point& p, PointId id) { xy_.push_back(p), id_.push_back(id); }
@@ -159,7 +161,7 @@ private:
             for (std::size_t k = 0; k < xy_.size(); ++k)
                 if (on_hull[k]) xy_[out] = xy_[k], id_[out] = id_[k], ++out;
             xy_.resize(out), id_.resize(out);
-            if (std::vector<Point> ring = convex_ring(xy_); !ring.empty()) filter_ = std::move(ring);
+            if (std::vector<Point> ring = convex_ring(xy_); !ring.empty()) filter_ = std::move(ring), box_ = inner_box(filter_);
         } catch (const NotTileable&) {
             // collinear so far: nothing to drop yet
         }
@@ -167,6 +169,7 @@ private:
     }
 
     std::vector<Point> filter_;
+    InnerBox box_;  // inside filter_: most points need no fan test
     std::vector<Point> xy_;
     std::vector<PointId> id_;
     std::size_t cap_ = kCandidatesFirstCap;

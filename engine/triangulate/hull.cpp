@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -67,10 +68,11 @@ std::vector<Point> filter_ring(const Octagon& o) {
 // order: filtered in parallel chunks, joined in chunk order.
 std::vector<cgal::IdPoint> hull_candidates(std::span<const Point> xy, const std::vector<Point>& ring) {
     constexpr std::size_t kChunk = 1 << 16;
+    const InnerBox box = inner_box(ring);
     std::vector<std::vector<cgal::IdPoint>> chunks((xy.size() + kChunk - 1) / kChunk);
     tbb::parallel_for(std::size_t{0}, chunks.size(), [&](std::size_t c) {
         for (std::size_t i = c * kChunk; i < std::min(xy.size(), (c + 1) * kChunk); ++i)
-            if (ring.empty() || !strictly_inside(ring, xy[i]))
+            if (ring.empty() || (!box.contains(xy[i]) && !strictly_inside(ring, xy[i])))
                 chunks[c].emplace_back(cgal::Kernel::Point_2(xy[i].x, xy[i].y), static_cast<std::uint32_t>(i));
     });
     std::vector<cgal::IdPoint> candidates;
@@ -114,6 +116,26 @@ bool strictly_inside_fan(std::span<const Point> ring, const Point& p) {
         (orientation(ring[0], ring[mid], p) >= 0 ? lo : hi) = mid;
     }
     return orientation(ring[lo], ring[hi], p) > 0;
+}
+
+InnerBox inner_box(std::span<const Point> ring) {
+    if (ring.size() < 3) return {};
+    double cx = 0, cy = 0, lo_x = ring[0].x, hi_x = ring[0].x, lo_y = ring[0].y, hi_y = ring[0].y;
+    for (const Point& p : ring) {
+        cx += p.x / double(ring.size()), cy += p.y / double(ring.size());
+        lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+    }
+    const double hx = (hi_x - lo_x) / 2, hy = (hi_y - lo_y) / 2;
+    if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(hx) || !std::isfinite(hy)) return {};
+    // Shrink a box of the ring's proportions about the mean until its corners are strictly inside.
+    for (double t = 0.95; t > 0.01; t *= 0.85) {
+        const InnerBox box{cx - t * hx, cy - t * hy, cx + t * hx, cy + t * hy};
+        if (!(box.x0 < box.x1 && box.y0 < box.y1)) return {};
+        const Point corners[4] = {{box.x0, box.y0}, {box.x1, box.y0}, {box.x1, box.y1}, {box.x0, box.y1}};
+        if (std::all_of(std::begin(corners), std::end(corners), [&](const Point& c) { return strictly_inside(ring, c); }))
+            return box;
+    }
+    return {};
 }
 
 std::vector<Point> extreme_points(std::span<const Point> xy) {

@@ -58,4 +58,17 @@ std::vector<Point> convex_ring(std::span<const Point> xy);
 // ring, in logarithmic time (a binary search over the fan from ring[0]).
 bool strictly_inside_fan(std::span<const Point> ring, const Point& p);
 
+// An axis-aligned box whose corners lie strictly inside a convex ring: a
+// point strictly inside the box is strictly inside the ring (convexity), so
+// the box answers most interior points with four comparisons.
+struct InnerBox {
+    double x0 = 1, y0 = 1, x1 = 0, y1 = 0;  // empty by default: contains nothing
+
+    bool contains(const Point& p) const { return p.x > x0 && p.x < x1 && p.y > y0 && p.y < y1; }
+};
+
+// A large inner box of the counter-clockwise convex ring, centred on its
+// vertices' mean; empty when none is found.
+InnerBox inner_box(std::span<const Point> ring);
+
 }  // namespace peel
