@@ -7,68 +7,66 @@
 namespace peel {
 namespace {
 
-// Incidence lists of the final graph, compressed (CSR) over point ids.
+// Neighbour lists of the final graph, compressed (CSR) over point ids; each
+// list in edge order (ascending neighbour when the edges are sorted).
 struct Incidence {
-    // One incidence: the neighbour and the index of the edge leading to it.
-    struct Slot {
-        PointId neighbor;
-        std::uint32_t edge;
-    };
     std::vector<std::uint32_t> offset;  // size points+1
-    std::vector<Slot> slots;            // 2 per edge
+    std::vector<PointId> neighbor;      // 2 per edge
 
     Incidence(std::size_t point_count, std::span<const Edge> edges) : offset(point_count + 1, 0) {
         for (const Edge& e : edges) ++offset[e.a + 1], ++offset[e.b + 1];
         std::partial_sum(offset.begin(), offset.end(), offset.begin());
-        slots.resize(edges.size() * 2);
+        neighbor.resize(edges.size() * 2);
         std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
-        for (std::uint32_t i = 0; i < edges.size(); ++i) {
-            slots[fill[edges[i].a]++] = Slot{edges[i].b, i};
-            slots[fill[edges[i].b]++] = Slot{edges[i].a, i};
-        }
+        for (const Edge& e : edges) neighbor[fill[e.a]++] = e.b, neighbor[fill[e.b]++] = e.a;
     }
     std::size_t degree(PointId p) const { return offset[p + 1] - offset[p]; }
 };
 
-// Builds curves by walking unused edges.
+// Builds curves by walking the graph. A vertex of degree 2 lies on one curve:
+// marking those visited is enough to walk every path and cycle once (a
+// path between two other vertices is walked from the smaller id, and one
+// with no vertex of degree 2 between its ends only from there).
 class Walker {
 public:
-    Walker(const Incidence& incidence, std::size_t edge_count, Curves& curves)
-        : inc_(incidence), used_(edge_count, 0), curves_(curves) {}
+    Walker(const Incidence& incidence, Curves& curves)
+        : inc_(incidence), visited_(incidence.offset.size() - 1, 0), curves_(curves) {}
 
-    // Walks every unused edge at p, each until a vertex of degree != 2 (or back to p).
-    void walk_all_from(PointId p, CurveKind kind) {
-        for (std::size_t s = inc_.offset[p]; s < inc_.offset[p + 1]; ++s)
-            if (!used_[inc_.slots[s].edge]) walk(p, s, kind);
+    // Walks every path leaving p (degree != 2) not walked yet, each to the next vertex of degree != 2.
+    void walk_paths_from(PointId p) {
+        for (std::size_t s = inc_.offset[p]; s < inc_.offset[p + 1]; ++s) {
+            const PointId next = inc_.neighbor[s];
+            if (inc_.degree(next) == 2 ? !visited_[next] : p < next) walk(p, next, CurveKind::open);
+        }
+    }
+
+    // Walks the cycle through p (degree 2) unless it was walked.
+    void walk_cycle_from(PointId p) {
+        if (!visited_[p]) walk(p, inc_.neighbor[inc_.offset[p]], CurveKind::closed);
     }
 
 private:
-    // Appends the curve that starts at p and leaves through incidence slot s.
-    void walk(PointId p, std::size_t s, CurveKind kind) {
+    // Appends the curve that starts at p and goes on to next.
+    void walk(PointId p, PointId next, CurveKind kind) {
         CurveInfo info{kind, curves_.ids.size(), 0, -1, -1};
         curves_.ids.push_back(p);
-        PointId at = p;
+        if (kind == CurveKind::closed) visited_[p] = 1;
+        PointId from = p, at = next;
         while (true) {
-            used_[inc_.slots[s].edge] = 1;
-            at = inc_.slots[s].neighbor;
             if (at == p && kind == CurveKind::closed) break;
             curves_.ids.push_back(at);
             if (inc_.degree(at) != 2 || at == p) break;
-            s = unused_slot(at);
+            visited_[at] = 1;
+            const std::uint32_t s = inc_.offset[at];
+            const PointId onward = inc_.neighbor[s] == from ? inc_.neighbor[s + 1] : inc_.neighbor[s];
+            from = at, at = onward;
         }
         info.count = curves_.ids.size() - info.first;
         curves_.info.push_back(info);
     }
 
-    // The incidence slot at p whose edge is not used yet.
-    std::size_t unused_slot(PointId p) const {
-        std::size_t s = inc_.offset[p];
-        while (used_[inc_.slots[s].edge]) ++s;
-        return s;
-    }
-
     const Incidence& inc_;
-    std::vector<char> used_;
+    std::vector<std::uint8_t> visited_;  // degree-2 vertices already on a curve
     Curves& curves_;
 };
 
@@ -117,12 +115,13 @@ Curves sorted_curves(const Curves& curves, std::span<const Point> points) {
 }  // namespace
 
 Assembled assemble_curves(std::span<const Point> points, std::span<const PointId> skipped,
-                          std::span<const Edge> edges) {
+                          std::span<const Edge> edges, const std::function<void()>& edges_read) {
     Assembled result;
     {
         // The incidence lists are the largest structure here: freed before the curves are sorted.
         const Incidence incidence(points.size(), edges);
-        Walker walker(incidence, edges.size(), result.curves);
+        if (edges_read) edges_read();
+        Walker walker(incidence, result.curves);
         std::size_t next_skipped = 0;
         for (PointId p = 0; p < points.size(); ++p) {
             if (next_skipped < skipped.size() && skipped[next_skipped] == p) {
@@ -131,10 +130,10 @@ Assembled assemble_curves(std::span<const Point> points, std::span<const PointId
             }
             const std::size_t degree = incidence.degree(p);
             if (degree == 0) result.isolated.push_back(p);
-            else if (degree != 2) walker.walk_all_from(p, CurveKind::open);
+            else if (degree != 2) walker.walk_paths_from(p);
         }
         for (PointId p = 0; p < points.size(); ++p)
-            if (incidence.degree(p) == 2) walker.walk_all_from(p, CurveKind::closed);
+            if (incidence.degree(p) == 2) walker.walk_cycle_from(p);
     }
     canonical_start(result.curves, points);
     result.curves = sorted_curves(result.curves, points);
