@@ -329,7 +329,8 @@ TEST_CASE("a full disk is exit 1 naming the file, and leaves no partial or tempo
              "filesystem (test_writers checks it with RLIMIT_FSIZE)");
         return;
     }
-    for (const char* ext : {"geojson", "csv", "wkt", "svg"}) {
+    // .obj and .ply are written while the curves are assembled (the edges are final first).
+    for (const char* ext : {"geojson", "csv", "wkt", "svg", "obj", "ply"}) {
         const std::string out = dir + "/out." + ext;
         write_file(out, "old\n");
         const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out));

@@ -106,3 +106,33 @@ TEST_CASE("tiled equals global for tiny and huge coordinates", "[tiled][scale]")
         require_tiled_equals_global(scaled, {300}, {2});
     }
 }
+
+TEST_CASE("edges_ready is handed the final edges once on every path, and what it throws comes out", "[tiled][api]") {
+    const std::vector<Point> points = scene("mixed", 20000, 31, 0.0, 0.2);
+    const StageParameter automatic{StageParameter::Mode::automatic, 0.0};
+    std::vector<Options> runs(7);
+    runs[0].tiles = 1;
+    runs[1].tile_points = 500;
+    runs[2].threads = 1;
+    runs[3].theta = automatic;
+    runs[4].drop_chains = true;
+    runs[5].mu = automatic;
+    runs[6].tiles = 1, runs[6].mu = automatic, runs[6].drop_chains = true;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+        Options options = runs[k];
+        std::size_t calls = 0;
+        std::vector<Edge> handed;
+        options.edges_ready = [&](std::span<const Edge> edges) { ++calls, handed.assign(edges.begin(), edges.end()); };
+        const Reconstruction r = reconstruct(points, options);
+        INFO("run " << k);
+        CHECK(calls == 1);
+        CHECK(handed == r.edges);
+        CHECK(std::is_sorted(handed.begin(), handed.end()));
+    }
+    for (unsigned tiles : {0u, 1u}) {
+        Options failing;
+        failing.tiles = tiles;
+        failing.edges_ready = [](std::span<const Edge>) { throw std::runtime_error("sink failed"); };
+        REQUIRE_THROWS_WITH(reconstruct(points, failing), "sink failed");
+    }
+}

@@ -1,6 +1,8 @@
 // Curve assembly: components of the final graph become curves (DESIGN 2.8).
 #pragma once
 
+#include <functional>
+
 #include <span>
 #include <vector>
 
@@ -19,8 +21,10 @@ struct Assembled {
 // cycles are closed curves. Curves come in a canonical order that depends on
 // coordinates only: closed curves, then open ones, each by their coordinates.
 // Every point is a vertex except the ids in `skipped` (ascending: the duplicates).
+// edges_read, if set, is called as soon as the edges are no longer read: the
+// caller may then change them (in another task) while the curves are built.
 Assembled assemble_curves(std::span<const Point> points, std::span<const PointId> skipped,
-                          std::span<const Edge> edges);
+                          std::span<const Edge> edges, const std::function<void()>& edges_read = {});
 
 // Sets depth and parent of every closed curve and orients it: counter-clockwise
 // at even depth, clockwise at odd depth. Curves must not cross (DT edges never do).

@@ -117,7 +117,7 @@ constexpr std::size_t kOutlierRounds = 2;
 // Steps 1-2, ϑ and curves on the vertices with the given ids (ascending), renamed to input ids.
 Reconstruction reconstruct_ids(std::span<const Point> points, const Options& options, std::span<const PointId> ids) {
     Options inner = options;
-    inner.mu = {};
+    inner.mu = {}, inner.edges_ready = {};
     const std::vector<Point> subset = gather(points, ids);
     StarSummary unused;
     Reconstruction r = run_path(subset, inner, full_plan(options), unused);
@@ -326,8 +326,13 @@ Stars read_stars_and_spacing(std::span<const Point> points, const Options& optio
 // The pipeline without μ; with the flower count of the input.
 Reconstruction run_plain(std::span<const Point> points, const Options& options) {
     StarSummary unused;
-    Reconstruction r = run_path(points, options, full_plan(options), unused);
+    PathPlan plan = full_plan(options);
+    bool handed = false;
+    if (options.edges_ready && !options.drop_chains)
+        plan.edges_ready = [&](std::span<const Edge> edges) { options.edges_ready(edges), handed = true; };
+    Reconstruction r = run_path(points, options, plan, unused);
     if (options.drop_chains) remove_outliers(points, options, ids_except(points.size(), r.duplicates), r);
+    if (options.edges_ready && !handed) options.edges_ready(r.edges);
     return r;
 }
 
@@ -361,8 +366,8 @@ void restore_stage(std::span<const Point> points, const StageParameter& theta, c
 }
 
 void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, bool drop_chains,
-                   Reconstruction& r, StageClock& clock) {
-    Assembled assembled = assemble_curves(points, skipped, r.edges);
+                   Reconstruction& r, StageClock& clock, const std::function<void()>& edges_read) {
+    Assembled assembled = assemble_curves(points, skipped, r.edges, drop_chains ? std::function<void()>{} : edges_read);
     if (drop_chains) {
         const std::vector<char> drop = spurious_curves(assembled.curves, points);
         r.stats.dropped_curves = static_cast<std::size_t>(std::count(drop.begin(), drop.end(), char{1}));
@@ -391,7 +396,9 @@ Reconstruction reconstruct(std::span<const Point> points, const Options& options
     check_request(points, options);
     return run_in_arena(options.threads, [&] {
         if (!options.mu.on()) return run_plain(points, options);
-        return simplify_and_reconstruct(points, options, read_stars_and_spacing(points, options)).second;
+        Reconstruction r = simplify_and_reconstruct(points, options, read_stars_and_spacing(points, options)).second;
+        if (options.edges_ready) options.edges_ready(r.edges);
+        return r;
     });
 }
 

@@ -1,6 +1,8 @@
 // Pieces shared by the global and the tiled pipeline.
 #pragma once
 
+#include <functional>
+
 #include <chrono>
 #include <span>
 #include <vector>
@@ -33,6 +35,7 @@ struct PathPlan {
     StageParameter theta;   // ϑ: off, a value or automatic
     bool curves = true;     // false: stop after the stars (the μ stage's first pass)
     bool drop_chains = false;  // the spurious-chain filter (engine/curves/chains.hpp)
+    std::function<void(std::span<const Edge>)> edges_ready;  // if set: the tiled path hands it the final edges early
 };
 
 // The global path: one Delaunay triangulation of all points (the oracle).
@@ -49,7 +52,9 @@ void restore_stage(std::span<const Point> points, const StageParameter& theta, c
 
 // Assembles the curves of r.edges, drops spurious chains when asked, nests the
 // curves and fills the counts; the ids in `skipped` (ascending) are not vertices.
+// Without the chain filter, edges_read (if set) is called once r.edges is no
+// longer read (see assemble_curves).
 void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, bool drop_chains,
-                   Reconstruction& r, StageClock& clock);
+                   Reconstruction& r, StageClock& clock, const std::function<void()>& edges_read = {});
 
 }  // namespace peel

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include "engine/peel/degree_constraint.hpp"
 #include "engine/pipeline/stages.hpp"
@@ -59,6 +60,30 @@ void curves_as_ids(Reconstruction& r, std::span<const PointId> id) {
     tbb::parallel_for(std::size_t{0}, r.curves.ids.size(), [&](std::size_t k) { r.curves.ids[k] = id[r.curves.ids[k]]; });
     for (PointId& p : r.isolated) p = id[p];
     tbb::parallel_sort(r.isolated.begin(), r.isolated.end());
+}
+
+// Assembles the curves (on bin positions); once their incidence lists are
+// built, a second task renames the edges to ids in place, sorts them and hands
+// them to plan.edges_ready, so that on two cores an edge format is written in
+// the time of the curves. (A comparison sort in place, not the counting sort:
+// the curves stage holds the most memory, and this task has the time.)
+void curves_beside_edges(const CellBins& bins, const PathPlan& plan, Reconstruction& r, StageClock& clock) {
+    tbb::task_group edges_task;
+    const auto rename_and_hand = [&] {
+        edges_task.run([&] {
+            tbb::parallel_for(std::size_t{0}, r.edges.size(),
+                              [&](std::size_t i) { r.edges[i] = make_edge(bins.id[r.edges[i].a], bins.id[r.edges[i].b]); });
+            tbb::parallel_sort(r.edges.begin(), r.edges.end());
+            plan.edges_ready(r.edges);
+        });
+    };
+    try {
+        finish_curves(bins.xy, {}, false, r, clock, rename_and_hand);
+    } catch (...) {
+        edges_task.wait();  // rethrows the task's exception first, if it had one
+        throw;
+    }
+    edges_task.wait();
 }
 
 // Runs every tile in parallel and, when asked, joins their choices into edges between bin positions.
@@ -121,8 +146,12 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     clock.lap("join");
     if (plan.curves) {
         restore_stage(bins.xy, plan.theta, by_position, r, clock);
-        finish_curves(bins.xy, {}, plan.drop_chains, r, clock);
-        edges_as_ids(r.edges, bins.id, points.size());
+        if (plan.edges_ready && !plan.drop_chains) {
+            curves_beside_edges(bins, plan, r, clock);
+        } else {
+            finish_curves(bins.xy, {}, plan.drop_chains, r, clock);
+            edges_as_ids(r.edges, bins.id, points.size());
+        }
         curves_as_ids(r, bins.id);
     }
     if (plan.needs.flowers || plan.needs.nearest) summary = summary_as_ids(by_position, bins.id, points.size());

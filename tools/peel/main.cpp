@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <functional>
 #include <span>
 #include <cstdio>
@@ -165,13 +166,26 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.theta = args.theta;
     options.drop_chains = args.drop_chains;
     options.progress = [&](double done) { progress.update(kReadEnd + done * (kTilesEnd - kReadEnd)); };
+    // Edge formats are written as soon as the edges are final (on the tiled
+    // path while the curves are assembled) and appear once the run succeeded.
+    std::optional<io::StreamWriter> early;
+    double write_seconds = 0.0;
+    if (io::StreamWriter::supports(format))
+        options.edges_ready = [&](std::span<const Edge> edges) {
+            const auto start = std::chrono::steady_clock::now();
+            early.emplace(args.output, format);
+            early->write_points(points);
+            early->write_edges(edges);
+            write_seconds += seconds_since(start);
+        };
     Reconstruction result = reconstruct(points, options);
     result.stats.stages.insert(result.stats.stages.begin(), StageTime{"read", read_seconds});
     progress.update(kReconstructEnd);
 
     t0 = std::chrono::steady_clock::now();
-    io::write_result(args.output, format, points, result);
-    result.stats.stages.push_back(StageTime{"write", seconds_since(t0)});
+    if (early) early->commit();
+    else io::write_result(args.output, format, points, result);
+    result.stats.stages.push_back(StageTime{"write", write_seconds + seconds_since(t0)});
     progress.finish();
 
     if (!args.report.empty()) write_text_file(args.report, cli::report_json(args, result.stats));

@@ -34,6 +34,12 @@ struct Options {
     bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper), take
                                   // the vertices left isolated out as outliers and reconstruct the rest again
     std::function<void(double)> progress;  // if set: the fraction of tiles done, from the calling thread
+    // If set: called once with the final edges (sorted, input ids) as soon as
+    // they are known. On the tiled path without the chain filter that is
+    // before the curves are assembled, on another thread while they are
+    // (an edge format can be written meanwhile); otherwise at the end.
+    // What it throws comes out of reconstruct().
+    std::function<void(std::span<const Edge>)> edges_ready;
 };
 
 // Wall time of one pipeline stage.
