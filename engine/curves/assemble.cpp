@@ -1,24 +1,38 @@
 // Walks the final graph into curves and puts them in a canonical order.
 #include <algorithm>
+#include <atomic>
 #include <numeric>
+
+#include <tbb/parallel_for.h>
 
 #include "engine/curves/assemble.hpp"
 
 namespace peel {
 namespace {
 
-// Neighbour lists of the final graph, compressed (CSR) over point ids; each
-// list in edge order (ascending neighbour when the edges are sorted).
+// Neighbour lists of the final graph, compressed (CSR) over point ids, each
+// list ascending. Built in parallel: counts and slots are claimed atomically,
+// then each (short) list is sorted, so the lists do not depend on the threads.
 struct Incidence {
     std::vector<std::uint32_t> offset;  // size points+1
     std::vector<PointId> neighbor;      // 2 per edge
 
     Incidence(std::size_t point_count, std::span<const Edge> edges) : offset(point_count + 1, 0) {
-        for (const Edge& e : edges) ++offset[e.a + 1], ++offset[e.b + 1];
+        const auto claim = [](std::uint32_t& slot) {
+            return std::atomic_ref<std::uint32_t>(slot).fetch_add(1, std::memory_order_relaxed);
+        };
+        tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t i) {
+            claim(offset[edges[i].a + 1]), claim(offset[edges[i].b + 1]);
+        });
         std::partial_sum(offset.begin(), offset.end(), offset.begin());
         neighbor.resize(edges.size() * 2);
         std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
-        for (const Edge& e : edges) neighbor[fill[e.a]++] = e.b, neighbor[fill[e.b]++] = e.a;
+        tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t i) {
+            neighbor[claim(fill[edges[i].a])] = edges[i].b, neighbor[claim(fill[edges[i].b])] = edges[i].a;
+        });
+        tbb::parallel_for(std::size_t{0}, point_count, [&](std::size_t p) {
+            if (offset[p + 1] - offset[p] > 1) std::sort(neighbor.begin() + offset[p], neighbor.begin() + offset[p + 1]);
+        });
     }
     std::size_t degree(PointId p) const { return offset[p + 1] - offset[p]; }
 };
