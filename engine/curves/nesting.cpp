@@ -12,6 +12,7 @@
 // keeping the topmost. Queries are independent and run in parallel. All
 // tests use the exact orientation predicate.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 
@@ -53,21 +54,25 @@ void reverse_closed(Curves& curves, std::size_t c) {
     std::reverse(first + 1, first + static_cast<std::ptrdiff_t>(curves.info[c].count));
 }
 
-// All closed-curve edges with the side their curve's interior is on.
+// All closed-curve edges with the side their curve's interior is on, curve by
+// curve (filled in parallel at each curve's offset).
 std::vector<CurveEdge> closed_curve_edges(const Curves& curves, std::span<const Point> points) {
-    std::vector<CurveEdge> edges;
-    for (std::size_t c = 0; c < curves.size(); ++c) {
+    std::vector<std::size_t> first(curves.size() + 1, 0);
+    for (std::size_t c = 0; c < curves.size(); ++c)
+        first[c + 1] = first[c] + (curves.info[c].kind == CurveKind::closed ? curves.info[c].count : 0);
+    std::vector<CurveEdge> edges(first.back());
+    tbb::parallel_for(std::size_t{0}, curves.size(), [&](std::size_t c) {
         const CurveInfo& info = curves.info[c];
-        if (info.kind != CurveKind::closed) continue;
+        if (info.kind != CurveKind::closed) return;
         const bool ccw = is_ccw(curves, c, points);
         for (std::size_t i = 0; i < info.count; ++i) {
             const PointId from = curves.ids[info.first + i];
             const PointId to = curves.ids[info.first + (i + 1) % info.count];
             const bool rightward = lex_less(points[from], points[to]);
-            edges.push_back(CurveEdge{rightward ? from : to, rightward ? to : from, static_cast<std::uint32_t>(c),
-                                      rightward == ccw});
+            edges[first[c] + i] = CurveEdge{rightward ? from : to, rightward ? to : from, static_cast<std::uint32_t>(c),
+                                            rightward == ccw};
         }
-    }
+    });
     return edges;
 }
 
@@ -98,17 +103,27 @@ private:
         return t >= count_ ? count_ - 1 : static_cast<std::uint32_t>(t);
     }
 
-    // Counting sort of edge indices into every column their x range touches.
+    // Counting sort of edge indices into every column their x range touches,
+    // in parallel (atomic counts and slots); each column's list sorted after,
+    // so the lists do not depend on the threads.
     void fill(const std::vector<CurveEdge>& edges) {
+        const auto claim = [](std::size_t& slot) {
+            return std::atomic_ref<std::size_t>(slot).fetch_add(1, std::memory_order_relaxed);
+        };
         start_.assign(count_ + 1, 0);
-        for (const CurveEdge& e : edges)
-            for (std::uint32_t c = column(points_[e.lo].x); c <= column(points_[e.hi].x); ++c) ++start_[c + 1];
+        tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t i) {
+            for (std::uint32_t c = column(points_[edges[i].lo].x); c <= column(points_[edges[i].hi].x); ++c) claim(start_[c + 1]);
+        });
         std::partial_sum(start_.begin(), start_.end(), start_.begin());
         edge_.resize(start_.back());
         std::vector<std::size_t> next(start_.begin(), start_.end() - 1);
-        for (std::uint32_t i = 0; i < edges.size(); ++i)
+        tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t i) {
             for (std::uint32_t c = column(points_[edges[i].lo].x); c <= column(points_[edges[i].hi].x); ++c)
-                edge_[next[c]++] = i;
+                edge_[claim(next[c])] = static_cast<std::uint32_t>(i);
+        });
+        tbb::parallel_for(std::size_t{0}, std::size_t{count_}, [&](std::size_t c) {
+            std::sort(edge_.begin() + std::ptrdiff_t(start_[c]), edge_.begin() + std::ptrdiff_t(start_[c + 1]));
+        });
     }
 
     std::span<const Point> points_;
