@@ -1,9 +1,8 @@
 // Pieces shared by the global and the tiled pipeline.
 #pragma once
 
-#include <functional>
-
 #include <chrono>
+#include <functional>
 #include <span>
 #include <vector>
 
