@@ -12,7 +12,6 @@
 // keeping the topmost. Queries are independent and run in parallel. All
 // tests use the exact orientation predicate.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <numeric>
 
@@ -103,27 +102,17 @@ private:
         return t >= count_ ? count_ - 1 : static_cast<std::uint32_t>(t);
     }
 
-    // Counting sort of edge indices into every column their x range touches,
-    // in parallel (atomic counts and slots); each column's list sorted after,
-    // so the lists do not depend on the threads.
+    // Counting sort of edge indices into every column their x range touches.
     void fill(const std::vector<CurveEdge>& edges) {
-        const auto claim = [](std::size_t& slot) {
-            return std::atomic_ref<std::size_t>(slot).fetch_add(1, std::memory_order_relaxed);
-        };
         start_.assign(count_ + 1, 0);
-        tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t i) {
-            for (std::uint32_t c = column(points_[edges[i].lo].x); c <= column(points_[edges[i].hi].x); ++c) claim(start_[c + 1]);
-        });
+        for (const CurveEdge& e : edges)
+            for (std::uint32_t c = column(points_[e.lo].x); c <= column(points_[e.hi].x); ++c) ++start_[c + 1];
         std::partial_sum(start_.begin(), start_.end(), start_.begin());
         edge_.resize(start_.back());
         std::vector<std::size_t> next(start_.begin(), start_.end() - 1);
-        tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t i) {
+        for (std::uint32_t i = 0; i < edges.size(); ++i)
             for (std::uint32_t c = column(points_[edges[i].lo].x); c <= column(points_[edges[i].hi].x); ++c)
-                edge_[claim(next[c])] = static_cast<std::uint32_t>(i);
-        });
-        tbb::parallel_for(std::size_t{0}, std::size_t{count_}, [&](std::size_t c) {
-            std::sort(edge_.begin() + std::ptrdiff_t(start_[c]), edge_.begin() + std::ptrdiff_t(start_[c + 1]));
-        });
+                edge_[next[c]++] = i;
     }
 
     std::span<const Point> points_;

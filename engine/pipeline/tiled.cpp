@@ -66,7 +66,8 @@ void curves_as_ids(Reconstruction& r, std::span<const PointId> id) {
 // built, a second task renames the edges to ids in place, sorts them and hands
 // them to plan.edges_ready, so that on two cores an edge format is written in
 // the time of the curves. (A comparison sort in place, not the counting sort:
-// the curves stage holds the most memory, and this task has the time.)
+// the curves stage holds the most memory, and this task has the time. On one
+// thread the curves come first and the counting sort after.)
 void curves_beside_edges(const CellBins& bins, const PathPlan& plan, Reconstruction& r, StageClock& clock) {
     tbb::task_group edges_task;
     const auto rename_and_hand = [&] {
@@ -146,7 +147,7 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     clock.lap("join");
     if (plan.curves) {
         restore_stage(bins.xy, plan.theta, by_position, r, clock);
-        if (plan.edges_ready && !plan.drop_chains) {
+        if (plan.edges_ready && !plan.drop_chains && tbb::this_task_arena::max_concurrency() > 1) {
             curves_beside_edges(bins, plan, r, clock);
         } else {
             finish_curves(bins.xy, {}, plan.drop_chains, r, clock);
