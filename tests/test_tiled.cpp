@@ -110,7 +110,7 @@ TEST_CASE("tiled equals global for tiny and huge coordinates", "[tiled][scale]")
 TEST_CASE("edges_ready is handed the final edges once on every path, and what it throws comes out", "[tiled][api]") {
     const std::vector<Point> points = scene("mixed", 20000, 31, 0.0, 0.2);
     const StageParameter automatic{StageParameter::Mode::automatic, 0.0};
-    std::vector<Options> runs(7);
+    std::vector<Options> runs(9);
     runs[0].tiles = 1;
     runs[1].tile_points = 500;
     runs[2].threads = 1;
@@ -118,6 +118,10 @@ TEST_CASE("edges_ready is handed the final edges once on every path, and what it
     runs[4].drop_chains = true;
     runs[5].mu = automatic;
     runs[6].tiles = 1, runs[6].mu = automatic, runs[6].drop_chains = true;
+    // μ that simplifies vertices away: the inner runs see renumbered subsets and must not hand theirs over.
+    const StageParameter twice_spacing{StageParameter::Mode::spacing_multiple, 2.0};
+    runs[7].mu = twice_spacing;
+    runs[8].mu = twice_spacing, runs[8].tiles = 1;
     for (std::size_t k = 0; k < runs.size(); ++k) {
         Options options = runs[k];
         std::size_t calls = 0;
@@ -125,6 +129,7 @@ TEST_CASE("edges_ready is handed the final edges once on every path, and what it
         options.edges_ready = [&](std::span<const Edge> edges) { ++calls, handed.assign(edges.begin(), edges.end()); };
         const Reconstruction r = reconstruct(points, options);
         INFO("run " << k);
+        if (options.mu.mode == StageParameter::Mode::spacing_multiple) CHECK(r.stats.simplified_away > 0);
         CHECK(calls == 1);
         CHECK(handed == r.edges);
         CHECK(std::is_sorted(handed.begin(), handed.end()));

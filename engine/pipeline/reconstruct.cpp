@@ -53,6 +53,7 @@ PathPlan full_plan(const Options& options) {
     PathPlan plan;
     plan.theta = options.theta;
     plan.drop_chains = options.drop_chains;
+    if (!options.drop_chains) plan.edges_ready = options.edges_ready;  // with the filter the edges come last
     return plan;
 }
 
@@ -120,7 +121,7 @@ Reconstruction reconstruct_ids(std::span<const Point> points, const Options& opt
     inner.mu = {}, inner.edges_ready = {};
     const std::vector<Point> subset = gather(points, ids);
     StarSummary unused;
-    Reconstruction r = run_path(subset, inner, full_plan(options), unused);
+    Reconstruction r = run_path(subset, inner, full_plan(inner), unused);
     rename_to(r, ids);
     return r;
 }
@@ -326,13 +327,8 @@ Stars read_stars_and_spacing(std::span<const Point> points, const Options& optio
 // The pipeline without μ; with the flower count of the input.
 Reconstruction run_plain(std::span<const Point> points, const Options& options) {
     StarSummary unused;
-    PathPlan plan = full_plan(options);
-    bool handed = false;
-    if (options.edges_ready && !options.drop_chains)
-        plan.edges_ready = [&](std::span<const Edge> edges) { options.edges_ready(edges), handed = true; };
-    Reconstruction r = run_path(points, options, plan, unused);
+    Reconstruction r = run_path(points, options, full_plan(options), unused);
     if (options.drop_chains) remove_outliers(points, options, ids_except(points.size(), r.duplicates), r);
-    if (options.edges_ready && !handed) options.edges_ready(r.edges);
     return r;
 }
 
@@ -395,9 +391,14 @@ bool noise_verdict(const Stats& stats) {
 Reconstruction reconstruct(std::span<const Point> points, const Options& options) {
     check_request(points, options);
     return run_in_arena(options.threads, [&] {
-        if (!options.mu.on()) return run_plain(points, options);
-        Reconstruction r = simplify_and_reconstruct(points, options, read_stars_and_spacing(points, options)).second;
-        if (options.edges_ready) options.edges_ready(r.edges);
+        // The tiled path may hand the edges over early; every other run hands them over here.
+        bool handed = false;
+        Options run = options;
+        if (options.edges_ready)
+            run.edges_ready = [&](std::span<const Edge> edges) { options.edges_ready(edges), handed = true; };
+        Reconstruction r = run.mu.on() ? simplify_and_reconstruct(points, run, read_stars_and_spacing(points, run)).second
+                                       : run_plain(points, run);
+        if (options.edges_ready && !handed) options.edges_ready(r.edges);
         return r;
     });
 }

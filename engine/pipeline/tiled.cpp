@@ -48,10 +48,15 @@ void sort_edges_by_id(std::vector<Edge>& edges, std::size_t point_count) {
     edges.swap(sorted);
 }
 
-// Rewrites edges from bin positions to input ids, in place, and sorts them.
-void edges_as_ids(std::vector<Edge>& edges, std::span<const PointId> id, std::size_t point_count) {
+// Rewrites edges from bin positions to input ids, in place (unsorted).
+void rename_edges(std::vector<Edge>& edges, std::span<const PointId> id) {
     tbb::parallel_for(std::size_t{0}, edges.size(),
                       [&](std::size_t i) { edges[i] = make_edge(id[edges[i].a], id[edges[i].b]); });
+}
+
+// Rewrites edges from bin positions to input ids, in place, and sorts them.
+void edges_as_ids(std::vector<Edge>& edges, std::span<const PointId> id, std::size_t point_count) {
+    rename_edges(edges, id);
     sort_edges_by_id(edges, point_count);
 }
 
@@ -72,8 +77,7 @@ void curves_beside_edges(const CellBins& bins, const PathPlan& plan, Reconstruct
     tbb::task_group edges_task;
     const auto rename_and_hand = [&] {
         edges_task.run([&] {
-            tbb::parallel_for(std::size_t{0}, r.edges.size(),
-                              [&](std::size_t i) { r.edges[i] = make_edge(bins.id[r.edges[i].a], bins.id[r.edges[i].b]); });
+            rename_edges(r.edges, bins.id);
             tbb::parallel_sort(r.edges.begin(), r.edges.end());
             plan.edges_ready(r.edges);
         });

@@ -17,9 +17,9 @@
 #include "engine/pipeline/stages.hpp"
 #include "engine/stream/spill.hpp"
 #include "engine/stream/window.hpp"
-#include "engine/triangulate/tile_dt.hpp"
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
+#include "engine/triangulate/tile_dt.hpp"
 
 namespace peel {
 namespace stream {

@@ -19,19 +19,32 @@
 namespace peel::stream {
 namespace {
 
+// The window's input ids, block flags and check flags by bin position, in one
+// pass: the tiles, the star check and the choices read them by position, and
+// the window's own order is the input's (random in space).
+struct ByPosition {
+    std::vector<PointId> id;
+    std::vector<std::uint8_t> own, check;
+
+    ByPosition(const CellBins& bins, const Window& window)
+        : id(bins.xy.size()), own(bins.xy.size()), check(bins.xy.size()) {
+        tbb::parallel_for(std::size_t{0}, bins.xy.size(), [&](std::size_t k) {
+            id[k] = window.id[bins.id[k]], own[k] = window.own[bins.id[k]], check[k] = window.check[bins.id[k]];
+        });
+    }
+};
+
 // The star check of one window: a face is global when its padded circumdisk
 // reaches no occupied cell outside the loaded ones; an edge on the window's
 // hull when it is a global hull edge. Otherwise it records the cells to load:
 // the cells the disk reaches, or those of the global hull vertices beyond the edge.
 class WindowCheck final : public StarCheck {
 public:
-    WindowCheck(const Window& window, const CellBins& bins, const Occupancy& occupancy, const GlobalHull& hull)
-        : window_(window), bins_(bins), occupancy_(occupancy), hull_(hull), checked_(bins.xy.size()),
-          failed_(bins.xy.size(), 0) {
-        tbb::parallel_for(std::size_t{0}, bins.xy.size(), [&](std::size_t k) { checked_[k] = window.check[bins.id[k]]; });
-    }
+    WindowCheck(const Window& window, const CellBins& bins, const ByPosition& at, const Occupancy& occupancy,
+                const GlobalHull& hull)
+        : window_(window), bins_(bins), at_(at), occupancy_(occupancy), hull_(hull), failed_(bins.xy.size(), 0) {}
 
-    bool checks(PointId position) const override { return checked_[position] != 0; }
+    bool checks(PointId position) const override { return at_.check[position] != 0; }
 
     bool face(const Disk& d) const override {
         if (window_.loaded.base.contains(range_of(d))) return true;
@@ -43,7 +56,7 @@ public:
     void failed_star_face(const Disk& d) const override { record(occupied_cells_reached(d, true), reach_); }
 
     bool hull_edge(PointId p, PointId q) const override {
-        const Edge e = make_edge(window_.id[bins_.id[p]], window_.id[bins_.id[q]]);
+        const Edge e = make_edge(at_.id[p], at_.id[q]);
         if (std::binary_search(hull_.edges.begin(), hull_.edges.end(), e)) return true;
         const Point &pp = bins_.xy[p], &qq = bins_.xy[q];
         std::vector<std::size_t> cells;
@@ -115,28 +128,28 @@ private:
 
     const Window& window_;
     const CellBins& bins_;
+    const ByPosition& at_;
     const Occupancy& occupancy_;
     const GlobalHull& hull_;
     mutable std::mutex mutex_;
     mutable std::vector<std::size_t> needed_;  // unloaded cells that failing faces and hull edges reach
     mutable std::vector<std::size_t> reach_;   // every occupied cell the failed stars' faces reach
-    std::vector<std::uint8_t> checked_;         // by bin position: window.check
     mutable std::vector<std::uint8_t> failed_;  // by bin position
 };
 
 // True when some point of the tile's cells is checked in this window.
-bool tile_has_checked(const CellBins& bins, const Window& window, const TileRect& t) {
+bool tile_has_checked(const CellBins& bins, const ByPosition& at, const TileRect& t) {
     for (std::uint32_t y = t.y0; y < t.y1; ++y)
         for (std::uint32_t k = bins.start[y * bins.grid.nx + t.x0]; k < bins.start[y * bins.grid.nx + t.x1]; ++k)
-            if (window.check[bins.id[k]]) return true;
+            if (at.check[k]) return true;
     return false;
 }
 
 // The tiles of the window's grid that hold checked points.
-std::vector<TileRect> checked_tiles(const CellBins& bins, const Window& window, double tile_points) {
+std::vector<TileRect> checked_tiles(const CellBins& bins, const ByPosition& at, double tile_points) {
     std::vector<TileRect> tiles;
     for (const TileRect& t : make_tiles(bins.grid, tile_points))
-        if (tile_has_checked(bins, window, t)) tiles.push_back(t);
+        if (tile_has_checked(bins, at, t)) tiles.push_back(t);
     return tiles;
 }
 
@@ -153,20 +166,6 @@ std::size_t run_tiles(const CellBins& bins, const HullEdges& hull, const std::ve
     });
     return triangulated;
 }
-
-// The window's input ids and block flags by bin position: collect_range reads
-// them for each vertex and its choices, and the window's own order is the
-// input's (random in space).
-struct ByPosition {
-    std::vector<PointId> id;
-    std::vector<std::uint8_t> own;
-
-    ByPosition(const CellBins& bins, const Window& window) : id(bins.xy.size()), own(bins.xy.size()) {
-        tbb::parallel_for(std::size_t{0}, bins.xy.size(), [&](std::size_t k) {
-            id[k] = window.id[bins.id[k]], own[k] = window.own[bins.id[k]];
-        });
-    }
-};
 
 // Sorts the choices of the decided vertices at bin positions [begin, end)
 // into final edges, deferred and cross-block ones; lists the failed vertices.
@@ -190,10 +189,9 @@ void collect_range(const CellBins& bins, const ByPosition& at, const WindowCheck
 }
 
 // collect_range over all positions, in parallel chunks joined in position order.
-void collect_choices(const CellBins& bins, const Window& window, const WindowCheck& check,
+void collect_choices(const CellBins& bins, const ByPosition& at, const WindowCheck& check,
                      const ShortestTwo& shortest, WindowOutcome& out) {
     constexpr std::size_t kChunk = 1 << 16;
-    const ByPosition at(bins, window);
     std::vector<WindowOutcome> parts((bins.xy.size() + kChunk - 1) / kChunk);
     tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t p) {
         const auto end = static_cast<PointId>(std::min(bins.xy.size(), (p + 1) * kChunk));
@@ -207,7 +205,6 @@ void collect_choices(const CellBins& bins, const Window& window, const WindowChe
         out.decided += part.decided;
     }
     std::sort(out.failed.begin(), out.failed.end());
-    for (PointId d : bins.duplicates) out.duplicates += window.check[d];
 }
 
 }  // namespace
@@ -217,14 +214,16 @@ WindowOutcome peel_window(const Window& window, const Occupancy& occupancy, cons
     const CellBins bins = bin_points(window.xy, kPointsPerCell);
     const HullEdges hull = global_hull(bins);  // the window's own hull; the check compares with the global one
     WindowOutcome out;
-    const std::vector<TileRect> tiles = checked_tiles(bins, window, tile_points);
-    const WindowCheck check(window, bins, occupancy, global);
+    const ByPosition at(bins, window);
+    const std::vector<TileRect> tiles = checked_tiles(bins, at, tile_points);
+    const WindowCheck check(window, bins, at, occupancy, global);
     ShortestTwo shortest(bins.xy.size());
     out.triangulated = run_tiles(bins, hull, tiles, check, shortest);
     out.tiles = tiles.size();
     out.needed = check.needed();
     out.reach = check.reach();
-    collect_choices(bins, window, check, shortest, out);
+    collect_choices(bins, at, check, shortest, out);
+    for (PointId d : bins.duplicates) out.duplicates += window.check[d];
     return out;
 }
 
