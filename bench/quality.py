@@ -46,6 +46,10 @@ AUTHORS = [PEEL_INPUTS / f for f in ("Figure16.txt", "Figure10.txt", "Figure15.t
 OUTLIER_INPUTS = {"Figure14k.txt", "Figure14l.txt", "Figure15.txt", "Figure17h.txt", "Figure18a.txt",
                   "Figure18b.txt", "Figure18c.txt"}
 METHODS = ("peel", "otr", "alpha")
+# The outlier experiment at scale runs peel alone (OTR takes minutes at 10^5 points, and the peers are
+# tuned per input on the small scenes already).
+AT_SCALE = "outliers at scale, peel --drop-chains"
+SCALE_POINTS = 100000
 OTR_KEEP = "0.5,0.35,0.25,0.15,0.1"
 
 
@@ -251,6 +255,9 @@ def experiments(quick):
             gen.append(("outliers, peel --drop-chains", f"{round(f * 100)}%",
                         f"mixed {round(f * 100)}% outliers seed {seed} (chains dropped)",
                         ("generate", "mixed", n, 0.0, f, seed), "--drop-chains"))
+    for f in (() if quick else (0.2, 0.4, 0.6)):
+        gen.append((AT_SCALE, f"{round(f * 100)}%", f"mixed {round(f * 100)}% outliers, {SCALE_POINTS} curve points",
+                    ("generate", "mixed", round(SCALE_POINTS / (1 - f)), 0.0, f, 3), "--drop-chains"))
     for band in ((1.0,) if quick else (0.5, 1.0, 2.0, 3.0)):
         gen.append(("noise band", f"band {band}", f"circles band {band}", ("generate", "circles", 2000, band, 0.0, 1),
                     "--mu auto"))
@@ -288,12 +295,12 @@ def make_input(tmp, index, how):
     return prefix
 
 
-def run_methods(prefix, peel_args, truth):
-    """Runs peel, OTR and the alpha shape on prefix.xy; returns {method: (edges path, seconds, params)}."""
+def run_methods(prefix, peel_args, truth, peers=True):
+    """Runs peel, OTR and the alpha shape (peers) on prefix.xy; returns {method: (edges path, seconds, params)}."""
     out = {}
     _, secs = run([ARGS.peel, "reconstruct", prefix + ".xy", "-o", prefix + ".peel.edges", "-q"] + peel_args)
     out["peel"] = (prefix + ".peel.edges", secs, "")
-    for m in ("otr", "alpha"):
+    for m in (("otr", "alpha") if peers else ()):
         cmd = [ARGS.peers, m, prefix + ".xy", "-o", f"{prefix}.{m}.edges"]
         if m == "otr":
             cmd += ["--keep", OTR_KEEP if truth else "0.2"]
@@ -330,12 +337,14 @@ def sweep(tmp, available):
         args, note = resolve_peel_args(ARGS.extra.get(exp, default_args), available)
         prefix = make_input(tmp, index, how)
         n = len(read_xy(prefix + ".xy"))
-        results = run_methods(prefix, args, True)
+        results = run_methods(prefix, args, True, peers=exp != AT_SCALE)
         for method, (edges, secs, params) in results.items():
             e = evaluate(ARGS.peel, prefix + ".xy", prefix + ".edges", edges)
             rows.append(row_of(exp, level, label, n, method, secs, params, note, e))
         print(f"{exp:>18} | {label:<34} | " + " | ".join(
-            f"{r['method']} F1 {r['f1']:.3f} RMS {r['rms_rel']}" for r in rows[-3:]), flush=True)
+            f"{r['method']} F1 {r['f1']:.3f} RMS {r['rms_rel']}" for r in rows[-len(results):]), flush=True)
+        if exp == AT_SCALE:
+            continue  # too many points for a picture
         if exp not in pictures or label in PICTURE_LABELS:
             pictures[exp] = (label, prefix, {m: v[0] for m, v in results.items()})
     return rows, pictures
@@ -544,13 +553,14 @@ def summary_table(rows):
     for exp, level in dict.fromkeys((r["experiment"], r["level"]) for r in rows):
         by = {m: [r for r in rows if (r["experiment"], r["level"], r["method"]) == (exp, level, m)] for m in METHODS}
         note = "; ".join(sorted({r["peel_args"] for r in by["peel"]}))
-        f1 = " / ".join(fmt(sum(r["f1"] for r in by[m]) / len(by[m])) for m in METHODS)
+        over = lambda how: " / ".join(how(by[m]) if by[m] else "—" for m in METHODS)  # noqa: E731
+        f1 = over(lambda rs: fmt(sum(r["f1"] for r in rs) / len(rs)))
         span = lambda k: fmt(min(r[k] for r in by["peel"]), 4) + (  # noqa: E731
             "" if len(by["peel"]) < 2 else "-" + fmt(max(r[k] for r in by["peel"]), 4))
         pr = f"{span('precision')} / {span('recall')}"
-        rms = " / ".join(fmt(median(r["rms_rel"] for r in by[m]), 3) for m in METHODS)
-        hd = " / ".join(fmt(median(r["hausdorff_rel"] for r in by[m]), 2) for m in METHODS)
-        ok = " / ".join(str(sum(r["found_closed"] == r["truth_closed"] for r in by[m])) for m in METHODS)
+        rms = over(lambda rs: fmt(median(r["rms_rel"] for r in rs), 3))
+        hd = over(lambda rs: fmt(median(r["hausdorff_rel"] for r in rs), 2))
+        ok = over(lambda rs: str(sum(r["found_closed"] == r["truth_closed"] for r in rs)))
         lines.append(f"| {exp} | {level} | {len(by['peel'])} | {note} | {f1} | {pr} | {rms} | {hd} | "
                      f"{ok} of {len(by['peel'])} |")
     return "\n".join(lines)
@@ -572,7 +582,9 @@ def write_outputs(rows, cmd):
               "sample share it), noise a uniform disc of radius noise x spacing. With noise the truth is the "
               "polyline through the noisy samples, which favours interpolating methods over smoothing ones (OTR). "
               "OTR picks collapses from random samples seeded by CGAL from the clock: its numbers vary a little "
-              "from run to run; peel and the alpha shape are deterministic.")
+              f"from run to run; peel and the alpha shape are deterministic. The rows \"{AT_SCALE}\" run peel alone "
+              f"(— for the peers) on `mixed` scenes of {SCALE_POINTS} curve points, where outliers lie within a "
+              "spacing of the curves far more often than among the 1500 curve points of the rows above.")
     summary = summary_table(rows)
     md = ["# Quality benchmark", "", legend, "", "## Summary", "", summary, "", "## Every input", "",
           detail_table(rows), "", "Pictures (SVG, and PNG beside each when rsvg-convert is there): "

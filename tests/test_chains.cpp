@@ -154,6 +154,63 @@ TEST_CASE("chains: a tail of two outliers that broke a circle is taken out", "[c
     CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
 }
 
+TEST_CASE("chains: an outlier between two samples that the circle detoured through is taken out", "[chains][tiled]") {
+    auto [points, circle] = circle_of_samples();
+    const double spacing = 2.0 * 10.0 * std::sin(3.14159265358979323846 / kSamples);
+    const double half = 3.14159265358979323846 / kSamples;  // the direction of the chord 0-1's midpoint
+    const double out = 10.0 * std::cos(half) + 0.25 * spacing;
+    points.push_back({out * std::cos(half), out * std::sin(half)});  // a quarter spacing outside chord 0-1
+    Options plain_options = filtered(1);
+    plain_options.drop_chains = false;
+    const Reconstruction plain = reconstruct(points, plain_options);
+    REQUIRE(std::binary_search(plain.edges.begin(), plain.edges.end(), make_edge(0, kSamples)));
+    REQUIRE(std::binary_search(plain.edges.begin(), plain.edges.end(), make_edge(1, kSamples)));
+    const Reconstruction global = reconstruct(points, filtered(1));
+    testing::verify_reconstruction(points, global);
+    CHECK(global.edges == circle);
+    CHECK(global.outliers == std::vector<PointId>{kSamples});
+    CHECK(global.stats.closed_curves == 1);
+    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
+}
+
+TEST_CASE("chains: a long tail of outliers far apart that broke a circle is taken out", "[chains][tiled]") {
+    auto [points, circle] = circle_of_samples();
+    const double spacing = 2.0 * 10.0 * std::sin(3.14159265358979323846 / kSamples);
+    points.push_back({10.0 + 0.9 * spacing, 0.0});  // took an edge of sample 0 ...
+    points.push_back({10.0 + 4.9 * spacing, 0.3 * spacing});  // ... and links on to outliers four spacings apart
+    points.push_back({10.0 + 8.9 * spacing, -0.2 * spacing});
+    Options plain_options = filtered(1);
+    plain_options.drop_chains = false;
+    REQUIRE(reconstruct(points, plain_options).edges.size() == circle.size() + 2);
+    const Reconstruction global = reconstruct(points, filtered(1));
+    testing::verify_reconstruction(points, global);
+    CHECK(global.edges == circle);
+    CHECK(global.outliers == std::vector<PointId>{kSamples, kSamples + 1, kSamples + 2});
+    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
+}
+
+TEST_CASE("chains: outliers linked far apart past the end of an arc are taken out, the arc stays", "[chains][tiled]") {
+    constexpr int kArc = 30;  // a quarter circle of radius 10, open, ending at (0, 10)
+    std::vector<Point> points;
+    std::vector<Edge> arc;
+    for (int i = 0; i < kArc; ++i) {
+        const double a = 0.5 * 3.14159265358979323846 * i / (kArc - 1);
+        points.push_back({10.0 * std::cos(a), 10.0 * std::sin(a)});
+        if (i > 0) arc.push_back(make_edge(PointId(i - 1), PointId(i)));
+    }
+    const double spacing = std::hypot(points[1].x - points[0].x, points[1].y - points[0].y);
+    points.push_back({-4.0 * spacing, 10.0 + 0.3 * spacing});  // four spacings past the end ...
+    points.push_back({-8.0 * spacing, 10.0 - 0.2 * spacing});  // ... and four more
+    Options plain_options = filtered(1);
+    plain_options.drop_chains = false;
+    REQUIRE(reconstruct(points, plain_options).edges.size() == arc.size() + 2);
+    const Reconstruction global = reconstruct(points, filtered(1));
+    testing::verify_reconstruction(points, global);
+    CHECK(global.edges == arc);
+    CHECK(global.outliers == std::vector<PointId>{kArc, kArc + 1});
+    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
+}
+
 TEST_CASE("chains: tiny and empty inputs with the filter", "[chains]") {
     for (std::size_t n : {0, 1, 2, 3, 9}) {
         std::vector<Point> line;

@@ -15,11 +15,17 @@
 namespace peel {
 namespace {
 
-// |turning angle| at b between edges ab and bc. Reversing the curve negates
-// the cross product exactly and keeps the dot product, so the value is the same.
-double turn(const Point& a, const Point& b, const Point& c) {
+// Turning angle at b between edges ab and bc, counter-clockwise positive (NaN
+// when the products overflow). Reversing the curve negates the cross product
+// exactly and keeps the dot product, so only the sign changes.
+double signed_turn(const Point& a, const Point& b, const Point& c) {
     const double ux = b.x - a.x, uy = b.y - a.y, vx = c.x - b.x, vy = c.y - b.y;
-    const double t = std::fabs(std::atan2(ux * vy - uy * vx, ux * vx + uy * vy));
+    return std::atan2(ux * vy - uy * vx, ux * vx + uy * vy);
+}
+
+// |turning angle| at b between edges ab and bc (pi when it overflows).
+double turn(const Point& a, const Point& b, const Point& c) {
+    const double t = std::fabs(signed_turn(a, b, c));
     return std::isfinite(t) ? t : std::numbers::pi;
 }
 
@@ -88,6 +94,61 @@ std::vector<Neighbours> neighbours_of(std::span<const PointId> of, std::span<con
     return out;
 }
 
+// The neighbours of every vertex by id.
+std::vector<Neighbours> neighbour_table(std::size_t point_count, std::span<const Edge> edges) {
+    std::vector<Neighbours> out(point_count);
+    const auto add = [&](PointId v, PointId w) {
+        Neighbours& n = out[v];
+        if (n.degree < 2) n.ids[n.degree] = w;
+        n.degree = static_cast<std::uint8_t>(std::min(n.degree + 1, 3));
+    };
+    for (const Edge& e : edges) add(e.a, e.b), add(e.b, e.a);
+    return out;
+}
+
+// The neighbour of v (degree 2) that is not `from`.
+PointId other_neighbour(const Neighbours& v, PointId from) { return v.ids[0] == from ? v.ids[1] : v.ids[0]; }
+
+// True when the path (a tail and its hub) would pass the chain filter as a
+// curve of its own: kMinChainVertices vertices or more besides the hub that
+// turn kMaxMeanTurn or less on average (a curve sampled coarser, not outliers).
+bool smooth_curve(std::span<const Point> points, std::span<const PointId> path) {
+    if (path.size() < kMinChainVertices + 1) return false;
+    double sum = 0.0;
+    for (std::size_t i = 1; i + 1 < path.size(); ++i) sum += turn(points[path[i - 1]], points[path[i]], points[path[i + 1]]);
+    return sum <= kMaxMeanTurn * double(path.size() - 2);
+}
+
+// A detour candidate with its turning gain; gain is NaN when o is no candidate.
+struct Detour {
+    DetourCandidate at;
+    double gain = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Tests vertex o of `table` against the detour pattern (chains.hpp).
+Detour detour_at(std::span<const Point> points, const std::vector<Neighbours>& table, PointId o) {
+    Detour d;
+    const auto two = [&](PointId v) { return table[v].degree == 2; };
+    if (!two(o)) return d;
+    const PointId a = table[o].ids[0], b = table[o].ids[1];
+    if (!two(a) || !two(b)) return d;
+    const PointId p = other_neighbour(table[a], o), q = other_neighbour(table[b], o);
+    if (!two(p) || !two(q)) return d;
+    std::array<PointId, 7> seven{other_neighbour(table[p], a), p, a, o, b, q, other_neighbour(table[q], b)};
+    const auto at = [&](std::size_t i) -> const Point& { return points[seven[i]]; };
+    const double ta = signed_turn(at(1), at(2), at(3)), to = signed_turn(at(2), at(3), at(4)),
+                 tb = signed_turn(at(3), at(4), at(5));
+    const double na = signed_turn(at(1), at(2), at(4)), nb = signed_turn(at(2), at(4), at(5));
+    const double smooth = std::max({std::fabs(signed_turn(at(0), at(1), at(2))), std::fabs(na), std::fabs(nb),
+                                    std::fabs(signed_turn(at(4), at(5), at(6)))});
+    const double gain = std::fabs(ta) + std::fabs(to) + std::fabs(tb) - std::fabs(na) - std::fabs(nb);
+    std::sort(seven.begin(), seven.end());
+    if (std::adjacent_find(seven.begin(), seven.end()) != seven.end()) return d;
+    if (ta * to < 0.0 && tb * to < 0.0 && smooth < kMaxSmoothTurn && gain >= kMinDetourGain)
+        d = {{o, a, b, p, q}, gain};  // NaN anywhere fails a comparison and leaves d empty
+    return d;
+}
+
 }  // namespace
 
 std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> points) {
@@ -124,31 +185,48 @@ std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curve
 }
 
 std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<const Edge> edges, std::size_t length) {
-    const std::vector<std::uint8_t> degree = capped_degrees(point_count, edges);
+    const std::vector<Neighbours> table = neighbour_table(point_count, edges);
     std::vector<SpurCandidate> candidates;
-    for (const Edge& e : edges)
-        for (PointId v : {e.a, e.b})
-            if (degree[v] == 1) candidates.push_back({{v}, 1, 0});
-    for (std::size_t step = 1; step <= length && !candidates.empty(); ++step) {
-        std::vector<PointId> lasts;
-        for (const SpurCandidate& c : candidates) lasts.push_back(c.tail[c.length - 1]);
-        std::sort(lasts.begin(), lasts.end());
-        lasts.erase(std::unique(lasts.begin(), lasts.end()), lasts.end());
-        const std::vector<Neighbours> around = neighbours_of(lasts, edges);
-        std::vector<SpurCandidate> longer;
-        for (SpurCandidate c : candidates) {
-            const PointId last = c.tail[c.length - 1];
-            const auto at = std::lower_bound(lasts.begin(), lasts.end(), last);
-            const Neighbours& n = around[std::size_t(at - lasts.begin())];
-            const PointId next = c.length > 1 && n.ids[0] == c.tail[c.length - 2] ? n.ids[1] : n.ids[0];
-            if (next == kNoVertex || degree[next] != 2) continue;
-            if (step == length) c.hub = next;
-            else c.tail[c.length++] = next;
-            longer.push_back(c);
-        }
-        candidates = std::move(longer);
+    for (std::size_t end = 0; end < point_count; ++end) {
+        if (table[end].degree != 1) continue;
+        SpurCandidate c{{static_cast<PointId>(end)}, table[end].ids[0]};
+        while (table[c.hub].degree == 2 && c.tail.size() < length)
+            c.tail.push_back(c.hub), c.hub = other_neighbour(table[c.hub], c.tail[c.tail.size() - 2]);
+        if (c.tail.size() == length && table[c.hub].degree == 2) candidates.push_back(std::move(c));
     }
     return candidates;
+}
+
+std::vector<SpurCandidate> long_tail_candidates(std::span<const Point> points, std::span<const Edge> edges) {
+    const std::vector<Neighbours> table = neighbour_table(points.size(), edges);
+    const auto length = [&](PointId u, PointId v) { return std::hypot(points[u].x - points[v].x, points[u].y - points[v].y); };
+    std::vector<SpurCandidate> candidates;
+    for (std::size_t end = 0; end < points.size(); ++end) {
+        if (table[end].degree != 1) continue;
+        // path[i] is the i-th vertex from the end; run the summed length of the edges before the last two.
+        std::vector<PointId> path{static_cast<PointId>(end), table[end].ids[0]};
+        double run = 0.0;
+        while (path.size() < kMaxLongTail + 2 && table[path.back()].degree == 2) {
+            path.push_back(other_neighbour(table[path.back()], path[path.size() - 2]));
+            const std::size_t n = path.size();
+            const double attach = length(path[n - 3], path[n - 2]), beyond = length(path[n - 2], path[n - 1]);
+            if (n >= 4 && std::max(attach, beyond) * kLongTailRatio * double(n - 3) < run) {
+                if (!smooth_curve(points, {path.begin(), path.end() - 1}))
+                    candidates.push_back({{path.begin(), path.end() - 2}, path[n - 2]});
+                break;
+            }
+            run += attach;
+        }
+    }
+    return candidates;
+}
+
+std::vector<PointId> long_edge_runs(std::span<const SpurCandidate> long_tails) {
+    std::vector<PointId> out;
+    for (const SpurCandidate& c : long_tails) out.insert(out.end(), c.tail.begin(), c.tail.end() - 1);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
 }
 
 std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const SpurCandidate> candidates,
@@ -161,18 +239,50 @@ std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<co
     std::vector<PointId> spurs;
     for (const SpurCandidate& c : candidates) {
         const std::size_t h = std::size_t(std::lower_bound(hubs.begin(), hubs.end(), c.hub) - hubs.begin());
-        const PointId attach = c.tail[c.length - 1];
+        const PointId attach = c.tail.back();
         const PointId prev = before[h].ids[0] == attach ? before[h].ids[1] : before[h].ids[0];
         const auto& now = after[h].ids;
         if (after[h].degree != 2 || (now[0] != prev && now[1] != prev)) continue;
         const PointId next = now[0] == prev ? now[1] : now[0];
         const Point& hub = points[c.hub];
         if (turn(points[prev], hub, points[next]) < turn(points[prev], hub, points[attach]))
-            spurs.insert(spurs.end(), c.tail.begin(), c.tail.begin() + std::ptrdiff_t(c.length));
+            spurs.insert(spurs.end(), c.tail.begin(), c.tail.end());
     }
     std::sort(spurs.begin(), spurs.end());
     spurs.erase(std::unique(spurs.begin(), spurs.end()), spurs.end());
     return spurs;
+}
+
+std::vector<DetourCandidate> detour_candidates(std::span<const Point> points, std::span<const Edge> edges) {
+    const std::vector<Neighbours> table = neighbour_table(points.size(), edges);
+    std::vector<Detour> detours(points.size());
+    tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t v) {
+        detours[v] = detour_at(points, table, static_cast<PointId>(v));
+    });
+    // o beats a neighbouring candidate n when it gains more, or as much with the smaller id.
+    const auto beats = [&](PointId o, PointId n) {
+        const double g = detours[n].gain;
+        return std::isnan(g) || detours[o].gain > g || (detours[o].gain == g && o < n);
+    };
+    std::vector<DetourCandidate> out;
+    for (std::size_t v = 0; v < points.size(); ++v) {
+        const Detour& d = detours[v];
+        if (!std::isnan(d.gain) && beats(d.at.vertex, d.at.a) && beats(d.at.vertex, d.at.b)) out.push_back(d.at);
+    }
+    return out;
+}
+
+std::vector<PointId> confirmed_detours(std::size_t point_count, std::span<const DetourCandidate> candidates,
+                                       std::span<const Edge> probe) {
+    const std::vector<Neighbours> table = neighbour_table(point_count, probe);
+    const auto joins = [&](PointId v, PointId x, PointId y) {
+        const Neighbours& n = table[v];
+        return n.degree == 2 && ((n.ids[0] == x && n.ids[1] == y) || (n.ids[0] == y && n.ids[1] == x));
+    };
+    std::vector<PointId> out;
+    for (const DetourCandidate& c : candidates)
+        if (joins(c.a, c.p, c.b) && joins(c.b, c.a, c.q)) out.push_back(c.vertex);
+    return out;
 }
 
 }  // namespace peel

@@ -27,14 +27,17 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
 // The edges minus those walked by the flagged curves (edges sorted; result sorted).
 std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curves, const std::vector<char>& drop);
 
-// Spurs are tails of at most this many vertices.
+// Spurs are tails of at most this many vertices when their edges are as short as the curve's ...
 constexpr std::size_t kMaxSpurLength = 2;
+// ... and of at most this many when every edge inside the tail is longer than
+// kLongTailRatio times the edge that attaches it and the hub's other edge.
+constexpr std::size_t kMaxLongTail = 32;
+constexpr double kLongTailRatio = 2.5;
 
 // A spur candidate: the last vertices of an open curve (its end first) and the
 // vertex of degree 2 they hang from.
 struct SpurCandidate {
-    std::array<PointId, kMaxSpurLength> tail{};
-    std::size_t length = 0;
+    std::vector<PointId> tail;
     PointId hub = 0;
 };
 
@@ -43,11 +46,49 @@ struct SpurCandidate {
 // An outlier that took a Step-2 edge from a curve sample hangs off the curve like this.
 std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<const Edge> edges, std::size_t length);
 
+// The long-tail candidates: from every vertex of degree 1, the shortest run of
+// at least two vertices (at most kMaxLongTail) after which the next two edges
+// are both kLongTailRatio times shorter than the run's mean edge, unless the
+// run would pass the chain filter as a curve of its own (a path sampled
+// coarser). Outliers linked to each other far apart that ended on a curve
+// sample hang off it like this.
+std::vector<SpurCandidate> long_tail_candidates(std::span<const Point> points, std::span<const Edge> edges);
+
+// The vertices (ascending) of the long tails but the vertex that attaches
+// each: edges that much longer than the curve's at its end sample nothing of
+// it, whether or not the curve goes on without them.
+std::vector<PointId> long_edge_runs(std::span<const SpurCandidate> long_tails);
+
 // The tail vertices (ascending) of the candidates that a smoother curve
 // replaces: in `probe` (the edges of a reconstruction without every candidate's
 // tail) the hub has degree 2, keeps its other neighbour, and turns less
 // towards its new neighbour than it turned towards the tail.
 std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const SpurCandidate> candidates,
                                      std::span<const Edge> edges, std::span<const Edge> probe);
+
+// A detour is at least this much less absolute turning (radians) at a, o, b
+// than the curve p-a-b-q turns without o ...
+constexpr double kMinDetourGain = 0.2;
+// ... and without o the curve turns less than this at each of p, a, b and q.
+constexpr double kMaxSmoothTurn = 0.35;
+
+// A detour candidate: a vertex of degree 2 on the curve ... p - a - vertex - b - q ...
+struct DetourCandidate {
+    PointId vertex = 0, a = 0, b = 0, p = 0, q = 0;
+};
+
+// The detour candidates: an outlier within a spacing of a curve between two
+// samples a and b takes both their Step-2 edges, and the curve zig-zags
+// through it. A vertex is a candidate when it turns one way and a and b the
+// other, the curve through p, a, b, q without it is smooth (kMaxSmoothTurn),
+// it removes at least kMinDetourGain of absolute turning, and no neighbour
+// that is a candidate removes more (ties: the smaller id). Seven distinct
+// vertices of degree 2 around it; sorted by vertex.
+std::vector<DetourCandidate> detour_candidates(std::span<const Point> points, std::span<const Edge> edges);
+
+// The candidates (vertices, ascending) that Steps 1-2 bypass: in `probe` (a
+// reconstruction without every candidate) a and b are joined and keep p and q.
+std::vector<PointId> confirmed_detours(std::size_t point_count, std::span<const DetourCandidate> candidates,
+                                       std::span<const Edge> probe);
 
 }  // namespace peel

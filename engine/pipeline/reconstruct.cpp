@@ -108,10 +108,10 @@ void rename_to(Reconstruction& r, std::span<const PointId> ids) {
     for (PointId& p : r.isolated) p = ids[p];
 }
 
-// Rounds of the outlier loop (--drop-chains): each finds the spurs of the last
-// reconstruction and reconstructs without them. A third round changed nothing
-// measurable on bench/quality.py's outlier scenes or a 1M-point one and cost
-// as much again; probing both tail lengths at once was cheaper but took out
+// Rounds of the outlier loop (--drop-chains): each finds the outliers of the
+// last reconstruction and reconstructs without them. More rounds changed little
+// (four: precision 0.9771 -> 0.9776 at 60 % outliers on 10^5 curve points, for
+// 40 % more time); probing both spur lengths at once was cheaper but took out
 // curve samples on dense outliers.
 constexpr std::size_t kOutlierRounds = 2;
 
@@ -169,42 +169,63 @@ void adopt_pass(Reconstruction& r, Reconstruction&& pass) {
 std::vector<PointId> tails_of(std::span<const SpurCandidate> candidates) {
     std::vector<PointId> tails;
     for (const SpurCandidate& c : candidates)
-        tails.insert(tails.end(), c.tail.begin(), c.tail.begin() + std::ptrdiff_t(c.length));
+        tails.insert(tails.end(), c.tail.begin(), c.tail.end());
     std::sort(tails.begin(), tails.end());
     tails.erase(std::unique(tails.begin(), tails.end()), tails.end());
     return tails;
 }
 
-// The spurs of r (a reconstruction of the vertices `ids`), shortest first: the
-// candidate tails whose hub, with all candidate tails of that length left out,
-// goes on along a curve that turns less than it turned towards the tail
-// (engine/curves/chains.hpp).
-std::vector<PointId> find_spurs(std::span<const Point> points, const Options& options, std::span<const PointId> ids,
-                                Reconstruction& r) {
+// The outliers of r (a reconstruction of the vertices `ids`): every candidate
+// of one probe is left out and the rest reconstructed; a tail is a spur when
+// its hub goes on along a curve that turns less than it turned towards the
+// tail, a detour vertex is an outlier when its curve joins the samples beside
+// it (engine/curves/chains.hpp). The first probe tests tails of one vertex,
+// long tails and detours, and a long tail's vertices but the one that attaches
+// it are outliers whatever the probe says; only when the first finds nothing,
+// tails of two vertices.
+std::vector<PointId> find_outliers(std::span<const Point> points, const Options& options,
+                                   std::span<const PointId> ids, Reconstruction& r) {
     for (std::size_t length = 1; length <= kMaxSpurLength; ++length) {
-        const std::vector<SpurCandidate> candidates = spur_candidates(points.size(), r.edges, length);
-        if (candidates.empty()) continue;
-        Reconstruction probe = reconstruct_ids(points, options, ids_minus(ids, tails_of(candidates)));
+        std::vector<SpurCandidate> tails = spur_candidates(points.size(), r.edges, length);
+        std::vector<DetourCandidate> detours;
+        std::vector<PointId> runs;
+        if (length == 1) {
+            std::vector<SpurCandidate> long_tails = long_tail_candidates(points, r.edges);
+            runs = long_edge_runs(long_tails);
+            tails.insert(tails.end(), std::make_move_iterator(long_tails.begin()),
+                         std::make_move_iterator(long_tails.end()));
+            detours = detour_candidates(points, r.edges);
+        }
+        if (tails.empty() && detours.empty()) continue;
+        std::vector<PointId> left_out = tails_of(tails);
+        for (const DetourCandidate& d : detours) left_out.push_back(d.vertex);
+        std::sort(left_out.begin(), left_out.end());
+        left_out.erase(std::unique(left_out.begin(), left_out.end()), left_out.end());
+        Reconstruction probe = reconstruct_ids(points, options, ids_minus(ids, left_out));
         add_pass_time(r.stats, probe.stats);
-        std::vector<PointId> spurs = confirmed_spurs(points, candidates, r.edges, probe.edges);
-        if (!spurs.empty()) return spurs;
+        const std::vector<PointId> found = ids_union(
+            ids_union(confirmed_spurs(points, tails, r.edges, probe.edges),
+                      confirmed_detours(points.size(), detours, probe.edges)),
+            runs);
+        if (!found.empty()) return found;
     }
     return {};
 }
 
-// With the chain filter: takes spurs (outliers hanging off curves) out and
-// reconstructs the rest of r's vertices (ids, ascending) again, until no spur is
-// found or after kOutlierRounds rounds. The outliers become isolated points.
+// With the chain filter: takes outliers (spurs and tails hanging off curves,
+// detours in them) out and reconstructs the rest of r's vertices (ids,
+// ascending) again, until none is found or after kOutlierRounds rounds. The
+// outliers become isolated points.
 // Each pass reconstructs a subset, so every path agrees on the result.
 void remove_outliers(std::span<const Point> points, const Options& options, std::vector<PointId> ids,
                      Reconstruction& r) {
     if (!options.drop_chains) return;
     std::vector<PointId> outliers;
     for (std::size_t round = 0; round < kOutlierRounds; ++round) {
-        const std::vector<PointId> spurs = find_spurs(points, options, ids, r);
-        if (spurs.empty()) break;
-        ids = ids_minus(ids, spurs);
-        outliers = ids_union(outliers, spurs);
+        const std::vector<PointId> found = find_outliers(points, options, ids, r);
+        if (found.empty()) break;
+        ids = ids_minus(ids, found);
+        outliers = ids_union(outliers, found);
         adopt_pass(r, reconstruct_ids(points, options, ids));
         ++r.stats.outlier_rounds;
     }

@@ -178,8 +178,8 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
          [](A& a, std::string_view v) { a.theta = parse_stage_parameter("--theta", v, false); },
          [](const A& a) { return show_stage_parameter(a.theta); }},
         {"--drop-chains", "", "", "drop curves of fewer than 8 vertices or a mean turning angle above 0.5 rad "
-         "(outlier chains), then take spurs (curve ends that a smoother curve replaces) out as outliers and "
-         "reconstruct again",
+         "(outlier chains), then take spurs and long tails (curve ends that a smoother curve replaces) and "
+         "detours (zig-zags the curve bypasses without them) out as outliers and reconstruct again",
          [](A& a, std::string_view) { a.drop_chains = true; },
          [](const A& a) { return a.drop_chains ? "true" : "false"; }},
         {"--report", "", "FILE", "write a JSON run report (counts and time per stage)",
