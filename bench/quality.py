@@ -263,9 +263,14 @@ def experiments(quick):
                     "--mu auto"))
         gen.append(("noise band, plain peel", f"band {band}", f"circles band {band} (plain)",
                     ("generate", "circles", 2000, band, 0.0, 1), ""))
+        gen.append(("noise band, peel --jump-ratio 6", f"band {band}", f"circles band {band} (jumps dropped)",
+                    ("generate", "circles", 2000, band, 0.0, 1), "--jump-ratio 6"))
     for mult in (() if quick else (1, 2, 4)):
         gen.append(("noise level", f"{mult}x points", f"circles band 2, {1000 * mult} points",
                     ("generate", "circles", 1000 * mult, 2.0, 0.0, 1), "--mu auto"))
+        gen.append(("noise level, peel --jump-ratio 6", f"{mult}x points",
+                    f"circles band 2, {1000 * mult} points (jumps dropped)",
+                    ("generate", "circles", 1000 * mult, 2.0, 0.0, 1), "--jump-ratio 6"))
     for n in ((2000,) if quick else (1000, 3000)):
         gen.append(("figure-eight", f"n={n}", f"figure8 n={n}", ("generate", "figure8", n, 0.0, 0.0, 1), "--theta auto"))
     svgs = sorted(SVG_DIR.glob("*.svg")) if SVG_DIR.is_dir() else []
@@ -280,6 +285,9 @@ def experiments(quick):
                         ("svg", str(svg), 1200, noise, 0.0, 1), "--mu auto"))
             gen.append(("sampling2d noise, plain peel", f"noise {noise}", f"{svg.stem} n=1200 noise {noise} (plain)",
                         ("svg", str(svg), 1200, noise, 0.0, 1), ""))
+            gen.append(("sampling2d noise, peel --jump-ratio 6", f"noise {noise}",
+                        f"{svg.stem} n=1200 noise {noise} (jumps dropped)", ("svg", str(svg), 1200, noise, 0.0, 1),
+                        "--jump-ratio 6"))
     return gen
 
 

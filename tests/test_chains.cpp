@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
+#include <stdexcept>
 
 #include <catch2/catch.hpp>
 
@@ -234,4 +236,71 @@ TEST_CASE("chains: with mu the outliers come from the retained set, the same on 
     CHECK(both.empty());
     o.tiles = 0, o.tile_points = 400, o.threads = 2;
     REQUIRE(testing::same_result(global, reconstruct(s.points, o)));
+}
+
+// Two arcs of kArcSamples samples 2 degrees apart on one circle with a gap of
+// `gap` spacings between their ends (the whole well under half the circle, so
+// the chord between the far ends is no edge); the arcs' edges (sorted).
+constexpr int kArcSamples = 20;
+std::pair<std::vector<Point>, std::vector<Edge>> arcs_with_gap(double gap) {
+    const double step = 2.0 * 3.14159265358979323846 / 180.0;
+    std::vector<Point> points;
+    std::vector<Edge> arcs;
+    for (int arc = 0; arc < 2; ++arc)
+        for (int i = 0; i < kArcSamples; ++i) {
+            const double a = step * (i + arc * (kArcSamples - 1 + gap));
+            points.push_back({50.0 * std::cos(a), 50.0 * std::sin(a)});
+            if (i > 0) arcs.push_back(make_edge(PointId(arc * kArcSamples + i - 1), PointId(arc * kArcSamples + i)));
+        }
+    std::sort(arcs.begin(), arcs.end());
+    return {points, arcs};
+}
+
+// Options with the jump filter at `ratio`.
+Options jumps(double ratio, unsigned tiles = 1, std::size_t tile_points = 8192, unsigned threads = 0) {
+    Options o;
+    o.jump_ratio = ratio, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    return o;
+}
+
+TEST_CASE("jumps: the edge across a gap between two arcs goes, and every path agrees", "[chains][jumps][tiled]") {
+    const auto [points, arcs] = arcs_with_gap(10.0);
+    const Edge jump = make_edge(kArcSamples - 1, kArcSamples);
+    std::vector<Edge> with_jump = arcs;
+    with_jump.insert(std::upper_bound(with_jump.begin(), with_jump.end(), jump), jump);
+    REQUIRE(reconstruct(points, Options{}).edges == with_jump);  // Steps 1-2 link the ends across the gap
+    const Reconstruction r = reconstruct(points, jumps(6.0));
+    testing::verify_reconstruction(points, r);
+    CHECK(r.edges == arcs);
+    CHECK(r.stats.jump_edges == 1);
+    CHECK(r.stats.open_curves == 2);
+    CHECK(testing::same_result(r, reconstruct(points, jumps(6.0, 0, 8, 2))));
+    CHECK(reconstruct(points, jumps(12.0)).edges == with_jump);  // the gap is about 10 spacings
+}
+
+TEST_CASE("jumps: clean curves keep every edge, noisy ones agree on every path", "[chains][jumps][tiled]") {
+    for (const char* kind : {"circles", "nested", "arcs", "mixed", "lattice"}) {
+        const auto s = generate::generate_scene({kind, 20000, 2, 0.0, 0.0});
+        const Reconstruction r = reconstruct(s.points, jumps(6.0, 0));
+        testing::verify_reconstruction(s.points, r);
+        CHECK(r.edges == reconstruct(s.points, Options{}).edges);
+        CHECK(r.stats.jump_edges == 0);
+    }
+    const auto noisy = generate::generate_scene({"mixed", 20000, 3, 1.5, 0.05});
+    const Reconstruction global = reconstruct(noisy.points, jumps(6.0));
+    testing::verify_reconstruction(noisy.points, global);
+    CHECK(global.stats.jump_edges > 0);
+    for (std::size_t tile_points : {300, 3000})
+        for (unsigned threads : {1u, 3u})
+            REQUIRE(testing::same_result(global, reconstruct(noisy.points, jumps(6.0, 0, tile_points, threads))));
+    const auto perm = testing::permutation(noisy.points.size(), 7);
+    const auto shuffled = testing::permuted(noisy.points, perm);
+    REQUIRE(testing::edge_geometry(shuffled, reconstruct(shuffled, jumps(6.0, 0, 2000)).edges) ==
+            testing::edge_geometry(noisy.points, global.edges));
+}
+
+TEST_CASE("jumps: a ratio below 1 or not finite is refused", "[chains][jumps][errors]") {
+    const auto [points, arcs] = arcs_with_gap(10.0);
+    for (double bad : {0.5, -1.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
+        CHECK_THROWS_AS(reconstruct(points, jumps(bad)), std::invalid_argument);
 }

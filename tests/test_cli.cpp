@@ -99,6 +99,8 @@ TEST_CASE("usage errors exit with 2", "[cli][errors]") {
     CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --tiles abc").exit_code == 2);
     CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --tile-points 0").exit_code == 2);
     CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --threads").exit_code == 2);
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --jump-ratio 0.5").exit_code == 2);
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o x.edges --jump-ratio inf").exit_code == 2);
     CHECK(run_peel("generate nosuchscene -o " + shell_quoted(temp_path("g"))).exit_code == 2);
     CHECK(run_peel("generate mixed --points -5 -o " + shell_quoted(temp_path("g"))).exit_code == 2);
     const auto help = run_peel("reconstruct --help");
@@ -402,7 +404,7 @@ TEST_CASE("the streaming path refuses what it cannot do and names bad spill fold
     CHECK(r.output.find("--stream: the streaming path writes .edges, .obj and .ply only") != std::string::npos);
     const std::string edges = temp_path("cli_stream_err.edges");
     std::filesystem::remove(edges);
-    for (const char* option : {"--mu 2x", "--theta auto", "--drop-chains", "--tiles 1"}) {
+    for (const char* option : {"--mu 2x", "--theta auto", "--drop-chains", "--jump-ratio 6", "--tiles 1"}) {
         r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(edges) + " --stream " + option);
         INFO(option << ": " << r.output);
         CHECK(r.exit_code == 2);

@@ -184,6 +184,32 @@ std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curve
     return kept;
 }
 
+std::vector<Edge> edges_without_jumps(std::span<const Point> points, std::span<const Edge> edges, double ratio) {
+    // The two longest squared lengths at every vertex (0: none).
+    std::vector<std::array<double, 2>> longest(points.size(), {0.0, 0.0});
+    const auto squared = [&](const Edge& e) {
+        const double dx = points[e.a].x - points[e.b].x, dy = points[e.a].y - points[e.b].y;
+        return dx * dx + dy * dy;
+    };
+    for (const Edge& e : edges)
+        for (PointId v : {e.a, e.b}) {
+            auto& l = longest[v];
+            const double s = squared(e);
+            if (s > l[0]) l[1] = l[0], l[0] = s;
+            else if (s > l[1]) l[1] = s;
+        }
+    // The longest other edge at v: the second longest when e is the longest (equal ones share the place).
+    const auto other = [&](PointId v, double s) { return longest[v][0] == s ? longest[v][1] : longest[v][0]; };
+    const double r2 = ratio * ratio;
+    std::vector<Edge> kept;
+    kept.reserve(edges.size());
+    for (const Edge& e : edges) {
+        const double s = squared(e), beside = std::max(other(e.a, s), other(e.b, s));
+        if (!(beside > 0.0 && s > r2 * beside)) kept.push_back(e);
+    }
+    return kept;
+}
+
 std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<const Edge> edges, std::size_t length) {
     const std::vector<Neighbours> table = neighbour_table(point_count, edges);
     std::vector<SpurCandidate> candidates;

@@ -27,6 +27,13 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
 // The edges minus those walked by the flagged curves (edges sorted; result sorted).
 std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curves, const std::vector<char>& drop);
 
+// The edges (in their order) but the jumps: an edge more than `ratio` times
+// longer than every other edge at both its ends. Neighbouring edges of a
+// sampled curve differ in length by a bounded factor (the spacing follows the
+// local feature size, which changes slowly), so such an edge jumps across a
+// gap; an edge with no other edge at either end stays.
+std::vector<Edge> edges_without_jumps(std::span<const Point> points, std::span<const Edge> edges, double ratio);
+
 // Spurs are tails of at most this many vertices when their edges are as short as the curve's ...
 constexpr std::size_t kMaxSpurLength = 2;
 // ... and of at most this many when every edge inside the tail is longer than

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <iterator>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <utility>
@@ -53,6 +54,7 @@ PathPlan full_plan(const Options& options) {
     PathPlan plan;
     plan.theta = options.theta;
     plan.drop_chains = options.drop_chains;
+    plan.jump_ratio = options.jump_ratio;
     if (!options.drop_chains) plan.edges_ready = options.edges_ready;  // with the filter the edges come last
     return plan;
 }
@@ -161,7 +163,7 @@ void adopt_pass(Reconstruction& r, Reconstruction&& pass) {
     s.closed_curves = p.closed_curves, s.open_curves = p.open_curves, s.holes = p.holes;
     s.theta = p.theta, s.curve_ends = p.curve_ends, s.crossing_edges = p.crossing_edges;
     s.junctions = p.junctions, s.loose_ends = p.loose_ends;
-    s.dropped_curves = p.dropped_curves, s.dropped_edges = p.dropped_edges;
+    s.dropped_curves = p.dropped_curves, s.dropped_edges = p.dropped_edges, s.jump_edges = p.jump_edges;
     add_pass_time(s, p);
 }
 
@@ -362,6 +364,8 @@ void check_request(std::span<const Point> points, const Options& options) {
             throw std::invalid_argument(std::string(name) + " must be a positive finite number");
     };
     check(options.mu, "mu");
+    if (options.jump_ratio != 0.0 && !(options.jump_ratio >= 1.0 && std::isfinite(options.jump_ratio)))
+        throw std::invalid_argument("the jump ratio must be 0 (off) or a finite number of at least 1");
     check(options.theta, "theta");
     if (options.theta.mode == StageParameter::Mode::spacing_multiple)
         throw std::invalid_argument("theta is a ratio of edge lengths, not a multiple of the spacing");
@@ -382,10 +386,17 @@ void restore_stage(std::span<const Point> points, const StageParameter& theta, c
     clock.lap("theta");
 }
 
-void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, bool drop_chains,
+void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, const PathPlan& plan,
                    Reconstruction& r, StageClock& clock, const std::function<void()>& edges_read) {
-    Assembled assembled = assemble_curves(points, skipped, r.edges, drop_chains ? std::function<void()>{} : edges_read);
-    if (drop_chains) {
+    if (plan.jump_ratio > 0.0) {
+        const std::size_t before = r.edges.size();
+        r.edges = edges_without_jumps(points, r.edges, plan.jump_ratio);
+        r.stats.jump_edges = before - r.edges.size();
+        clock.lap("jumps");
+    }
+    Assembled assembled =
+        assemble_curves(points, skipped, r.edges, plan.drop_chains ? std::function<void()>{} : edges_read);
+    if (plan.drop_chains) {
         const std::vector<char> drop = spurious_curves(assembled.curves, points);
         r.stats.dropped_curves = static_cast<std::size_t>(std::count(drop.begin(), drop.end(), char{1}));
         if (r.stats.dropped_curves > 0) {

@@ -34,6 +34,7 @@ struct PathPlan {
     StageParameter theta;   // ϑ: off, a value or automatic
     bool curves = true;     // false: stop after the stars (the μ stage's first pass)
     bool drop_chains = false;  // the spurious-chain filter (engine/curves/chains.hpp)
+    double jump_ratio = 0.0;   // > 0: the jump filter (engine/curves/chains.hpp)
     std::function<void(std::span<const Edge>)> edges_ready;  // if set: the tiled path hands it the final edges early
 };
 
@@ -49,11 +50,11 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
 void restore_stage(std::span<const Point> points, const StageParameter& theta, const StarSummary& summary,
                    Reconstruction& r, StageClock& clock);
 
-// Assembles the curves of r.edges, drops spurious chains when asked, nests the
-// curves and fills the counts; the ids in `skipped` (ascending) are not vertices.
-// Without the chain filter, edges_read (if set) is called once r.edges is no
-// longer read (see assemble_curves).
-void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, bool drop_chains,
+// Drops the jumps from r.edges and assembles the curves, drops spurious chains
+// (as the plan asks), nests the curves and fills the counts; the ids in
+// `skipped` (ascending) are not vertices. Without the chain filter, edges_read
+// (if set) is called once r.edges is no longer read (see assemble_curves).
+void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, const PathPlan& plan,
                    Reconstruction& r, StageClock& clock, const std::function<void()>& edges_read = {});
 
 }  // namespace peel

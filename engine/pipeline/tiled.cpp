@@ -83,7 +83,7 @@ void curves_beside_edges(const CellBins& bins, const PathPlan& plan, Reconstruct
         });
     };
     try {
-        finish_curves(bins.xy, {}, false, r, clock, rename_and_hand);
+        finish_curves(bins.xy, {}, plan, r, clock, rename_and_hand);
     } catch (...) {
         edges_task.wait();  // rethrows the task's exception first, if it had one
         throw;
@@ -154,7 +154,7 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
         if (plan.edges_ready && !plan.drop_chains && tbb::this_task_arena::max_concurrency() > 1) {
             curves_beside_edges(bins, plan, r, clock);
         } else {
-            finish_curves(bins.xy, {}, plan.drop_chains, r, clock);
+            finish_curves(bins.xy, {}, plan, r, clock);
             edges_as_ids(r.edges, bins.id, points.size());
         }
         curves_as_ids(r, bins.id);

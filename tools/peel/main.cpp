@@ -90,6 +90,7 @@ std::string streaming_blocker(const cli::ReconstructArgs& args, io::Format forma
     if (args.mu.on()) return "the streaming path has no --mu";
     if (args.theta.on()) return "the streaming path has no --theta";
     if (args.drop_chains) return "the streaming path has no --drop-chains";
+    if (args.jump_ratio > 0.0) return "the streaming path has no --jump-ratio";
     if (args.tiles == 1) return "--tiles 1 asks for the global path";
     return "";
 }
@@ -165,6 +166,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.mu = args.mu;
     options.theta = args.theta;
     options.drop_chains = args.drop_chains;
+    options.jump_ratio = args.jump_ratio;
     options.progress = [&](double done) { progress.update(kReadEnd + done * (kTilesEnd - kReadEnd)); };
     // Edge formats are written as soon as the edges are final (on the tiled
     // path while the curves are assembled) and appear once the run succeeded.

@@ -182,6 +182,15 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
          "detours (zig-zags the curve bypasses without them) out as outliers and reconstruct again",
          [](A& a, std::string_view) { a.drop_chains = true; },
          [](const A& a) { return a.drop_chains ? "true" : "false"; }},
+        {"--jump-ratio", "", "X", "drop every edge more than X (at least 1) times longer than every other edge at "
+         "both its ends: a jump across a gap, which no sampled curve makes (noisy input; 6 is a good value; "
+         "0: off)",
+         [](A& a, std::string_view v) {
+             a.jump_ratio = parse_double("--jump-ratio", v);
+             if (a.jump_ratio != 0.0 && a.jump_ratio < 1.0)
+                 throw UsageError("--jump-ratio: expected 0 or a number of at least 1, got \"" + std::string(v) + "\"");
+         },
+         [](const A& a) { return a.jump_ratio > 0.0 ? show_double(a.jump_ratio) : std::string("off"); }},
         {"--report", "", "FILE", "write a JSON run report (counts and time per stage)",
          [](A& a, std::string_view v) { a.report = v; }, [](const A& a) { return a.report; }},
         {"--quiet", "-q", "", "no summary on stderr (and no progress line unless --progress)",

@@ -33,6 +33,7 @@ struct ReconstructArgs {
     StageParameter mu;
     StageParameter theta;
     bool drop_chains = Options{}.drop_chains;
+    double jump_ratio = Options{}.jump_ratio;
     std::string report;
     bool quiet = false;
     bool progress = false;  // --progress: the progress line even when stderr is not a terminal

@@ -30,7 +30,7 @@ std::vector<std::pair<const char*, std::size_t>> counts(const Stats& s) {
             {"holes", s.holes},              {"isolated_points", s.isolated_points},
             {"tiles", s.tiles},              {"triangulated_points", s.triangulated_points},
             {"certification_rounds", s.certification_rounds}, {"dropped_curves", s.dropped_curves},
-            {"dropped_edges", s.dropped_edges}, {"outliers", s.outliers},
+            {"dropped_edges", s.dropped_edges}, {"jump_edges", s.jump_edges}, {"outliers", s.outliers},
             {"outlier_rounds", s.outlier_rounds}};
 }
 
@@ -176,6 +176,7 @@ std::string summary_text(const ReconstructArgs& args, const Stats& stats) {
         << "peel: " << stats.closed_curves << " closed curves (" << stats.holes << " holes), "
         << stats.open_curves << " open curves, " << stats.isolated_points << " isolated points"
         << (stats.dropped_curves ? ", " + std::to_string(stats.dropped_curves) + " chains dropped" : std::string())
+        << (stats.jump_edges ? ", " + std::to_string(stats.jump_edges) + " jumps dropped" : std::string())
         << outlier_text(stats)
         << "\n" << noise_text(stats)
         << "peel: " << (stats.tiles ? std::to_string(stats.tiles) + " tiles, " : std::string("global path, "))

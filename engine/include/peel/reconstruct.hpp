@@ -33,6 +33,8 @@ struct Options {
     StageParameter theta;         // self-intersection restoration with ϑ (DESIGN 2.6)
     bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper), take
                                   // the vertices left isolated out as outliers and reconstruct the rest again
+    double jump_ratio = 0.0;      // > 0 (at least 1): drop every edge more than this many times longer than
+                                  // every other edge at both its ends (a jump across a gap; beyond the paper)
     std::function<void(double)> progress;  // if set: the fraction of tiles done, from the calling thread
     // If set: called once with the final edges (sorted, input ids) as soon as
     // they are known. On the tiled path without the chain filter that is
@@ -79,6 +81,7 @@ struct Stats {
     std::size_t loose_ends = 0;       // vertices of degree 1 left after ϑ
     std::size_t dropped_curves = 0;   // curves the spurious-chain filter removed
     std::size_t dropped_edges = 0;    // their edges
+    std::size_t jump_edges = 0;       // edges the jump filter removed
     std::size_t outliers = 0;         // vertices taken out as outliers (--drop-chains)
     std::size_t outlier_rounds = 0;   // reconstructions after the first, each without the outliers found so far
     std::vector<StageTime> stages;
