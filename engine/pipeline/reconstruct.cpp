@@ -177,41 +177,50 @@ std::vector<PointId> tails_of(std::span<const SpurCandidate> candidates) {
     return tails;
 }
 
-// The outliers of r (a reconstruction of the vertices `ids`): every candidate
-// of one probe is left out and the rest reconstructed; a tail is a spur when
-// its hub goes on along a curve that turns less than it turned towards the
-// tail, a detour vertex is an outlier when its curve joins the samples beside
-// it (engine/curves/chains.hpp). The first probe tests tails of one vertex,
-// long tails and detours, and a long tail's vertices but the one that attaches
-// it are outliers whatever the probe says; only when the first finds nothing,
-// tails of two vertices.
+// The candidates of a probe (engine/curves/chains.hpp) that it confirms: all
+// of them and the vertices `also` (ascending) are left out of the vertices
+// `ids` of r and the rest reconstructed; a tail is a spur when its hub goes on
+// along a curve that turns less than it turned towards the tail, a detour
+// vertex is an outlier when its curve joins the samples beside it.
+std::vector<PointId> probe_outliers(std::span<const Point> points, const Options& options,
+                                    std::span<const PointId> ids, Reconstruction& r,
+                                    std::span<const SpurCandidate> tails, std::span<const DetourCandidate> detours,
+                                    std::span<const PointId> also) {
+    if (tails.empty() && detours.empty()) return {};
+    std::vector<PointId> left_out = tails_of(tails);
+    for (const DetourCandidate& d : detours) left_out.push_back(d.vertex);
+    std::sort(left_out.begin(), left_out.end());
+    left_out = ids_union(left_out, also);
+    left_out.erase(std::unique(left_out.begin(), left_out.end()), left_out.end());
+    Reconstruction probe = reconstruct_ids(points, options, ids_minus(ids, left_out));
+    add_pass_time(r.stats, probe.stats);
+    return ids_union(confirmed_spurs(points, tails, r.edges, probe.edges),
+                     confirmed_detours(points.size(), detours, probe.edges));
+}
+
+// The tails that share no vertex with `taken` (ascending), hub included.
+std::vector<SpurCandidate> tails_apart(std::vector<SpurCandidate> tails, std::span<const PointId> taken) {
+    const auto in = [&](PointId v) { return std::binary_search(taken.begin(), taken.end(), v); };
+    std::erase_if(tails, [&](const SpurCandidate& c) {
+        return in(c.hub) || std::any_of(c.tail.begin(), c.tail.end(), in);
+    });
+    return tails;
+}
+
+// The outliers of r (a reconstruction of the vertices `ids`), by two probes:
+// the first tests tails of one vertex, long tails and detours (and a long
+// tail's vertices but the one that attaches it are outliers whatever the probe
+// says); the second, with what the first found left out too, tails of two vertices.
 std::vector<PointId> find_outliers(std::span<const Point> points, const Options& options,
                                    std::span<const PointId> ids, Reconstruction& r) {
-    for (std::size_t length = 1; length <= kMaxSpurLength; ++length) {
-        std::vector<SpurCandidate> tails = spur_candidates(points.size(), r.edges, length);
-        std::vector<DetourCandidate> detours;
-        std::vector<PointId> runs;
-        if (length == 1) {
-            std::vector<SpurCandidate> long_tails = long_tail_candidates(points, r.edges);
-            runs = long_edge_runs(long_tails);
-            tails.insert(tails.end(), std::make_move_iterator(long_tails.begin()),
-                         std::make_move_iterator(long_tails.end()));
-            detours = detour_candidates(points, r.edges);
-        }
-        if (tails.empty() && detours.empty()) continue;
-        std::vector<PointId> left_out = tails_of(tails);
-        for (const DetourCandidate& d : detours) left_out.push_back(d.vertex);
-        std::sort(left_out.begin(), left_out.end());
-        left_out.erase(std::unique(left_out.begin(), left_out.end()), left_out.end());
-        Reconstruction probe = reconstruct_ids(points, options, ids_minus(ids, left_out));
-        add_pass_time(r.stats, probe.stats);
-        const std::vector<PointId> found = ids_union(
-            ids_union(confirmed_spurs(points, tails, r.edges, probe.edges),
-                      confirmed_detours(points.size(), detours, probe.edges)),
-            runs);
-        if (!found.empty()) return found;
-    }
-    return {};
+    std::vector<SpurCandidate> tails = spur_candidates(points.size(), r.edges, 1);
+    std::vector<SpurCandidate> long_tails = long_tail_candidates(points, r.edges);
+    const std::vector<PointId> runs = long_edge_runs(long_tails);
+    tails.insert(tails.end(), std::make_move_iterator(long_tails.begin()), std::make_move_iterator(long_tails.end()));
+    const std::vector<DetourCandidate> detours = detour_candidates(points, r.edges);
+    const std::vector<PointId> first = ids_union(probe_outliers(points, options, ids, r, tails, detours, {}), runs);
+    const std::vector<SpurCandidate> pairs = tails_apart(spur_candidates(points.size(), r.edges, kMaxSpurLength), first);
+    return ids_union(first, probe_outliers(points, options, ids, r, pairs, {}, first));
 }
 
 // With the chain filter: takes outliers (spurs and tails hanging off curves,
