@@ -121,24 +121,36 @@ std::pair<std::vector<Point>, std::vector<Edge>> circle_of_samples() {
     return {points, circle};
 }
 
+// The edges of Steps 1-2 on the global path without the filter.
+std::vector<Edge> unfiltered_edges(const std::vector<Point>& points) {
+    Options o = filtered(1);
+    o.drop_chains = false;
+    return reconstruct(points, o).edges;
+}
+
+// The filtered global result, once it is checked: its invariants, the edges it
+// keeps, the outliers it takes out, and the same result on the tiled path.
+Reconstruction check_filtered(const std::vector<Point>& points, const std::vector<Edge>& edges,
+                              const std::vector<PointId>& outliers) {
+    const Reconstruction global = reconstruct(points, filtered(1));
+    testing::verify_reconstruction(points, global);
+    CHECK(global.edges == edges);
+    CHECK(global.outliers == outliers);
+    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
+    return global;
+}
+
 TEST_CASE("chains: an outlier that broke a circle is taken out and the circle closes", "[chains][tiled]") {
     auto [points, circle] = circle_of_samples();
     const double spacing = 2.0 * 10.0 * std::sin(3.14159265358979323846 / kSamples);
     points.push_back({10.0 + 0.9 * spacing, 0.0});  // outside sample 0, nearer to it than its neighbours are
     const PointId outlier = kSamples;
-    Options plain_options = filtered(1);
-    plain_options.drop_chains = false;
-    const Reconstruction plain = reconstruct(points, plain_options);
-    REQUIRE(plain.edges != circle);  // the outlier took one of sample 0's edges
-    const Reconstruction global = reconstruct(points, filtered(1));
-    testing::verify_reconstruction(points, global);
-    CHECK(global.edges == circle);
-    CHECK(global.outliers == std::vector<PointId>{outlier});
+    REQUIRE(unfiltered_edges(points) != circle);  // the outlier took one of sample 0's edges
+    const Reconstruction global = check_filtered(points, circle, {outlier});
     CHECK(global.isolated == std::vector<PointId>{outlier});
     CHECK(global.stats.outliers == 1);
     CHECK(global.stats.outlier_rounds == 1);
     CHECK(global.stats.closed_curves == 1);
-    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
 }
 
 TEST_CASE("chains: a tail of two outliers that broke a circle is taken out", "[chains][tiled]") {
@@ -146,14 +158,8 @@ TEST_CASE("chains: a tail of two outliers that broke a circle is taken out", "[c
     const double spacing = 2.0 * 10.0 * std::sin(3.14159265358979323846 / kSamples);
     points.push_back({10.0 + 0.9 * spacing, 0.0});
     points.push_back({10.0 + 1.7 * spacing, 0.35 * spacing});  // beyond the first outlier
-    Options plain_options = filtered(1);
-    plain_options.drop_chains = false;
-    REQUIRE(reconstruct(points, plain_options).edges != circle);
-    const Reconstruction global = reconstruct(points, filtered(1));
-    testing::verify_reconstruction(points, global);
-    CHECK(global.edges == circle);
-    CHECK(global.outliers == std::vector<PointId>{kSamples, kSamples + 1});
-    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
+    REQUIRE(unfiltered_edges(points) != circle);
+    check_filtered(points, circle, {kSamples, kSamples + 1});
 }
 
 TEST_CASE("chains: an outlier between two samples that the circle detoured through is taken out", "[chains][tiled]") {
@@ -162,17 +168,10 @@ TEST_CASE("chains: an outlier between two samples that the circle detoured throu
     const double half = 3.14159265358979323846 / kSamples;  // the direction of the chord 0-1's midpoint
     const double out = 10.0 * std::cos(half) + 0.25 * spacing;
     points.push_back({out * std::cos(half), out * std::sin(half)});  // a quarter spacing outside chord 0-1
-    Options plain_options = filtered(1);
-    plain_options.drop_chains = false;
-    const Reconstruction plain = reconstruct(points, plain_options);
-    REQUIRE(std::binary_search(plain.edges.begin(), plain.edges.end(), make_edge(0, kSamples)));
-    REQUIRE(std::binary_search(plain.edges.begin(), plain.edges.end(), make_edge(1, kSamples)));
-    const Reconstruction global = reconstruct(points, filtered(1));
-    testing::verify_reconstruction(points, global);
-    CHECK(global.edges == circle);
-    CHECK(global.outliers == std::vector<PointId>{kSamples});
-    CHECK(global.stats.closed_curves == 1);
-    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
+    const std::vector<Edge> plain = unfiltered_edges(points);
+    REQUIRE(std::binary_search(plain.begin(), plain.end(), make_edge(0, kSamples)));
+    REQUIRE(std::binary_search(plain.begin(), plain.end(), make_edge(1, kSamples)));
+    CHECK(check_filtered(points, circle, {kSamples}).stats.closed_curves == 1);
 }
 
 TEST_CASE("chains: a long tail of outliers far apart that broke a circle is taken out", "[chains][tiled]") {
@@ -181,14 +180,8 @@ TEST_CASE("chains: a long tail of outliers far apart that broke a circle is take
     points.push_back({10.0 + 0.9 * spacing, 0.0});  // took an edge of sample 0 ...
     points.push_back({10.0 + 4.9 * spacing, 0.3 * spacing});  // ... and links on to outliers four spacings apart
     points.push_back({10.0 + 8.9 * spacing, -0.2 * spacing});
-    Options plain_options = filtered(1);
-    plain_options.drop_chains = false;
-    REQUIRE(reconstruct(points, plain_options).edges.size() == circle.size() + 2);
-    const Reconstruction global = reconstruct(points, filtered(1));
-    testing::verify_reconstruction(points, global);
-    CHECK(global.edges == circle);
-    CHECK(global.outliers == std::vector<PointId>{kSamples, kSamples + 1, kSamples + 2});
-    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
+    REQUIRE(unfiltered_edges(points).size() == circle.size() + 2);
+    check_filtered(points, circle, {kSamples, kSamples + 1, kSamples + 2});
 }
 
 TEST_CASE("chains: outliers linked far apart past the end of an arc are taken out, the arc stays", "[chains][tiled]") {
@@ -203,14 +196,8 @@ TEST_CASE("chains: outliers linked far apart past the end of an arc are taken ou
     const double spacing = std::hypot(points[1].x - points[0].x, points[1].y - points[0].y);
     points.push_back({-4.0 * spacing, 10.0 + 0.3 * spacing});  // four spacings past the end ...
     points.push_back({-8.0 * spacing, 10.0 - 0.2 * spacing});  // ... and four more
-    Options plain_options = filtered(1);
-    plain_options.drop_chains = false;
-    REQUIRE(reconstruct(points, plain_options).edges.size() == arc.size() + 2);
-    const Reconstruction global = reconstruct(points, filtered(1));
-    testing::verify_reconstruction(points, global);
-    CHECK(global.edges == arc);
-    CHECK(global.outliers == std::vector<PointId>{kArc, kArc + 1});
-    CHECK(testing::same_result(global, reconstruct(points, filtered(0, 8, 2))));
+    REQUIRE(unfiltered_edges(points).size() == arc.size() + 2);
+    check_filtered(points, arc, {kArc, kArc + 1});
 }
 
 TEST_CASE("chains: tiny and empty inputs with the filter", "[chains]") {

@@ -36,8 +36,8 @@ std::vector<Edge> edges_without_jumps(std::span<const Point> points, std::span<c
 
 // Spurs are tails of at most this many vertices when their edges are as short as the curve's ...
 constexpr std::size_t kMaxSpurLength = 2;
-// ... and of at most this many when every edge inside the tail is longer than
-// kLongTailRatio times the edge that attaches it and the hub's other edge.
+// ... and of at most this many when the edges inside the tail are on average
+// kLongTailRatio times longer than the edge that attaches it and the hub's other edge.
 constexpr std::size_t kMaxLongTail = 32;
 constexpr double kLongTailRatio = 2.5;
 

@@ -112,9 +112,9 @@ void rename_to(Reconstruction& r, std::span<const PointId> ids) {
 
 // Rounds of the outlier loop (--drop-chains): each finds the outliers of the
 // last reconstruction and reconstructs without them. More rounds changed little
-// (four: precision 0.9771 -> 0.9776 at 60 % outliers on 10^5 curve points, for
-// 40 % more time); probing both spur lengths at once was cheaper but took out
-// curve samples on dense outliers.
+// (four, before the second probe: precision 0.9771 -> 0.9776 at 60 % outliers
+// on 10^5 curve points, for 40 % more time); probing both spur lengths in one
+// probe was cheaper but took out curve samples on dense outliers.
 constexpr std::size_t kOutlierRounds = 2;
 
 // Steps 1-2, ϑ and curves on the vertices with the given ids (ascending), renamed to input ids.
