@@ -314,7 +314,10 @@ TEST_CASE("a .ply, .npy or .las input writes the same bytes as the same points a
         const std::string golden = reconstruct_bytes(shell_quoted(xy), out);
         CHECK(reconstruct_bytes(shell_quoted(npy), out) == golden);
         CHECK(reconstruct_bytes(shell_quoted(ply), out) == golden);
-        CHECK(reconstruct_bytes(shell_quoted(las), out) == reconstruct_bytes(shell_quoted(las_xy), out));
+        const std::string from_las = reconstruct_bytes(shell_quoted(las_xy), out);
+        CHECK(reconstruct_bytes(shell_quoted(las), out) == from_las);
+        if (std::string_view(ext) != "geojson")  // the streaming path reads LAS records in pieces
+            CHECK(reconstruct_bytes(shell_quoted(las), out, "--stream --block-points 300") == from_las);
     }
 }
 

@@ -540,6 +540,31 @@ TEST_CASE("the point stream reads text and NPY in pieces exactly as the whole-fi
     CHECK(peel::io::PointStream({npy}).estimated_points() == 3000);
 }
 
+TEST_CASE("the point stream reads LAS records in pieces, and names a truncated file as the whole-file reader", "[readers][stream][las]") {
+    peel::testing::LasSpec spec = las_spec(4, 7, 3000);
+    spec.extra_bytes = 5, spec.padding = 11, spec.wide_count = true;
+    const std::string bytes = peel::testing::las_file(spec);
+    const std::string las = write_temp("stream.las", bytes);
+    const std::string text = write_temp("stream_before.csv", awkward_text(700));
+    const std::vector<std::string> both{text, las};
+    const std::vector<Point> whole = peel::io::read_points(both);
+    REQUIRE(whole.size() == 3700);
+    for (std::size_t piece : {std::size_t{64}, std::size_t{1000}, std::size_t{1} << 25}) {
+        INFO(piece << " bytes a piece");
+        CHECK(streamed_points(both, piece) == whole);
+    }
+    CHECK(peel::io::PointStream({las}).estimated_points() == 3000);
+    const std::string cut = write_temp("stream_cut.las", bytes.substr(0, bytes.size() - 100));
+    std::string expected;
+    try {
+        peel::io::read_points({cut});
+    } catch (const IoError& e) {
+        expected = e.what();
+    }
+    REQUIRE(expected.find("truncated: the header says 3000 point records") != std::string::npos);
+    for (std::size_t piece : {std::size_t{64}, std::size_t{1} << 20}) REQUIRE_THROWS_WITH(streamed_points({cut}, piece), expected);
+}
+
 TEST_CASE("the point stream names the file and the line of a bad line deep in a text file", "[readers][stream]") {
     std::string text = awkward_text(3000);
     const std::size_t at = text.find("\n1000.000000,");

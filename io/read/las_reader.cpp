@@ -9,6 +9,7 @@
 #include "peel/io/error.hpp"
 #include "read/binary.hpp"
 #include "read/file_data.hpp"
+#include "read/las_layout.hpp"
 
 namespace peel::io {
 namespace {
@@ -32,16 +33,7 @@ constexpr std::size_t vlr_count = 100, point_format = 104, record_length = 105, 
 constexpr std::size_t x_scale = 131, y_scale = 139, x_offset = 155, y_offset = 163, count_64 = 247;
 }  // namespace at
 
-// What the header says about the point records.
-struct Layout {
-    unsigned version_minor = 0;
-    unsigned format = 0;
-    std::size_t offset = 0;
-    std::size_t stride = 0;
-    std::uint64_t count = 0;
-    double scale[2] = {1, 1};
-    double shift[2] = {0, 0};
-};
+using Layout = detail::LasLayout;
 
 // Throws an error about the header of the named file.
 [[noreturn]] void fail(const std::string& name, const std::string& message) {
@@ -127,8 +119,11 @@ void read_records(std::string_view data, std::size_t header_size, Layout& l, con
     l.count = point_count(data, l, header_size);
 }
 
-// Reads and checks the public header.
-Layout read_layout(std::string_view data, const std::string& name) {
+}  // namespace
+
+namespace detail {
+
+LasLayout las_layout(std::string_view data, const std::string& name) {
     Layout l;
     const std::size_t header_size = check_header(data, l, name);
     check_not_laz(data, header_size, name);
@@ -141,33 +136,34 @@ Layout read_layout(std::string_view data, const std::string& name) {
     return l;
 }
 
-// Throws unless the file holds every point record the header announces.
-void check_size(std::string_view data, const Layout& l, const std::string& name) {
-    const std::size_t available = data.size() > l.offset ? data.size() - l.offset : 0;
-    if (l.count <= available / l.stride) return;
-    fail(name, "truncated: the header says " + std::to_string(l.count) + " point records of " +
-                   std::to_string(l.stride) + " bytes from offset " + std::to_string(l.offset) +
-                   ", the file holds " + std::to_string(available / l.stride));
-}
-
-}  // namespace
-
-// Header, LAZ and size checks, then the records in parallel.
-std::vector<Point> parse_las_points(std::string_view data, const std::string& name) {
-    const Layout l = read_layout(data, name);
-    check_size(data, l, name);
-    std::vector<Point> points = detail::point_buffer(l.count);
-    const char* base = data.data() + l.offset;
-    detail::fill_points(
+std::vector<Point> las_records(const char* base, std::size_t count, const LasLayout& l, const std::string& name,
+                               std::uint64_t first_record) {
+    std::vector<Point> points = point_buffer(count);
+    fill_points(
         points,
         [&](std::size_t i) {
             const char* record = base + i * l.stride;
-            const double x = detail::load_le<std::int32_t>(record);
-            const double y = detail::load_le<std::int32_t>(record + 4);
+            const double x = load_le<std::int32_t>(record);
+            const double y = load_le<std::int32_t>(record + 4);
             return Point{x * l.scale[0] + l.shift[0], y * l.scale[1] + l.shift[1]};
         },
-        name, "record");
+        name, "record", first_record);
     return points;
+}
+
+std::string las_truncated(const LasLayout& l, std::uint64_t records_held) {
+    return "truncated: the header says " + std::to_string(l.count) + " point records of " + std::to_string(l.stride) +
+           " bytes from offset " + std::to_string(l.offset) + ", the file holds " + std::to_string(records_held);
+}
+
+}  // namespace detail
+
+// Header, LAZ and size checks, then the records in parallel.
+std::vector<Point> parse_las_points(std::string_view data, const std::string& name) {
+    const Layout l = detail::las_layout(data, name);
+    const std::size_t available = data.size() > l.offset ? data.size() - l.offset : 0;
+    if (l.count > available / l.stride) fail(name, detail::las_truncated(l, available / l.stride));
+    return detail::las_records(data.data() + l.offset, l.count, l, name, 0);
 }
 
 // Maps the file and parses it.

@@ -1,4 +1,4 @@
-// Chunked reading: NPY rows and text lines in pieces, other formats whole.
+// Chunked reading: NPY rows, LAS records and text lines in pieces, PLY whole.
 #include "peel/io/point_stream.hpp"
 
 #include <algorithm>
@@ -7,6 +7,7 @@
 #include "peel/io/error.hpp"
 #include "peel/io/read_points.hpp"
 #include "read/file_data.hpp"
+#include "read/las_layout.hpp"
 #include "read/npy_layout.hpp"
 #include "read/text_pieces.hpp"
 
@@ -14,6 +15,7 @@ namespace peel::io {
 namespace {
 
 constexpr std::size_t kHeadBytes = std::size_t{1} << 16;    // enough for any NPY header peel accepts
+constexpr std::size_t kLasHeadBytes = std::size_t{1} << 20;  // a LAS header and its variable length records
 constexpr std::uint64_t kTextBytesPerPoint = 20;
 
 // The first bytes of a file.
@@ -38,6 +40,23 @@ void scan_npy(const std::string& path, std::size_t piece_bytes,
             throw IoError(path, 0, detail::npy_truncated(layout, row + got / row_bytes));
         visit(detail::npy_rows(buffer.get(), want, layout, path, row));
         row += want;
+    }
+}
+
+// Streams the point records of a LAS file in pieces.
+void scan_las(const std::string& path, std::size_t piece_bytes,
+              const std::function<void(std::span<const Point>)>& visit) {
+    const detail::FileHandle file(path);
+    const detail::LasLayout layout = detail::las_layout(head_of(file, kLasHeadBytes), path);
+    const std::size_t per_piece = std::max<std::size_t>(1, piece_bytes / layout.stride);
+    std::unique_ptr<char[]> buffer(new char[per_piece * layout.stride]);
+    for (std::uint64_t record = 0; record < layout.count;) {
+        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(per_piece, layout.count - record));
+        const std::size_t got = file.read_at(layout.offset + record * layout.stride, buffer.get(), want * layout.stride);
+        if (got < want * layout.stride)
+            throw IoError(path, 0, detail::las_truncated(layout, record + got / layout.stride));
+        visit(detail::las_records(buffer.get(), want, layout, path, record));
+        record += want;
     }
 }
 
@@ -96,6 +115,7 @@ void PointStream::scan(const std::function<void(std::span<const Point>)>& visit)
         switch (format_of(path)) {
             case InputFormat::npy: scan_npy(path, piece_bytes_, visit); break;
             case InputFormat::text: scan_text(path, piece_bytes_, visit); break;
+            case InputFormat::las: scan_las(path, piece_bytes_, visit); break;
             default: scan_whole(path, visit); break;
         }
     }
@@ -107,9 +127,11 @@ std::uint64_t PointStream::estimated_points() const {
         const std::uint64_t size = detail::regular_file_size(path);
         if (size == 0) continue;  // pipes and unreadable paths: the reader reports them
         try {
-            if (format_of(path) == InputFormat::npy) {
+            const InputFormat format = format_of(path);
+            if (format == InputFormat::npy || format == InputFormat::las) {
                 const detail::FileHandle file(path);
-                total += detail::npy_layout(head_of(file, kHeadBytes), path).rows;
+                total += format == InputFormat::npy ? detail::npy_layout(head_of(file, kHeadBytes), path).rows
+                                                    : detail::las_layout(head_of(file, kLasHeadBytes), path).count;
                 continue;
             }
         } catch (const IoError&) {

@@ -12,11 +12,11 @@
 
 namespace peel::io {
 
-// Reads point files in order in chunks: NPY and text in bounded memory (a
-// few tens of MB), PLY and LAS a whole file at a time. Ids continue across files.
+// Reads point files in order in chunks: NPY, LAS and text in bounded memory (a
+// few tens of MB), PLY a whole file at a time. Ids continue across files.
 class PointStream {
 public:
-    // piece_bytes: how much is read at a time (NPY rows, text lines).
+    // piece_bytes: how much is read at a time (NPY rows, LAS records, text lines).
     explicit PointStream(std::vector<std::string> paths, std::size_t piece_bytes = std::size_t{32} << 20);
 
     // Calls visit with consecutive chunks of points. Throws IoError naming the file and line or record.
