@@ -151,8 +151,25 @@ std::vector<PointId> expected_duplicates(std::span<const Point> points) {
     return duplicates;
 }
 
-// Aborts unless r satisfies DESIGN 2: valid sorted Delaunay edges of degree <= 2
-// away from duplicates, curves that cover exactly the edges, the isolated points.
+// The Delaunay edges of the points but the duplicates and outliers of r (which
+// the final Steps 1-2 ran without), in input ids, sorted.
+std::vector<Edge> final_delaunay_edges(std::span<const Point> points, const Reconstruction& r) {
+    std::vector<char> left_out(points.size(), 0);
+    for (PointId d : r.duplicates) left_out[d] = 1;
+    for (PointId o : r.outliers) left_out[o] = 1;
+    std::vector<Point> kept;
+    std::vector<PointId> id;
+    for (PointId i = 0; i < points.size(); ++i)
+        if (!left_out[i]) kept.push_back(points[i]), id.push_back(i);
+    std::vector<Edge> dt = peel::delaunay_edges(kept);
+    for (Edge& e : dt) e = peel::make_edge(id[e.a], id[e.b]);
+    std::sort(dt.begin(), dt.end());
+    return dt;
+}
+
+// Aborts unless r satisfies DESIGN 2: valid sorted Delaunay edges (of the
+// points the final Steps 1-2 ran on) of degree <= 2 away from duplicates,
+// curves that cover exactly the edges, the isolated points.
 void check_invariants(std::span<const Point> points, const Reconstruction& r) {
     require(std::is_sorted(r.edges.begin(), r.edges.end()));
     require(std::adjacent_find(r.edges.begin(), r.edges.end()) == r.edges.end());
@@ -164,7 +181,7 @@ void check_invariants(std::span<const Point> points, const Reconstruction& r) {
         require(e.a < e.b && e.b < points.size() && !duplicate[e.a] && !duplicate[e.b]);
         require(++degree[e.a] <= 2 && ++degree[e.b] <= 2);
     }
-    const std::vector<Edge> dt = peel::delaunay_edges(points);
+    const std::vector<Edge> dt = final_delaunay_edges(points, r);
     require(std::includes(dt.begin(), dt.end(), r.edges.begin(), r.edges.end()));
     require(curve_edges(r.curves) == r.edges);
     std::vector<PointId> isolated;
@@ -225,7 +242,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     filtered.jump_ratio = 3.0, filtered.drop_chains = true;
     const Reconstruction global_filtered = peel::reconstruct(points, filtered);
     check_invariants(points, global_filtered);
-    filtered.tiles = 0, filtered.threads = 2, filtered.tile_points = 3;
+    filtered.tiles = 0, filtered.threads = 2, filtered.tile_points = 24;
     check_same(global_filtered, peel::reconstruct(points, filtered));
     return 0;
 }

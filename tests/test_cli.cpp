@@ -316,8 +316,10 @@ TEST_CASE("a .ply, .npy or .las input writes the same bytes as the same points a
         CHECK(reconstruct_bytes(shell_quoted(ply), out) == golden);
         const std::string from_las = reconstruct_bytes(shell_quoted(las_xy), out);
         CHECK(reconstruct_bytes(shell_quoted(las), out) == from_las);
-        if (std::string_view(ext) != "geojson")  // the streaming path reads LAS records in pieces
-            CHECK(reconstruct_bytes(shell_quoted(las), out, "--stream --block-points 300") == from_las);
+        if (std::string_view(ext) == "geojson") continue;
+        // The streaming path reads LAS and binary PLY records in pieces.
+        CHECK(reconstruct_bytes(shell_quoted(las), out, "--stream --block-points 300") == from_las);
+        CHECK(reconstruct_bytes(shell_quoted(ply), out, "--stream --block-points 300") == golden);
     }
 }
 

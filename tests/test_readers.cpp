@@ -565,6 +565,63 @@ TEST_CASE("the point stream reads LAS records in pieces, and names a truncated f
     for (std::size_t piece : {std::size_t{64}, std::size_t{1} << 20}) REQUIRE_THROWS_WITH(streamed_points({cut}, piece), expected);
 }
 
+namespace {
+
+// A binary PLY whose elements all have one record size: a camera element
+// before the vertices, typed extras around x and y, `trailing` stat records after.
+std::string fixed_ply(const std::vector<Point>& pts, bool big, std::size_t trailing) {
+    std::string s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\nelement camera 1\nproperty double px\nelement vertex " + std::to_string(pts.size()) +
+                    "\nproperty uchar a\nproperty double x\nproperty short b\nproperty float y\n"
+                    "element stat " + std::to_string(trailing) + "\nproperty double value\nend_header\n";
+    put(s, 2.5, big);
+    for (const Point& p : pts) {
+        put(s, std::uint8_t{7}, big), put(s, p.x, big), put(s, std::int16_t{-2}, big);
+        put(s, static_cast<float>(p.y), big);
+    }
+    for (std::size_t i = 0; i < trailing; ++i) put(s, 1.0, big);
+    return s;
+}
+
+// The message of the whole-file reader's error for path (empty: none).
+std::string whole_file_error(const std::string& path) {
+    try {
+        peel::io::read_points({path});
+    } catch (const IoError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("the point stream reads binary PLY records in pieces, other PLY files whole, and names truncation as the whole-file reader", "[readers][stream][ply]") {
+    std::vector<Point> pts;
+    for (int i = 0; i < 2500; ++i) pts.push_back({i * 0.125, float(i % 53) - 7.5f});
+    const std::string text = write_temp("stream_ply_before.csv", awkward_text(300));
+    for (bool big : {false, true}) {
+        INFO((big ? "big" : "little") << " endian");
+        const std::string bytes = fixed_ply(pts, big, 3);
+        const std::string ply = write_temp("stream_fixed.ply", bytes);
+        const std::vector<std::string> both{text, ply};
+        const std::vector<Point> whole = peel::io::read_points(both);
+        REQUIRE(whole.size() == 2800);
+        for (std::size_t piece : {std::size_t{64}, std::size_t{1000}, std::size_t{1} << 25})
+            CHECK(streamed_points(both, piece) == whole);
+        CHECK(peel::io::PointStream({ply}).estimated_points() == 2500);
+        for (std::size_t cut : {std::size_t{4}, std::size_t{100}}) {  // in the trailing element, in the vertices
+            const std::string short_ply = write_temp("stream_short.ply", bytes.substr(0, bytes.size() - 24 + 4 - cut));
+            const std::string expected = whole_file_error(short_ply);
+            REQUIRE_THAT(expected, Catch::Contains("the file is truncated"));
+            REQUIRE_THROWS_WITH(streamed_points({short_ply}, 1000), expected);
+        }
+    }
+    // List properties and ascii bodies: the whole-file reader.
+    const std::string lists = write_temp("stream_lists.ply", binary_ply(kPoints, false, "float", "double", true));
+    const std::string ascii = write_temp("stream_ascii.ply", ascii_ply(kPoints, "double"));
+    for (const std::string& path : {lists, ascii}) CHECK(streamed_points({path}, 64) == peel::io::read_points({path}));
+}
+
 TEST_CASE("the point stream names the file and the line of a bad line deep in a text file", "[readers][stream]") {
     std::string text = awkward_text(3000);
     const std::size_t at = text.find("\n1000.000000,");

@@ -13,6 +13,7 @@
 #include "peel/io/error.hpp"
 #include "read/binary.hpp"
 #include "read/file_data.hpp"
+#include "read/ply_layout.hpp"
 
 namespace peel::io {
 namespace {
@@ -517,6 +518,54 @@ std::vector<Point> parse_ascii(std::string_view data, const Header& h, const Ver
 }
 
 }  // namespace
+
+namespace detail {
+
+std::optional<PlyRecords> ply_fixed_records(std::string_view head, std::uint64_t file_size, const std::string& name) {
+    if (head.find("end_header") == std::string_view::npos) return std::nullopt;
+    const Header h = HeaderParser(head, name).parse();
+    const VertexColumns c = vertex_columns(h, name);
+    if (h.encoding == Encoding::ascii) return std::nullopt;
+    for (const Element& e : h.elements)
+        if (!e.fixed_size()) return std::nullopt;
+    PlyRecords r;
+    r.big = h.encoding == Encoding::big;
+    std::uint64_t pos = h.body;
+    for (std::size_t k = 0; k < h.elements.size(); ++k) {
+        const Element& e = h.elements[k];
+        const std::size_t size = *e.fixed_size();
+        const std::uint64_t available = file_size > pos ? file_size - pos : 0;
+        const bool short_of = size > 0 && e.count > available / size;
+        const std::uint64_t record = short_of ? available / size + 1 : 0;
+        if (k == c.element) {
+            if (short_of) throw IoError(name, record, truncated_message(e, record));
+            r.offset = pos, r.stride = size, r.count = e.count;
+            for (std::size_t i = 0; i < c.x; ++i) r.x += size_of(e.props[i].type);
+            for (std::size_t i = 0; i < c.y; ++i) r.y += size_of(e.props[i].type);
+            r.x_type = static_cast<unsigned char>(e.props[c.x].type);
+            r.y_type = static_cast<unsigned char>(e.props[c.y].type);
+        } else if (short_of) {
+            if (k < c.element) throw IoError(name, record, truncated_message(e, record));
+            if (r.trailing_error.empty()) r.trailing_error = truncated_message(e, record), r.trailing_record = record;
+        }
+        pos += e.count * size;
+    }
+    return r;
+}
+
+std::vector<Point> ply_records(const char* base, std::size_t count, const PlyRecords& r, const std::string& name,
+                               std::uint64_t first_record) {
+    const auto tx = static_cast<Scalar>(r.x_type), ty = static_cast<Scalar>(r.y_type);
+    std::vector<Point> points = point_buffer(count);
+    const auto point_at = [&](std::size_t i) {
+        const char* rec = base + i * r.stride;
+        return Point{load_scalar(rec + r.x, tx, r.big), load_scalar(rec + r.y, ty, r.big)};
+    };
+    fill_points(points, point_at, name, "vertex", first_record);
+    return points;
+}
+
+}  // namespace detail
 
 // Header, then the body in its encoding.
 std::vector<Point> parse_ply_points(std::string_view data, const std::string& name) {

@@ -1,14 +1,17 @@
-// Chunked reading: NPY rows, LAS records and text lines in pieces, PLY whole.
+// Chunked reading: NPY rows, LAS and binary PLY records and text lines in pieces.
 #include "peel/io/point_stream.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <memory>
+#include <optional>
 
 #include "peel/io/error.hpp"
 #include "peel/io/read_points.hpp"
 #include "read/file_data.hpp"
 #include "read/las_layout.hpp"
 #include "read/npy_layout.hpp"
+#include "read/ply_layout.hpp"
 #include "read/text_pieces.hpp"
 
 namespace peel::io {
@@ -16,6 +19,7 @@ namespace {
 
 constexpr std::size_t kHeadBytes = std::size_t{1} << 16;    // enough for any NPY header peel accepts
 constexpr std::size_t kLasHeadBytes = std::size_t{1} << 20;  // a LAS header and its variable length records
+constexpr std::size_t kPlyHeadBytes = std::size_t{1} << 20;  // longer PLY headers are read with their file
 constexpr std::uint64_t kTextBytesPerPoint = 20;
 
 // The first bytes of a file.
@@ -25,12 +29,22 @@ std::string head_of(const detail::FileHandle& file, std::size_t bytes) {
     return head;
 }
 
+// The whole records of `size` bytes a regular file holds from offset on (all
+// there can be for a pipe, whose reads find the end).
+std::uint64_t records_held(const std::string& path, std::uint64_t offset, std::size_t size) {
+    const std::uint64_t bytes = detail::regular_file_size(path);
+    if (bytes == 0 || size == 0) return std::numeric_limits<std::uint64_t>::max();
+    return bytes > offset ? (bytes - offset) / size : 0;
+}
+
 // Streams the rows of an NPY file in pieces.
 void scan_npy(const std::string& path, std::size_t piece_bytes,
               const std::function<void(std::span<const Point>)>& visit) {
     const detail::FileHandle file(path);
     const detail::NpyLayout layout = detail::npy_layout(head_of(file, kHeadBytes), path);
     const std::size_t row_bytes = layout.row_bytes();
+    if (const std::uint64_t held = records_held(path, layout.data_offset, row_bytes); held < layout.rows)
+        throw IoError(path, 0, detail::npy_truncated(layout, held));  // before any row, as the whole-file reader
     const std::size_t rows_per_piece = std::max<std::size_t>(1, piece_bytes / row_bytes);
     std::unique_ptr<char[]> buffer(new char[rows_per_piece * row_bytes]);
     for (std::uint64_t row = 0; row < layout.rows;) {
@@ -48,6 +62,8 @@ void scan_las(const std::string& path, std::size_t piece_bytes,
               const std::function<void(std::span<const Point>)>& visit) {
     const detail::FileHandle file(path);
     const detail::LasLayout layout = detail::las_layout(head_of(file, kLasHeadBytes), path);
+    if (const std::uint64_t held = records_held(path, layout.offset, layout.stride); held < layout.count)
+        throw IoError(path, 0, detail::las_truncated(layout, held));  // before any record, as the whole-file reader
     const std::size_t per_piece = std::max<std::size_t>(1, piece_bytes / layout.stride);
     std::unique_ptr<char[]> buffer(new char[per_piece * layout.stride]);
     for (std::uint64_t record = 0; record < layout.count;) {
@@ -58,6 +74,43 @@ void scan_las(const std::string& path, std::size_t piece_bytes,
         visit(detail::las_records(buffer.get(), want, layout, path, record));
         record += want;
     }
+}
+
+// Reads a file whole and hands it over in pieces of a million points.
+void scan_whole(const std::string& path, const std::function<void(std::span<const Point>)>& visit) {
+    const std::vector<Point> points = read_point_file(path);
+    const std::span<const Point> all(points);
+    for (std::size_t at = 0; at < all.size(); at += std::size_t{1} << 20)
+        visit(all.subspan(at, std::min(all.size() - at, std::size_t{1} << 20)));
+}
+
+// The vertex records of a binary PLY file with no list property, else nothing.
+std::optional<detail::PlyRecords> ply_records_of(const std::string& path) {
+    const std::uint64_t size = detail::regular_file_size(path);
+    if (size == 0) return std::nullopt;  // a pipe: read whole
+    const detail::FileHandle file(path);
+    return detail::ply_fixed_records(head_of(file, kPlyHeadBytes), size, path);
+}
+
+// Streams the vertex records of a binary PLY file in pieces, or reads it whole
+// (ascii, or list properties: the records have no fixed place).
+void scan_ply(const std::string& path, std::size_t piece_bytes,
+              const std::function<void(std::span<const Point>)>& visit) {
+    const std::optional<detail::PlyRecords> records = ply_records_of(path);
+    if (!records) return scan_whole(path, visit);
+    const detail::FileHandle file(path);
+    const std::size_t stride = std::max<std::size_t>(records->stride, 1);
+    const std::size_t per_piece = std::max<std::size_t>(1, piece_bytes / stride);
+    std::unique_ptr<char[]> buffer(new char[per_piece * stride]);
+    for (std::uint64_t record = 0; record < records->count;) {
+        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(per_piece, records->count - record));
+        if (file.read_at(records->offset + record * records->stride, buffer.get(), want * records->stride) <
+            want * records->stride)
+            throw IoError(path, 0, "the file shrank while it was read");
+        visit(detail::ply_records(buffer.get(), want, *records, path, record));
+        record += want;
+    }
+    if (!records->trailing_error.empty()) throw IoError(path, records->trailing_record, records->trailing_error);
 }
 
 // The end of the last whole line in text (0 if none): just past its last '\n'.
@@ -91,14 +144,6 @@ void scan_text(const std::string& path, std::size_t piece_bytes,
     }
 }
 
-// Reads a file whole and hands it over in pieces of a million points.
-void scan_whole(const std::string& path, const std::function<void(std::span<const Point>)>& visit) {
-    const std::vector<Point> points = read_point_file(path);
-    const std::span<const Point> all(points);
-    for (std::size_t at = 0; at < all.size(); at += std::size_t{1} << 20)
-        visit(all.subspan(at, std::min(all.size() - at, std::size_t{1} << 20)));
-}
-
 // The format of a file from its first bytes and its name.
 InputFormat format_of(const std::string& path) {
     const detail::FileHandle file(path);
@@ -116,6 +161,7 @@ void PointStream::scan(const std::function<void(std::span<const Point>)>& visit)
             case InputFormat::npy: scan_npy(path, piece_bytes_, visit); break;
             case InputFormat::text: scan_text(path, piece_bytes_, visit); break;
             case InputFormat::las: scan_las(path, piece_bytes_, visit); break;
+            case InputFormat::ply: scan_ply(path, piece_bytes_, visit); break;
             default: scan_whole(path, visit); break;
         }
     }
@@ -128,6 +174,12 @@ std::uint64_t PointStream::estimated_points() const {
         if (size == 0) continue;  // pipes and unreadable paths: the reader reports them
         try {
             const InputFormat format = format_of(path);
+            if (format == InputFormat::ply) {
+                if (const auto records = ply_records_of(path)) {
+                    total += records->count;
+                    continue;
+                }
+            }
             if (format == InputFormat::npy || format == InputFormat::las) {
                 const detail::FileHandle file(path);
                 total += format == InputFormat::npy ? detail::npy_layout(head_of(file, kHeadBytes), path).rows

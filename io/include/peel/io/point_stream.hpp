@@ -12,11 +12,12 @@
 
 namespace peel::io {
 
-// Reads point files in order in chunks: NPY, LAS and text in bounded memory (a
-// few tens of MB), PLY a whole file at a time. Ids continue across files.
+// Reads point files in order in chunks: NPY, LAS, text and binary PLY without
+// list properties in bounded memory (a few tens of MB), other PLY files a
+// whole file at a time. Ids continue across files.
 class PointStream {
 public:
-    // piece_bytes: how much is read at a time (NPY rows, LAS records, text lines).
+    // piece_bytes: how much is read at a time (NPY rows, LAS and PLY records, text lines).
     explicit PointStream(std::vector<std::string> paths, std::size_t piece_bytes = std::size_t{32} << 20);
 
     // Calls visit with consecutive chunks of points. Throws IoError naming the file and line or record.
