@@ -29,51 +29,59 @@ std::string head_of(const detail::FileHandle& file, std::size_t bytes) {
     return head;
 }
 
-// The whole records of `size` bytes a regular file holds from offset on (all
-// there can be for a pipe, whose reads find the end).
-std::uint64_t records_held(const std::string& path, std::uint64_t offset, std::size_t size) {
+// Where a file's fixed-size point records lie.
+struct Records {
+    std::uint64_t offset = 0;
+    std::size_t stride = 1;
+    std::uint64_t count = 0;
+};
+
+// The whole records a regular file holds (all there can be for a pipe, whose reads find the end).
+std::uint64_t records_held(const std::string& path, const Records& r) {
     const std::uint64_t bytes = detail::regular_file_size(path);
-    if (bytes == 0 || size == 0) return std::numeric_limits<std::uint64_t>::max();
-    return bytes > offset ? (bytes - offset) / size : 0;
+    if (bytes == 0) return std::numeric_limits<std::uint64_t>::max();
+    return bytes > r.offset ? (bytes - r.offset) / r.stride : 0;
+}
+
+// Visits decode(bytes, count, first record) of the records, read in pieces of
+// about piece_bytes. A file short of records fails with short_of(records held),
+// before any piece when its size says so, as the whole-file readers do.
+template <class Decode, class ShortOf>
+void scan_records(const std::string& path, const Records& r, std::size_t piece_bytes, Decode decode, ShortOf short_of,
+                  const std::function<void(std::span<const Point>)>& visit) {
+    if (const std::uint64_t held = records_held(path, r); held < r.count) throw IoError(path, 0, short_of(held));
+    const detail::FileHandle file(path);
+    const std::size_t per_piece = std::max<std::size_t>(1, piece_bytes / r.stride);
+    std::unique_ptr<char[]> buffer(new char[per_piece * r.stride]);
+    for (std::uint64_t record = 0; record < r.count;) {
+        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(per_piece, r.count - record));
+        const std::size_t got = file.read_at(r.offset + record * r.stride, buffer.get(), want * r.stride);
+        if (got < want * r.stride) throw IoError(path, 0, short_of(record + got / r.stride));
+        visit(decode(buffer.get(), want, record));
+        record += want;
+    }
 }
 
 // Streams the rows of an NPY file in pieces.
 void scan_npy(const std::string& path, std::size_t piece_bytes,
               const std::function<void(std::span<const Point>)>& visit) {
-    const detail::FileHandle file(path);
-    const detail::NpyLayout layout = detail::npy_layout(head_of(file, kHeadBytes), path);
-    const std::size_t row_bytes = layout.row_bytes();
-    if (const std::uint64_t held = records_held(path, layout.data_offset, row_bytes); held < layout.rows)
-        throw IoError(path, 0, detail::npy_truncated(layout, held));  // before any row, as the whole-file reader
-    const std::size_t rows_per_piece = std::max<std::size_t>(1, piece_bytes / row_bytes);
-    std::unique_ptr<char[]> buffer(new char[rows_per_piece * row_bytes]);
-    for (std::uint64_t row = 0; row < layout.rows;) {
-        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(rows_per_piece, layout.rows - row));
-        const std::size_t got = file.read_at(layout.data_offset + row * row_bytes, buffer.get(), want * row_bytes);
-        if (got < want * row_bytes)
-            throw IoError(path, 0, detail::npy_truncated(layout, row + got / row_bytes));
-        visit(detail::npy_rows(buffer.get(), want, layout, path, row));
-        row += want;
-    }
+    const detail::NpyLayout layout = detail::npy_layout(head_of(detail::FileHandle(path), kHeadBytes), path);
+    scan_records(
+        path, {layout.data_offset, layout.row_bytes(), layout.rows}, piece_bytes,
+        [&](const char* rows, std::size_t n, std::uint64_t first) { return detail::npy_rows(rows, n, layout, path, first); },
+        [&](std::uint64_t held) { return detail::npy_truncated(layout, held); }, visit);
 }
 
 // Streams the point records of a LAS file in pieces.
 void scan_las(const std::string& path, std::size_t piece_bytes,
               const std::function<void(std::span<const Point>)>& visit) {
-    const detail::FileHandle file(path);
-    const detail::LasLayout layout = detail::las_layout(head_of(file, kLasHeadBytes), path);
-    if (const std::uint64_t held = records_held(path, layout.offset, layout.stride); held < layout.count)
-        throw IoError(path, 0, detail::las_truncated(layout, held));  // before any record, as the whole-file reader
-    const std::size_t per_piece = std::max<std::size_t>(1, piece_bytes / layout.stride);
-    std::unique_ptr<char[]> buffer(new char[per_piece * layout.stride]);
-    for (std::uint64_t record = 0; record < layout.count;) {
-        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(per_piece, layout.count - record));
-        const std::size_t got = file.read_at(layout.offset + record * layout.stride, buffer.get(), want * layout.stride);
-        if (got < want * layout.stride)
-            throw IoError(path, 0, detail::las_truncated(layout, record + got / layout.stride));
-        visit(detail::las_records(buffer.get(), want, layout, path, record));
-        record += want;
-    }
+    const detail::LasLayout layout = detail::las_layout(head_of(detail::FileHandle(path), kLasHeadBytes), path);
+    scan_records(
+        path, {layout.offset, layout.stride, layout.count}, piece_bytes,
+        [&](const char* records, std::size_t n, std::uint64_t first) {
+            return detail::las_records(records, n, layout, path, first);
+        },
+        [&](std::uint64_t held) { return detail::las_truncated(layout, held); }, visit);
 }
 
 // Reads a file whole and hands it over in pieces of a million points.
@@ -98,18 +106,12 @@ void scan_ply(const std::string& path, std::size_t piece_bytes,
               const std::function<void(std::span<const Point>)>& visit) {
     const std::optional<detail::PlyRecords> records = ply_records_of(path);
     if (!records) return scan_whole(path, visit);
-    const detail::FileHandle file(path);
-    const std::size_t stride = std::max<std::size_t>(records->stride, 1);
-    const std::size_t per_piece = std::max<std::size_t>(1, piece_bytes / stride);
-    std::unique_ptr<char[]> buffer(new char[per_piece * stride]);
-    for (std::uint64_t record = 0; record < records->count;) {
-        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(per_piece, records->count - record));
-        if (file.read_at(records->offset + record * records->stride, buffer.get(), want * records->stride) <
-            want * records->stride)
-            throw IoError(path, 0, "the file shrank while it was read");
-        visit(detail::ply_records(buffer.get(), want, *records, path, record));
-        record += want;
-    }
+    scan_records(
+        path, {records->offset, records->stride, records->count}, piece_bytes,
+        [&](const char* bytes, std::size_t n, std::uint64_t first) {
+            return detail::ply_records(bytes, n, *records, path, first);
+        },
+        [](std::uint64_t) { return std::string("the file shrank while it was read"); }, visit);
     if (!records->trailing_error.empty()) throw IoError(path, records->trailing_record, records->trailing_error);
 }
 
