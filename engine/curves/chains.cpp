@@ -10,8 +10,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include "engine/peel/degree_constraint.hpp"
-
 namespace peel {
 namespace {
 
@@ -72,40 +70,6 @@ std::vector<std::size_t> components(const Curves& curves) {
     return parent;
 }
 
-constexpr PointId kNoVertex = std::numeric_limits<PointId>::max();
-
-// Up to two neighbours of a vertex and its degree (saturated at 3).
-struct Neighbours {
-    std::array<PointId, 2> ids{kNoVertex, kNoVertex};
-    std::uint8_t degree = 0;
-};
-
-// The neighbours in `edges` of each of the sorted vertices `of`.
-std::vector<Neighbours> neighbours_of(std::span<const PointId> of, std::span<const Edge> edges) {
-    std::vector<Neighbours> out(of.size());
-    const auto add = [&](PointId v, PointId w) {
-        const auto it = std::lower_bound(of.begin(), of.end(), v);
-        if (it == of.end() || *it != v) return;
-        Neighbours& n = out[std::size_t(it - of.begin())];
-        if (n.degree < 2) n.ids[n.degree] = w;
-        n.degree = static_cast<std::uint8_t>(std::min(n.degree + 1, 3));
-    };
-    for (const Edge& e : edges) add(e.a, e.b), add(e.b, e.a);
-    return out;
-}
-
-// The neighbours of every vertex by id.
-std::vector<Neighbours> neighbour_table(std::size_t point_count, std::span<const Edge> edges) {
-    std::vector<Neighbours> out(point_count);
-    const auto add = [&](PointId v, PointId w) {
-        Neighbours& n = out[v];
-        if (n.degree < 2) n.ids[n.degree] = w;
-        n.degree = static_cast<std::uint8_t>(std::min(n.degree + 1, 3));
-    };
-    for (const Edge& e : edges) add(e.a, e.b), add(e.b, e.a);
-    return out;
-}
-
 // The neighbour of v (degree 2) that is not `from`.
 PointId other_neighbour(const Neighbours& v, PointId from) { return v.ids[0] == from ? v.ids[1] : v.ids[0]; }
 
@@ -126,7 +90,7 @@ struct Detour {
 };
 
 // Tests vertex o of `table` against the detour pattern (chains.hpp).
-Detour detour_at(std::span<const Point> points, const std::vector<Neighbours>& table, PointId o) {
+Detour detour_at(std::span<const Point> points, const NeighbourTable& table, PointId o) {
     Detour d;
     const auto two = [&](PointId v) { return table[v].degree == 2; };
     if (!two(o)) return d;
@@ -150,6 +114,17 @@ Detour detour_at(std::span<const Point> points, const std::vector<Neighbours>& t
 }
 
 }  // namespace
+
+NeighbourTable neighbour_table(std::size_t point_count, std::span<const Edge> edges) {
+    NeighbourTable out(point_count);
+    const auto add = [&](PointId v, PointId w) {
+        Neighbours& n = out[v];
+        if (n.degree < 2) n.ids[n.degree] = w;
+        n.degree = static_cast<std::uint8_t>(std::min(n.degree + 1, 3));
+    };
+    for (const Edge& e : edges) add(e.a, e.b), add(e.b, e.a);
+    return out;
+}
 
 std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> points) {
     std::vector<Bend> bends(curves.size());
@@ -210,10 +185,9 @@ std::vector<Edge> edges_without_jumps(std::span<const Point> points, std::span<c
     return kept;
 }
 
-std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<const Edge> edges, std::size_t length) {
-    const std::vector<Neighbours> table = neighbour_table(point_count, edges);
+std::vector<SpurCandidate> spur_candidates(const NeighbourTable& table, std::size_t length) {
     std::vector<SpurCandidate> candidates;
-    for (std::size_t end = 0; end < point_count; ++end) {
+    for (std::size_t end = 0; end < table.size(); ++end) {
         if (table[end].degree != 1) continue;
         SpurCandidate c{{static_cast<PointId>(end)}, table[end].ids[0]};
         while (table[c.hub].degree == 2 && c.tail.size() < length)
@@ -223,8 +197,7 @@ std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<co
     return candidates;
 }
 
-std::vector<SpurCandidate> long_tail_candidates(std::span<const Point> points, std::span<const Edge> edges) {
-    const std::vector<Neighbours> table = neighbour_table(points.size(), edges);
+std::vector<SpurCandidate> long_tail_candidates(std::span<const Point> points, const NeighbourTable& table) {
     const auto length = [&](PointId u, PointId v) { return std::hypot(points[u].x - points[v].x, points[u].y - points[v].y); };
     std::vector<SpurCandidate> candidates;
     for (std::size_t end = 0; end < points.size(); ++end) {
@@ -256,20 +229,14 @@ std::vector<PointId> long_edge_runs(std::span<const SpurCandidate> long_tails) {
 }
 
 std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const SpurCandidate> candidates,
-                                     std::span<const Edge> edges, std::span<const Edge> probe) {
-    std::vector<PointId> hubs;
-    for (const SpurCandidate& c : candidates) hubs.push_back(c.hub);
-    std::sort(hubs.begin(), hubs.end());
-    hubs.erase(std::unique(hubs.begin(), hubs.end()), hubs.end());
-    const std::vector<Neighbours> before = neighbours_of(hubs, edges), after = neighbours_of(hubs, probe);
+                                     const NeighbourTable& before, const NeighbourTable& probe) {
     std::vector<PointId> spurs;
     for (const SpurCandidate& c : candidates) {
-        const std::size_t h = std::size_t(std::lower_bound(hubs.begin(), hubs.end(), c.hub) - hubs.begin());
         const PointId attach = c.tail.back();
-        const PointId prev = before[h].ids[0] == attach ? before[h].ids[1] : before[h].ids[0];
-        const auto& now = after[h].ids;
-        if (after[h].degree != 2 || (now[0] != prev && now[1] != prev)) continue;
-        const PointId next = now[0] == prev ? now[1] : now[0];
+        const PointId prev = other_neighbour(before[c.hub], attach);
+        const Neighbours& now = probe[c.hub];
+        if (now.degree != 2 || (now.ids[0] != prev && now.ids[1] != prev)) continue;
+        const PointId next = other_neighbour(now, prev);
         const Point& hub = points[c.hub];
         if (turn(points[prev], hub, points[next]) < turn(points[prev], hub, points[attach]))
             spurs.insert(spurs.end(), c.tail.begin(), c.tail.end());
@@ -279,8 +246,7 @@ std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<co
     return spurs;
 }
 
-std::vector<DetourCandidate> detour_candidates(std::span<const Point> points, std::span<const Edge> edges) {
-    const std::vector<Neighbours> table = neighbour_table(points.size(), edges);
+std::vector<DetourCandidate> detour_candidates(std::span<const Point> points, const NeighbourTable& table) {
     std::vector<Detour> detours(points.size());
     tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t v) {
         detours[v] = detour_at(points, table, static_cast<PointId>(v));
@@ -298,11 +264,9 @@ std::vector<DetourCandidate> detour_candidates(std::span<const Point> points, st
     return out;
 }
 
-std::vector<PointId> confirmed_detours(std::size_t point_count, std::span<const DetourCandidate> candidates,
-                                       std::span<const Edge> probe) {
-    const std::vector<Neighbours> table = neighbour_table(point_count, probe);
+std::vector<PointId> confirmed_detours(std::span<const DetourCandidate> candidates, const NeighbourTable& probe) {
     const auto joins = [&](PointId v, PointId x, PointId y) {
-        const Neighbours& n = table[v];
+        const Neighbours& n = probe[v];
         return n.degree == 2 && ((n.ids[0] == x && n.ids[1] == y) || (n.ids[0] == y && n.ids[1] == x));
     };
     std::vector<PointId> out;

@@ -9,6 +9,8 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -34,6 +36,21 @@ std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curve
 // gap; an edge with no other edge at either end stays.
 std::vector<Edge> edges_without_jumps(std::span<const Point> points, std::span<const Edge> edges, double ratio);
 
+constexpr PointId kNoVertex = std::numeric_limits<PointId>::max();
+
+// Up to two neighbours of a vertex and its degree (saturated at 3).
+struct Neighbours {
+    std::array<PointId, 2> ids{kNoVertex, kNoVertex};
+    std::uint8_t degree = 0;
+};
+
+// The neighbours of every vertex of a graph, by id. Every candidate and
+// confirmation below reads one of these.
+using NeighbourTable = std::vector<Neighbours>;
+
+// The neighbour table of the edges over point_count ids.
+NeighbourTable neighbour_table(std::size_t point_count, std::span<const Edge> edges);
+
 // Spurs are tails of at most this many vertices when their edges are as short as the curve's ...
 constexpr std::size_t kMaxSpurLength = 2;
 // ... and of at most this many when the edges inside the tail are on average
@@ -51,7 +68,7 @@ struct SpurCandidate {
 // The spur candidates of one length: every vertex of degree 1 with the
 // length - 1 vertices of degree 2 after it, hanging from a vertex of degree 2.
 // An outlier that took a Step-2 edge from a curve sample hangs off the curve like this.
-std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<const Edge> edges, std::size_t length);
+std::vector<SpurCandidate> spur_candidates(const NeighbourTable& table, std::size_t length);
 
 // The long-tail candidates: from every vertex of degree 1, the shortest run of
 // at least two vertices (at most kMaxLongTail) after which the next two edges
@@ -59,19 +76,19 @@ std::vector<SpurCandidate> spur_candidates(std::size_t point_count, std::span<co
 // run would pass the chain filter as a curve of its own (a path sampled
 // coarser). Outliers linked to each other far apart that ended on a curve
 // sample hang off it like this.
-std::vector<SpurCandidate> long_tail_candidates(std::span<const Point> points, std::span<const Edge> edges);
+std::vector<SpurCandidate> long_tail_candidates(std::span<const Point> points, const NeighbourTable& table);
 
 // The vertices (ascending) of the long tails but the vertex that attaches
 // each: edges that much longer than the curve's at its end sample nothing of
 // it, whether or not the curve goes on without them.
 std::vector<PointId> long_edge_runs(std::span<const SpurCandidate> long_tails);
 
-// The tail vertices (ascending) of the candidates that a smoother curve
-// replaces: in `probe` (the edges of a reconstruction without every candidate's
-// tail) the hub has degree 2, keeps its other neighbour, and turns less
-// towards its new neighbour than it turned towards the tail.
+// The tail vertices (ascending) of the candidates (found in the graph
+// `before`) that a smoother curve replaces: in `probe` (a reconstruction
+// without every candidate's tail) the hub has degree 2, keeps its other
+// neighbour, and turns less towards its new neighbour than it turned towards the tail.
 std::vector<PointId> confirmed_spurs(std::span<const Point> points, std::span<const SpurCandidate> candidates,
-                                     std::span<const Edge> edges, std::span<const Edge> probe);
+                                     const NeighbourTable& before, const NeighbourTable& probe);
 
 // A detour is at least this much less absolute turning (radians) at a, o, b
 // than the curve p-a-b-q turns without o ...
@@ -91,11 +108,10 @@ struct DetourCandidate {
 // it removes at least kMinDetourGain of absolute turning, and no neighbour
 // that is a candidate removes more (ties: the smaller id). Seven distinct
 // vertices of degree 2 around it; sorted by vertex.
-std::vector<DetourCandidate> detour_candidates(std::span<const Point> points, std::span<const Edge> edges);
+std::vector<DetourCandidate> detour_candidates(std::span<const Point> points, const NeighbourTable& table);
 
 // The candidates (vertices, ascending) that Steps 1-2 bypass: in `probe` (a
 // reconstruction without every candidate) a and b are joined and keep p and q.
-std::vector<PointId> confirmed_detours(std::size_t point_count, std::span<const DetourCandidate> candidates,
-                                       std::span<const Edge> probe);
+std::vector<PointId> confirmed_detours(std::span<const DetourCandidate> candidates, const NeighbourTable& probe);
 
 }  // namespace peel

@@ -183,7 +183,7 @@ std::vector<PointId> tails_of(std::span<const SpurCandidate> candidates) {
 // along a curve that turns less than it turned towards the tail, a detour
 // vertex is an outlier when its curve joins the samples beside it.
 std::vector<PointId> probe_outliers(std::span<const Point> points, const Options& options,
-                                    std::span<const PointId> ids, Reconstruction& r,
+                                    std::span<const PointId> ids, Reconstruction& r, const NeighbourTable& graph,
                                     std::span<const SpurCandidate> tails, std::span<const DetourCandidate> detours,
                                     std::span<const PointId> also) {
     if (tails.empty() && detours.empty()) return {};
@@ -194,8 +194,8 @@ std::vector<PointId> probe_outliers(std::span<const Point> points, const Options
     left_out.erase(std::unique(left_out.begin(), left_out.end()), left_out.end());
     Reconstruction probe = reconstruct_ids(points, options, ids_minus(ids, left_out));
     add_pass_time(r.stats, probe.stats);
-    return ids_union(confirmed_spurs(points, tails, r.edges, probe.edges),
-                     confirmed_detours(points.size(), detours, probe.edges));
+    const NeighbourTable after = neighbour_table(points.size(), probe.edges);
+    return ids_union(confirmed_spurs(points, tails, graph, after), confirmed_detours(detours, after));
 }
 
 // The tails that share no vertex with `taken` (ascending), hub included.
@@ -213,14 +213,16 @@ std::vector<SpurCandidate> tails_apart(std::vector<SpurCandidate> tails, std::sp
 // says); the second, with what the first found left out too, tails of two vertices.
 std::vector<PointId> find_outliers(std::span<const Point> points, const Options& options,
                                    std::span<const PointId> ids, Reconstruction& r) {
-    std::vector<SpurCandidate> tails = spur_candidates(points.size(), r.edges, 1);
-    std::vector<SpurCandidate> long_tails = long_tail_candidates(points, r.edges);
+    const NeighbourTable graph = neighbour_table(points.size(), r.edges);
+    std::vector<SpurCandidate> tails = spur_candidates(graph, 1);
+    std::vector<SpurCandidate> long_tails = long_tail_candidates(points, graph);
     const std::vector<PointId> runs = long_edge_runs(long_tails);
     tails.insert(tails.end(), std::make_move_iterator(long_tails.begin()), std::make_move_iterator(long_tails.end()));
-    const std::vector<DetourCandidate> detours = detour_candidates(points, r.edges);
-    const std::vector<PointId> first = ids_union(probe_outliers(points, options, ids, r, tails, detours, {}), runs);
-    const std::vector<SpurCandidate> pairs = tails_apart(spur_candidates(points.size(), r.edges, kMaxSpurLength), first);
-    return ids_union(first, probe_outliers(points, options, ids, r, pairs, {}, first));
+    const std::vector<DetourCandidate> detours = detour_candidates(points, graph);
+    const std::vector<PointId> first =
+        ids_union(probe_outliers(points, options, ids, r, graph, tails, detours, {}), runs);
+    const std::vector<SpurCandidate> pairs = tails_apart(spur_candidates(graph, kMaxSpurLength), first);
+    return ids_union(first, probe_outliers(points, options, ids, r, graph, pairs, {}, first));
 }
 
 // With the chain filter: takes outliers (spurs and tails hanging off curves,
