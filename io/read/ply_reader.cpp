@@ -170,6 +170,13 @@ private:
     Header h_;
 };
 
+// Offset of property k within a record of e, which holds no list before it.
+std::size_t fixed_offset_of(const Element& e, std::size_t k) {
+    std::size_t off = 0;
+    for (std::size_t i = 0; i < k; ++i) off += size_of(e.props[i].type);
+    return off;
+}
+
 // Where x and y sit among the vertex properties.
 struct VertexColumns {
     std::size_t element = 0;
@@ -240,7 +247,7 @@ private:
     // Records of one size: checked against the file size first, then decoded in parallel.
     std::vector<Point> fixed_vertices(const Element& e, const VertexColumns& c, std::size_t size) {
         const Scalar tx = e.props[c.x].type, ty = e.props[c.y].type;
-        const std::size_t base = pos_, ox = offset_of(e, c.x, nullptr), oy = offset_of(e, c.y, nullptr);
+        const std::size_t base = pos_, ox = fixed_offset_of(e, c.x), oy = fixed_offset_of(e, c.y);
         skip_fixed(e, size);  // the size check comes before the allocation
         std::vector<Point> points = detail::point_buffer(e.count);
         const auto point_at = [&](std::size_t i) {
@@ -540,8 +547,7 @@ std::optional<PlyRecords> ply_fixed_records(std::string_view head, std::uint64_t
         if (k == c.element) {
             if (short_of) throw IoError(name, record, truncated_message(e, record));
             r.offset = pos, r.stride = size, r.count = e.count;
-            for (std::size_t i = 0; i < c.x; ++i) r.x += size_of(e.props[i].type);
-            for (std::size_t i = 0; i < c.y; ++i) r.y += size_of(e.props[i].type);
+            r.x = fixed_offset_of(e, c.x), r.y = fixed_offset_of(e, c.y);
             r.x_type = static_cast<unsigned char>(e.props[c.x].type);
             r.y_type = static_cast<unsigned char>(e.props[c.y].type);
         } else if (short_of) {

@@ -152,6 +152,20 @@ InputFormat format_of(const std::string& path) {
     return detect_input_format(head_of(file, 8), path);
 }
 
+// The point count the header of a file gives (NPY, LAS, binary PLY without
+// lists), or nothing (text, other PLY).
+std::optional<std::uint64_t> header_count(const std::string& path) {
+    switch (format_of(path)) {
+        case InputFormat::npy: return detail::npy_layout(head_of(detail::FileHandle(path), kHeadBytes), path).rows;
+        case InputFormat::las: return detail::las_layout(head_of(detail::FileHandle(path), kLasHeadBytes), path).count;
+        case InputFormat::ply:
+            if (const std::optional<detail::PlyRecords> records = ply_records_of(path)) return records->count;
+            return std::nullopt;
+        case InputFormat::text: return std::nullopt;
+    }
+    return std::nullopt;
+}
+
 }  // namespace
 
 PointStream::PointStream(std::vector<std::string> paths, std::size_t piece_bytes)
@@ -175,17 +189,8 @@ std::uint64_t PointStream::estimated_points() const {
         const std::uint64_t size = detail::regular_file_size(path);
         if (size == 0) continue;  // pipes and unreadable paths: the reader reports them
         try {
-            const InputFormat format = format_of(path);
-            if (format == InputFormat::ply) {
-                if (const auto records = ply_records_of(path)) {
-                    total += records->count;
-                    continue;
-                }
-            }
-            if (format == InputFormat::npy || format == InputFormat::las) {
-                const detail::FileHandle file(path);
-                total += format == InputFormat::npy ? detail::npy_layout(head_of(file, kHeadBytes), path).rows
-                                                    : detail::las_layout(head_of(file, kLasHeadBytes), path).count;
+            if (const std::optional<std::uint64_t> count = header_count(path)) {
+                total += *count;
                 continue;
             }
         } catch (const IoError&) {
