@@ -14,3 +14,5 @@ peel_add_fuzzer(fuzz_ply_reader)
 peel_add_fuzzer(fuzz_las_reader)
 peel_add_fuzzer(fuzz_npy_reader)
 peel_add_fuzzer(fuzz_reconstruct)
+# The oracle of the final edges, shared with the tests.
+target_include_directories(fuzz_reconstruct PRIVATE ${CMAKE_SOURCE_DIR}/tests)

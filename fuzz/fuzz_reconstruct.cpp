@@ -19,6 +19,7 @@
 #include "peel/io/text_reader.hpp"
 #include "peel/reconstruct.hpp"
 #include "peel/stream.hpp"
+#include "retained_delaunay.hpp"
 
 namespace {
 
@@ -151,22 +152,6 @@ std::vector<PointId> expected_duplicates(std::span<const Point> points) {
     return duplicates;
 }
 
-// The Delaunay edges of the points but the duplicates and outliers of r (which
-// the final Steps 1-2 ran without), in input ids, sorted.
-std::vector<Edge> final_delaunay_edges(std::span<const Point> points, const Reconstruction& r) {
-    std::vector<char> left_out(points.size(), 0);
-    for (PointId d : r.duplicates) left_out[d] = 1;
-    for (PointId o : r.outliers) left_out[o] = 1;
-    std::vector<Point> kept;
-    std::vector<PointId> id;
-    for (PointId i = 0; i < points.size(); ++i)
-        if (!left_out[i]) kept.push_back(points[i]), id.push_back(i);
-    std::vector<Edge> dt = peel::delaunay_edges(kept);
-    for (Edge& e : dt) e = peel::make_edge(id[e.a], id[e.b]);
-    std::sort(dt.begin(), dt.end());
-    return dt;
-}
-
 // Aborts unless r satisfies DESIGN 2: valid sorted Delaunay edges (of the
 // points the final Steps 1-2 ran on) of degree <= 2 away from duplicates,
 // curves that cover exactly the edges, the isolated points.
@@ -181,7 +166,7 @@ void check_invariants(std::span<const Point> points, const Reconstruction& r) {
         require(e.a < e.b && e.b < points.size() && !duplicate[e.a] && !duplicate[e.b]);
         require(++degree[e.a] <= 2 && ++degree[e.b] <= 2);
     }
-    const std::vector<Edge> dt = final_delaunay_edges(points, r);
+    const std::vector<Edge> dt = peel::testing::retained_delaunay_edges(points, r);
     require(std::includes(dt.begin(), dt.end(), r.edges.begin(), r.edges.end()));
     require(curve_edges(r.curves) == r.edges);
     std::vector<PointId> isolated;

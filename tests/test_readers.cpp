@@ -512,6 +512,16 @@ std::vector<Point> streamed_points(const std::vector<std::string>& paths, std::s
     return out;
 }
 
+// The message of the whole-file reader's error for path (empty: none).
+std::string whole_file_error(const std::string& path) {
+    try {
+        peel::io::read_points({path});
+    } catch (const IoError& e) {
+        return e.what();
+    }
+    return "";
+}
+
 // A text file of n points with a header, comments, blank lines and CRLF endings.
 std::string awkward_text(std::size_t n) {
     std::string text = "# made by the tests\r\nx,y,z\r\n";
@@ -555,12 +565,7 @@ TEST_CASE("the point stream reads LAS records in pieces, and names a truncated f
     }
     CHECK(peel::io::PointStream({las}).estimated_points() == 3000);
     const std::string cut = write_temp("stream_cut.las", bytes.substr(0, bytes.size() - 100));
-    std::string expected;
-    try {
-        peel::io::read_points({cut});
-    } catch (const IoError& e) {
-        expected = e.what();
-    }
+    const std::string expected = whole_file_error(cut);
     REQUIRE(expected.find("truncated: the header says 3000 point records") != std::string::npos);
     for (std::size_t piece : {std::size_t{64}, std::size_t{1} << 20}) REQUIRE_THROWS_WITH(streamed_points({cut}, piece), expected);
 }
@@ -581,16 +586,6 @@ std::string fixed_ply(const std::vector<Point>& pts, bool big, std::size_t trail
     }
     for (std::size_t i = 0; i < trailing; ++i) put(s, 1.0, big);
     return s;
-}
-
-// The message of the whole-file reader's error for path (empty: none).
-std::string whole_file_error(const std::string& path) {
-    try {
-        peel::io::read_points({path});
-    } catch (const IoError& e) {
-        return e.what();
-    }
-    return "";
 }
 
 }  // namespace
@@ -628,12 +623,7 @@ TEST_CASE("the point stream names the file and the line of a bad line deep in a 
     REQUIRE(at != std::string::npos);
     text.replace(at + 1, 4, "10x0");
     const std::string path = write_temp("stream_bad.csv", text);
-    std::string expected;
-    try {
-        peel::io::read_points({path});
-    } catch (const IoError& e) {
-        expected = e.what();
-    }
+    const std::string expected = whole_file_error(path);
     REQUIRE_FALSE(expected.empty());
     for (std::size_t piece : {100, 5000}) {
         INFO(piece << " bytes a piece");

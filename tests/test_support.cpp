@@ -17,6 +17,7 @@
 #include <catch2/catch.hpp>
 
 #include "peel/delaunay.hpp"
+#include "retained_delaunay.hpp"
 
 namespace peel::testing {
 namespace {
@@ -49,35 +50,6 @@ std::vector<Edge> curve_edges(const Curves& curves) {
     }
     std::sort(walked.begin(), walked.end());
     return walked;
-}
-
-// Marks the ids that are not vertices of the final graph: duplicates and, with μ, the removed points.
-std::vector<char> skipped_ids(std::size_t n, const Reconstruction& r) {
-    std::vector<char> skipped(n, 0);
-    for (PointId d : r.duplicates) skipped[d] = 1;
-    for (PointId d : r.removed) skipped[d] = 1;
-    return skipped;
-}
-
-// Marks the ids the final Steps 1-2 did not see: the skipped ids and the outliers (isolated vertices).
-std::vector<char> unseen_ids(std::size_t n, const Reconstruction& r) {
-    std::vector<char> unseen = skipped_ids(n, r);
-    for (PointId d : r.outliers) unseen[d] = 1;
-    return unseen;
-}
-
-// The Delaunay edges of the vertices the final graph was built on (all, or without
-// μ's removed points and the outliers).
-std::vector<Edge> retained_delaunay_edges(std::span<const Point> points, const Reconstruction& r) {
-    if (r.removed.empty() && r.outliers.empty()) return delaunay_edges(points);
-    const auto skipped = unseen_ids(points.size(), r);
-    std::vector<PointId> ids;
-    std::vector<Point> kept;
-    for (PointId i = 0; i < points.size(); ++i)
-        if (!skipped[i]) ids.push_back(i), kept.push_back(points[i]);
-    std::vector<Edge> edges = delaunay_edges(kept);
-    for (Edge& e : edges) e = Edge{ids[e.a], ids[e.b]};
-    return edges;
 }
 
 // Checks the edge list itself: sorted, unique, a<b, not touching duplicates or
