@@ -51,6 +51,7 @@ add_library(peel_engine STATIC
   engine/triangulate/global_dt.cpp
   engine/triangulate/hull.cpp
   engine/triangulate/tile_dt.cpp
+  engine/triangulate/tile_triangulation.cpp
   engine/peel/degree_constraint.cpp
   engine/noise/point_index.cpp
   engine/noise/centres.cpp

@@ -103,6 +103,42 @@ void compact(CellBins& bins, std::span<const Point> points) {
     bins.xy.resize(out), bins.id.resize(out);
 }
 
+// Orders each cell's points along a Hilbert curve over the cell, in parallel,
+// so that the tiles insert them in a path from one side of the cell to the
+// other and every point is located a step or two from the one before.
+void order_within_cells(CellBins& bins) {
+    const Grid& g = bins.grid;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.cell_count(), 1024), [&](const auto& cells) {
+        std::vector<std::uint32_t> key, slot;  // by point of the cell: Hilbert index; by index: next output place
+        std::vector<Point> xy;
+        std::vector<PointId> id;
+        for (std::size_t c = cells.begin(); c != cells.end(); ++c) {
+            const std::uint32_t b = bins.start[c], m = bins.start[c + 1] - b;
+            if (m < 3) continue;
+            std::uint32_t n = 2;
+            while (n < 256 && n * n < m) n *= 2;
+            const double x0 = g.min_x + double(c % g.nx) * g.cell_w, y0 = g.min_y + double(c / g.nx) * g.cell_h;
+            const double fx = n * g.per_w, fy = n * g.per_h, top = n - 1.0;
+            key.resize(m);
+            for (std::uint32_t k = 0; k < m; ++k) {
+                const Point& p = bins.xy[b + k];
+                const auto column = std::uint32_t(std::clamp((p.x - x0) * fx, 0.0, top));
+                const auto row = std::uint32_t(std::clamp((p.y - y0) * fy, 0.0, top));
+                key[k] = static_cast<std::uint32_t>(hilbert_index(n, column, row));  // < n * n <= 65536
+            }
+            slot.assign(std::size_t(n) * n + 1, 0);  // a stable counting sort by index: n * n <= 4 m
+            for (std::uint32_t k : key) ++slot[k + 1];
+            std::partial_sum(slot.begin(), slot.end(), slot.begin());
+            xy.resize(m), id.resize(m);
+            for (std::uint32_t k = 0; k < m; ++k) {
+                const std::uint32_t to = slot[key[k]]++;
+                xy[to] = bins.xy[b + k], id[to] = bins.id[b + k];
+            }
+            std::copy(xy.begin(), xy.end(), bins.xy.begin() + b), std::copy(id.begin(), id.end(), bins.id.begin() + b);
+        }
+    });
+}
+
 // The bounding box of every cell's points, in parallel.
 void box_cells(CellBins& bins) {
     bins.box.resize(bins.grid.cell_count());
@@ -118,6 +154,19 @@ void box_cells(CellBins& bins) {
 }
 
 }  // namespace
+
+std::uint64_t hilbert_index(std::uint32_t n, std::uint32_t x, std::uint32_t y) {
+    std::uint64_t index = 0;
+    for (std::uint32_t s = n / 2; s > 0; s /= 2) {
+        const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
+        index += std::uint64_t(s) * s * ((3 * rx) ^ ry);
+        if (ry == 0) {
+            if (rx == 1) x = n - 1 - x, y = n - 1 - y;
+            std::swap(x, y);
+        }
+    }
+    return index;
+}
 
 Grid make_grid(const Bounds& b, double target_cells) {
     const double w = b.max_x - b.min_x, h = b.max_y - b.min_y;
@@ -145,6 +194,7 @@ CellBins bin_points(std::span<const Point> points, double points_per_cell) {
         if (fold_cell(bins, c)) any_folded = true;
     });
     if (any_folded) compact(bins, points);
+    order_within_cells(bins);
     box_cells(bins);
     return bins;
 }

@@ -76,6 +76,10 @@ struct CellBins {
     bool empty_cell(std::size_t c) const { return start[c] == start[c + 1]; }
 };
 
+// The index of (x, y) < n along a Hilbert curve over an n x n grid (n a power
+// of two) that starts at (0, 0) and ends at (n - 1, 0).
+std::uint64_t hilbert_index(std::uint32_t n, std::uint32_t x, std::uint32_t y);
+
 // Bins points into about points/points_per_cell cells. Throws NotTileable.
 CellBins bin_points(std::span<const Point> points, double points_per_cell);
 

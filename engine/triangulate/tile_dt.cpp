@@ -1,5 +1,8 @@
 // Local triangulation, certification by circumdisk cells, and per-vertex Step 1/2.
 //
+// The local triangulation is a TileTriangulation (flat arrays, reused by the
+// thread's next tile): CGAL's Delaunay triangulation of the same points.
+//
 // A local triangle is a global Delaunay triangle when no input point lies in
 // its circumdisk (under CGAL's symbolic perturbation). Points in inserted
 // cells cannot (the local triangulation is Delaunay); the points of the other
@@ -17,14 +20,14 @@
 
 #include "engine/geometry/disk.hpp"
 #include "engine/geometry/orientation.hpp"
-#include "engine/triangulate/cgal_types.hpp"
+#include "peel/edge_order.hpp"
 
 namespace peel {
 namespace {
 
-using cgal::Delaunay;
-using Face = Delaunay::Face_handle;
-using Vertex = Delaunay::Vertex_handle;
+using Face = TileTriangulation::FaceIndex;
+using Vertex = TileTriangulation::VertexIndex;
+constexpr Vertex kInfinite = TileTriangulation::kInfinite;
 constexpr std::uint8_t kCertified = 1;     // face flags: circumdisk certified empty
 constexpr std::uint8_t kChecked = 8;      // handed to the star check (each tile has its own triangulation)
 constexpr std::uint8_t kCheckFailed = 16; // the star check found the face not global
@@ -32,10 +35,9 @@ constexpr std::uint8_t kCheckFailed = 16; // the star check found the face not g
 // The circumdisk of a finite face, padded by a bound on its rounding error.
 // Coordinates are taken relative to one vertex and scaled by a power of two,
 // so the products neither underflow nor overflow for any finite input.
-Disk padded_circumdisk(Face f) {
-    const auto& p = f->vertex(0)->point();
-    double bx = f->vertex(1)->point().x() - p.x(), by = f->vertex(1)->point().y() - p.y();
-    double qx = f->vertex(2)->point().x() - p.x(), qy = f->vertex(2)->point().y() - p.y();
+Disk padded_circumdisk(const Point& p, const Point& b, const Point& q) {
+    double bx = b.x - p.x, by = b.y - p.y;
+    double qx = q.x - p.x, qy = q.y - p.y;
     const double extent = std::max({std::fabs(bx), std::fabs(by), std::fabs(qx), std::fabs(qy)});
     const int scale = extent > 1e-60 && extent < 1e60 ? 0 : std::ilogb(extent);
     if (scale != 0)
@@ -52,8 +54,8 @@ Disk padded_circumdisk(Face f) {
     const double numerators = (std::fabs(qy) + std::fabs(qx)) * b2 + (std::fabs(by) + std::fabs(bx)) * q2;
     const double error = 1e-12 * condition * numerators * inv_abs_d + 1e-12 * r;
     const auto unscale = [scale](double v) { return scale == 0 ? v : std::scalbn(v, scale); };
-    const double cx = p.x() + unscale(ux), cy = p.y() + unscale(uy);
-    const double padding = unscale(error) + 1e-15 * (std::fabs(cx) + std::fabs(cy) + std::fabs(p.x()) + std::fabs(p.y()));
+    const double cx = p.x + unscale(ux), cy = p.y + unscale(uy);
+    const double padding = unscale(error) + 1e-15 * (std::fabs(cx) + std::fabs(cy) + std::fabs(p.x) + std::fabs(p.y));
     const Disk disk{cx, cy, unscale(r) + padding};
     if (!std::isfinite(disk.cx) || !std::isfinite(disk.cy) || !std::isfinite(disk.r))
         throw NotTileable("circumcircle not representable in doubles");
@@ -70,11 +72,13 @@ class TilePeeler {
 public:
     TilePeeler(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch,
                const StarCheck* check)
-        : bins_(bins), grid_(bins.grid), hull_(hull), points_(bins.xy), tile_(tile), scratch_(scratch), check_(check) {}
+        : bins_(bins), grid_(bins.grid), hull_(hull), points_(bins.xy), tile_(tile), scratch_(scratch),
+          check_(check), dt_(scratch.triangulation) {}
 
     // Triangulates, certifies and offers the owned vertices' G-edges.
     TileCounts run(ShortestTwo& shortest, StarSummary& summary) {
         scratch_.next_tile();
+        dt_.clear();
         insert_block();
         collect_owned();
         if (owned_.empty()) return counts_;
@@ -83,7 +87,7 @@ public:
         if (check_) check_stars();
         offer_edges(shortest);
         summarize_owned(summary);
-        counts_.triangulated = dt_.number_of_vertices();
+        counts_.triangulated = dt_.vertices();
         return counts_;
     }
 
@@ -124,37 +128,53 @@ private:
         insert_positions(positions);
     }
 
-    // Inserts the tile and its first ring cell by cell in serpentine order, each
-    // point located from the previous one: the bins are spatially sorted
-    // already, so CGAL's own spatial sort is not needed.
+    // Inserts the tile and its first ring in two sweeps over the cells in
+    // serpentine order: first one point of every cell (a coarse mesh of the
+    // block), then the other points of each cell along its Hilbert path. Each
+    // point is located from the one before, a step or two away, and falls
+    // inside the mesh rather than on the edge of a growing strip.
     void insert_block() {
         const std::uint32_t x0 = tile_.x0 ? tile_.x0 - 1 : 0, y0 = tile_.y0 ? tile_.y0 - 1 : 0;
         const std::uint32_t x1 = std::min(grid_.nx, tile_.x1 + 1), y1 = std::min(grid_.ny, tile_.y1 + 1);
-        Delaunay::Face_handle hint;
-        for (std::uint32_t y = y0; y < y1; ++y) {
-            for (std::uint32_t i = 0; i < x1 - x0; ++i) {
-                const std::uint32_t x = (y - y0) % 2 == 0 ? x0 + i : x1 - 1 - i;
-                const std::uint32_t c = y * grid_.nx + x;
-                scratch_.mark_cell(c);
-                for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
-                    scratch_.mark_point(k);
-                    const Vertex v = dt_.insert(cgal::Kernel::Point_2(bins_.xy[k].x, bins_.xy[k].y), hint);
-                    v->info() = k;
-                    hint = v->face();
+        for (int sweep = 0; sweep < 2; ++sweep) {
+            for (std::uint32_t y = y0; y < y1; ++y) {
+                const bool rightward = (y - y0) % 2 == 0;
+                for (std::uint32_t i = 0; i < x1 - x0; ++i) {
+                    const std::uint32_t c = y * grid_.nx + (rightward ? x0 + i : x1 - 1 - i);
+                    scratch_.mark_cell(c);
+                    const std::uint32_t b = bins_.start[c], e = bins_.start[c + 1];
+                    if (b == e) continue;
+                    const std::uint32_t middle = b + (e - b) / 2;
+                    if (sweep == 0) insert_position(middle);
+                    for (std::uint32_t j = 0; sweep == 1 && j < e - b; ++j) {  // the path backwards on leftward rows
+                        const std::uint32_t k = rightward ? b + j : e - 1 - j;
+                        if (k != middle) insert_position(k);
+                    }
                 }
             }
         }
     }
 
-    // Inserts the points at the given bin positions (those not inserted yet).
+    // Inserts the point at bin position k.
+    void insert_position(std::uint32_t k) {
+        scratch_.mark_point(k);
+        dt_.insert(bins_.xy[k], k);
+    }
+
+    // Inserts the points at the given bin positions (those not inserted yet),
+    // their cells in Hilbert order, so that each walk starts near its point.
     void insert_positions(const std::vector<std::uint32_t>& positions) {
-        std::vector<std::pair<cgal::Kernel::Point_2, PointId>> batch;
+        std::vector<std::pair<std::uint64_t, std::uint32_t>> order;  // (Hilbert index of the cell, position)
+        order.reserve(positions.size());
+        std::uint32_t side = 1;
+        while (side < grid_.nx || side < grid_.ny) side *= 2;
         for (std::uint32_t k : positions) {
             if (scratch_.point_inserted(k)) continue;
             scratch_.mark_point(k);
-            batch.emplace_back(cgal::Kernel::Point_2(bins_.xy[k].x, bins_.xy[k].y), k);
+            order.emplace_back(hilbert_index(side, grid_.column(bins_.xy[k].x), grid_.row(bins_.xy[k].y)), k);
         }
-        dt_.insert(batch.begin(), batch.end());
+        std::sort(order.begin(), order.end());
+        for (const auto& [cell, k] : order) dt_.insert(bins_.xy[k], k);
     }
 
     // True when the point at bin position k is in the local triangulation.
@@ -163,7 +183,6 @@ private:
     }
 
     // True when point p lies in one of the tile's own cells.
-    bool owns(const cgal::Kernel::Point_2& p) const { return owns(Point{p.x(), p.y()}); }
     bool owns(const Point& p) const {
         const std::uint32_t col = grid_.column(p.x), row = grid_.row(p.y);
         return col >= tile_.x0 && col < tile_.x1 && row >= tile_.y0 && row < tile_.y1;
@@ -171,8 +190,8 @@ private:
 
     // Finds the local vertices the tile owns.
     void collect_owned() {
-        for (Vertex v : dt_.finite_vertex_handles())
-            if (owns(v->point())) owned_.push_back(v);
+        for (Vertex v = 1; v <= dt_.vertices(); ++v)
+            if (owns(dt_.point(v))) owned_.push_back(v);
     }
 
     // Adds rings until the local points are not all collinear (the global set is not).
@@ -229,28 +248,28 @@ private:
     // Checks every face around v; collects violating points and hull gaps.
     bool star_certified(Vertex v, std::vector<std::uint32_t>& violators, std::vector<HullGap>& gaps) {
         bool certified = true;
-        auto f = dt_.incident_faces(v), done = f;
-        do {
+        dt_.for_each_incident_face(v, [&](Face f) {
             if (dt_.is_infinite(f)) {
                 if (!hull_face_certified(f, violators, gaps)) certified = false;
-            } else if (!(f->info().bits & kCertified)) {
-                if (face_certified(f, violators)) f->info().bits |= kCertified;
+            } else if (!(dt_.flags(f).bits & kCertified)) {
+                if (face_certified(f, violators)) dt_.flags(f).bits |= kCertified;
                 else certified = false;
             }
-        } while (++f != done);
+        });
         return certified;
     }
 
     // True when the infinite face's edge is a global hull edge. Otherwise the
     // global hull neighbours of its ends are violators, or it is a gap to search.
     bool hull_face_certified(Face f, std::vector<std::uint32_t>& violators, std::vector<HullGap>& gaps) const {
-        const int i = f->index(dt_.infinite_vertex());
-        const Vertex p = f->vertex(Delaunay::ccw(i)), q = f->vertex(Delaunay::cw(i));
-        if (hull_.contains(p->info(), q->info())) return true;
-        const Point pp = points_[p->info()], qq = points_[q->info()];
+        const int i = dt_.index(f, kInfinite);
+        const PointId p = dt_.info(dt_.vertex(f, TileTriangulation::ccw(i)));
+        const PointId q = dt_.info(dt_.vertex(f, TileTriangulation::cw(i)));
+        if (hull_.contains(p, q)) return true;
+        const Point pp = points_[p], qq = points_[q];
         bool found = false;
-        for (Vertex end : {p, q}) {
-            hull_.for_each_neighbor(end->info(), [&](std::uint32_t k) {
+        for (PointId end : {p, q}) {
+            hull_.for_each_neighbor(end, [&](std::uint32_t k) {
                 const std::uint32_t cell = grid_.cell_of(bins_.xy[k]);
                 if (!inserted(k, cell) && beyond_hull_edge(pp, qq, bins_.xy[k])) violators.push_back(k), found = true;
             });
@@ -282,16 +301,16 @@ private:
     // True when no point outside the triangulation lies in f's circumdisk.
     // Otherwise one violator, from the cell nearest to the tile, is collected.
     // The violator is remembered on the face: while it is not inserted the
-    // face stays uncertified without a new scan. (CGAL may reuse a face object
-    // for a new triangle, so the hint can be stale; a stale hint only inserts
-    // a point early, and certification itself always comes from a full scan.)
+    // face stays uncertified without a new scan. (A face that an insertion
+    // changes loses its flags, hint included; certification itself always
+    // comes from a full scan.)
     bool face_certified(Face f, std::vector<std::uint32_t>& violators) {
-        const std::uint32_t hint = f->info().violator;
+        const std::uint32_t hint = dt_.flags(f).violator;
         if (hint != ~0u && !scratch_.point_inserted(hint)) {
             violators.push_back(hint);
             return false;
         }
-        const Disk d = padded_circumdisk(f);
+        const Disk d = circumdisk(f);
         const std::uint32_t c0 = grid_.column(d.cx - d.r), c1 = grid_.column(d.cx + d.r);
         const std::uint32_t r0 = grid_.row(d.cy - d.r), r1 = grid_.row(d.cy + d.r);
         if (within_inserted_rings(c0, r0, c1, r1)) return true;
@@ -300,7 +319,7 @@ private:
             for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
                 if (!scratch_.point_inserted(k) && within(d, bins_.xy[k]) && inside_circumcircle(f, bins_.xy[k])) {
                     violators.push_back(k);
-                    f->info().violator = k;
+                    dt_.flags(f).violator = k;
                     return true;
                 }
             }
@@ -355,9 +374,12 @@ private:
     // False when s is surely outside the padded disk (a cheap filter before the exact test).
     static bool within(const Disk& d, const Point& s) { return disk_reaches(d, s.x - d.cx, s.y - d.cy); }
 
-    // Exact, perturbed in-circle test (CGAL's, as used by the triangulation itself).
-    bool inside_circumcircle(Face f, const Point& s) const {
-        return dt_.side_of_oriented_circle(f, cgal::Kernel::Point_2(s.x, s.y), true) == CGAL::ON_POSITIVE_SIDE;
+    // Exact, perturbed in-circle test (the one the triangulation flips by).
+    bool inside_circumcircle(Face f, const Point& s) const { return dt_.inside_circumcircle(f, s); }
+
+    // The padded circumdisk of finite face f.
+    Disk circumdisk(Face f) const {
+        return padded_circumdisk(dt_.point(dt_.vertex(f, 0)), dt_.point(dt_.vertex(f, 1)), dt_.point(dt_.vertex(f, 2)));
     }
 
     // Step 1 and the two-shortest choice of Step 2 for every owned vertex, from
@@ -373,7 +395,7 @@ private:
     StarScan peel_star(Vertex v, ShortestTwo& shortest) {
         gather_spokes(v);
         mark_longest_spokes();
-        const PointId at = v->info();
+        const PointId at = dt_.info(v);
         StarScan scan(points_, at);
         NearestTwo kept(points_, at);
         for (const Spoke& s : spokes_) {
@@ -393,25 +415,23 @@ private:
     // spoke j+1 (cyclically) bound the j-th incident face.
     void gather_spokes(Vertex v) {
         spokes_.clear();
-        centre_ = v->info();
-        const Point& centre = points_[centre_];
-        auto f = dt_.incident_faces(v), done = f;
-        do {
-            const Vertex a = f->vertex(Delaunay::ccw(f->index(v)));
-            if (dt_.is_infinite(a)) spokes_.push_back(Spoke{kInfiniteSpoke, 0.0, false});
-            else spokes_.push_back(Spoke{a->info(), squared_length(centre, points_[a->info()]), false});
-        } while (++f != done);
+        centre_at_ = dt_.point(v);
+        dt_.for_each_incident_face(v, [&](Face f) {
+            const Vertex a = dt_.vertex(f, TileTriangulation::ccw(dt_.index(f, v)));
+            if (a == kInfinite) spokes_.push_back(Spoke{kInfiniteSpoke, 0.0, false, Point{}});
+            else spokes_.push_back(Spoke{dt_.info(a), squared_length(centre_at_, dt_.point(a)), false, dt_.point(a)});
+        });
     }
 
     // Marks the spokes that are the longest edge of a finite face of the star.
     void mark_longest_spokes() {
         const std::size_t degree = spokes_.size();
-        const Point& c = points_[centre_];
+        const Point c = centre_at_;
         for (std::size_t j = 0; j < degree; ++j) {
             Spoke& s = spokes_[j];
             Spoke& t = spokes_[j + 1 == degree ? 0 : j + 1];
             if (s.to == kInfiniteSpoke || t.to == kInfiniteSpoke) continue;
-            const Point &ps = points_[s.to], &pt = points_[t.to];
+            const Point &ps = s.at, &pt = t.at;
             const double rim2 = squared_length(ps, pt);
             if (shorter_by_length(c, pt, t.length2, c, ps, s.length2)) {
                 if (shorter_by_length(ps, pt, rim2, c, ps, s.length2)) s.removed = true;
@@ -425,42 +445,42 @@ private:
     // once, then each star's verdict.
     void check_stars() {
         for (Vertex v : owned_) {
-            if (!check_->checks(v->info())) continue;
+            if (!check_->checks(dt_.info(v))) continue;
             bool global = true;
-            auto f = dt_.incident_faces(v), done = f;
-            do {
-                if (!(f->info().bits & kChecked)) {
-                    f->info().bits |= kChecked;
-                    if (!face_global(f)) f->info().bits |= kCheckFailed;
+            dt_.for_each_incident_face(v, [&](Face f) {
+                std::uint8_t& bits = dt_.flags(f).bits;
+                if (!(bits & kChecked)) {
+                    bits |= kChecked;
+                    if (!face_global(f)) bits |= kCheckFailed;
                 }
-                global &= !(f->info().bits & kCheckFailed);
-            } while (++f != done);
-            check_->star(v->info(), global);
+                global &= !(bits & kCheckFailed);
+            });
+            check_->star(dt_.info(v), global);
             if (!global) report_failed_star(v);
         }
     }
 
     // Hands the circumdisks of a star that is not global to the star check.
     void report_failed_star(Vertex v) const {
-        auto f = dt_.incident_faces(v), done = f;
-        do {
-            if (!dt_.is_infinite(f)) check_->failed_star_face(padded_circumdisk(f));
-        } while (++f != done);
+        dt_.for_each_incident_face(v, [&](Face f) {
+            if (!dt_.is_infinite(f)) check_->failed_star_face(circumdisk(f));
+        });
     }
 
     // The star check's verdict on one face of a checked star.
     bool face_global(Face f) const {
         if (dt_.is_infinite(f)) {
-            const int i = f->index(dt_.infinite_vertex());
-            return check_->hull_edge(f->vertex(Delaunay::ccw(i))->info(), f->vertex(Delaunay::cw(i))->info());
+            const int i = dt_.index(f, kInfinite);
+            return check_->hull_edge(dt_.info(dt_.vertex(f, TileTriangulation::ccw(i))),
+                                     dt_.info(dt_.vertex(f, TileTriangulation::cw(i))));
         }
-        return check_->face(padded_circumdisk(f));
+        return check_->face(circumdisk(f));
     }
 
     // Stores the star facts that offer_edges scanned for every owned vertex.
     void summarize_owned(StarSummary& summary) {
         for (std::size_t k = 0; k < owned_.size(); ++k)
-            counts_.flowers += stars_[k].store(summary, owned_[k]->info(), scratch_.spacing);
+            counts_.flowers += stars_[k].store(summary, dt_.info(owned_[k]), scratch_.spacing);
     }
 
     // One spoke of an owned vertex's star: the neighbour, the spoke's squared length, whether Step 1 removes it.
@@ -468,6 +488,7 @@ private:
         PointId to;  // kInfiniteSpoke: the infinite vertex
         double length2;
         bool removed;
+        Point at;  // the neighbour's coordinates (the triangulation's copy, in cache)
     };
     static constexpr PointId kInfiniteSpoke = ShortestTwo::kNone;
 
@@ -478,11 +499,11 @@ private:
     TileRect tile_;
     TileScratch& scratch_;
     const StarCheck* check_;  // the streaming path's window check, or null
-    Delaunay dt_;
+    TileTriangulation& dt_;   // the thread's, emptied for each tile
     std::vector<Vertex> owned_;
     std::vector<StarScan> stars_;  // by owned_ index: the scans offer_edges made
     std::vector<Spoke> spokes_;    // the star being peeled
-    PointId centre_ = 0;           // its centre
+    Point centre_at_;              // its centre
     std::uint32_t ring_ = 1;  // rings around the tile that are wholly inserted
     TileCounts counts_;
 };

@@ -13,6 +13,7 @@
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
 #include "engine/triangulate/star_summary.hpp"
+#include "engine/triangulate/tile_triangulation.hpp"
 
 namespace peel {
 
@@ -41,8 +42,9 @@ public:
     bool cell_inserted(std::size_t c) const { return cell_[c] == epoch_; }
     void mark_cell(std::size_t c) { cell_[c] = epoch_; }
     bool point_inserted(std::size_t position) const { return point_[position] == epoch_; }
-    SpacingHistogram spacing;  // this thread's shortest-edge histogram, merged after the tiles
     void mark_point(std::size_t position) { point_[position] = epoch_; }
+    SpacingHistogram spacing;  // this thread's shortest-edge histogram, merged after the tiles
+    TileTriangulation triangulation;  // the current tile's; its memory serves the next tile
 
 private:
     std::vector<std::uint32_t> cell_;
