@@ -1,10 +1,11 @@
 // Incremental Delaunay insertion in flat arrays (see tile_triangulation.hpp).
 //
-// The predicates are CGAL's exact ones (Epick: filtered, exact when the filter
-// fails), and cocircular points are decided by the symbolic perturbation of
-// CGAL's Triangulation_2::side_of_oriented_circle, written out below: the
-// Delaunay triangulation under that perturbation is unique, so a triangulation
-// whose every edge passes the perturbed test is the one CGAL builds.
+// The predicates are exact: a double evaluation with Shewchuk's first error
+// bound decides when it can, CGAL's exact Epick predicates otherwise.
+// Cocircular points are decided by the symbolic perturbation of CGAL's
+// Triangulation_2::side_of_oriented_circle, written out below: the Delaunay
+// triangulation under that perturbation is unique, so a triangulation whose
+// every edge passes the perturbed test is the one CGAL builds.
 #include "engine/triangulate/tile_triangulation.hpp"
 
 #include <algorithm>

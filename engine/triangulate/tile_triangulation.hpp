@@ -39,6 +39,7 @@ public:
     int dimension() const { return faces() ? 2 : vertices() > 1 ? 1 : 0; }
     // Finite vertices; they are 1 .. vertices().
     std::size_t vertices() const { return info_.size() - 1; }
+    // Faces, ghost faces included; they are 0 .. faces() - 1.
     std::size_t faces() const { return face_data_.size(); }
 
     const Point& point(VertexIndex v) const { return point_[v]; }
@@ -62,7 +63,7 @@ public:
         FaceIndex f = first;
         do {
             visit(f);
-            f = neighbor(f, ccw(index(f, v)));  // across the edge from v to the vertex after it
+            f = neighbor(f, ccw(index(f, v)));  // across the edge from v to vertex cw(i): the next face counterclockwise
         } while (f != first);
     }
 
