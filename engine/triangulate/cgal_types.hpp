@@ -20,7 +20,6 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 // Per-face flags; value-initialised (CGAL leaves a plain integer info uninitialised).
 struct FaceFlags {
     std::uint8_t bits = 0;
-    std::uint32_t violator = ~0u;  // tiles: a point last found in the circumdisk (a hint, see tile_dt.cpp)
 };
 
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<PointId, Kernel>;

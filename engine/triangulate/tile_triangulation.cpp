@@ -1,7 +1,8 @@
 // Incremental Delaunay insertion in flat arrays (see tile_triangulation.hpp).
 //
 // The predicates are exact: a double evaluation with Shewchuk's first error
-// bound decides when it can, CGAL's exact Epick predicates otherwise.
+// bound decides when it can, CGAL's exact Epick predicates otherwise (the
+// orientation is engine/geometry's, the in-circle test is below).
 // Cocircular points are decided by the symbolic perturbation of CGAL's
 // Triangulation_2::side_of_oriented_circle, written out below: the Delaunay
 // triangulation under that perturbation is unique, so a triangulation whose
@@ -15,6 +16,8 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include "engine/geometry/orientation.hpp"
+
 namespace peel {
 namespace {
 
@@ -22,33 +25,11 @@ using CgalPoint = CGAL::Epick::Point_2;
 
 CgalPoint as_cgal(const Point& p) { return CgalPoint(p.x, p.y); }
 
-// True when every nonzero |v| is in [2^-e, 2^e]: products of up to 500 / e
-// such differences neither underflow nor overflow, the premise of Shewchuk's bounds.
-template <int e, class... Values>
-bool in_range(Values... values) {
-    constexpr double high = [] {
-        double v = 1;
-        for (int k = 0; k < e; ++k) v *= 2;
-        return v;
-    }();
-    constexpr double low = 1 / high;
-    return ((std::fabs(values) == 0 || (std::fabs(values) >= low && std::fabs(values) <= high)) && ...);
-}
-
-// CGAL's exact orientation of (a, b, c) (the filter below failed).
-[[gnu::noinline]] int orientation_exact(const Point& a, const Point& b, const Point& c) {
-    return static_cast<int>(CGAL::orientation(as_cgal(a), as_cgal(b), as_cgal(c)));
-}
-
-// The sign of the orientation of (a, b, c): +1 counterclockwise, -1 clockwise,
-// 0 collinear. Shewchuk's first error bound (orient2d's ccwerrboundA), then CGAL's exact predicate.
-int orientation_sign(const Point& a, const Point& b, const Point& c) {
-    const double acx = a.x - c.x, bcx = b.x - c.x, acy = a.y - c.y, bcy = b.y - c.y;
-    const double left = acx * bcy, right = acy * bcx, det = left - right;
-    constexpr double kErrorBound = (3.0 + 16.0 * 0x1p-53) * 0x1p-53;
-    if (std::fabs(det) > kErrorBound * (std::fabs(left) + std::fabs(right)) && in_range<500>(acx, bcx, acy, bcy))
-        return det > 0 ? 1 : -1;
-    return orientation_exact(a, b, c);
+// True when every nonzero |v| is in [2^-250, 2^250]: products of up to four
+// of them neither underflow nor overflow, the premise of Shewchuk's bounds.
+template <class... Values>
+bool in_incircle_range(Values... values) {
+    return ((std::fabs(values) == 0 || (std::fabs(values) >= 0x1p-250 && std::fabs(values) <= 0x1p250)) && ...);
 }
 
 // The in-circle determinant of d against counterclockwise a, b, c when its
@@ -64,7 +45,7 @@ double incircle_filtered(const Point& a, const Point& b, const Point& c, const P
     const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * alift +
                              (std::fabs(cdxady) + std::fabs(adxcdy)) * blift + (std::fabs(adxbdy) + std::fabs(bdxady)) * clift;
     constexpr double kErrorBound = (10.0 + 96.0 * 0x1p-53) * 0x1p-53;
-    if (!(std::fabs(det) > kErrorBound * permanent) || !in_range<250>(adx, ady, bdx, bdy, cdx, cdy)) return 0;
+    if (!(std::fabs(det) > kErrorBound * permanent) || !in_incircle_range(adx, ady, bdx, bdy, cdx, cdy)) return 0;
     return det;
 }
 
@@ -109,19 +90,19 @@ TileTriangulation::VertexIndex TileTriangulation::add_vertex(const Point& p, Poi
     return static_cast<VertexIndex>(info_.size() - 1);
 }
 
-TileTriangulation::VertexIndex TileTriangulation::insert(const Point& p, PointId info, FaceIndex hint) {
+TileTriangulation::VertexIndex TileTriangulation::insert(const Point& p, PointId info) {
     const VertexIndex v = add_vertex(p, info);
     if (faces() == 0) {
         collinear_.push_back(v);
         if (collinear_.size() >= 3 && orientation(collinear_[0], collinear_[1], p) != 0) start_two_dimensions(v);
         return v;
     }
-    insert_vertex(v, hint);
+    insert_vertex(v);
     return v;
 }
 
-void TileTriangulation::insert_vertex(VertexIndex v, FaceIndex hint) {
-    const Location at = locate(point_[v], hint != kNoFace ? hint : recent_);
+void TileTriangulation::insert_vertex(VertexIndex v) {
+    const Location at = locate(point_[v], recent_);
     if (at.where == Where::kEdge) insert_in_edge(v, at.face, at.edge);
     else insert_in_face(v, at.face);
     restore_delaunay(v);
@@ -140,7 +121,7 @@ void TileTriangulation::start_two_dimensions(VertexIndex c) {
     recent_ = t;
     const std::vector<VertexIndex> rest(collinear_.begin() + 2, collinear_.end() - 1);
     collinear_.clear();
-    for (VertexIndex v : rest) insert_vertex(v, kNoFace);
+    for (VertexIndex v : rest) insert_vertex(v);
 }
 
 TileTriangulation::FaceIndex TileTriangulation::new_face() {
@@ -162,7 +143,7 @@ void TileTriangulation::link(FaceIndex f, int i, Across g) {
 }
 
 int TileTriangulation::orientation(VertexIndex a, VertexIndex b, const Point& p) const {
-    return orientation_sign(point_[a], point_[b], p);
+    return peel::orientation(point_[a], point_[b], p);
 }
 
 // Walks from face hint to the face holding p (a ghost face when p is outside the hull).

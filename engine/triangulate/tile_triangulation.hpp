@@ -32,8 +32,9 @@ public:
 
     // Empties the triangulation, keeping its memory.
     void clear();
-    // Inserts p (distinct from every vertex) with its info, walking from face hint; returns its vertex.
-    VertexIndex insert(const Point& p, PointId info, FaceIndex hint = kNoFace);
+    // Inserts p (distinct from every vertex) with its info, walking from the
+    // last insertion (insert nearby points one after another); returns its vertex.
+    VertexIndex insert(const Point& p, PointId info);
 
     // 2 once three vertices are not collinear, else 1 (or 0 for fewer than two vertices).
     int dimension() const { return faces() ? 2 : vertices() > 1 ? 1 : 0; }
@@ -92,7 +93,7 @@ private:
     };
 
     VertexIndex add_vertex(const Point& p, PointId info);
-    void insert_vertex(VertexIndex v, FaceIndex hint);
+    void insert_vertex(VertexIndex v);
     void start_two_dimensions(VertexIndex c);
     FaceIndex new_face();
     void set_face(FaceIndex f, VertexIndex a, VertexIndex b, VertexIndex c);
