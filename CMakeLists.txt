@@ -53,6 +53,7 @@ add_library(peel_engine STATIC
   engine/triangulate/tile_dt.cpp
   engine/triangulate/tile_triangulation.cpp
   engine/peel/degree_constraint.cpp
+  engine/peel/edge_sort.cpp
   engine/noise/point_index.cpp
   engine/noise/centres.cpp
   engine/crossings/restore.cpp

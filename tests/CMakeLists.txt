@@ -26,6 +26,9 @@ peel_add_test(test_tiled test_tiled.cpp test_support.cpp)
 peel_add_test(test_tile_triangulation test_tile_triangulation.cpp test_support.cpp)
 # test_tile_triangulation checks the tiles' triangulation itself, an engine-internal header.
 target_include_directories(test_tile_triangulation PRIVATE ${CMAKE_SOURCE_DIR})
+peel_add_test(test_edge_sort test_edge_sort.cpp)
+# test_edge_sort checks the engine's in-place edge sort, an engine-internal header.
+target_include_directories(test_edge_sort PRIVATE ${CMAKE_SOURCE_DIR})
 peel_add_test(test_reference test_reference.cpp test_support.cpp reference_peel.cpp)
 target_link_libraries(test_reference PRIVATE CGAL::CGAL)
 peel_add_test(test_noise test_noise.cpp test_support.cpp)

@@ -37,6 +37,15 @@ struct Incidence {
     std::size_t degree(PointId p) const { return offset[p + 1] - offset[p]; }
 };
 
+// Vertices of all curves together: a closed curve has as many as edges, an
+// open one one more, and each open curve has two ends of degree other than 2.
+std::size_t curve_vertex_count(const Incidence& incidence) {
+    std::size_t end_slots = 0;
+    for (PointId p = 0; p + 1 < incidence.offset.size(); ++p)
+        if (incidence.degree(p) != 2) end_slots += incidence.degree(p);
+    return incidence.neighbor.size() / 2 + end_slots / 2;
+}
+
 // Builds curves by walking the graph. A vertex of degree 2 lies on one curve:
 // marking those visited is enough to walk every path and cycle once (a
 // path between two other vertices is walked from the smaller id, and one
@@ -44,7 +53,9 @@ struct Incidence {
 class Walker {
 public:
     Walker(const Incidence& incidence, Curves& curves)
-        : inc_(incidence), visited_(incidence.offset.size() - 1, 0), curves_(curves) {}
+        : inc_(incidence), visited_(incidence.offset.size() - 1, 0), curves_(curves) {
+        curves_.ids.reserve(curve_vertex_count(incidence));
+    }
 
     // Walks every path leaving p (degree != 2) not walked yet, each to the next vertex of degree != 2.
     void walk_paths_from(PointId p) {

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 
 #include <tbb/parallel_for.h>
 
@@ -78,13 +79,17 @@ std::vector<CurveEdge> closed_curve_edges(const Curves& curves, std::span<const 
 // Edges bucketed by the vertical columns of a uniform division of the x range.
 class Columns {
 public:
-    Columns(const std::vector<CurveEdge>& edges, std::span<const Point> points) : points_(points) {
+    // queries: how many points will be looked up. Two columns a lookup: each
+    // lookup scans one column, and narrower columns only add entries for the
+    // edges that span several (the fill, not the lookups, took the time).
+    Columns(const std::vector<CurveEdge>& edges, std::span<const Point> points, std::size_t queries) : points_(points) {
         double lo = INFINITY, hi = -INFINITY;
         for (const CurveEdge& e : edges) lo = std::min(lo, points[e.lo].x), hi = std::max(hi, points[e.hi].x);
         min_x_ = lo;
-        count_ = static_cast<std::uint32_t>(std::clamp<std::size_t>(edges.size() / 64, 1, 1 << 20));
+        count_ = static_cast<std::uint32_t>(std::clamp<std::size_t>(std::min(2 * queries, edges.size() / 64), 1, 1 << 20));
         width_ = (hi - lo) / count_;
         if (!(width_ > 0) || !std::isfinite(width_)) count_ = 1, width_ = 1;
+        per_width_ = 1.0 / width_;
         fill(edges);
     }
 
@@ -97,26 +102,45 @@ public:
 private:
     // Column of x, clamped; monotone in x, so a span [lo, hi] covers columns column(lo)..column(hi).
     std::uint32_t column(double x) const {
-        const double t = (x - min_x_) / width_;
+        const double t = (x - min_x_) * per_width_;
         if (!(t > 0)) return 0;
         return t >= count_ ? count_ - 1 : static_cast<std::uint32_t>(t);
     }
 
-    // Counting sort of edge indices into every column their x range touches.
+    // Counting sort of edge indices into every column their x range touches,
+    // in parallel over blocks of edges, each column's list in ascending order.
     void fill(const std::vector<CurveEdge>& edges) {
+        const std::size_t blocks = std::clamp<std::size_t>(edges.size() / 65536, 1, 8);
+        const auto block_edges = [&](std::size_t b) {
+            return std::pair{edges.size() * b / blocks, edges.size() * (b + 1) / blocks};
+        };
+        const auto for_each_column = [&](const CurveEdge& e, auto&& visit) {
+            for (std::uint32_t c = column(points_[e.lo].x), last = column(points_[e.hi].x); c <= last; ++c) visit(c);
+        };
+        std::vector<std::size_t> slot(blocks * count_, 0);  // slot[b * count_ + c]: block b's count in column c, then its next slot
+        tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+            const auto [begin, end] = block_edges(b);
+            for (std::size_t i = begin; i < end; ++i)
+                for_each_column(edges[i], [&](std::uint32_t c) { ++slot[b * count_ + c]; });
+        });
         start_.assign(count_ + 1, 0);
-        for (const CurveEdge& e : edges)
-            for (std::uint32_t c = column(points_[e.lo].x); c <= column(points_[e.hi].x); ++c) ++start_[c + 1];
-        std::partial_sum(start_.begin(), start_.end(), start_.begin());
-        edge_.resize(start_.back());
-        std::vector<std::size_t> next(start_.begin(), start_.end() - 1);
-        for (std::uint32_t i = 0; i < edges.size(); ++i)
-            for (std::uint32_t c = column(points_[edges[i].lo].x); c <= column(points_[edges[i].hi].x); ++c)
-                edge_[next[c]++] = i;
+        std::size_t total = 0;
+        for (std::uint32_t c = 0; c < count_; ++c) {
+            start_[c] = total;
+            for (std::size_t b = 0; b < blocks; ++b) total += std::exchange(slot[b * count_ + c], total);
+        }
+        start_[count_] = total;
+        edge_.resize(total);
+        tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t b) {
+            const auto [begin, end] = block_edges(b);
+            for (std::size_t i = begin; i < end; ++i)
+                for_each_column(edges[i],
+                                [&](std::uint32_t c) { edge_[slot[b * count_ + c]++] = static_cast<std::uint32_t>(i); });
+        });
     }
 
     std::span<const Point> points_;
-    double min_x_ = 0, width_ = 1;
+    double min_x_ = 0, width_ = 1, per_width_ = 1;
     std::uint32_t count_ = 1;
     std::vector<std::size_t> start_;
     std::vector<std::uint32_t> edge_;
@@ -140,10 +164,10 @@ std::uint32_t edge_below(const Point& v, const Columns& columns, const std::vect
 void nest_closed_curves(Curves& curves, std::span<const Point> points) {
     const std::vector<CurveEdge> edges = closed_curve_edges(curves, points);
     if (edges.empty()) return;
-    const Columns columns(edges, points);
     std::vector<std::uint32_t> closed, below_first(curves.size(), kNoEdge);
     for (std::uint32_t c = 0; c < curves.size(); ++c)
         if (curves.info[c].kind == CurveKind::closed) closed.push_back(c);
+    const Columns columns(edges, points, closed.size());
     tbb::parallel_for(std::size_t{0}, closed.size(), [&](std::size_t k) {
         below_first[closed[k]] = edge_below(points[curves.vertices(closed[k])[0]], columns, edges, points);
     });

@@ -12,6 +12,7 @@
 #include <tbb/task_group.h>
 
 #include "engine/peel/degree_constraint.hpp"
+#include "engine/peel/edge_sort.hpp"
 #include "engine/pipeline/stages.hpp"
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
@@ -70,15 +71,15 @@ void curves_as_ids(Reconstruction& r, std::span<const PointId> id) {
 // Assembles the curves (on bin positions); once their incidence lists are
 // built, a second task renames the edges to ids in place, sorts them and hands
 // them to plan.edges_ready, so that on two cores an edge format is written in
-// the time of the curves. (A comparison sort in place, not the counting sort:
-// the curves stage holds the most memory, and this task has the time. On one
-// thread the curves come first and the counting sort after.)
+// the time of the curves. (A radix sort in place, not the counting sort: the
+// curves stage holds the most memory. On one thread the curves come first and
+// the counting sort after.)
 void curves_beside_edges(const CellBins& bins, const PathPlan& plan, Reconstruction& r, StageClock& clock) {
     tbb::task_group edges_task;
     const auto rename_and_hand = [&] {
         edges_task.run([&] {
             rename_edges(r.edges, bins.id);
-            tbb::parallel_sort(r.edges.begin(), r.edges.end());
+            sort_edges(r.edges);
             plan.edges_ready(r.edges);
         });
     };

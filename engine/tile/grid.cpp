@@ -1,4 +1,4 @@
-// Binning by a counting sort over cells, then duplicate folding inside each cell.
+// Binning by a counting sort over cells, then each cell in Hilbert order with its duplicates folded.
 #include "engine/tile/grid.hpp"
 
 #include <algorithm>
@@ -57,31 +57,33 @@ void scatter_by_cell(std::span<const Point> points, CellBins& bins) {
     });
 }
 
-// Marks repeated coordinates in one cell with kFolded, keeping the smallest id
-// of each group (ids in a cell are ascending, so the first seen is the smallest).
+// Marks repeated coordinates with kFolded.
 constexpr PointId kFolded = ~PointId{0};
-bool fold_cell(CellBins& bins, std::size_t c) {
-    const std::uint32_t b = bins.start[c], e = bins.start[c + 1];
+
+// Marks every point of xy[begin, end) that repeats one before it with kFolded
+// (the first of each group keeps its id): by pairs in a short range, by
+// sorting a long one. Returns whether any was marked.
+bool fold_repeats(std::span<const Point> xy, std::span<PointId> id, std::uint32_t begin, std::uint32_t end) {
     bool folded = false;
-    if (e - b <= 48) {
-        for (std::uint32_t i = b + 1; i < e; ++i)
-            for (std::uint32_t j = b; j < i; ++j)
-                if (bins.id[j] != kFolded && bins.xy[i] == bins.xy[j]) {
-                    bins.id[i] = kFolded, folded = true;
+    if (end - begin <= 48) {
+        for (std::uint32_t i = begin + 1; i < end; ++i)
+            for (std::uint32_t j = begin; j < i; ++j)
+                if (id[j] != kFolded && xy[i] == xy[j]) {
+                    id[i] = kFolded, folded = true;
                     break;
                 }
         return folded;
     }
-    std::vector<std::uint32_t> order(e - b);
-    std::iota(order.begin(), order.end(), b);
+    std::vector<std::uint32_t> order(end - begin);
+    std::iota(order.begin(), order.end(), begin);
     std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) {
-        const Point &p = bins.xy[l], &q = bins.xy[r];
+        const Point &p = xy[l], &q = xy[r];
         if (p.x != q.x) return p.x < q.x;
         if (p.y != q.y) return p.y < q.y;
         return l < r;
     });
     for (std::size_t k = 1; k < order.size(); ++k)
-        if (bins.xy[order[k]] == bins.xy[order[k - 1]]) bins.id[order[k]] = kFolded, folded = true;
+        if (xy[order[k]] == xy[order[k - 1]]) id[order[k]] = kFolded, folded = true;
     return folded;
 }
 
@@ -105,16 +107,24 @@ void compact(CellBins& bins, std::span<const Point> points) {
 
 // Orders each cell's points along a Hilbert curve over the cell, in parallel,
 // so that the tiles insert them in a path from one side of the cell to the
-// other and every point is located a step or two from the one before.
-void order_within_cells(CellBins& bins) {
+// other and every point is located a step or two from the one before. The
+// sort is stable and repeated coordinates share an index, so each run of one
+// index holds a group's ids in input order: the repeats after the first are
+// marked kFolded there. Returns whether any was.
+bool order_and_fold_cells(CellBins& bins) {
     const Grid& g = bins.grid;
+    std::atomic<bool> any_folded{false};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.cell_count(), 1024), [&](const auto& cells) {
-        std::vector<std::uint32_t> key, slot;  // by point of the cell: Hilbert index; by index: next output place
+        std::vector<std::uint32_t> key, slot, sorted_key;  // by point of the cell: Hilbert index; by index: next output place
         std::vector<Point> xy;
         std::vector<PointId> id;
+        bool folded = false;
         for (std::size_t c = cells.begin(); c != cells.end(); ++c) {
             const std::uint32_t b = bins.start[c], m = bins.start[c + 1] - b;
-            if (m < 3) continue;
+            if (m < 3) {
+                folded |= fold_repeats(bins.xy, bins.id, b, b + m);
+                continue;
+            }
             std::uint32_t n = 2;
             while (n < 256 && n * n < m) n *= 2;
             const double x0 = g.min_x + double(c % g.nx) * g.cell_w, y0 = g.min_y + double(c / g.nx) * g.cell_h;
@@ -129,14 +139,20 @@ void order_within_cells(CellBins& bins) {
             slot.assign(std::size_t(n) * n + 1, 0);  // a stable counting sort by index: n * n <= 4 m
             for (std::uint32_t k : key) ++slot[k + 1];
             std::partial_sum(slot.begin(), slot.end(), slot.begin());
-            xy.resize(m), id.resize(m);
+            xy.resize(m), id.resize(m), sorted_key.resize(m);
             for (std::uint32_t k = 0; k < m; ++k) {
                 const std::uint32_t to = slot[key[k]]++;
-                xy[to] = bins.xy[b + k], id[to] = bins.id[b + k];
+                xy[to] = bins.xy[b + k], id[to] = bins.id[b + k], sorted_key[to] = key[k];
+            }
+            for (std::uint32_t run = 0, next; run < m; run = next) {
+                for (next = run + 1; next < m && sorted_key[next] == sorted_key[run];) ++next;
+                if (next - run > 1) folded |= fold_repeats(xy, id, run, next);
             }
             std::copy(xy.begin(), xy.end(), bins.xy.begin() + b), std::copy(id.begin(), id.end(), bins.id.begin() + b);
         }
+        if (folded) any_folded = true;
     });
+    return any_folded;
 }
 
 // The bounding box of every cell's points, in parallel.
@@ -189,12 +205,7 @@ CellBins bin_points(std::span<const Point> points, double points_per_cell) {
     CellBins bins;
     bins.grid = make_grid(bounds_of(points), std::max(1.0, static_cast<double>(points.size()) / points_per_cell));
     scatter_by_cell(points, bins);
-    std::atomic<bool> any_folded{false};
-    tbb::parallel_for(std::size_t{0}, bins.grid.cell_count(), [&](std::size_t c) {
-        if (fold_cell(bins, c)) any_folded = true;
-    });
-    if (any_folded) compact(bins, points);
-    order_within_cells(bins);
+    if (order_and_fold_cells(bins)) compact(bins, points);
     box_cells(bins);
     return bins;
 }

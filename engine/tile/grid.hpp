@@ -64,7 +64,7 @@ struct CellBox {
     double min_x, min_y, max_x, max_y;
 };
 
-// Points sorted by cell, without duplicates.
+// Points sorted by cell, each cell in Hilbert order, without duplicates.
 struct CellBins {
     Grid grid;
     std::vector<std::uint32_t> start;  // cell c holds positions [start[c], start[c+1])

@@ -192,12 +192,16 @@ void AtomicFile::overwrite(std::uint64_t offset, std::string_view bytes) {
 
 // Flush, fsync, name an unnamed temporary, close (each checked), then
 // rename onto the final path and clear away stale temporaries of it.
-void AtomicFile::commit() {
-    if (committed_) return;
+void AtomicFile::sync() {
     if (file_ == nullptr) throw IoError(path_, 0, "write failed: output already closed");
     flush_buffer();
     if (std::fflush(file_) != 0 || std::ferror(file_)) throw_write_failed(path_, errno ? errno : EIO);
     if (::fsync(::fileno(file_)) != 0) throw_write_failed(path_, errno);
+}
+
+void AtomicFile::commit() {
+    if (committed_) return;
+    sync();
     if (tmp_path_.empty()) link_temporary();
     std::FILE* file = std::exchange(file_, nullptr);
     if (std::fclose(file) != 0) throw_write_failed(path_, errno);

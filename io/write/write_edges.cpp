@@ -1,4 +1,6 @@
 // The .edges format: one "i j" line per final edge, 0-based input ids; and the streaming writer.
+#include <algorithm>
+#include <charconv>
 #include <stdexcept>
 
 #include "peel/io/writers.hpp"
@@ -6,15 +8,26 @@
 
 namespace peel::io::detail {
 
-// "a b\n" per edge, as stored (a < b, sorted).
-void write_edge_lines(AtomicFile& out, std::span<const Edge> edges) {
-    for (const Edge& e : edges) {
-        out.write_number(static_cast<unsigned long long>(e.a));
-        out.write(" ");
-        out.write_number(static_cast<unsigned long long>(e.b));
-        out.write("\n");
+// prefix "a b\n" per edge, ids counted from base, formatted a block at a time:
+// four buffered writes an edge took more time than the rest of the writer.
+void write_id_pair_lines(AtomicFile& out, std::span<const Edge> edges, std::string_view prefix, PointId base) {
+    constexpr std::size_t kBlock = 1024;
+    std::string text(kBlock * (prefix.size() + 2 * 11), '\0');  // a line: the prefix, two ids (+1) of 10 digits
+    for (std::size_t begin = 0; begin < edges.size(); begin += kBlock) {
+        char* at = text.data();
+        for (const Edge& e : edges.subspan(begin, std::min(kBlock, edges.size() - begin))) {
+            at = std::copy(prefix.begin(), prefix.end(), at);
+            at = std::to_chars(at, at + 11, std::uint64_t{e.a} + base).ptr;
+            *at++ = ' ';
+            at = std::to_chars(at, at + 11, std::uint64_t{e.b} + base).ptr;
+            *at++ = '\n';
+        }
+        out.write(std::string_view(text.data(), static_cast<std::size_t>(at - text.data())));
     }
 }
+
+// "a b\n" per edge, as stored (a < b, sorted).
+void write_edge_lines(AtomicFile& out, std::span<const Edge> edges) { write_id_pair_lines(out, edges, "", 0); }
 
 // The final edges and nothing else.
 void write_edges_format(const std::string& path, const Reconstruction& result) {

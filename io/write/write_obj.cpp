@@ -13,15 +13,7 @@ void write_obj_vertices(AtomicFile& out, std::span<const Point> points) {
 }
 
 // "l i j" per edge: vertex k is input point k-1, so the ids plus one.
-void write_obj_lines(AtomicFile& out, std::span<const Edge> edges) {
-    for (const Edge& e : edges) {
-        out.write("l ");
-        out.write_number(static_cast<unsigned long long>(e.a) + 1);
-        out.write(" ");
-        out.write_number(static_cast<unsigned long long>(e.b) + 1);
-        out.write("\n");
-    }
-}
+void write_obj_lines(AtomicFile& out, std::span<const Edge> edges) { write_id_pair_lines(out, edges, "l ", 1); }
 
 // The points, then the edges.
 void write_obj(const std::string& path, std::span<const Point> points, const Reconstruction& result) {

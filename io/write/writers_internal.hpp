@@ -38,6 +38,9 @@ void write_obj_vertices(AtomicFile& out, std::span<const Point> points);
 // Writes one "l i j" line per edge, 1-based (.obj).
 void write_obj_lines(AtomicFile& out, std::span<const Edge> edges);
 
+// Writes one "<prefix>i j" line per edge, ids counted from base.
+void write_id_pair_lines(AtomicFile& out, std::span<const Edge> edges, std::string_view prefix, PointId base);
+
 // Writes one "i j" line per edge.
 void write_edge_lines(AtomicFile& out, std::span<const Edge> edges);
 

@@ -178,6 +178,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
             early.emplace(args.output, format);
             early->write_points(points);
             early->write_edges(edges);
+            early->sync();  // beside the curves, not after them
             write_seconds += seconds_since(start);
         };
     Reconstruction result = reconstruct(points, options);

@@ -34,6 +34,8 @@ public:
     // Replaces bytes already written, from offset on (a header whose counts come
     // last). Flushes first; throws IoError on failure, std::out_of_range past the end.
     void overwrite(std::uint64_t offset, std::string_view bytes);
+    // Flushes and fsyncs the temporary (the fsync of commit() then finds little to write). Throws IoError.
+    void sync();
     // Flushes, fsyncs and renames onto the final path. Throws IoError on failure.
     void commit();
 

@@ -51,6 +51,8 @@ public:
     void write_points(std::span<const Point> points);
     // Appends edges. Throws IoError.
     void write_edges(std::span<const Edge> edges);
+    // Flushes and fsyncs what was written so far, so that commit() has little left to wait for. Throws IoError.
+    void sync() { file_.sync(); }
     // Completes the header (.ply), flushes and renames onto the path. Throws IoError (disk full included).
     void commit();
 
