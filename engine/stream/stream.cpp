@@ -11,8 +11,8 @@
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
-#include <tbb/parallel_sort.h>
 
+#include "engine/peel/edge_sort.hpp"
 #include "engine/pipeline/arena.hpp"
 #include "engine/pipeline/stages.hpp"
 #include "engine/stream/spill.hpp"
@@ -507,7 +507,7 @@ void peel_blocks(const Blocks& blocks, const PageStore& store, const GlobalHull&
         std::vector<Edge>& edges = block.edges;
         append(edges, mutual_deferred(std::move(block.deferred)));
         cross.settle(b, block.cross, blocks, edges);
-        tbb::parallel_sort(edges.begin(), edges.end());
+        sort_edges(edges);
         stats.vertices += block.vertices, stats.duplicates += block.duplicates;
         runs.add(edges);
         done += store.count(b);
