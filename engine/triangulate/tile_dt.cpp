@@ -83,10 +83,8 @@ public:
         collect_owned();
         if (owned_.empty()) return counts_;
         grow_to_two_dimensions();
-        certify();
+        certify(shortest, summary);
         if (check_) check_stars();
-        offer_edges(shortest);
-        summarize_owned(summary);
         counts_.triangulated = dt_.vertices();
         return counts_;
     }
@@ -202,15 +200,19 @@ private:
         }
     }
 
-    // Inserts points until every owned vertex has a certified star.
-    void certify() {
+    // Inserts points until every owned vertex has a certified star, and peels
+    // each star as soon as it is certified: a certified star is final (no later
+    // insertion falls in an empty circumdisk), and its faces are still in cache.
+    void certify(ShortestTwo& shortest, StarSummary& summary) {
         std::vector<Vertex> pending = owned_, next;
         while (!pending.empty()) {
             std::vector<std::uint32_t> violators;
             std::vector<HullGap> gaps;
             next.clear();
-            for (Vertex v : pending)
-                if (!star_certified(v, violators, gaps)) next.push_back(v);
+            for (Vertex v : pending) {
+                if (star_certified(v, violators, gaps)) peel_and_store(v, shortest, summary);
+                else next.push_back(v);
+            }
             if (next.empty()) break;
             if (violators.empty()) violators = points_beyond(gaps);
             else violators = nearest_violators(violators);
@@ -382,13 +384,12 @@ private:
         return padded_circumdisk(dt_.point(dt_.vertex(f, 0)), dt_.point(dt_.vertex(f, 1)), dt_.point(dt_.vertex(f, 2)));
     }
 
-    // Step 1 and the two-shortest choice of Step 2 for every owned vertex, from
-    // its certified star alone (DESIGN 2.4-2.5): a spoke is removed iff it is the
+    // Step 1 and the two-shortest choice of Step 2 for owned vertex v, from its
+    // certified star alone (DESIGN 2.4-2.5): a spoke is removed iff it is the
     // longest edge of one of the two finite faces beside it. Each spoke key is
-    // computed once and also feeds the star facts that summarize_owned stores.
-    void offer_edges(ShortestTwo& shortest) {
-        stars_.reserve(owned_.size());
-        for (Vertex v : owned_) stars_.push_back(peel_star(v, shortest));
+    // computed once and also feeds the star facts stored in the summary.
+    void peel_and_store(Vertex v, ShortestTwo& shortest, StarSummary& summary) {
+        counts_.flowers += peel_star(v, shortest).store(summary, dt_.info(v), scratch_.spacing);
     }
 
     // Peels v's star: sets its two shortest G-neighbours, counts the edges whose smaller end it is, returns its scan.
@@ -477,12 +478,6 @@ private:
         return check_->face(circumdisk(f));
     }
 
-    // Stores the star facts that offer_edges scanned for every owned vertex.
-    void summarize_owned(StarSummary& summary) {
-        for (std::size_t k = 0; k < owned_.size(); ++k)
-            counts_.flowers += stars_[k].store(summary, dt_.info(owned_[k]), scratch_.spacing);
-    }
-
     // One spoke of an owned vertex's star: the neighbour, the spoke's squared length, whether Step 1 removes it.
     struct Spoke {
         PointId to;  // kInfiniteSpoke: the infinite vertex
@@ -501,7 +496,6 @@ private:
     const StarCheck* check_;  // the streaming path's window check, or null
     TileTriangulation& dt_;   // the thread's, emptied for each tile
     std::vector<Vertex> owned_;
-    std::vector<StarScan> stars_;  // by owned_ index: the scans offer_edges made
     std::vector<Spoke> spokes_;    // the star being peeled
     Point centre_at_;              // its centre
     std::uint32_t ring_ = 1;  // rings around the tile that are wholly inserted
