@@ -3,6 +3,8 @@
 #include "engine/peel/degree_constraint.hpp"
 
 #include <algorithm>
+#include <numeric>
+#include <utility>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -10,32 +12,39 @@
 namespace peel {
 namespace {
 
-// Appends, in order, the surviving edges (p, q) with p in [begin, end) and q > p.
-void mutual_edges_in(const ShortestTwo& s, PointId begin, PointId end, std::vector<Edge>& out) {
+// Calls emit(p, q) for each surviving edge (p, q) with p in [begin, end) and q > p, in order.
+template <class Emit>
+void for_each_mutual_edge(const ShortestTwo& s, PointId begin, PointId end, Emit&& emit) {
     for (PointId p = begin; p < end; ++p) {
         PointId a = s.first(p), b = s.second(p);
         if (b < a) std::swap(a, b);
         for (PointId q : {a, b})
-            if (q != ShortestTwo::kNone && q > p && s.keeps(q, p)) out.push_back(Edge{p, q});
+            if (q != ShortestTwo::kNone && q > p && s.keeps(q, p)) emit(p, q);
     }
 }
 
 }  // namespace
 
+// Two passes over chunks of vertices: count each chunk's edges, then write them in place.
 std::vector<Edge> mutual_edges(const ShortestTwo& shortest) {
     const std::size_t n = shortest.size();
     const std::size_t chunk = 1 << 16;
     const std::size_t chunks = (n + chunk - 1) / chunk;
-    std::vector<std::vector<Edge>> parts(chunks);
+    const auto chunk_range = [&](std::size_t c) {
+        return std::pair{static_cast<PointId>(c * chunk), static_cast<PointId>(std::min(n, (c + 1) * chunk))};
+    };
+    std::vector<std::size_t> first(chunks + 1, 0);  // becomes: the first slot of each chunk's edges
     tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
-        mutual_edges_in(shortest, static_cast<PointId>(c * chunk), static_cast<PointId>(std::min(n, (c + 1) * chunk)),
-                        parts[c]);
+        const auto [begin, end] = chunk_range(c);
+        for_each_mutual_edge(shortest, begin, end, [&](PointId, PointId) { ++first[c + 1]; });
     });
-    std::vector<Edge> edges;
-    std::size_t total = 0;
-    for (const auto& part : parts) total += part.size();
-    edges.reserve(total);
-    for (const auto& part : parts) edges.insert(edges.end(), part.begin(), part.end());
+    std::partial_sum(first.begin(), first.end(), first.begin());
+    std::vector<Edge> edges(first.back());
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
+        const auto [begin, end] = chunk_range(c);
+        std::size_t at = first[c];
+        for_each_mutual_edge(shortest, begin, end, [&](PointId p, PointId q) { edges[at++] = Edge{p, q}; });
+    });
     return edges;
 }
 
