@@ -471,3 +471,16 @@ TEST_CASE("a lone CR at a chunk boundary ends its line", "[text_reader][chunked]
     const std::string expected = spoil(text, g, first_line_from(g, kMiB));
     CHECK(parse_error(text) == expected);
 }
+
+// Plain "x y" lines skip the field splitter; these look plain up to a point
+// and must read (or fail) exactly as the splitter reads them.
+TEST_CASE("plain-line fast path: look-alikes read as the field splitter reads them", "[text_reader]") {
+    CHECK(parse("1 ,2\n3; 4\n5\t6\n  7   8   junk\n+9 10\n1e-400 11\n") ==
+          std::vector<Point>{{1, 2}, {3, 4}, {5, 6}, {7, 8}, {9, 10}, {0, 11}});
+    REQUIRE_THROWS_WITH(parse("1, ,2\n"), "pts.xy:1: expected a number, got \"\"");
+    REQUIRE_THROWS_WITH(parse("1,\n"), "pts.xy:1: expected a number, got \"\"");
+    REQUIRE_THROWS_WITH(parse("0 0\n1 2x\n"), "pts.xy:2: expected a number, got \"2x\"");  // first: a header
+    REQUIRE_THROWS_WITH(parse("0 0\n1x 2\n"), "pts.xy:2: expected a number, got \"1x\"");
+    REQUIRE_THROWS_WITH(parse("1 2,\n3 .\n"), "pts.xy:2: expected a number, got \".\"");
+    REQUIRE_THROWS_WITH(parse("1 inf\n"), "pts.xy:1: coordinate is not finite: \"inf\"");
+}

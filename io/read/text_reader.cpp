@@ -227,12 +227,36 @@ double coordinate(std::string_view field, const std::string& name, std::size_t l
     fail(name, line, "expected a number, got " + quoted(field));
 }
 
+// Reads a number that starts at first and ends at a separator or the end of
+// the line: its end, or null where the general parse must decide (a '+', a
+// value out of range or not finite, a field that goes on).
+const char* plain_number(const char* first, const char* last, double& value) {
+    const auto [ptr, ec] = fast_float::from_chars(first, last, value);
+    if (ec != std::errc() || ptr == first || !std::isfinite(value)) return nullptr;
+    if (ptr != last && !is_blank(*ptr) && !is_delimiter(*ptr)) return nullptr;
+    return ptr;
+}
+
+// The point of a line whose first two fields are plain numbers, read without
+// splitting the line into fields; false where data_point must read it. The
+// separator between them is FieldCursor's: blanks with at most one delimiter.
+bool plain_point(std::string_view text, Point& p) {
+    const char *at = text.data(), *last = at + text.size();
+    while (at != last && is_blank(*at)) ++at;
+    if (!(at = plain_number(at, last, p.x))) return false;
+    while (at != last && is_blank(*at)) ++at;
+    if (at != last && is_delimiter(*at))
+        for (++at; at != last && is_blank(*at);) ++at;
+    return at != last && !is_delimiter(*at) && plain_number(at, last, p.y);
+}
+
 // Reads the point on a data line; throws IoError when it is malformed.
 Point data_point(std::string_view text, Columns cols, const std::string& name, std::size_t line) {
+    Point p;
+    if (cols.x == 0 && cols.y == 1 && plain_point(text, p)) return p;
     const std::size_t last = std::max(cols.x, cols.y);
     FieldCursor fields(text);
     std::string_view field;
-    Point p;
     std::size_t count = 0;
     for (; count <= last && fields.next(field); ++count) {
         if (count == cols.x) p.x = coordinate(field, name, line);
