@@ -3,11 +3,13 @@
 // with its topology verified after every insertion on the small ones.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
 #include <catch2/catch.hpp>
 
+#include "engine/geometry/orientation.hpp"
 #include "engine/triangulate/tile_triangulation.hpp"
 #include "peel/delaunay.hpp"
 #include "peel/generate/scenes.hpp"
@@ -32,8 +34,12 @@ std::vector<Edge> edges_of(const TileTriangulation& dt) {
 
 // Inserts the points in the given order (verifying the topology after each
 // insertion when asked) and requires CGAL's Delaunay edges.
+// The filter's per-call range check is skipped where every coordinate allows
+// it, as the tiles do.
 void require_cgal_edges(const std::vector<Point>& points, const std::vector<PointId>& order, bool verify_each) {
     TileTriangulation dt;
+    dt.assume_safe_range(std::all_of(points.begin(), points.end(),
+                                     [](const Point& p) { return in_filter_range(p.x) && in_filter_range(p.y); }));
     for (PointId k : order) {
         dt.insert(points[k], k);
         if (verify_each) dt.verify();
@@ -109,7 +115,7 @@ TEST_CASE("tile triangulation: generated scenes, tiny and huge coordinates", "[t
         points.erase(std::unique(points.begin(), points.end()), points.end());  // the triangulation takes distinct points
         require_cgal_edges_in_every_order(points);
     }
-    for (double scale : {1e-300, 1e-160, 1e160, 1e300}) {
+    for (double scale : {0x1p-185, 0x1p240, 1e-300, 1e-160, 1e160, 1e300}) {  // the first two inside the filter's safe range
         INFO(scale);
         std::vector<Point> points = lattice(12, 9, scale);
         std::mt19937 random(7);
@@ -119,4 +125,19 @@ TEST_CASE("tile triangulation: generated scenes, tiny and huge coordinates", "[t
         points.erase(std::unique(points.begin(), points.end()), points.end());
         require_cgal_edges_in_every_order(points);
     }
+}
+
+TEST_CASE("in_filter_range: coordinates whose differences keep the in-circle filter's premise", "[tile_triangulation]") {
+    CHECK(in_filter_range(0.0));
+    CHECK(in_filter_range(-0.0));
+    CHECK(in_filter_range(0x1p-197));
+    CHECK(in_filter_range(-0x1p249));
+    CHECK_FALSE(in_filter_range(std::nextafter(0x1p-197, 0.0)));
+    CHECK_FALSE(in_filter_range(std::nextafter(0x1p249, INFINITY)));
+    CHECK_FALSE(in_filter_range(std::numeric_limits<double>::denorm_min()));
+    // The extreme differences of two coordinates in range stay in [2^-250, 2^250].
+    const double smallest = 0x1p-197, largest = 0x1p249;
+    CHECK(std::nextafter(smallest, 1.0) - smallest >= 0x1p-250);
+    CHECK(largest - (-largest) <= 0x1p250);
+    CHECK(smallest - 0.0 >= 0x1p-250);
 }

@@ -99,7 +99,9 @@ TEST_CASE("tiled equals global with duplicates, empty tiles and tiny inputs", "[
 
 TEST_CASE("tiled equals global for tiny and huge coordinates", "[tiled][scale]") {
     const auto base = scene("mixed", 6000, 17, 0.0, 0.1);
-    for (double s : {1e-150, 1e150, 1e-300, 1e300}) {
+    // 2^-180 and 2^225 keep every coordinate inside the in-circle filter's safe
+    // range (the tiles skip its per-call check there); the others fall outside it.
+    for (double s : {0x1p-180, 0x1p225, 1e-150, 1e150, 1e-300, 1e300}) {
         std::vector<Point> scaled;
         for (const Point& p : base) scaled.push_back({p.x * s, p.y * s});
         INFO("scale " << s);

@@ -25,6 +25,15 @@ inline int orientation(const Point& a, const Point& b, const Point& c) {
     return orientation_exact(a, b, c);
 }
 
+// True for a coordinate that is 0 or of magnitude in [2^-197, 2^249]. Two
+// such coordinates are equal or differ by 2^-250 to 2^250 (a nonzero
+// difference of two of them is at least an ulp of 2^-197 or the larger
+// magnitude), the premise of the tiles' in-circle filter.
+inline bool in_filter_range(double c) {
+    const double m = std::fabs(c);
+    return m == 0 || (m >= 0x1p-197 && m <= 0x1p249);
+}
+
 // True when s would change the hull edge pq of a triangulation: s lies
 // strictly left of p->q (the outside, when p and q are the ccw and cw ends
 // of an infinite face's edge) or on the segment between p and q.

@@ -10,6 +10,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include "engine/geometry/orientation.hpp"
+
 namespace peel {
 namespace {
 
@@ -22,6 +24,18 @@ Bounds bounds_of(std::span<const Point> points) {
             return b;
         },
         [](Bounds a, const Bounds& b) { a.add(b); return a; });
+}
+
+// True when every coordinate is in_filter_range, in parallel.
+bool all_in_filter_range(std::span<const Point> points) {
+    return tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, points.size(), 1 << 16), true,
+        [&](const tbb::blocked_range<std::size_t>& r, bool all) {
+            for (std::size_t i = r.begin(); all && i < r.end(); ++i)
+                all = in_filter_range(points[i].x) && in_filter_range(points[i].y);
+            return all;
+        },
+        [](bool a, bool b) { return a && b; });
 }
 
 // Counting sort of ids by cell into bins.xy / bins.id, in parallel over
@@ -204,6 +218,7 @@ Grid make_grid(const Bounds& b, double target_cells) {
 CellBins bin_points(std::span<const Point> points, double points_per_cell) {
     CellBins bins;
     bins.grid = make_grid(bounds_of(points), std::max(1.0, static_cast<double>(points.size()) / points_per_cell));
+    bins.in_filter_range = all_in_filter_range(points);
     scatter_by_cell(points, bins);
     if (order_and_fold_cells(bins)) compact(bins, points);
     box_cells(bins);

@@ -72,6 +72,7 @@ struct CellBins {
     std::vector<Point> xy;             // coordinates in cell order
     std::vector<PointId> id;           // input ids in cell order (smallest id of each duplicate group)
     std::vector<PointId> duplicates;   // ids folded onto a smaller id, ascending
+    bool in_filter_range = false;      // every coordinate is (engine/geometry's in_filter_range)
 
     bool empty_cell(std::size_t c) const { return start[c] == start[c + 1]; }
 };

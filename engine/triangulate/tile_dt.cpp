@@ -79,6 +79,7 @@ public:
     TileCounts run(ShortestTwo& shortest, StarSummary& summary) {
         scratch_.next_tile();
         dt_.clear();
+        dt_.assume_safe_range(bins_.in_filter_range);
         insert_block();
         collect_owned();
         if (owned_.empty()) return counts_;

@@ -35,8 +35,9 @@ bool in_incircle_range(Values... values) {
 // The in-circle determinant of d against counterclockwise a, b, c when its
 // floating-point sign is certain, else 0. Shewchuk's first error bound (his
 // incircle's errboundA); it holds without underflow or overflow, which every
-// coordinate difference in [2^-250, 2^250] (or 0) rules out for the degree-4 terms.
-double incircle_filtered(const Point& a, const Point& b, const Point& c, const Point& d) {
+// coordinate difference in [2^-250, 2^250] (or 0) rules out for the degree-4
+// terms: checked here unless check_range is false (the caller knows it of all points).
+double incircle_filtered(const Point& a, const Point& b, const Point& c, const Point& d, bool check_range) {
     const double adx = a.x - d.x, ady = a.y - d.y, bdx = b.x - d.x, bdy = b.y - d.y, cdx = c.x - d.x, cdy = c.y - d.y;
     const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy, cdxady = cdx * ady, adxcdy = adx * cdy;
     const double adxbdy = adx * bdy, bdxady = bdx * ady;
@@ -45,7 +46,8 @@ double incircle_filtered(const Point& a, const Point& b, const Point& c, const P
     const double permanent = (std::fabs(bdxcdy) + std::fabs(cdxbdy)) * alift +
                              (std::fabs(cdxady) + std::fabs(adxcdy)) * blift + (std::fabs(adxbdy) + std::fabs(bdxady)) * clift;
     constexpr double kErrorBound = (10.0 + 96.0 * 0x1p-53) * 0x1p-53;
-    if (!(std::fabs(det) > kErrorBound * permanent) || !in_incircle_range(adx, ady, bdx, bdy, cdx, cdy)) return 0;
+    if (!(std::fabs(det) > kErrorBound * permanent)) return 0;
+    if (check_range && !in_incircle_range(adx, ady, bdx, bdy, cdx, cdy)) return 0;
     return det;
 }
 
@@ -71,8 +73,8 @@ double incircle_filtered(const Point& a, const Point& b, const Point& c, const P
 
 // True when d lies inside the circle through counterclockwise a, b, c, under
 // the perturbation: the filtered sign when certain, else the exact one.
-bool perturbed_inside(const Point& a, const Point& b, const Point& c, const Point& d) {
-    const double det = incircle_filtered(a, b, c, d);
+bool perturbed_inside(const Point& a, const Point& b, const Point& c, const Point& d, bool check_range) {
+    const double det = incircle_filtered(a, b, c, d, check_range);
     if (det != 0) return det > 0;
     return perturbed_inside_exact(a, b, c, d);
 }
@@ -213,7 +215,8 @@ bool TileTriangulation::must_flip(FaceIndex f, int i) const {
     const VertexIndex q = vertex(g, int(across(f, i) & 3));
     if (!is_infinite(f)) {
         if (q == kInfinite) return false;
-        return perturbed_inside(point_[vertex(g, 0)], point_[vertex(g, 1)], point_[vertex(g, 2)], point_[vertex(f, i)]);
+        return perturbed_inside(point_[vertex(g, 0)], point_[vertex(g, 1)], point_[vertex(g, 2)], point_[vertex(f, i)],
+                                !safe_range_);
     }
     const int k = index(g, kInfinite);
     return orientation(vertex(g, ccw(k)), vertex(g, cw(k)), point_[vertex(f, i)]) > 0;
@@ -233,7 +236,7 @@ void TileTriangulation::flip(FaceIndex f, int i) {
 }
 
 bool TileTriangulation::inside_circumcircle(FaceIndex f, const Point& s) const {
-    return perturbed_inside(point_[vertex(f, 0)], point_[vertex(f, 1)], point_[vertex(f, 2)], s);
+    return perturbed_inside(point_[vertex(f, 0)], point_[vertex(f, 1)], point_[vertex(f, 2)], s, !safe_range_);
 }
 
 void TileTriangulation::verify() const {
@@ -253,7 +256,8 @@ void TileTriangulation::verify() const {
             if (vertex(g, ccw(j)) != vertex(f, cw(i)) || vertex(g, cw(j)) != vertex(f, ccw(i)))
                 fail("neighbours do not share the edge", f);
             if (is_infinite(f)) continue;
-            if (q != kInfinite && perturbed_inside(point_[vertex(f, 0)], point_[vertex(f, 1)], point_[vertex(f, 2)], point_[q]))
+            if (q != kInfinite &&
+                perturbed_inside(point_[vertex(f, 0)], point_[vertex(f, 1)], point_[vertex(f, 2)], point_[q], true))
                 fail("edge not Delaunay", f);
         }
         if (!is_infinite(f) && orientation(vertex(f, 0), vertex(f, 1), point_[vertex(f, 2)]) <= 0)

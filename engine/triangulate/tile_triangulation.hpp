@@ -32,6 +32,10 @@ public:
 
     // Empties the triangulation, keeping its memory.
     void clear();
+    // Promises (or withdraws the promise) that every coordinate of the points
+    // inserted and tested from now on is in_filter_range (engine/geometry):
+    // the in-circle filter then skips its per-call check of its premise.
+    void assume_safe_range(bool safe) { safe_range_ = safe; }
     // Inserts p (distinct from every vertex) with its info, walking from the
     // last insertion (insert nearby points one after another); returns its vertex.
     VertexIndex insert(const Point& p, PointId info);
@@ -115,6 +119,7 @@ private:
     std::vector<VertexIndex> collinear_;       // vertices inserted while the dimension is below 2
     std::vector<FaceIndex> to_check_;          // faces holding the new vertex, their far edge to check
     FaceIndex recent_ = kNoFace;               // a face of the vertex inserted last: where walks start
+    bool safe_range_ = false;                  // see assume_safe_range
 };
 
 }  // namespace peel
