@@ -435,11 +435,13 @@ private:
             if (s.to == kInfiniteSpoke || t.to == kInfiniteSpoke) continue;
             const Point &ps = s.at, &pt = t.at;
             const double rim2 = squared_length(ps, pt);
-            if (shorter_by_length(c, pt, t.length2, c, ps, s.length2)) {
-                if (shorter_by_length(ps, pt, rim2, c, ps, s.length2)) s.removed = true;
-            } else if (shorter_by_length(ps, pt, rim2, c, pt, t.length2)) {
-                t.removed = true;
-            }
+            // All three comparisons, then flags: the lengths are random, so
+            // branches on them would be mispredicted half the time.
+            const bool t_below_s = shorter_by_length(c, pt, t.length2, c, ps, s.length2);
+            const bool rim_below_s = shorter_by_length(ps, pt, rim2, c, ps, s.length2);
+            const bool rim_below_t = shorter_by_length(ps, pt, rim2, c, pt, t.length2);
+            s.removed |= t_below_s & rim_below_s;
+            t.removed |= !t_below_s & rim_below_t;
         }
     }
 
