@@ -634,3 +634,18 @@ TEST_CASE("the point stream names the file and the line of a bad line deep in a 
         write_temp("stream_cut.npy", peel::testing::npy_file("<f8", "(30, 2)", false, 1, peel::testing::npy_rows(ten, 2)));
     REQUIRE_THROWS_WITH(streamed_points({cut}, 64), Catch::Contains("truncated: the header says 30 rows"));
 }
+
+// Regression: the streamed reader took the first piece's columns as final even
+// when that piece held only comments, so a header in a later piece was data.
+TEST_CASE("the point stream finds a header after pieces of nothing but comments", "[readers][stream]") {
+    std::string text;
+    for (int i = 0; i < 40; ++i) text += "# a comment line before the header\n";
+    text += "id,y,x\n7,2,1\n8,4,3\n";
+    const std::string path = write_temp("stream_late_header.csv", text);
+    const std::vector<Point> expected{{1, 2}, {3, 4}};
+    REQUIRE(peel::io::read_points({path}) == expected);
+    for (std::size_t piece : {std::size_t{64}, std::size_t{100}, std::size_t{1000}}) {
+        INFO(piece << " bytes a piece");
+        CHECK(streamed_points({path}, piece) == expected);
+    }
+}

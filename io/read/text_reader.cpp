@@ -280,6 +280,7 @@ struct Body {
     std::size_t begin = 0;
     std::size_t lines_before = 0;
     Columns cols;
+    bool found = true;  // false: the text holds no content line (no header, no point)
 };
 
 // Finds the first content line of text; a header there is consumed and
@@ -296,7 +297,7 @@ std::optional<Body> find_body_in(std::string_view text, bool whole) {
         return Body{lines.offset(), lines.number(), header_columns(line)};
     }
     if (!whole) return std::nullopt;
-    return Body{text.size(), lines.number(), Columns{}};
+    return Body{text.size(), lines.number(), Columns{}, false};
 }
 
 // Finds the body in growing prefixes of the data, so that a large file is
@@ -446,9 +447,11 @@ std::vector<Point> parse_body(std::string_view data, const Body& body, const std
 
 namespace detail {
 
-// Where the next piece starts: its line number and the columns.
+// Where the next piece starts: its line number and the columns, once the
+// first content line (a header or the first point) was seen.
 struct TextPieces::State {
-    bool started = false;
+    bool at_file_start = true;  // nothing seen yet: the next piece may start with a byte order mark
+    bool body_found = false;
     std::size_t lines_before = 0;
     Columns cols;
 };
@@ -459,11 +462,12 @@ TextPieces::~TextPieces() = default;
 
 std::vector<Point> TextPieces::parse(std::string_view piece) {
     State& st = *state_;
+    if (st.at_file_start && !piece.empty()) piece = skip_bom(piece), st.at_file_start = false;
     Body body{0, st.lines_before, st.cols};
-    if (!st.started) {
-        piece = skip_bom(piece);
+    if (!st.body_found) {
         body = *find_body_in(piece, true);
-        st.cols = body.cols, st.started = true;
+        body.lines_before += st.lines_before;
+        st.cols = body.cols, st.body_found = body.found;  // not found: only blank and comment lines so far
     }
     std::vector<Point> points = parse_body(piece, body, name_);
     st.lines_before += line_breaks(piece);
