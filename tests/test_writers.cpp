@@ -1112,3 +1112,21 @@ TEST_CASE("every writer raises IoError for a missing folder", "[writers][atomic]
         CHECK_THROWS_WITH(io::write_result(path, f, s.points, s.result), Catch::Contains(path));
     }
 }
+
+// The id lines are formatted a block of 1024 edges at a time: the largest ids
+// (ten digits, eleven would not fit) and a count that is not a whole number of blocks.
+TEST_CASE(".edges and .obj lines for the largest ids, over several blocks", "[writers][edges]") {
+    std::vector<Edge> edges;
+    for (PointId k = 0; k < 2500; ++k) edges.push_back({k, 0xfffffffeu - k});
+    edges.push_back({0xfffffffeu, 0xffffffffu});
+    std::string expected_edges, expected_obj;
+    for (const Edge& e : edges) {
+        expected_edges += std::to_string(e.a) + " " + std::to_string(e.b) + "\n";
+        expected_obj += "l " + std::to_string(std::uint64_t{e.a} + 1) + " " + std::to_string(std::uint64_t{e.b} + 1) + "\n";
+    }
+    const std::string edges_path = tmp_path("largest_ids.edges"), obj_path = tmp_path("largest_ids.obj");
+    stream_result(edges_path, Format::edges, {}, edges, 700);
+    stream_result(obj_path, Format::obj, {}, edges, 3000);
+    CHECK(slurp(edges_path) == expected_edges);
+    CHECK(slurp(obj_path) == expected_obj);
+}

@@ -71,7 +71,7 @@ void scatter_by_cell(std::span<const Point> points, CellBins& bins) {
     });
 }
 
-// Marks repeated coordinates with kFolded.
+// The id of a point that repeats an earlier one's coordinates, until compact() drops it.
 constexpr PointId kFolded = ~PointId{0};
 
 // Marks every point of xy[begin, end) that repeats one before it with kFolded
@@ -129,7 +129,9 @@ bool order_and_fold_cells(CellBins& bins) {
     const Grid& g = bins.grid;
     std::atomic<bool> any_folded{false};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, g.cell_count(), 1024), [&](const auto& cells) {
-        std::vector<std::uint32_t> key, slot, sorted_key;  // by point of the cell: Hilbert index; by index: next output place
+        // By point of the cell: its Hilbert index (key, then sorted_key in the new
+        // order); by index: the next output place (slot).
+        std::vector<std::uint32_t> key, slot, sorted_key;
         std::vector<Point> xy;
         std::vector<PointId> id;
         bool folded = false;

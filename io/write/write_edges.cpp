@@ -8,11 +8,12 @@
 
 namespace peel::io::detail {
 
-// prefix "a b\n" per edge, ids counted from base, formatted a block at a time:
+// "<prefix>a b\n" per edge, ids counted from base, formatted a block at a time:
 // four buffered writes an edge took more time than the rest of the writer.
 void write_id_pair_lines(AtomicFile& out, std::span<const Edge> edges, std::string_view prefix, PointId base) {
     constexpr std::size_t kBlock = 1024;
-    std::string text(kBlock * (prefix.size() + 2 * 11), '\0');  // a line: the prefix, two ids (+1) of 10 digits
+    // A line: the prefix, two ids of at most 10 digits (base added), a space and a line break.
+    std::string text(kBlock * (prefix.size() + 22), '\0');
     for (std::size_t begin = 0; begin < edges.size(); begin += kBlock) {
         char* at = text.data();
         for (const Edge& e : edges.subspan(begin, std::min(kBlock, edges.size() - begin))) {
