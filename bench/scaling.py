@@ -159,8 +159,9 @@ def main():
                      [int(t) for t in args.tile_sizes.split(",")])
     table = write_outputs(rows, threads)
     print(table)
-    cmd = f"python3 bench/scaling.py --max-points {args.max_points} --threads {args.threads}"
-    replace_readme_section("scaling", machine_line(cmd) + "\n\n" + table)
+    cmd = f"python3 bench/scaling.py --max-points {args.max_points} --threads {args.threads} --repeat {args.repeat}"
+    line = machine_line(cmd).rstrip(":") + f", each row the best of {args.repeat} runs:"
+    replace_readme_section("scaling", line + "\n\n" + table)
 
 
 if __name__ == "__main__":
