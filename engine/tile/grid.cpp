@@ -15,27 +15,27 @@
 namespace peel {
 namespace {
 
-// Bounds of all points, in parallel.
-Bounds bounds_of(std::span<const Point> points) {
-    return tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, points.size(), 1 << 16), Bounds{},
-        [&](const tbb::blocked_range<std::size_t>& r, Bounds b) {
-            for (std::size_t i = r.begin(); i < r.end(); ++i) b.add(points[i]);
-            return b;
-        },
-        [](Bounds a, const Bounds& b) { a.add(b); return a; });
-}
+// The bounds of the points and whether every coordinate is in_filter_range.
+struct Extent {
+    Bounds bounds;
+    bool filter_safe = true;
 
-// True when every coordinate is in_filter_range, in parallel.
-bool all_in_filter_range(std::span<const Point> points) {
+    void add(const Point& p) {
+        bounds.add(p);
+        filter_safe = filter_safe && in_filter_range(p.x) && in_filter_range(p.y);
+    }
+    void add(const Extent& e) { bounds.add(e.bounds), filter_safe = filter_safe && e.filter_safe; }
+};
+
+// The extent of all points, in one parallel pass.
+Extent extent_of(std::span<const Point> points) {
     return tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, points.size(), 1 << 16), true,
-        [&](const tbb::blocked_range<std::size_t>& r, bool all) {
-            for (std::size_t i = r.begin(); all && i < r.end(); ++i)
-                all = in_filter_range(points[i].x) && in_filter_range(points[i].y);
-            return all;
+        tbb::blocked_range<std::size_t>(0, points.size(), 1 << 16), Extent{},
+        [&](const tbb::blocked_range<std::size_t>& r, Extent e) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) e.add(points[i]);
+            return e;
         },
-        [](bool a, bool b) { return a && b; });
+        [](Extent a, const Extent& b) { a.add(b); return a; });
 }
 
 // Counting sort of ids by cell into bins.xy / bins.id, in parallel over
@@ -219,8 +219,9 @@ Grid make_grid(const Bounds& b, double target_cells) {
 
 CellBins bin_points(std::span<const Point> points, double points_per_cell) {
     CellBins bins;
-    bins.grid = make_grid(bounds_of(points), std::max(1.0, static_cast<double>(points.size()) / points_per_cell));
-    bins.in_filter_range = all_in_filter_range(points);
+    const Extent extent = extent_of(points);
+    bins.grid = make_grid(extent.bounds, std::max(1.0, static_cast<double>(points.size()) / points_per_cell));
+    bins.in_filter_range = extent.filter_safe;
     scatter_by_cell(points, bins);
     if (order_and_fold_cells(bins)) compact(bins, points);
     box_cells(bins);
