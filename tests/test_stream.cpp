@@ -197,3 +197,16 @@ TEST_CASE("the hull filter's fan test agrees with the linear test, on the ring's
         if (inner_box(sliver).contains(p)) CHECK(strictly_inside(sliver, p));
     CHECK_FALSE(inner_box(std::vector<Point>{}).contains({0, 0}));
 }
+
+TEST_CASE("the hull filter's inner box fills a window's octagon", "[stream][hull]") {
+    // The octagon of a rectangular window of points: extremes near its corners
+    // and anywhere on its sides. The box grows until a corner would leave it.
+    const std::vector<Point> octagon{{3, 0}, {9.99, 0.01}, {10, 2}, {9.98, 4.99}, {6, 5}, {0.02, 4.97}, {0, 1}, {0.01, 0.02}};
+    const InnerBox box = inner_box(octagon);
+    CHECK(box.x0 < 0.2);
+    CHECK(box.x1 > 9.8);
+    CHECK(box.y0 < 0.15);
+    CHECK(box.y1 > 4.85);
+    for (const Point& corner : {Point{box.x0, box.y0}, Point{box.x1, box.y0}, Point{box.x1, box.y1}, Point{box.x0, box.y1}})
+        CHECK(strictly_inside(octagon, corner));
+}

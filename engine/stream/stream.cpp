@@ -11,6 +11,7 @@
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
+#include <tbb/task_group.h>
 
 #include "engine/peel/edge_sort.hpp"
 #include "engine/pipeline/arena.hpp"
@@ -420,14 +421,13 @@ LoadedCells next_cells(const LoadedCells& loaded, const WindowOutcome& out, bool
     return next;
 }
 
-// Peels block b, growing its window until every owned star is decided: a
+// Peels block b from its first window, growing the window until every owned star is decided: a
 // small window around the stars that reach past the first one, grown by the
 // cells they still need, or a wider rectangle when a window is degenerate.
 // Later windows decide only the stars earlier ones could not.
-BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const GlobalHull& hull, std::size_t b,
+BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const GlobalHull& hull, std::size_t b, Window w,
                         const StreamOptions& options, StreamStats& stats) {
     BlockChoices block;
-    Window w = first_window(blocks, store, b);
     std::uint32_t margin = blocks.halo;
     bool spans_block = true;  // the window holds the whole block and its halo
     for (;;) {
@@ -495,24 +495,46 @@ void report(const StreamOptions& options, double done) {
     if (options.progress) options.progress(done);
 }
 
-// Peels every block in row order into runs.
+// The first block from b on that holds points (blocks.count() when none does).
+std::size_t next_block(const Blocks& blocks, const PageStore& store, std::size_t b) {
+    while (b < blocks.count() && store.count(b) == 0) ++b;
+    return b;
+}
+
+// Peels every block in row order into runs. While a block is peeled, the
+// next block's first window is read and the previous block's edges are
+// sorted and written, beside it: the tiles leave gaps that these serial steps fill.
 void peel_blocks(const Blocks& blocks, const PageStore& store, const GlobalHull& hull,
                  const StreamOptions& options, EdgeRuns& runs, StreamStats& stats) {
     CrossChoices cross(blocks.count());
     std::uint64_t done = 0;
-    for (std::size_t b = 0; b < blocks.count(); ++b) {
-        if (store.count(b) == 0) continue;
+    Window next_window;
+    std::vector<Edge> finished;  // the previous block's edges, being sorted and written
+    tbb::task_group loading, finishing;  // declared after what they use: on unwinding they wait first
+    std::size_t b = next_block(blocks, store, 0);
+    if (b < blocks.count()) next_window = first_window(blocks, store, b);
+    while (b < blocks.count()) {
         ++stats.blocks;
-        BlockChoices block = peel_block(blocks, store, hull, b, options, stats);
+        Window w = std::move(next_window);
+        const std::size_t after = next_block(blocks, store, b + 1);
+        if (after < blocks.count()) loading.run([&, after] { next_window = first_window(blocks, store, after); });
+        BlockChoices block = peel_block(blocks, store, hull, b, std::move(w), options, stats);
         std::vector<Edge>& edges = block.edges;
         append(edges, mutual_deferred(std::move(block.deferred)));
         cross.settle(b, block.cross, blocks, edges);
-        sort_edges(edges);
         stats.vertices += block.vertices, stats.duplicates += block.duplicates;
-        runs.add(edges);
+        finishing.wait();
+        finished = std::move(edges);
+        finishing.run([&] {
+            sort_edges(finished);
+            runs.add(finished);
+        });
         done += store.count(b);
         report(options, 0.25 + 0.65 * double(done) / double(stats.points));
+        loading.wait();
+        b = after;
     }
+    finishing.wait();
 }
 
 // The whole streaming run, inside the caller's arena.

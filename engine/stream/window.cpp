@@ -145,10 +145,28 @@ bool tile_has_checked(const CellBins& bins, const ByPosition& at, const TileRect
     return false;
 }
 
-// The tiles of the window's grid that hold checked points.
+// The smallest block of cells holding every checked point (x1 == 0 when none is checked).
+TileRect checked_cells(const CellBins& bins, const ByPosition& at) {
+    TileRect box{bins.grid.nx, bins.grid.ny, 0, 0};
+    for (std::uint32_t y = 0; y < bins.grid.ny; ++y)
+        for (std::uint32_t x = 0; x < bins.grid.nx; ++x) {
+            const std::uint32_t c = y * bins.grid.nx + x;
+            for (std::uint32_t k = bins.start[c]; k < bins.start[c + 1]; ++k)
+                if (at.check[k]) {
+                    box = TileRect{std::min(box.x0, x), std::min(box.y0, y), std::max(box.x1, x + 1), std::max(box.y1, y + 1)};
+                    break;
+                }
+        }
+    return box;
+}
+
+// The tiles that hold checked points, laid over the cells that do (a window's
+// halo lies around its block: tiles aligned with the block triangulate less of it).
 std::vector<TileRect> checked_tiles(const CellBins& bins, const ByPosition& at, double tile_points) {
+    const TileRect box = checked_cells(bins, at);
     std::vector<TileRect> tiles;
-    for (const TileRect& t : make_tiles(bins.grid, tile_points))
+    if (box.x1 == 0) return tiles;
+    for (const TileRect& t : make_tiles(bins.grid, tile_points, box))
         if (tile_has_checked(bins, at, t)) tiles.push_back(t);
     return tiles;
 }

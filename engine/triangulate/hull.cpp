@@ -20,36 +20,43 @@ namespace {
 // Extreme points in the 8 directions, in counter-clockwise order of their normals.
 using Octagon = std::array<Point, 8>;
 
-// Score of p in direction k: bottom, bottom-right, right, top-right, top, top-left, left, bottom-left.
-double direction_score(const Point& p, int k) {
-    switch (k) {
-        case 0: return -p.y;
-        case 1: return p.x - p.y;
-        case 2: return p.x;
-        case 3: return p.x + p.y;
-        case 4: return p.y;
-        case 5: return p.y - p.x;
-        case 6: return -p.x;
-        default: return -p.x - p.y;
-    }
+// Scores of p in the 8 directions: bottom, bottom-right, right, top-right, top, top-left, left, bottom-left.
+std::array<double, 8> direction_scores(const Point& p) {
+    return {-p.y, p.x - p.y, p.x, p.x + p.y, p.y, p.y - p.x, -p.x, -p.x - p.y};
 }
+
+// The extreme points found so far and their scores.
+struct Extremes {
+    std::array<double, 8> score;
+    Octagon at;
+
+    explicit Extremes(const Point& p) : score(direction_scores(p)) { at.fill(p); }
+    // Keeps p where it scores higher (the earlier point on a tie).
+    void add(const Point& p) {
+        const std::array<double, 8> s = direction_scores(p);
+        for (int k = 0; k < 8; ++k)
+            if (s[k] > score[k]) score[k] = s[k], at[k] = p;
+    }
+    // Takes the other's extremes where they score higher (it comes after).
+    void join(const Extremes& other) {
+        for (int k = 0; k < 8; ++k)
+            if (other.score[k] > score[k]) score[k] = other.score[k], at[k] = other.at[k];
+    }
+};
 
 // The octagon of a point set, in parallel.
 Octagon octagon_of(std::span<const Point> xy) {
-    const Octagon seed = {xy[0], xy[0], xy[0], xy[0], xy[0], xy[0], xy[0], xy[0]};
     return tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, xy.size(), 1 << 16), seed,
-        [&](const tbb::blocked_range<std::size_t>& r, Octagon o) {
-            for (std::size_t i = r.begin(); i < r.end(); ++i)
-                for (int k = 0; k < 8; ++k)
-                    if (direction_score(xy[i], k) > direction_score(o[k], k)) o[k] = xy[i];
-            return o;
-        },
-        [](Octagon a, const Octagon& b) {
-            for (int k = 0; k < 8; ++k)
-                if (direction_score(b[k], k) > direction_score(a[k], k)) a[k] = b[k];
-            return a;
-        });
+               tbb::blocked_range<std::size_t>(0, xy.size(), 1 << 16), Extremes(xy[0]),
+               [&](const tbb::blocked_range<std::size_t>& r, Extremes e) {
+                   for (std::size_t i = r.begin(); i < r.end(); ++i) e.add(xy[i]);
+                   return e;
+               },
+               [](Extremes a, const Extremes& b) {
+                   a.join(b);
+                   return a;
+               })
+        .at;
 }
 
 // The octagon without repeated vertices; empty when it has no interior.
@@ -127,15 +134,23 @@ InnerBox inner_box(std::span<const Point> ring) {
     }
     const double hx = (hi_x - lo_x) / 2, hy = (hi_y - lo_y) / 2;
     if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(hx) || !std::isfinite(hy)) return {};
-    // Shrink a box of the ring's proportions about the mean until its corners are strictly inside.
-    for (double t = 0.95; t > 0.01; t *= 0.85) {
-        const InnerBox box{cx - t * hx, cy - t * hy, cx + t * hx, cy + t * hy};
-        if (!(box.x0 < box.x1 && box.y0 < box.y1)) return {};
+    // The bounding box's centre when it is inside (a lopsided ring moves the mean off it).
+    if (const Point middle{lo_x + hx, lo_y + hy}; strictly_inside(ring, middle)) cx = middle.x, cy = middle.y;
+    const auto box_at = [&](double t) { return InnerBox{cx - t * hx, cy - t * hy, cx + t * hx, cy + t * hy}; };
+    const auto inside = [&](const InnerBox& box) {
+        if (!(box.x0 < box.x1 && box.y0 < box.y1)) return false;
         const Point corners[4] = {{box.x0, box.y0}, {box.x1, box.y0}, {box.x1, box.y1}, {box.x0, box.y1}};
-        if (std::all_of(std::begin(corners), std::end(corners), [&](const Point& c) { return strictly_inside(ring, c); }))
-            return box;
+        return std::all_of(std::begin(corners), std::end(corners), [&](const Point& c) { return strictly_inside(ring, c); });
+    };
+    // The largest box of the ring's proportions about that centre (strictly
+    // inside the ring) by bisection on its scale: the centre is inside, so a
+    // box whose corners are inside stays inside when it shrinks.
+    double good = 0, bad = 1;
+    for (int step = 0; step < 12; ++step) {
+        const double t = (good + bad) / 2;
+        (inside(box_at(t)) ? good : bad) = t;
     }
-    return {};
+    return good > 0 ? box_at(good) : InnerBox{};
 }
 
 std::vector<Point> extreme_points(std::span<const Point> xy) {

@@ -67,8 +67,9 @@ struct InnerBox {
     bool contains(const Point& p) const { return p.x > x0 && p.x < x1 && p.y > y0 && p.y < y1; }
 };
 
-// A large inner box of the counter-clockwise convex ring, centred on its
-// vertices' mean; empty when none is found.
+// A large box strictly inside the counter-clockwise convex ring, of the
+// ring's proportions, centred on its bounding box (or, when that centre is
+// not inside, on its vertices' mean); empty when none is found.
 InnerBox inner_box(std::span<const Point> ring);
 
 }  // namespace peel

@@ -187,10 +187,11 @@ private:
         return col >= tile_.x0 && col < tile_.x1 && row >= tile_.y0 && row < tile_.y1;
     }
 
-    // Finds the local vertices the tile owns.
+    // Finds the local vertices the tile owns and decides: with a star check,
+    // only the checked ones (the others, a window's halo, are decided elsewhere).
     void collect_owned() {
         for (Vertex v = 1; v <= dt_.vertices(); ++v)
-            if (owns(dt_.point(v))) owned_.push_back(v);
+            if (owns(dt_.point(v)) && (!check_ || check_->checks(dt_.info(v)))) owned_.push_back(v);
     }
 
     // Adds rings until the local points are not all collinear (the global set is not).
@@ -316,8 +317,8 @@ private:
         const Disk d = circumdisk(f);
         const std::uint32_t c0 = grid_.column(d.cx - d.r), c1 = grid_.column(d.cx + d.r);
         const std::uint32_t r0 = grid_.row(d.cy - d.r), r1 = grid_.row(d.cy + d.r);
-        if (within_inserted_rings(c0, r0, c1, r1)) return true;
-        return !for_cells_by_ring(c0, r0, c1, r1, [&](std::uint32_t c) {
+        if (within_inserted_rings(c0, r0, c1, r1)) return check_certified(f, d);
+        const bool violated = for_cells_by_ring(c0, r0, c1, r1, [&](std::uint32_t c) {
             if (scratch_.cell_inserted(c) || bins_.empty_cell(c) || cell_outside(d, c)) return false;
             for (std::uint32_t k = bins_.start[c]; k < bins_.start[c + 1]; ++k) {
                 if (!scratch_.point_inserted(k) && within(d, bins_.xy[k]) && inside_circumcircle(f, bins_.xy[k])) {
@@ -328,6 +329,14 @@ private:
             }
             return false;
         });
+        return !violated && check_certified(f, d);
+    }
+
+    // Hands a face just certified, with its padded circumdisk d, to the star
+    // check, if any: every owned star is checked, and d is at hand. Returns true.
+    bool check_certified(Face f, const Disk& d) {
+        if (check_) dt_.flags(f).bits |= check_->face(d) ? kChecked : std::uint8_t(kChecked | kCheckFailed);
+        return true;
     }
 
     // Visits the cells of [c0, c1] x [r0, r1] outside the wholly inserted rings,
@@ -445,11 +454,10 @@ private:
         }
     }
 
-    // Hands each face of the checked owned vertices' stars to the star check
-    // once, then each star's verdict.
+    // Hands each face of the owned vertices' stars to the star check once (the
+    // finite ones went when certified), then each star's verdict.
     void check_stars() {
         for (Vertex v : owned_) {
-            if (!check_->checks(dt_.info(v))) continue;
             bool global = true;
             dt_.for_each_incident_face(v, [&](Face f) {
                 std::uint8_t& bits = dt_.flags(f).bits;
@@ -507,13 +515,14 @@ private:
 
 }  // namespace
 
-// Splits the grid into square blocks of cells holding about tile_points points each.
-std::vector<TileRect> make_tiles(const Grid& grid, double tile_points) {
+// Splits the grid's cells in `within` into square blocks of cells holding about tile_points points each.
+std::vector<TileRect> make_tiles(const Grid& grid, double tile_points, TileRect within) {
+    if (within.x1 == 0 && within.y1 == 0) within = TileRect{0, 0, grid.nx, grid.ny};
     const auto side = static_cast<std::uint32_t>(std::max(1.0, std::round(std::sqrt(tile_points / kPointsPerCell))));
     std::vector<TileRect> tiles;
-    for (std::uint32_t y = 0; y < grid.ny; y += side)
-        for (std::uint32_t x = 0; x < grid.nx; x += side)
-            tiles.push_back(TileRect{x, y, std::min(grid.nx, x + side), std::min(grid.ny, y + side)});
+    for (std::uint32_t y = within.y0; y < within.y1; y += side)
+        for (std::uint32_t x = within.x0; x < within.x1; x += side)
+            tiles.push_back(TileRect{x, y, std::min(within.x1, x + side), std::min(within.y1, y + side)});
     return tiles;
 }
 

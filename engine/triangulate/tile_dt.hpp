@@ -25,8 +25,9 @@ struct TileRect {
 // Points per cell of the tiled path's grid.
 constexpr double kPointsPerCell = 16.0;
 
-// Splits the grid into square blocks of cells holding about tile_points points each.
-std::vector<TileRect> make_tiles(const Grid& grid, double tile_points);
+// Splits the grid's cells in `within` (by default all of them) into square
+// blocks of cells holding about tile_points points each.
+std::vector<TileRect> make_tiles(const Grid& grid, double tile_points, TileRect within = {});
 
 // Per-thread scratch: which cells (wholly) and which points the current tile has inserted.
 class TileScratch {
@@ -81,7 +82,8 @@ public:
 };
 
 // Decides the owned vertices of a tile, writing their two shortest G-neighbours
-// into shortest and their star facts into summary. Vertices are bin positions (spatially coherent memory); each
+// into shortest and their star facts into summary; with a star check, only
+// the owned vertices it checks are decided. Vertices are bin positions (spatially coherent memory); each
 // is owned by exactly one tile, so tiles never write the same entry. Throws
 // NotTileable when geometry overflows doubles. With a star check, the stars it
 // checks are handed to it once certified.
