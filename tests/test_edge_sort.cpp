@@ -54,3 +54,24 @@ TEST_CASE("sort_edges: already sorted and reversed input") {
     std::reverse(edges.begin(), edges.end());
     require_sorted_like_std(edges);
 }
+
+TEST_CASE("sort_edges_by_smaller: an id range's edges, from sorted runs, with the range's ends and empty ids") {
+    const auto require_like_std = [](std::vector<Edge> edges, PointId first, PointId end) {
+        std::vector<Edge> expected = edges;
+        std::sort(expected.begin(), expected.end());
+        sort_edges_by_smaller(edges, first, end);
+        REQUIRE(edges == expected);
+    };
+    require_like_std({}, 0, 0);
+    require_like_std({}, 5, 9);
+    require_like_std({Edge{8, 9}, Edge{5, 6}, Edge{8, 8}, Edge{5, 9}, Edge{5, 7}}, 5, 9);  // both ends of [5, 9)
+    std::vector<Edge> runs;  // several sorted runs one after another, as a merge slice holds them
+    for (unsigned run = 0; run < 6; ++run) {
+        std::vector<Edge> part = random_edges(20000, 4096, 0xffffffffu, 10 + run);
+        for (Edge& e : part) e.a += 1u << 20;
+        std::sort(part.begin(), part.end());
+        runs.insert(runs.end(), part.begin(), part.end());
+    }
+    require_like_std(runs, 1u << 20, (1u << 20) + 4096);
+    require_like_std(random_edges(30000, 1000, 3, 16), 0, 1000);  // many equal keys
+}

@@ -3,13 +3,15 @@
 // where the keys differ. It needs no second array (the output formats are
 // written while the curves hold the most memory) and takes about a third of
 // the time of a comparison sort; the buckets of the first level are sorted in
-// parallel.
+// parallel. Beside it, a counting sort by the smaller id for edges of a
+// known id range.
 #include "engine/peel/edge_sort.hpp"
 
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <numeric>
 
 #include <tbb/parallel_for.h>
 
@@ -87,6 +89,17 @@ void sort_edges(std::span<Edge> edges) {
     tbb::parallel_for(std::size_t{0}, kBuckets, [&](std::size_t d) {
         if (start[d + 1] - start[d] > 1) sort_from(edges.subspan(start[d], start[d + 1] - start[d]), lower);
     }, tbb::simple_partitioner{});
+}
+
+void sort_edges_by_smaller(std::vector<Edge>& edges, PointId first, PointId end) {
+    std::vector<std::size_t> slot(std::size_t{end - first} + 1, 0);  // becomes: one past the last slot of each id
+    for (const Edge& e : edges) ++slot[e.a - first + 1];
+    std::partial_sum(slot.begin(), slot.end(), slot.begin());
+    std::vector<Edge> sorted(edges.size());
+    for (const Edge& e : edges) sorted[slot[e.a - first]++] = e;
+    for (std::size_t a = 0, begin = 0; a + first < end; begin = slot[a++])
+        if (slot[a] - begin > 1) insertion_sort(std::span<Edge>(sorted).subspan(begin, slot[a] - begin));
+    edges.swap(sorted);
 }
 
 }  // namespace peel

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <numeric>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -36,19 +35,6 @@ struct Totals {
     }
 };
 
-// Sorts edges between ids below point_count: a counting sort by the smaller
-// id (ids are dense and each has a few edges), then each id's edges by the larger.
-void sort_edges_by_id(std::vector<Edge>& edges, std::size_t point_count) {
-    std::vector<std::size_t> end(point_count + 1, 0);  // becomes: one past the last slot of each smaller id
-    for (const Edge& e : edges) ++end[e.a + 1];
-    std::partial_sum(end.begin(), end.end(), end.begin());
-    std::vector<Edge> sorted(edges.size());
-    for (const Edge& e : edges) sorted[end[e.a]++] = e;
-    for (std::size_t a = 0, begin = 0; a < point_count; begin = end[a++])
-        if (end[a] - begin > 1) std::sort(sorted.begin() + std::ptrdiff_t(begin), sorted.begin() + std::ptrdiff_t(end[a]));
-    edges.swap(sorted);
-}
-
 // Rewrites edges from bin positions to input ids, in place (unsorted).
 void rename_edges(std::vector<Edge>& edges, std::span<const PointId> id) {
     tbb::parallel_for(std::size_t{0}, edges.size(),
@@ -58,7 +44,7 @@ void rename_edges(std::vector<Edge>& edges, std::span<const PointId> id) {
 // Rewrites edges from bin positions to input ids, in place, and sorts them.
 void edges_as_ids(std::vector<Edge>& edges, std::span<const PointId> id, std::size_t point_count) {
     rename_edges(edges, id);
-    sort_edges_by_id(edges, point_count);
+    sort_edges_by_smaller(edges, 0, static_cast<PointId>(point_count));
 }
 
 // Rewrites curve vertices and isolated points from bin positions to input ids.

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <optional>
 #include <iterator>
-#include <queue>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
@@ -31,7 +30,6 @@ constexpr double kOccupancyCellsMax = double(1 << 24);
 constexpr std::size_t kCandidatesFirstCap = std::size_t{1} << 20;  // hull candidates kept before reducing
 constexpr std::size_t kBytesPerWindowPoint = 160;  // window memory per point (bins, scratch, choices, CGAL)
 constexpr std::size_t kBlockPointsMax = std::size_t{1} << 23;
-constexpr std::size_t kRunBatch = std::size_t{1} << 16;  // edges per merge read and per sink call
 constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of the spill together
 constexpr double kBlocksMax = 65536;
 
@@ -268,89 +266,87 @@ Window window_over(const Blocks& blocks, const PageStore& store, std::size_t b, 
     return w;
 }
 
-// Sorted runs of final edges, one per block, in one spill file.
+// Sorted runs of final edges, one per block, in one spill file, each cut
+// into slices by the smaller id: slice j of every run holds the edges whose
+// smaller id is in the j-th of equal id ranges.
 class EdgeRuns {
 public:
-    explicit EdgeRuns(const std::string& folder) : file_(folder) {}
+    // Runs of edges between ids below points.
+    EdgeRuns(const std::string& folder, std::size_t points)
+        : file_(folder), points_(points), slices_(std::max<std::size_t>(1, (points + kSliceIds - 1) / kSliceIds)) {}
 
     // Appends sorted edges as a run.
     void add(const std::vector<Edge>& edges) {
         if (edges.empty()) return;
-        runs_.push_back({file_.append(edges.data(), edges.size() * sizeof(Edge)), edges.size()});
+        Run run{file_.append(edges.data(), edges.size() * sizeof(Edge)), {}};
+        run.cuts.reserve(slices_ + 1);
+        for (std::size_t j = 0; j <= slices_; ++j) {
+            const auto first = std::partition_point(edges.begin(), edges.end(),
+                                                    [&](const Edge& e) { return e.a < first_id(j); });
+            run.cuts.push_back(static_cast<std::size_t>(first - edges.begin()));
+        }
+        runs_.push_back(std::move(run));
         total_ += edges.size();
     }
 
-    // Merges the runs into sink in ascending order: the merge of one batch
-    // overlaps the sink's formatting and writing of the one before.
+    // Hands every edge to sink in ascending order, a slice at a time: the
+    // slices of all runs are read in order, sorted in parallel (a counting
+    // sort on the slice's ids, far cheaper than a k-way merge of the runs),
+    // and handed on in order.
     void merge(const EdgeSink& sink) const {
-        Merger merger(*this);
+        std::size_t next = 0;
         tbb::parallel_pipeline(
             4,
-            tbb::make_filter<void, std::vector<Edge>>(tbb::filter_mode::serial_in_order,
-                                                      [&](tbb::flow_control& control) {
-                                                          std::vector<Edge> batch = merger.next();
-                                                          if (batch.empty()) control.stop();
-                                                          return batch;
-                                                      }) &
-                tbb::make_filter<std::vector<Edge>, void>(tbb::filter_mode::serial_in_order,
-                                                          [&](const std::vector<Edge>& batch) { sink(batch); }));
+            tbb::make_filter<void, std::pair<std::size_t, std::vector<Edge>>>(
+                tbb::filter_mode::serial_in_order,
+                [&](tbb::flow_control& control) {
+                    if (next == slices_) control.stop();
+                    if (next == slices_) return std::pair<std::size_t, std::vector<Edge>>{};
+                    const std::size_t j = next++;
+                    return std::pair{j, slice(j)};
+                }) &
+                tbb::make_filter<std::pair<std::size_t, std::vector<Edge>>, std::vector<Edge>>(
+                    tbb::filter_mode::parallel,
+                    [&](std::pair<std::size_t, std::vector<Edge>> edges) {
+                        sort_edges_by_smaller(edges.second, first_id(edges.first), first_id(edges.first + 1));
+                        return std::move(edges.second);
+                    }) &
+                tbb::make_filter<std::vector<Edge>, void>(tbb::filter_mode::serial_in_order, [&](const std::vector<Edge>& edges) {
+                    if (!edges.empty()) sink(edges);
+                }));
     }
 
     std::size_t total() const { return total_; }
     std::uint64_t bytes() const { return file_.size(); }
 
 private:
+    static constexpr std::size_t kSliceIds = std::size_t{1} << 20;  // ids per slice: about as many edges
+
     struct Run {
         std::uint64_t offset;
-        std::size_t count;
+        std::vector<std::size_t> cuts;  // slice j is [cuts[j], cuts[j + 1])
     };
 
-    // A k-way merge of the runs, a batch at a time.
-    class Merger {
-    public:
-        explicit Merger(const EdgeRuns& runs) : file_(runs.file_) {
-            for (const Run& r : runs.runs_) cursors_.push_back({r.offset, r.count, {}, 0});
-            for (std::size_t k = 0; k < cursors_.size(); ++k) refill(cursors_[k]), heads_.push({cursors_[k].buffer[0], k});
-        }
+    // The smallest id of slice j (points_ for j == slices_).
+    PointId first_id(std::size_t j) const { return static_cast<PointId>(std::uint64_t(points_) * j / slices_); }
 
-        // The next kRunBatch edges in ascending order (fewer at the end; none when done).
-        std::vector<Edge> next() {
-            std::vector<Edge> batch;
-            batch.reserve(kRunBatch);
-            while (!heads_.empty() && batch.size() < kRunBatch) {
-                const auto [edge, k] = heads_.top();
-                heads_.pop();
-                batch.push_back(edge);
-                Cursor& c = cursors_[k];
-                if (++c.at == c.buffer.size()) {
-                    if (c.left == 0) continue;
-                    refill(c);
-                }
-                heads_.push({c.buffer[c.at], k});
-            }
-            return batch;
+    // Slice j of every run, unsorted.
+    std::vector<Edge> slice(std::size_t j) const {
+        std::size_t count = 0;
+        for (const Run& r : runs_) count += r.cuts[j + 1] - r.cuts[j];
+        std::vector<Edge> edges(count);
+        Edge* at = edges.data();
+        for (const Run& r : runs_) {
+            const std::size_t n = r.cuts[j + 1] - r.cuts[j];
+            if (n) file_.read(r.offset + r.cuts[j] * sizeof(Edge), at, n * sizeof(Edge));
+            at += n;
         }
-
-    private:
-        struct Cursor {
-            std::uint64_t offset;
-            std::size_t left;
-            std::vector<Edge> buffer;
-            std::size_t at = 0;
-        };
-        void refill(Cursor& c) {
-            const std::size_t n = std::min(c.left, kRunBatch / 8);
-            c.buffer.resize(n);
-            file_.read(c.offset, c.buffer.data(), n * sizeof(Edge));
-            c.offset += n * sizeof(Edge), c.left -= n, c.at = 0;
-        }
-        using Head = std::pair<Edge, std::size_t>;
-        const SpillFile& file_;
-        std::vector<Cursor> cursors_;
-        std::priority_queue<Head, std::vector<Head>, std::greater<>> heads_;
-    };
+        return edges;
+    }
 
     SpillFile file_;
+    std::size_t points_;
+    std::size_t slices_;
     std::vector<Run> runs_;
     std::size_t total_ = 0;
 };
@@ -567,7 +563,7 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
     }
     stats.hull_vertices = hull.vertices.size();
     laps.lap("hull");
-    EdgeRuns runs(folder);
+    EdgeRuns runs(folder, pass.points);
     try {
         peel_blocks(*blocks, store, hull, options, runs, stats);
     } catch (const NotTileable&) {
