@@ -1119,6 +1119,7 @@ TEST_CASE(".edges and .obj lines for the largest ids, over several blocks", "[wr
     std::vector<Edge> edges;
     for (PointId k = 0; k < 2500; ++k) edges.push_back({k, 0xfffffffeu - k});
     edges.push_back({0xfffffffeu, 0xffffffffu});
+    for (PointId k = 0; k < 70000; ++k) edges.push_back({3 * k, 3 * k + 1 + k % 7});  // blocks formatted in parallel
     std::string expected_edges, expected_obj;
     for (const Edge& e : edges) {
         expected_edges += std::to_string(e.a) + " " + std::to_string(e.b) + "\n";
@@ -1126,7 +1127,7 @@ TEST_CASE(".edges and .obj lines for the largest ids, over several blocks", "[wr
     }
     const std::string edges_path = tmp_path("largest_ids.edges"), obj_path = tmp_path("largest_ids.obj");
     stream_result(edges_path, Format::edges, {}, edges, 700);
-    stream_result(obj_path, Format::obj, {}, edges, 3000);
+    stream_result(obj_path, Format::obj, {}, edges, 66000);
     CHECK(slurp(edges_path) == expected_edges);
     CHECK(slurp(obj_path) == expected_obj);
 }

@@ -2,28 +2,49 @@
 #include <algorithm>
 #include <charconv>
 #include <stdexcept>
+#include <vector>
+
+#include <tbb/parallel_for.h>
 
 #include "peel/io/writers.hpp"
 #include "write/writers_internal.hpp"
 
 namespace peel::io::detail {
 
-// "<prefix>a b\n" per edge, ids counted from base, formatted a block at a time:
-// four buffered writes an edge took more time than the rest of the writer.
-void write_id_pair_lines(AtomicFile& out, std::span<const Edge> edges, std::string_view prefix, PointId base) {
-    constexpr std::size_t kBlock = 1024;
+namespace {
+
+// Formats "<prefix>a b\n" for each edge into text (replacing it).
+void format_id_pair_lines(std::span<const Edge> edges, std::string_view prefix, PointId base, std::string& text) {
     // A line: the prefix, two ids of at most 10 digits (base added), a space and a line break.
-    std::string text(kBlock * (prefix.size() + 22), '\0');
-    for (std::size_t begin = 0; begin < edges.size(); begin += kBlock) {
-        char* at = text.data();
-        for (const Edge& e : edges.subspan(begin, std::min(kBlock, edges.size() - begin))) {
-            at = std::copy(prefix.begin(), prefix.end(), at);
-            at = std::to_chars(at, at + 11, std::uint64_t{e.a} + base).ptr;
-            *at++ = ' ';
-            at = std::to_chars(at, at + 11, std::uint64_t{e.b} + base).ptr;
-            *at++ = '\n';
-        }
-        out.write(std::string_view(text.data(), static_cast<std::size_t>(at - text.data())));
+    text.resize(edges.size() * (prefix.size() + 22));
+    char* at = text.data();
+    for (const Edge& e : edges) {
+        at = std::copy(prefix.begin(), prefix.end(), at);
+        at = std::to_chars(at, at + 11, std::uint64_t{e.a} + base).ptr;
+        *at++ = ' ';
+        at = std::to_chars(at, at + 11, std::uint64_t{e.b} + base).ptr;
+        *at++ = '\n';
+    }
+    text.resize(static_cast<std::size_t>(at - text.data()));
+}
+
+}  // namespace
+
+// "<prefix>a b\n" per edge, ids counted from base: blocks of edges are
+// formatted in parallel, a few at a time, and written in order (formatting
+// is most of a text writer's time; a buffered write an edge was slower still).
+void write_id_pair_lines(AtomicFile& out, std::span<const Edge> edges, std::string_view prefix, PointId base) {
+    constexpr std::size_t kBlock = 8192, kBlocksAtOnce = 8;
+    std::vector<std::string> text(kBlocksAtOnce);
+    for (std::size_t begin = 0; begin < edges.size(); begin += kBlock * kBlocksAtOnce) {
+        const std::span<const Edge> group = edges.subspan(begin, std::min(kBlock * kBlocksAtOnce, edges.size() - begin));
+        const std::size_t blocks = (group.size() + kBlock - 1) / kBlock;
+        const auto format = [&](std::size_t k) {
+            format_id_pair_lines(group.subspan(k * kBlock, std::min(kBlock, group.size() - k * kBlock)), prefix, base, text[k]);
+        };
+        if (blocks == 1) format(0);
+        else tbb::parallel_for(std::size_t{0}, blocks, format);
+        for (std::size_t k = 0; k < blocks; ++k) out.write(text[k]);
     }
 }
 
