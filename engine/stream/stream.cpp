@@ -91,7 +91,7 @@ Blocks make_blocks(const FirstPass& pass, std::size_t block_points) {
     const double cells = std::clamp(double(pass.points) / kPointsPerOccupancyCell, 1.0, kOccupancyCellsMax);
     b.occupancy.grid = make_grid(pass.bounds, cells);
     const Grid& g = b.occupancy.grid;
-    b.occupancy.count.assign(g.cell_count(), 0);
+    b.occupancy.clear();
     const double blocks = std::clamp(double(pass.points) / double(block_points), 1.0, kBlocksMax);
     b.side = static_cast<std::uint32_t>(std::max(1.0, std::round(std::sqrt(double(g.cell_count()) / blocks))));
     b.nx = (g.nx + b.side - 1) / b.side, b.ny = (g.ny + b.side - 1) / b.side;
@@ -175,7 +175,7 @@ private:
 };
 
 // Spills every point into its block's list and the halo lists of the blocks
-// within the halo distance; counts the occupancy and keeps hull candidates.
+// within the halo distance; marks the occupied cells and keeps hull candidates.
 void second_pass(const PointScan& scan, std::size_t points, Blocks& blocks, PageStore& store,
                  HullCandidates& candidates) {
     const auto changed = [] { return std::runtime_error("the input changed between the streaming path's two passes"); };
@@ -193,8 +193,7 @@ void second_pass(const PointScan& scan, std::size_t points, Blocks& blocks, Page
         });
         for (std::size_t i = 0; i < chunk.size(); ++i, ++next_id) {
             const std::uint32_t x = column[i], y = row[i], h = blocks.halo;
-            std::uint32_t& count = blocks.occupancy.count[blocks.occupancy.cell(x, y)];
-            count += count != ~0u;
+            blocks.occupancy.mark(blocks.occupancy.cell(x, y));
             const SpilledPoint p{chunk[i], next_id};
             const std::size_t own = blocks.block_of(x, y);
             store.add(own, p);

@@ -101,7 +101,7 @@ private:
         std::vector<std::size_t> reached;
         for (std::uint32_t y = range.y0; y < range.y1; ++y)
             for (std::uint32_t x = range.x0; x < range.x1; ++x)
-                if (occupancy_.count[occupancy_.cell(x, y)] > 0 &&
+                if (occupancy_.occupied(occupancy_.cell(x, y)) &&
                     (loaded_too || !window_.loaded.contains(occupancy_, x, y)) && disk_reaches_cell(d, x, y))
                     reached.push_back(occupancy_.cell(x, y));
         return reached;

@@ -32,9 +32,13 @@ struct CellRange {
 // what the streaming path knows of the points outside a window.
 struct Occupancy {
     Grid grid;
-    std::vector<std::uint32_t> count;  // per cell (clamped at 2^32 - 1)
+    std::vector<std::uint64_t> bits;  // one bit a cell, set when a point lies in it (a bit set stays in cache)
 
     std::size_t cell(std::uint32_t x, std::uint32_t y) const { return std::size_t{y} * grid.nx + x; }
+    // Sizes the bit set for the grid, every cell empty.
+    void clear() { bits.assign((grid.cell_count() + 63) / 64, 0); }
+    void mark(std::size_t c) { bits[c / 64] |= std::uint64_t{1} << (c % 64); }
+    bool occupied(std::size_t c) const { return (bits[c / 64] >> (c % 64)) & 1; }
 };
 
 // The occupancy cells a window holds every point of: a rectangle and single cells beyond it.
@@ -45,7 +49,7 @@ struct LoadedCells {
 
     // Builds the bit set of the extra cells: every point of a window's lists is tested against it.
     void index(const Occupancy& o) {
-        bits.assign(extra.empty() ? 0 : (o.count.size() + 63) / 64, 0);
+        bits.assign(extra.empty() ? 0 : (o.grid.cell_count() + 63) / 64, 0);
         for (std::size_t c : extra) bits[c / 64] |= std::uint64_t{1} << (c % 64);
     }
     bool contains(const Occupancy& o, std::uint32_t x, std::uint32_t y) const {
