@@ -124,7 +124,9 @@ private:
 // Accumulates one vertex's star, one finite neighbour at a time.
 class StarScan {
 public:
-    StarScan(std::span<const Point> points, PointId v) : points_(points), v_(v), nearest_(points, v) {}
+    // with_nearest: also find the two shortest neighbours (for a summary that stores them).
+    StarScan(std::span<const Point> points, PointId v, bool with_nearest = true)
+        : points_(points), v_(v), with_nearest_(with_nearest), nearest_(points, v) {}
 
     // Notes that the star is open: v is on the convex hull.
     void add_infinite() { on_hull_ = true; }
@@ -137,14 +139,15 @@ public:
         if (count_ == 0 || length2 < min2_) min2_ = length2;
         if (count_ == 0 || length2 > max2_) max2_ = length2;
         ++count_;
-        nearest_.offer(q, length2);
+        if (with_nearest_) nearest_.offer(q, length2);
     }
 
     // The flower test: longest / shortest incident edge < 2, in squared lengths.
     bool flower() const { return count_ > 0 && max2_ < 4.0 * min2_; }
 
-    // Stores the facts the summary asks for under index `at` and counts the
-    // vertex in the histogram; returns the flower flag.
+    // Stores the facts the summary asks for under index `at` (the nearest two
+    // only when scanned with them) and counts the vertex in the histogram;
+    // returns the flower flag.
     bool store(StarSummary& summary, PointId at, SpacingHistogram& histogram) const {
         const bool is_flower = flower();
         // Hull vertices have an open fan of triangles: their flowers say nothing
@@ -160,6 +163,7 @@ private:
     PointId v_;
     std::size_t count_ = 0;
     bool on_hull_ = false;
+    bool with_nearest_;
     double min2_ = 0.0, max2_ = 0.0;
     NearestTwo nearest_;
 };
