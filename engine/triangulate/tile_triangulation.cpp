@@ -148,28 +148,54 @@ int TileTriangulation::orientation(VertexIndex a, VertexIndex b, const Point& p)
     return peel::orientation(point_[a], point_[b], p);
 }
 
-// Walks from face hint to the face holding p (a ghost face when p is outside the hull).
+// Walks from face hint to the face holding p (a ghost face when p is outside
+// the hull): a visibility walk, which ends in a Delaunay triangulation. Each
+// face after the first is entered across an edge p lies strictly beyond, so
+// only its other two edges are tested, both against its apex.
 TileTriangulation::Location TileTriangulation::locate(const Point& p, FaceIndex hint) const {
-    FaceIndex f = is_infinite(hint) ? neighbor(hint, index(hint, kInfinite)) : hint;
-    FaceIndex previous = kNoFace;
+    const FaceIndex first = is_infinite(hint) ? neighbor(hint, index(hint, kInfinite)) : hint;
+    int side[3];
+    for (int i = 0; i < 3; ++i) {
+        side[i] = orientation(vertex(first, ccw(i)), vertex(first, cw(i)), p);
+        if (side[i] < 0) return walk(p, first, i);
+    }
+    return settle(first, side);
+}
+
+// Continues a walk out of face f across the edge opposite vertex(f, i), which p lies strictly beyond.
+TileTriangulation::Location TileTriangulation::walk(const Point& p, FaceIndex f, int i) const {
+    // The edge crossed runs from x to y in f (counterclockwise), so from y to x in the next face.
+    const Point* x = &point_[vertex(f, ccw(i))];
+    const Point* y = &point_[vertex(f, cw(i))];
     for (;;) {
-        int side[3] = {1, 1, 1};
-        bool moved = false;
-        for (int i = 0; i < 3 && !moved; ++i) {
-            const FaceIndex across = neighbor(f, i);
-            if (across == previous) continue;
-            side[i] = orientation(vertex(f, ccw(i)), vertex(f, cw(i)), p);
-            if (side[i] < 0) previous = f, f = across, moved = true;
-        }
-        if (moved) {
-            if (is_infinite(f)) return Location{f, Where::kOutside, 0};
+        const Across to = across(f, i);
+        const FaceIndex g = to >> 2;
+        const int j = int(to & 3);  // the apex of g, opposite the edge crossed
+        const VertexIndex apex = vertex(g, j);
+        if (apex == kInfinite) return Location{g, Where::kOutside, 0};
+        const Point* a = &point_[apex];
+        const int beyond_x_apex = peel::orientation(*x, *a, p);  // the edge opposite ccw(j): from x to the apex
+        if (beyond_x_apex < 0) {
+            f = g, i = ccw(j), y = a;
             continue;
         }
-        const int zeros = (side[0] == 0) + (side[1] == 0) + (side[2] == 0);
-        if (zeros > 1) throw std::logic_error("tile triangulation: a point inserted twice");
-        if (zeros == 0) return Location{f, Where::kFace, 0};
-        return Location{f, Where::kEdge, side[0] == 0 ? 0 : side[1] == 0 ? 1 : 2};
+        const int beyond_apex_y = peel::orientation(*a, *y, p);  // the edge opposite cw(j): from the apex to y
+        if (beyond_apex_y < 0) {
+            f = g, i = cw(j), x = a;
+            continue;
+        }
+        int side[3];
+        side[j] = 1, side[ccw(j)] = beyond_x_apex, side[cw(j)] = beyond_apex_y;
+        return settle(g, side);
     }
+}
+
+// Where p lies in face f, given its side of each edge (none negative).
+TileTriangulation::Location TileTriangulation::settle(FaceIndex f, const int side[3]) {
+    const int zeros = (side[0] == 0) + (side[1] == 0) + (side[2] == 0);
+    if (zeros > 1) throw std::logic_error("tile triangulation: a point inserted twice");
+    if (zeros == 0) return Location{f, Where::kFace, 0};
+    return Location{f, Where::kEdge, side[0] == 0 ? 0 : side[1] == 0 ? 1 : 2};
 }
 
 // Splits face f (finite, or a ghost whose edge p lies beyond) into three around p.
