@@ -37,7 +37,8 @@ bool in_incircle_range(Values... values) {
 // incircle's errboundA); it holds without underflow or overflow, which every
 // coordinate difference in [2^-250, 2^250] (or 0) rules out for the degree-4
 // terms: checked here unless check_range is false (the caller knows it of all points).
-double incircle_filtered(const Point& a, const Point& b, const Point& c, const Point& d, bool check_range) {
+[[gnu::always_inline]] inline double incircle_filtered(const Point& a, const Point& b, const Point& c, const Point& d,
+                                                       bool check_range) {
     const double adx = a.x - d.x, ady = a.y - d.y, bdx = b.x - d.x, bdy = b.y - d.y, cdx = c.x - d.x, cdy = c.y - d.y;
     const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy, cdxady = cdx * ady, adxcdy = adx * cdy;
     const double adxbdy = adx * bdy, bdxady = bdx * ady;
@@ -73,7 +74,8 @@ double incircle_filtered(const Point& a, const Point& b, const Point& c, const P
 
 // True when d lies inside the circle through counterclockwise a, b, c, under
 // the perturbation: the filtered sign when certain, else the exact one.
-bool perturbed_inside(const Point& a, const Point& b, const Point& c, const Point& d, bool check_range) {
+[[gnu::always_inline]] inline bool perturbed_inside(const Point& a, const Point& b, const Point& c, const Point& d,
+                                                    bool check_range) {
     const double det = incircle_filtered(a, b, c, d, check_range);
     if (det != 0) return det > 0;
     return perturbed_inside_exact(a, b, c, d);
