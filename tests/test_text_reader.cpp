@@ -208,6 +208,22 @@ TEST_CASE("reading files", "[text_reader]") {
     REQUIRE_THROWS_WITH(read_text_points(bad), bad + ":2: expected 2 coordinates, got 1");
 }
 
+TEST_CASE("a file read in parallel pieces comes back whole, its last line and a line across pieces too", "[text_reader]") {
+    std::string text;
+    std::vector<Point> expected;
+    for (int k = 0; text.size() < (std::size_t{20} << 20) + 333; ++k) {  // past two 8 MiB pieces, ending mid-piece
+        expected.push_back({k * 0.5, -k * 0.25});
+        text += std::to_string(k * 0.5) + " " + std::to_string(-k * 0.25) + "\n";
+    }
+    text += "7 8";  // no final line break
+    expected.push_back({7, 8});
+    const std::string path = write_temp("pieces.xy", text);
+    CHECK(read_text_points(path) == expected);
+    const std::string bad = write_temp("pieces_bad.xy", text + "\n9\n");
+    REQUIRE_THROWS_WITH(read_text_points(bad), bad + ":" + std::to_string(expected.size() + 1) + ": expected 2 coordinates, got 1");
+    fs::remove(path), fs::remove(bad);
+}
+
 TEST_CASE("a missing file or a directory cannot be opened", "[text_reader]") {
     const std::string missing = (fs::path(PEEL_TEST_TMP) / "no-such-file.xy").string();
     REQUIRE_THROWS_WITH(read_text_points(missing), missing + ": cannot open: No such file or directory");

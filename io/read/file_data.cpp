@@ -1,4 +1,4 @@
-// FileData: the whole file through read(2), into an uninitialised buffer sized from fstat.
+// FileData: the whole file through read(2) (large files in parallel pieces), into an uninitialised buffer sized from fstat.
 #include "read/file_data.hpp"
 
 #include <fcntl.h>
@@ -10,6 +10,9 @@
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
+#include <vector>
+
+#include <tbb/parallel_for.h>
 
 #include "peel/io/error.hpp"
 
@@ -75,6 +78,9 @@ FileData::FileData(const std::string& path) {
     if (S_ISDIR(info.st_mode)) throw open_error(path, EISDIR);
     const std::size_t expected = S_ISREG(info.st_mode) ? static_cast<std::size_t>(info.st_size) : 0;
     grow(expected + 1);  // one spare byte: reaching it means the file grew
+    size_ = read_in_parallel(file, expected);  // pread leaves the file offset at 0
+    if (size_ > 0 && ::lseek(file.fd(), static_cast<off_t>(size_), SEEK_SET) < 0)
+        throw IoError(path, 0, std::string("cannot read: ") + std::strerror(errno));
     for (;;) {
         if (size_ == capacity_) grow(2 * capacity_);
         const ssize_t got = ::read(file.fd(), data_.get() + size_, capacity_ - size_);
@@ -83,6 +89,25 @@ FileData::FileData(const std::string& path) {
         if (got < 0) throw IoError(path, 0, std::string("cannot read: ") + std::strerror(errno));
         size_ += static_cast<std::size_t>(got);
     }
+}
+
+// Reads the first `bytes` of a large file in pieces on all threads (each
+// thread's copy also faults in its part of the fresh buffer); returns how
+// many came before the first piece that ended early (a file cut meanwhile).
+std::size_t FileData::read_in_parallel(const FileHandle& file, std::size_t bytes) {
+    constexpr std::size_t kPiece = std::size_t{8} << 20;
+    if (bytes < 2 * kPiece) return 0;
+    std::vector<std::size_t> got((bytes + kPiece - 1) / kPiece);
+    tbb::parallel_for(std::size_t{0}, got.size(), [&](std::size_t k) {
+        const std::size_t begin = k * kPiece, n = std::min(kPiece, bytes - begin);
+        got[k] = file.read_at(begin, data_.get() + begin, n);
+    });
+    std::size_t size = 0;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+        size += got[k];
+        if (got[k] < std::min(kPiece, bytes - k * kPiece)) break;
+    }
+    return size;
 }
 
 void FileData::grow(std::size_t capacity) {

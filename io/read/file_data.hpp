@@ -46,6 +46,8 @@ public:
 private:
     // Moves the bytes read so far into a buffer of at least the given capacity.
     void grow(std::size_t capacity);
+    // Reads the first bytes (at most the capacity) of a large file in parallel pieces; returns how many.
+    std::size_t read_in_parallel(const FileHandle& file, std::size_t bytes);
 
     std::unique_ptr<char[]> data_;
     std::size_t size_ = 0;
