@@ -113,17 +113,20 @@ void PageStore::flush() {
     }
 }
 
-void PageStore::read(std::size_t k, const std::function<void(std::span<const SpilledPoint>)>& visit) const {
+std::uint64_t PageStore::count(std::size_t k, std::size_t first, std::size_t last) const {
+    const std::uint64_t begin = std::min<std::uint64_t>(counts_[k], std::uint64_t{first} * page_points_);
+    return std::min<std::uint64_t>(counts_[k], std::uint64_t{last} * page_points_) - begin;
+}
+
+void PageStore::read(std::size_t k, std::size_t first, std::size_t last,
+                     const std::function<void(std::span<const SpilledPoint>)>& visit) const {
     std::vector<char> bytes;
     std::vector<SpilledPoint> points;
-    std::uint64_t left = counts_[k];
-    for (std::uint64_t offset : pages_[k]) {
-        const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(left, page_points_));
-        bytes.resize(n * kRecordBytes);
-        file_.read(offset, bytes.data(), bytes.size());
+    for (std::size_t page = first; page < last; ++page) {
+        bytes.resize(static_cast<std::size_t>(count(k, page, page + 1)) * kRecordBytes);
+        file_.read(pages_[k][page], bytes.data(), bytes.size());
         unpack(bytes, points);
         visit(points);
-        left -= n;
     }
 }
 

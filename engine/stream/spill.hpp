@@ -53,8 +53,14 @@ public:
     void flush();
     // Points in list k.
     std::uint64_t count(std::size_t k) const { return counts_[k]; }
-    // Calls visit with the points of list k, a page at a time, in append order.
-    void read(std::size_t k, const std::function<void(std::span<const SpilledPoint>)>& visit) const;
+    // Pages in list k (after flush).
+    std::size_t pages(std::size_t k) const { return pages_[k].size(); }
+    // Points in pages [first, last) of list k.
+    std::uint64_t count(std::size_t k, std::size_t first, std::size_t last) const;
+    // Calls visit with the points of pages [first, last) of list k, a page at
+    // a time, in append order (several threads may read at once).
+    void read(std::size_t k, std::size_t first, std::size_t last,
+              const std::function<void(std::span<const SpilledPoint>)>& visit) const;
     std::uint64_t bytes() const { return file_.size(); }
 
 private:

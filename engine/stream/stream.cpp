@@ -210,23 +210,67 @@ void second_pass(const PointScan& scan, std::size_t points, Blocks& blocks, Page
     store.flush();
 }
 
-// Appends to w the points of block list `list` that keep() accepts by their cell.
-template <class Keep>
-void append_from(Window& w, const Blocks& blocks, const PageStore& store, std::size_t list, std::size_t b, Keep keep) {
-    const Grid& g = blocks.occupancy.grid;
-    store.read(list, [&](std::span<const SpilledPoint> page) {
-        for (const SpilledPoint& p : page)
-            if (keep(g.column(p.xy.x), g.row(p.xy.y))) w.xy.push_back(p.xy), w.id.push_back(p.id), w.own.push_back(list == b), w.check.push_back(0);
-    });
+// Appends the elements of from to to.
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+    to.insert(to.end(), from.begin(), from.end());
 }
 
-// The points of block b and its halo: the first window.
-Window first_window(const Blocks& blocks, const PageStore& store, std::size_t b) {
+// A run of pages of one block list, read by one task.
+struct PagePiece {
+    std::size_t list, first, last;
+};
+
+// The given lists cut into pieces of a few pages, in list and page order.
+std::vector<PagePiece> page_pieces(const PageStore& store, std::span<const std::size_t> lists) {
+    constexpr std::size_t kPagesAPiece = 16;
+    std::vector<PagePiece> pieces;
+    for (std::size_t list : lists)
+        for (std::size_t page = 0; page < store.pages(list); page += kPagesAPiece)
+            pieces.push_back({list, page, std::min(store.pages(list), page + kPagesAPiece)});
+    return pieces;
+}
+
+// The points of block lists `lists` that keep() accepts by their cell, in
+// list and page order, own marking those of block b's own list: the pieces
+// are read and filtered in parallel, then joined in order.
+template <class Keep>
+Window read_lists(const Blocks& blocks, const PageStore& store, std::span<const std::size_t> lists, std::size_t b,
+                  Keep keep) {
+    const std::vector<PagePiece> pieces = page_pieces(store, lists);
+    std::vector<Window> parts(pieces.size());
+    const Grid& g = blocks.occupancy.grid;
+    tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) {
+        const PagePiece& piece = pieces[i];
+        Window& part = parts[i];
+        store.read(piece.list, piece.first, piece.last, [&](std::span<const SpilledPoint> page) {
+            for (const SpilledPoint& p : page)
+                if (keep(g.column(p.xy.x), g.row(p.xy.y)))
+                    part.xy.push_back(p.xy), part.id.push_back(p.id), part.own.push_back(piece.list == b);
+        });
+    });
     Window w;
-    const std::size_t n = store.count(b) + store.count(blocks.count() + b);
-    w.xy.reserve(n), w.id.reserve(n), w.own.reserve(n), w.check.reserve(n);
-    for (std::size_t list : {b, blocks.count() + b})
-        append_from(w, blocks, store, list, b, [](std::uint32_t, std::uint32_t) { return true; });
+    for (const Window& part : parts) append(w.xy, part.xy), append(w.id, part.id), append(w.own, part.own);
+    w.check.assign(w.xy.size(), 0);
+    return w;
+}
+
+// The points of block b and its halo: the first window. Every point of the
+// two lists goes in, so each piece is read in parallel straight to its place.
+Window first_window(const Blocks& blocks, const PageStore& store, std::size_t b) {
+    const std::size_t lists[2] = {b, blocks.count() + b};
+    const std::vector<PagePiece> pieces = page_pieces(store, lists);
+    std::vector<std::size_t> at(pieces.size() + 1, 0);
+    for (std::size_t i = 0; i < pieces.size(); ++i)
+        at[i + 1] = at[i] + store.count(pieces[i].list, pieces[i].first, pieces[i].last);
+    Window w;
+    w.xy.resize(at.back()), w.id.resize(at.back()), w.own.resize(at.back());
+    tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) {
+        std::size_t k = at[i];
+        store.read(pieces[i].list, pieces[i].first, pieces[i].last, [&](std::span<const SpilledPoint> page) {
+            for (const SpilledPoint& p : page) w.xy[k] = p.xy, w.id[k] = p.id, w.own[k] = pieces[i].list == b, ++k;
+        });
+    });
     w.check = w.own;
     w.loaded.base = blocks.grown(blocks.cells(b), blocks.halo);
     return w;
@@ -247,21 +291,19 @@ Window window_over(const Blocks& blocks, const PageStore& store, std::size_t b, 
     std::erase_if(loaded.extra, [&](std::size_t c) {
         return loaded.base.contains(std::uint32_t(c % blocks.occupancy.grid.nx), std::uint32_t(c / blocks.occupancy.grid.nx));
     });
-    Window w;
-    w.loaded = std::move(loaded);
-    w.loaded.index(blocks.occupancy);
+    loaded.index(blocks.occupancy);
     std::vector<std::size_t> lists;
-    const CellRange& r = w.loaded.base;
+    const CellRange& r = loaded.base;
     if (!r.empty())
         for (std::uint32_t by = r.y0 / blocks.side; by <= (r.y1 - 1) / blocks.side; ++by)
             for (std::uint32_t bx = r.x0 / blocks.side; bx <= (r.x1 - 1) / blocks.side; ++bx)
                 lists.push_back(std::size_t{by} * blocks.nx + bx);
-    for (std::size_t list : blocks_of_cells(blocks, w.loaded.extra)) lists.push_back(list);
+    for (std::size_t list : blocks_of_cells(blocks, loaded.extra)) lists.push_back(list);
     std::sort(lists.begin(), lists.end());
     lists.erase(std::unique(lists.begin(), lists.end()), lists.end());
-    for (std::size_t list : lists)
-        append_from(w, blocks, store, list, b,
-                    [&](std::uint32_t x, std::uint32_t y) { return w.loaded.contains(blocks.occupancy, x, y); });
+    Window w = read_lists(blocks, store, lists, b,
+                          [&](std::uint32_t x, std::uint32_t y) { return loaded.contains(blocks.occupancy, x, y); });
+    w.loaded = std::move(loaded);
     return w;
 }
 
@@ -383,11 +425,6 @@ struct BlockChoices {
     std::size_t vertices = 0, duplicates = 0;
 };
 
-// Appends the elements of from to to.
-template <class T>
-void append(std::vector<T>& to, const std::vector<T>& from) {
-    to.insert(to.end(), from.begin(), from.end());
-}
 
 // Marks for checking the window's block points among the failed ids.
 void check_failed(Window& w, const std::vector<PointId>& failed) {
