@@ -341,8 +341,10 @@ public:
             tbb::make_filter<void, std::pair<std::size_t, std::vector<Edge>>>(
                 tbb::filter_mode::serial_in_order,
                 [&](tbb::flow_control& control) {
-                    if (next == slices_) control.stop();
-                    if (next == slices_) return std::pair<std::size_t, std::vector<Edge>>{};
+                    if (next == slices_) {
+                        control.stop();
+                        return std::pair<std::size_t, std::vector<Edge>>{};
+                    }
                     const std::size_t j = next++;
                     return std::pair{j, slice(j)};
                 }) &

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -145,8 +146,8 @@ bool tile_has_checked(const CellBins& bins, const ByPosition& at, const TileRect
     return false;
 }
 
-// The smallest block of cells holding every checked point (x1 == 0 when none is checked).
-TileRect checked_cells(const CellBins& bins, const ByPosition& at) {
+// The smallest block of cells holding every checked point; none when no point is checked.
+std::optional<TileRect> checked_cells(const CellBins& bins, const ByPosition& at) {
     TileRect box{bins.grid.nx, bins.grid.ny, 0, 0};
     for (std::uint32_t y = 0; y < bins.grid.ny; ++y)
         for (std::uint32_t x = 0; x < bins.grid.nx; ++x) {
@@ -157,16 +158,17 @@ TileRect checked_cells(const CellBins& bins, const ByPosition& at) {
                     break;
                 }
         }
+    if (box.x1 == 0) return std::nullopt;
     return box;
 }
 
 // The tiles that hold checked points, laid over the cells that do (a window's
 // halo lies around its block: tiles aligned with the block triangulate less of it).
 std::vector<TileRect> checked_tiles(const CellBins& bins, const ByPosition& at, double tile_points) {
-    const TileRect box = checked_cells(bins, at);
+    const std::optional<TileRect> box = checked_cells(bins, at);
     std::vector<TileRect> tiles;
-    if (box.x1 == 0) return tiles;
-    for (const TileRect& t : make_tiles(bins.grid, tile_points, box))
+    if (!box) return tiles;
+    for (const TileRect& t : make_tiles(*box, tile_points))
         if (tile_has_checked(bins, at, t)) tiles.push_back(t);
     return tiles;
 }

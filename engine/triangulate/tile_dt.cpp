@@ -516,9 +516,8 @@ private:
 
 }  // namespace
 
-// Splits the grid's cells in `within` into square blocks of cells holding about tile_points points each.
-std::vector<TileRect> make_tiles(const Grid& grid, double tile_points, TileRect within) {
-    if (within.x1 == 0 && within.y1 == 0) within = TileRect{0, 0, grid.nx, grid.ny};
+// Splits the cells of `within` into square blocks of cells holding about tile_points points each.
+std::vector<TileRect> make_tiles(TileRect within, double tile_points) {
     const auto side = static_cast<std::uint32_t>(std::max(1.0, std::round(std::sqrt(tile_points / kPointsPerCell))));
     std::vector<TileRect> tiles;
     for (std::uint32_t y = within.y0; y < within.y1; y += side)

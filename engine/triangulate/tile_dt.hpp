@@ -25,9 +25,12 @@ struct TileRect {
 // Points per cell of the tiled path's grid.
 constexpr double kPointsPerCell = 16.0;
 
-// Splits the grid's cells in `within` (by default all of them) into square
-// blocks of cells holding about tile_points points each.
-std::vector<TileRect> make_tiles(const Grid& grid, double tile_points, TileRect within = {});
+// Splits the cells of `within` into square blocks of cells holding about tile_points points each.
+std::vector<TileRect> make_tiles(TileRect within, double tile_points);
+// Splits the whole grid so.
+inline std::vector<TileRect> make_tiles(const Grid& grid, double tile_points) {
+    return make_tiles(TileRect{0, 0, grid.nx, grid.ny}, tile_points);
+}
 
 // Per-thread scratch: which cells (wholly) and which points the current tile has inserted.
 class TileScratch {
