@@ -26,6 +26,9 @@ peel_add_test(test_tiled test_tiled.cpp test_support.cpp)
 peel_add_test(test_tile_triangulation test_tile_triangulation.cpp test_support.cpp)
 # test_tile_triangulation checks the tiles' triangulation itself, an engine-internal header.
 target_include_directories(test_tile_triangulation PRIVATE ${CMAKE_SOURCE_DIR})
+peel_add_test(test_block_cache test_block_cache.cpp)
+# test_block_cache checks the peel program's allocator cache, a header of the program's own.
+target_include_directories(test_block_cache PRIVATE ${CMAKE_SOURCE_DIR})
 peel_add_test(test_edge_sort test_edge_sort.cpp)
 # test_edge_sort checks the engine's in-place edge sort, an engine-internal header.
 target_include_directories(test_edge_sort PRIVATE ${CMAKE_SOURCE_DIR})
