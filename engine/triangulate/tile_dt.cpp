@@ -31,6 +31,8 @@ constexpr Vertex kInfinite = TileTriangulation::kInfinite;
 constexpr std::uint8_t kCertified = 1;     // face flags: circumdisk certified empty
 constexpr std::uint8_t kChecked = 8;      // handed to the star check (each tile has its own triangulation)
 constexpr std::uint8_t kCheckFailed = 16; // the star check found the face not global
+// Stars ahead of the one being certified whose first face is fetched into the cache.
+constexpr std::size_t kPrefetchAhead = 4;
 
 // The circumdisk of a finite face, padded by a bound on its rounding error.
 // Coordinates are taken relative to one vertex and scaled by a power of two,
@@ -211,7 +213,9 @@ private:
             std::vector<std::uint32_t> violators;
             std::vector<HullGap> gaps;
             next.clear();
-            for (Vertex v : pending) {
+            for (std::size_t i = 0; i < pending.size(); ++i) {
+                if (i + kPrefetchAhead < pending.size()) dt_.prefetch_star(pending[i + kPrefetchAhead]);
+                const Vertex v = pending[i];
                 if (star_certified(v, violators, gaps)) peel_and_store(v, shortest, summary);
                 else next.push_back(v);
             }

@@ -51,6 +51,8 @@ public:
     PointId info(VertexIndex v) const { return info_[v]; }
     // A face incident to v (dimension 2).
     FaceIndex face_of(VertexIndex v) const { return face_[v]; }
+    // Starts loading v's first incident face into the cache (its star is visited soon).
+    void prefetch_star(VertexIndex v) const { __builtin_prefetch(&face_data_[face_[v]]); }
     VertexIndex vertex(FaceIndex f, int i) const { return face_data_[f].vertex[i]; }
     FaceIndex neighbor(FaceIndex f, int i) const { return face_data_[f].across[i] >> 2; }
     // Index (0..2) of vertex v in face f, which holds it.
