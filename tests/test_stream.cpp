@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/geometry/orientation.hpp"
+#include "engine/stream/spill.hpp"
 #include "engine/triangulate/hull.hpp"
 #include "peel/generate/scenes.hpp"
 #include "peel/reconstruct.hpp"
@@ -209,4 +210,37 @@ TEST_CASE("the hull filter's inner box fills a window's octagon", "[stream][hull
     CHECK(box.y1 > 4.85);
     for (const Point& corner : {Point{box.x0, box.y0}, Point{box.x1, box.y0}, Point{box.x1, box.y1}, Point{box.x0, box.y1}})
         CHECK(strictly_inside(octagon, corner));
+}
+
+TEST_CASE("the page store reads every list back in order, written in the background, after another is discarded",
+          "[stream][spill]") {
+    const std::string dir = spill_folder();
+    const std::size_t lists = 5;
+    std::vector<std::vector<stream::SpilledPoint>> expected(lists);
+    {
+        // 64-point pages (the smallest), so that the lists' partial last pages share file blocks.
+        stream::PageStore store(dir, lists, 1);
+        for (PointId id = 0; id < 20000; ++id) {
+            const std::size_t k = (id * 7 + id / 13) % lists;
+            if (k == 4 && id > 100) continue;  // one list of a single partial page
+            const stream::SpilledPoint p{Point{double(id) * 0.5, -double(id)}, id};
+            store.add(k, p);
+            expected[k].push_back(p);
+        }
+        store.flush();
+        store.discard(2);
+        for (std::size_t k : {0u, 1u, 3u, 4u}) {
+            REQUIRE(store.count(k) == expected[k].size());
+            std::vector<stream::SpilledPoint> got;
+            store.read(k, 0, store.pages(k), [&](std::span<const stream::SpilledPoint> page) {
+                got.insert(got.end(), page.begin(), page.end());
+            });
+            REQUIRE(got.size() == expected[k].size());
+            for (std::size_t i = 0; i < got.size(); ++i) {
+                REQUIRE(got[i].id == expected[k][i].id);
+                REQUIRE(got[i].xy == expected[k][i].xy);
+            }
+        }
+    }
+    CHECK(fs::is_empty(dir));  // the spill file has no name
 }

@@ -5,9 +5,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+
+#include <tbb/task_group.h>
 
 namespace peel::stream {
 namespace {
@@ -63,17 +66,71 @@ SpillFile::~SpillFile() {
 }
 
 std::uint64_t SpillFile::append(const void* data, std::size_t bytes) {
+    const std::uint64_t at = claim(bytes);
+    write_at(at, data, bytes);
+    return at;
+}
+
+std::uint64_t SpillFile::claim(std::size_t bytes) {
     const std::uint64_t at = size_;
-    const char* p = static_cast<const char*>(data);
-    for (std::size_t done = 0; done < bytes;) {
-        const ssize_t n = ::pwrite(fd_, p + done, bytes - done, static_cast<off_t>(size_ + done));
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) fail(folder_, "write failed after " + std::to_string(size_ + done) + " bytes");
-        done += static_cast<std::size_t>(n);
-    }
     size_ += bytes;
     return at;
 }
+
+void SpillFile::write_at(std::uint64_t offset, const void* data, std::size_t bytes) const {
+    const char* p = static_cast<const char*>(data);
+    for (std::size_t done = 0; done < bytes;) {
+        const ssize_t n = ::pwrite(fd_, p + done, bytes - done, static_cast<off_t>(offset + done));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) fail(folder_, "write failed after " + std::to_string(offset + done) + " bytes");
+        done += static_cast<std::size_t>(n);
+    }
+}
+
+void SpillFile::discard(std::uint64_t offset, std::size_t bytes) {
+#ifdef FALLOC_FL_PUNCH_HOLE
+    ::fallocate(fd_, FALLOC_FL_PUNCH_HOLE | FALLOC_FL_KEEP_SIZE, static_cast<off_t>(offset), static_cast<off_t>(bytes));
+#else
+    (void)offset, (void)bytes;
+#endif
+}
+
+// Writes packed pages in background tasks, a bounded number at a time.
+class PageStore::Writer {
+public:
+    explicit Writer(const SpillFile& file) : file_(file) {}
+    ~Writer() {
+        try {
+            tasks_.wait();
+        } catch (...) {  // an unwinding caller has its own error; the files go with the store
+        }
+    }
+
+    // Writes the page at offset in a task; first throws an earlier write's failure.
+    void write(std::uint64_t offset, std::vector<char> page) {
+        if (failed_ || in_flight_ >= kMaxInFlight) wait();
+        ++in_flight_;
+        tasks_.run([this, offset, page = std::move(page)] {
+            try {
+                file_.write_at(offset, page.data(), page.size());
+            } catch (...) {
+                failed_ = true;
+                --in_flight_;
+                throw;  // task_group::wait rethrows it
+            }
+            --in_flight_;
+        });
+    }
+    // Waits for every write; throws the first failure.
+    void wait() { tasks_.wait(); }
+
+private:
+    static constexpr int kMaxInFlight = 32;  // pages (at most 80 KiB each) handed over and not yet written
+    const SpillFile& file_;
+    tbb::task_group tasks_;
+    std::atomic<int> in_flight_{0};
+    std::atomic<bool> failed_{false};
+};
 
 void SpillFile::read(std::uint64_t offset, void* out, std::size_t bytes) const {
     char* p = static_cast<char*>(out);
@@ -86,10 +143,12 @@ void SpillFile::read(std::uint64_t offset, void* out, std::size_t bytes) const {
 }
 
 PageStore::PageStore(const std::string& folder, std::size_t lists, std::size_t buffer_bytes)
-    : file_(folder),
+    : file_(folder), writer_(std::make_unique<Writer>(file_)),
       page_points_(std::clamp(buffer_bytes / std::max<std::size_t>(1, lists) / sizeof(SpilledPoint), kPagePointsMin,
                               kPagePointsMax)),
       buffers_(lists), pages_(lists), counts_(lists, 0) {}
+
+PageStore::~PageStore() = default;
 
 void PageStore::add(std::size_t k, const SpilledPoint& p) {
     std::vector<SpilledPoint>& buffer = buffers_[k];
@@ -102,7 +161,9 @@ void PageStore::add(std::size_t k, const SpilledPoint& p) {
 void PageStore::write_page(std::size_t k) {
     std::vector<char> bytes;
     pack(buffers_[k], bytes);
-    pages_[k].push_back(file_.append(bytes.data(), bytes.size()));
+    const std::uint64_t at = file_.claim(bytes.size());
+    pages_[k].push_back(at);
+    writer_->write(at, std::move(bytes));
     buffers_[k].clear();
 }
 
@@ -111,6 +172,12 @@ void PageStore::flush() {
         if (!buffers_[k].empty()) write_page(k);
         std::vector<SpilledPoint>().swap(buffers_[k]);
     }
+    writer_->wait();
+}
+
+void PageStore::discard(std::size_t k) {
+    for (std::size_t page = 0; page < pages_[k].size(); ++page)
+        file_.discard(pages_[k][page], static_cast<std::size_t>(count(k, page, page + 1)) * kRecordBytes);
 }
 
 std::uint64_t PageStore::count(std::size_t k, std::size_t first, std::size_t last) const {

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,6 +25,12 @@ public:
 
     // Appends bytes at the end; returns their offset. Throws on a short write (disk full).
     std::uint64_t append(const void* data, std::size_t bytes);
+    // Claims `bytes` at the end for a later write_at; returns their offset.
+    std::uint64_t claim(std::size_t bytes);
+    // Writes bytes at offset (a claimed range; several threads may write at once). Throws on a short write.
+    void write_at(std::uint64_t offset, const void* data, std::size_t bytes) const;
+    // Gives the storage of bytes at offset back, where the file system can (they read as zeros after).
+    void discard(std::uint64_t offset, std::size_t bytes);
     // Reads bytes at offset into out. Throws on a short read.
     void read(std::uint64_t offset, void* out, std::size_t bytes) const;
     std::uint64_t size() const { return size_; }
@@ -41,15 +48,19 @@ struct SpilledPoint {
 };
 
 // Points appended per list (a block's own points, its halo), buffered in
-// memory a page at a time and read back list by list in append order.
+// memory a page at a time and read back list by list in append order. Full
+// pages are written by a background task while the caller goes on adding
+// (on two cores, copying into the page cache was a third of the spill pass).
 class PageStore {
 public:
     // Page buffers take at most about buffer_bytes together (pages of 64 to 4096 points).
     PageStore(const std::string& folder, std::size_t lists, std::size_t buffer_bytes);
+    ~PageStore();
 
     // Appends a point to list k.
     void add(std::size_t k, const SpilledPoint& p);
-    // Writes out the partly filled pages; call once, after the last add.
+    // Writes out the partly filled pages and waits for every write; call once,
+    // after the last add. Throws the first write's failure (also from add).
     void flush();
     // Points in list k.
     std::uint64_t count(std::size_t k) const { return counts_[k]; }
@@ -62,12 +73,19 @@ public:
     void read(std::size_t k, std::size_t first, std::size_t last,
               const std::function<void(std::span<const SpilledPoint>)>& visit) const;
     std::uint64_t bytes() const { return file_.size(); }
+    // Gives the pages of list k back to the system: it is not read again. Its
+    // page-cache pages are then reused by the next writes, which on virtual
+    // machines costs a tenth of filling pages the system has not handed out lately.
+    void discard(std::size_t k);
 
 private:
-    // Writes the buffer of list k as a page.
+    class Writer;
+
+    // Hands the buffer of list k to the writer as a page.
     void write_page(std::size_t k);
 
     SpillFile file_;
+    std::unique_ptr<Writer> writer_;
     std::size_t page_points_;
     std::vector<std::vector<SpilledPoint>> buffers_;
     std::vector<std::vector<std::uint64_t>> pages_;  // per list: page offsets (full pages but maybe the last)

@@ -257,7 +257,8 @@ Window read_lists(const Blocks& blocks, const PageStore& store, std::span<const 
 
 // The points of block b and its halo: the first window. Every point of the
 // two lists goes in, so each piece is read in parallel straight to its place.
-Window first_window(const Blocks& blocks, const PageStore& store, std::size_t b) {
+// No later window reads the halo list (they read block lists), so its pages are given back.
+Window first_window(const Blocks& blocks, PageStore& store, std::size_t b) {
     const std::size_t lists[2] = {b, blocks.count() + b};
     const std::vector<PagePiece> pieces = page_pieces(store, lists);
     std::vector<std::size_t> at(pieces.size() + 1, 0);
@@ -271,6 +272,7 @@ Window first_window(const Blocks& blocks, const PageStore& store, std::size_t b)
             for (const SpilledPoint& p : page) w.xy[k] = p.xy, w.id[k] = p.id, w.own[k] = pieces[i].list == b, ++k;
         });
     });
+    store.discard(lists[1]);
     w.check = w.own;
     w.loaded.base = blocks.grown(blocks.cells(b), blocks.halo);
     return w;
@@ -538,7 +540,7 @@ std::size_t next_block(const Blocks& blocks, const PageStore& store, std::size_t
 // Peels every block in row order into runs. While a block is peeled, the
 // next block's first window is read and the previous block's edges are
 // sorted and written, beside it: the tiles leave gaps that these serial steps fill.
-void peel_blocks(const Blocks& blocks, const PageStore& store, const GlobalHull& hull,
+void peel_blocks(const Blocks& blocks, PageStore& store, const GlobalHull& hull,
                  const StreamOptions& options, EdgeRuns& runs, StreamStats& stats) {
     CrossChoices cross(blocks.count());
     std::uint64_t done = 0;
@@ -587,10 +589,10 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
     }
     if (!blocks) return run_in_memory(scan, options, sink, stats), stats;
     const std::string folder = spill_folder(options);
-    PageStore store(folder, 2 * blocks->count(), kPageBufferBytes);
+    std::optional<PageStore> store(std::in_place, folder, 2 * blocks->count(), kPageBufferBytes);
     HullCandidates candidates(pass.octagon);
-    second_pass(scan, pass.points, *blocks, store, candidates);
-    stats.spill_bytes = store.bytes();
+    second_pass(scan, pass.points, *blocks, *store, candidates);
+    stats.spill_bytes = store->bytes();
     laps.lap("spill");
     report(options, 0.25);
     GlobalHull hull;
@@ -603,12 +605,13 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
     laps.lap("hull");
     EdgeRuns runs(folder, pass.points);
     try {
-        peel_blocks(*blocks, store, hull, options, runs, stats);
+        peel_blocks(*blocks, *store, hull, options, runs, stats);
     } catch (const NotTileable&) {
         stats = StreamStats{};
         stats.points = pass.points;
         return run_in_memory(scan, options, sink, stats), stats;
     }
+    store.reset();  // its page-cache pages serve the output's writes
     stats.spill_bytes += runs.bytes();
     laps.lap("blocks");
     runs.merge(sink);
