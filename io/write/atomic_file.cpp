@@ -24,6 +24,9 @@ namespace {
 // Bytes gathered before one fwrite.
 constexpr std::size_t kBufferSize = std::size_t{1} << 20;
 
+// Bytes written between two starts of their writing to disk.
+[[maybe_unused]] constexpr std::uint64_t kWritebackChunk = std::uint64_t{32} << 20;
+
 // The text of an errno value.
 std::string error_text(int error) { return std::generic_category().message(error); }
 
@@ -178,6 +181,19 @@ void AtomicFile::flush_buffer() {
     const std::size_t written = std::fwrite(buffer_.data(), 1, buffer_.size(), file_);
     if (written != buffer_.size()) throw_write_failed(path_, errno ? errno : EIO);
     buffer_.clear();
+    start_writeback();
+}
+
+// Has the system start writing the file's bytes to disk every kWritebackChunk
+// (without waiting): a large output is then mostly on disk by the time
+// commit's fsync waits for it. Failures show up in that fsync.
+void AtomicFile::start_writeback() {
+#ifdef SYNC_FILE_RANGE_WRITE
+    if (size_ - writeback_started_ < kWritebackChunk) return;
+    ::sync_file_range(::fileno(file_), static_cast<off_t>(writeback_started_),
+                      static_cast<off_t>(size_ - writeback_started_), SYNC_FILE_RANGE_WRITE);
+    writeback_started_ = size_;
+#endif
 }
 
 // Hands the buffer to the file, then writes bytes at offset (pwrite: the

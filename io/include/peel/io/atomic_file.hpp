@@ -46,6 +46,7 @@ public:
 
 private:
     void flush_buffer();
+    void start_writeback();
     int open_named();
     void link_temporary();
     std::string path_;
@@ -53,6 +54,7 @@ private:
     std::FILE* file_ = nullptr;
     std::string buffer_;
     std::uint64_t size_ = 0;  // bytes written so far, buffered ones included
+    std::uint64_t writeback_started_ = 0;  // bytes the system was told to write to disk
     bool committed_ = false;
 };
 
