@@ -87,7 +87,6 @@ public:
         if (owned_.empty()) return counts_;
         grow_to_two_dimensions();
         certify(shortest, summary);
-        if (check_) check_stars();
         counts_.triangulated = dt_.vertices();
         return counts_;
     }
@@ -216,7 +215,7 @@ private:
             for (std::size_t i = 0; i < pending.size(); ++i) {
                 if (i + kPrefetchAhead < pending.size()) dt_.prefetch_star(pending[i + kPrefetchAhead]);
                 const Vertex v = pending[i];
-                if (star_certified(v, violators, gaps)) peel_and_store(v, shortest, summary);
+                if (star_certified(v, violators, gaps)) decide(v, shortest, summary);
                 else next.push_back(v);
             }
             if (next.empty()) break;
@@ -459,22 +458,27 @@ private:
         }
     }
 
-    // Hands each face of the owned vertices' stars to the star check once (the
-    // finite ones went when certified), then each star's verdict.
-    void check_stars() {
-        for (Vertex v : owned_) {
-            bool global = true;
-            dt_.for_each_incident_face(v, [&](Face f) {
-                std::uint8_t& bits = dt_.flags(f).bits;
-                if (!(bits & kChecked)) {
-                    bits |= kChecked;
-                    if (!face_global(f)) bits |= kCheckFailed;
-                }
-                global &= !(bits & kCheckFailed);
-            });
-            check_->star(dt_.info(v), global);
-            if (!global) report_failed_star(v);
-        }
+    // Peels certified star v and, with a star check, checks it while its faces are in cache.
+    void decide(Vertex v, ShortestTwo& shortest, StarSummary& summary) {
+        peel_and_store(v, shortest, summary);
+        if (check_) check_star(v);
+    }
+
+    // Hands each face of certified star v to the star check once (the finite
+    // ones went when certified), then the star's verdict. A certified star is
+    // final, so checking it now is checking it after the last round.
+    void check_star(Vertex v) {
+        bool global = true;
+        dt_.for_each_incident_face(v, [&](Face f) {
+            std::uint8_t& bits = dt_.flags(f).bits;
+            if (!(bits & kChecked)) {
+                bits |= kChecked;
+                if (!face_global(f)) bits |= kCheckFailed;
+            }
+            global &= !(bits & kCheckFailed);
+        });
+        check_->star(dt_.info(v), global);
+        if (!global) report_failed_star(v);
     }
 
     // Hands the circumdisks of a star that is not global to the star check.
