@@ -4,6 +4,7 @@
 #include "peel/stream.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <optional>
 #include <iterator>
 #include <stdexcept>
@@ -309,25 +310,27 @@ Window window_over(const Blocks& blocks, const PageStore& store, std::size_t b, 
     return w;
 }
 
-// Sorted runs of final edges, one per block, in one spill file, each cut
-// into slices by the smaller id: slice j of every run holds the edges whose
-// smaller id is in the j-th of equal id ranges.
+// Runs of final edges, one per block, in one spill file, each grouped into
+// slices by the smaller id: slice j of every run holds the edges whose
+// smaller id is in the j-th of equal id ranges. The merge sorts each slice
+// whole, so a run is only grouped, not sorted.
 class EdgeRuns {
 public:
     // Runs of edges between ids below points.
     EdgeRuns(const std::string& folder, std::size_t points)
         : file_(folder), points_(points), slices_(std::max<std::size_t>(1, (points + kSliceIds - 1) / kSliceIds)) {}
 
-    // Appends sorted edges as a run.
+    // Appends edges (in any order) as a run, grouped by slice (a counting sort, stable).
     void add(const std::vector<Edge>& edges) {
         if (edges.empty()) return;
-        Run run{file_.append(edges.data(), edges.size() * sizeof(Edge)), {}};
-        run.cuts.reserve(slices_ + 1);
-        for (std::size_t j = 0; j <= slices_; ++j) {
-            const auto first = std::partition_point(edges.begin(), edges.end(),
-                                                    [&](const Edge& e) { return e.a < first_id(j); });
-            run.cuts.push_back(static_cast<std::size_t>(first - edges.begin()));
-        }
+        Run run{0, std::vector<std::size_t>(slices_ + 1, 0)};
+        std::vector<std::uint32_t> slice(edges.size());
+        for (std::size_t i = 0; i < edges.size(); ++i) ++run.cuts[(slice[i] = slice_of(edges[i].a)) + 1];
+        std::partial_sum(run.cuts.begin(), run.cuts.end(), run.cuts.begin());
+        std::vector<std::size_t> next(run.cuts.begin(), run.cuts.end() - 1);
+        std::vector<Edge> grouped(edges.size());
+        for (std::size_t i = 0; i < edges.size(); ++i) grouped[next[slice[i]]++] = edges[i];
+        run.offset = file_.append(grouped.data(), grouped.size() * sizeof(Edge));
         runs_.push_back(std::move(run));
         total_ += edges.size();
     }
@@ -374,6 +377,15 @@ private:
 
     // The smallest id of slice j (points_ for j == slices_).
     PointId first_id(std::size_t j) const { return static_cast<PointId>(std::uint64_t(points_) * j / slices_); }
+
+    // The slice holding id a: the last j with first_id(j) <= a (the estimate is off by at most one).
+    std::uint32_t slice_of(PointId a) const {
+        auto j = static_cast<std::size_t>(std::uint64_t(a) * slices_ / std::max<std::size_t>(1, points_));
+        j = std::min(j, slices_ - 1);
+        while (j + 1 < slices_ && first_id(j + 1) <= a) ++j;
+        while (j > 0 && first_id(j) > a) --j;
+        return static_cast<std::uint32_t>(j);
+    }
 
     // Slice j of every run, unsorted.
     std::vector<Edge> slice(std::size_t j) const {
@@ -561,10 +573,7 @@ void peel_blocks(const Blocks& blocks, PageStore& store, const GlobalHull& hull,
         stats.vertices += block.vertices, stats.duplicates += block.duplicates;
         finishing.wait();
         finished = std::move(edges);
-        finishing.run([&] {
-            sort_edges(finished);
-            runs.add(finished);
-        });
+        finishing.run([&] { runs.add(finished); });
         done += store.count(b);
         report(options, 0.25 + 0.65 * double(done) / double(stats.points));
         loading.wait();
