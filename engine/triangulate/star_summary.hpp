@@ -3,7 +3,9 @@
 // edges that the self-intersection stage proposes from (DESIGN 2.6).
 #pragma once
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -136,8 +138,7 @@ public:
 
     // Takes finite Delaunay neighbour q into account, length2 being squared_length(v, q).
     void add(PointId q, double length2) {
-        if (count_ == 0 || length2 < min2_) min2_ = length2;
-        if (count_ == 0 || length2 > max2_) max2_ = length2;
+        min2_ = std::min(min2_, length2), max2_ = std::max(max2_, length2);  // no branches on random lengths
         ++count_;
         if (with_nearest_) nearest_.offer(q, length2);
     }
@@ -164,7 +165,7 @@ private:
     std::size_t count_ = 0;
     bool on_hull_ = false;
     bool with_nearest_;
-    double min2_ = 0.0, max2_ = 0.0;
+    double min2_ = INFINITY, max2_ = -INFINITY;  // over the finite neighbours so far
     NearestTwo nearest_;
 };
 
