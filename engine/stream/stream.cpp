@@ -551,7 +551,7 @@ std::size_t next_block(const Blocks& blocks, const PageStore& store, std::size_t
 
 // Peels every block in row order into runs. While a block is peeled, the
 // next block's first window is read and the previous block's edges are
-// sorted and written, beside it: the tiles leave gaps that these serial steps fill.
+// grouped and written, beside it: the tiles leave gaps that these serial steps fill.
 void peel_blocks(const Blocks& blocks, PageStore& store, const GlobalHull& hull,
                  const StreamOptions& options, EdgeRuns& runs, StreamStats& stats) {
     CrossChoices cross(blocks.count());
