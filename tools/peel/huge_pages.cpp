@@ -5,6 +5,9 @@
 // of each page costs a fault, which on virtual machines dominates stages that
 // only stream through memory. Small blocks go to malloc as usual. (Only the
 // executable does this; the libraries leave allocation to their users.)
+// Under AddressSanitizer the replacement is left out, so that its allocator
+// checks every block, large ones included.
+#if !defined(__SANITIZE_ADDRESS__)
 #include <sys/mman.h>
 
 #include <cstdint>
@@ -71,3 +74,5 @@ void operator delete(void* ptr) noexcept {
 }
 
 void operator delete(void* ptr, std::size_t) noexcept { ::operator delete(ptr); }
+
+#endif  // !defined(__SANITIZE_ADDRESS__)
