@@ -67,6 +67,9 @@ add_library(peel_engine STATIC
   engine/pipeline/reconstruct.cpp
   engine/stream/spill.cpp
   engine/stream/window.cpp
+  engine/stream/curve_pieces.cpp
+  engine/stream/curve_store.cpp
+  engine/stream/curve_feed.cpp
   engine/stream/stream.cpp)
 add_library(peel::engine ALIAS peel_engine)
 set_target_properties(peel_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME peel_engine)
@@ -98,7 +101,8 @@ add_library(peel_io STATIC
   io/write/write_simplified.cpp
   io/write/write_geojsonl.cpp
   io/write/write_obj.cpp
-  io/write/write_ply.cpp)
+  io/write/write_ply.cpp
+  io/write/write_streamed.cpp)
 add_library(peel::io ALIAS peel_io)
 set_target_properties(peel_io PROPERTIES EXPORT_NAME io OUTPUT_NAME peel_io)
 target_include_directories(peel_io

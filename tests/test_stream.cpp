@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +15,7 @@
 #include "engine/stream/spill.hpp"
 #include "engine/triangulate/hull.hpp"
 #include "peel/generate/scenes.hpp"
+#include "peel/io/writers.hpp"
 #include "peel/reconstruct.hpp"
 #include "peel/stream.hpp"
 #include "test_support.hpp"
@@ -56,16 +59,70 @@ std::pair<std::vector<Edge>, StreamStats> streamed(const std::vector<Point>& poi
     return {edges, stats};
 }
 
-// Requires the streaming edges to equal the in-memory ones at each block size and thread count.
+// The bytes of a file.
+std::string file_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The .csv and .geojsonl files of the in-memory path.
+struct CurveFiles {
+    std::string csv, geojsonl;
+};
+
+// The in-memory path's curve files for points.
+CurveFiles memory_curve_files(const std::vector<Point>& points, const Reconstruction& memory) {
+    const std::string path = testing::temp_path("stream_memory_curves_" + std::to_string(::getpid()));
+    io::write_result(path, io::Format::csv, points, memory);
+    CurveFiles files{file_bytes(path), ""};
+    io::write_result(path, io::Format::geojsonl, points, memory);
+    files.geojsonl = file_bytes(path);
+    fs::remove(path);
+    return files;
+}
+
+// Requires the curve files of a streaming run to be those of the in-memory path, byte for byte.
+void require_streamed_curves_equal(const std::vector<Point>& points, const Reconstruction& memory,
+                                   const CurveFiles& expected, std::size_t block_points, unsigned threads) {
+    StreamOptions options;
+    options.block_points = block_points;
+    options.threads = threads;
+    options.tile_points = 1000;
+    options.tmp_dir = spill_folder();
+    const std::string path = testing::temp_path("stream_curves_" + std::to_string(::getpid()));
+    CurveFiles got;
+    const StreamStats stats = reconstruct_streaming_curves(scan_of(points, 1777), options, [&](const StreamedCurves& curves) {
+        CHECK(curves.size() == memory.curves.size());
+        CHECK(curves.isolated() == memory.isolated.size());
+        io::write_streamed_curves(path, io::Format::csv, curves);
+        got.csv = file_bytes(path);
+        io::write_streamed_curves(path, io::Format::geojsonl, curves);
+        got.geojsonl = file_bytes(path);
+    });
+    fs::remove(path);
+    CHECK(fs::is_empty(options.tmp_dir));
+    INFO("curves: " << stats.closed_curves << " closed (" << stats.holes << " holes), " << stats.open_curves
+                    << " open, " << stats.isolated_points << " isolated");
+    CHECK(stats.output_edges == memory.edges.size());
+    CHECK(stats.closed_curves == memory.stats.closed_curves);
+    CHECK(stats.holes == memory.stats.holes);
+    REQUIRE(got.csv == expected.csv);
+    REQUIRE(got.geojsonl == expected.geojsonl);
+}
+
+// Requires the streaming edges, and the streaming curve files, to equal the
+// in-memory ones at each block size and thread count.
 void require_streaming_equals_memory(const std::vector<Point>& points, std::initializer_list<std::size_t> block_sizes,
                                      std::initializer_list<unsigned> thread_counts = {1, 2}) {
     const Reconstruction memory = reconstruct(points);
+    const CurveFiles curve_files = memory_curve_files(points, memory);
     for (std::size_t block_points : block_sizes) {
         for (unsigned threads : thread_counts) {
             const auto [edges, stats] = streamed(points, block_points, threads);
             INFO(points.size() << " points, " << block_points << " points a block, " << threads << " threads, "
                                << stats.blocks << " blocks, " << stats.regrown << " regrown windows");
             REQUIRE(edges == memory.edges);
+            require_streamed_curves_equal(points, memory, curve_files, block_points, threads);
             CHECK(stats.points == points.size());
             CHECK(stats.output_edges == memory.edges.size());
             CHECK(stats.duplicates == memory.stats.duplicates);

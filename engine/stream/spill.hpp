@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -90,6 +91,41 @@ private:
     std::vector<std::vector<SpilledPoint>> buffers_;
     std::vector<std::vector<std::uint64_t>> pages_;  // per list: page offsets (full pages but maybe the last)
     std::vector<std::uint64_t> counts_;
+};
+
+// Records appended per list, a page of them buffered per list, and read back
+// list by list in append order; the pages go to one spill file.
+template <class T>
+class RecordLists {
+public:
+    RecordLists(const std::string& folder, std::size_t lists, std::size_t page_records)
+        : file_(folder), page_(std::max<std::size_t>(1, page_records)), buffers_(lists), pages_(lists) {}
+
+    // Appends r to list k. Throws on a short write (disk full).
+    void add(std::size_t k, const T& r) {
+        std::vector<T>& buffer = buffers_[k];
+        buffer.push_back(r);
+        if (buffer.size() == page_) {
+            pages_[k].push_back(file_.append(buffer.data(), buffer.size() * sizeof(T)));
+            buffer.clear();
+        }
+    }
+    // The records of list k, in append order.
+    std::vector<T> read(std::size_t k) const {
+        std::vector<T> out(pages_[k].size() * page_ + buffers_[k].size());
+        for (std::size_t p = 0; p < pages_[k].size(); ++p)
+            file_.read(pages_[k][p], out.data() + p * page_, page_ * sizeof(T));
+        std::copy(buffers_[k].begin(), buffers_[k].end(), out.begin() + static_cast<std::ptrdiff_t>(pages_[k].size() * page_));
+        return out;
+    }
+    std::size_t lists() const { return buffers_.size(); }
+    std::uint64_t bytes() const { return file_.size(); }
+
+private:
+    SpillFile file_;
+    std::size_t page_;
+    std::vector<std::vector<T>> buffers_;
+    std::vector<std::vector<std::uint64_t>> pages_;
 };
 
 }  // namespace peel::stream

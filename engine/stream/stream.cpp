@@ -16,6 +16,8 @@
 #include "engine/peel/edge_sort.hpp"
 #include "engine/pipeline/arena.hpp"
 #include "engine/pipeline/stages.hpp"
+#include "engine/stream/curve_feed.hpp"
+#include "engine/stream/curve_store.hpp"
 #include "engine/stream/spill.hpp"
 #include "engine/stream/window.hpp"
 #include "engine/tile/grid.hpp"
@@ -33,6 +35,7 @@ constexpr std::size_t kBytesPerWindowPoint = 160;  // window memory per point (b
 constexpr std::size_t kBlockPointsMax = std::size_t{1} << 23;
 constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of the spill together
 constexpr double kBlocksMax = 65536;
+constexpr std::size_t kBytesPerSweepRecord = 56;  // a nesting sweep record, sorted, with the status
 
 // What the first pass learns.
 struct FirstPass {
@@ -414,16 +417,26 @@ public:
     explicit CrossChoices(std::size_t blocks) : toward_(blocks), done_(blocks, 0) {}
 
     // Settles block b's choices towards other blocks: a choice that a processed
-    // block returned is a final edge (appended to edges); the others wait for their block.
-    void settle(std::size_t b, const std::vector<CrossChoice>& choices, const Blocks& blocks, std::vector<Edge>& edges) {
+    // block returned is a final edge (appended to edges); the others wait for
+    // their block. With curves, also the final edges' coordinates and the waiting choices.
+    void settle(std::size_t b, const std::vector<CrossChoice>& choices, const Blocks& blocks, std::vector<Edge>& edges,
+                BlockCurveInput* curves) {
         std::vector<Edge>& waiting = toward_[b];
         std::sort(waiting.begin(), waiting.end());
         const Grid& g = blocks.occupancy.grid;
         for (const CrossChoice& c : choices) {
             const std::size_t other = blocks.block_of(g.column(c.to_xy.x), g.row(c.to_xy.y));
             const Edge e = make_edge(c.from, c.to);
-            if (!done_[other]) toward_[other].push_back(e);
-            else if (std::binary_search(waiting.begin(), waiting.end(), e)) edges.push_back(e);
+            if (!done_[other]) {
+                toward_[other].push_back(e);
+                if (curves) curves->waiting.emplace_back(c.from, static_cast<std::uint32_t>(other));
+            } else if (std::binary_search(waiting.begin(), waiting.end(), e)) {
+                edges.push_back(e);
+                if (curves) {
+                    curves->edge_xy.push_back(e.a == c.from ? c.from_xy : c.to_xy);
+                    curves->edge_xy.push_back(e.a == c.from ? c.to_xy : c.from_xy);
+                }
+            }
         }
         std::vector<Edge>().swap(waiting);
         done_[b] = 1;
@@ -437,6 +450,8 @@ private:
 // One block's final inside edges, its deferred and cross-block choices.
 struct BlockChoices {
     std::vector<Edge> edges, deferred;
+    std::vector<Point> edge_xy, deferred_xy;  // with coordinates: two an edge
+    std::vector<PointId> duplicates_of_block;
     std::vector<CrossChoice> cross;
     std::size_t vertices = 0, duplicates = 0;
 };
@@ -474,7 +489,7 @@ LoadedCells next_cells(const LoadedCells& loaded, const WindowOutcome& out, bool
 // cells they still need, or a wider rectangle when a window is degenerate.
 // Later windows decide only the stars earlier ones could not.
 BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const GlobalHull& hull, std::size_t b, Window w,
-                        const StreamOptions& options, StreamStats& stats) {
+                        const StreamOptions& options, bool with_xy, StreamStats& stats) {
     BlockChoices block;
     std::uint32_t margin = blocks.halo;
     bool spans_block = true;  // the window holds the whole block and its halo
@@ -484,10 +499,11 @@ BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const Glob
         stats.largest_window = std::max(stats.largest_window, w.xy.size());
         std::vector<PointId> pending;
         try {
-            WindowOutcome out = peel_window(w, blocks.occupancy, hull, tile_points_for(w, options));
-            if (block.edges.empty()) block.edges = std::move(out.edges);
-            else append(block.edges, out.edges);
+            WindowOutcome out = peel_window(w, blocks.occupancy, hull, tile_points_for(w, options), with_xy);
+            if (block.edges.empty()) block.edges = std::move(out.edges), block.edge_xy = std::move(out.edge_xy);
+            else append(block.edges, out.edges), append(block.edge_xy, out.edge_xy);
             append(block.deferred, out.deferred), append(block.cross, out.cross);
+            append(block.deferred_xy, out.deferred_xy), append(block.duplicates_of_block, out.duplicates_of_block);
             block.vertices += out.decided, block.duplicates += out.duplicates;
             if (out.failed.empty()) return block;
             w = window_over(blocks, store, b, next_cells(w.loaded, out, spans_block));
@@ -509,33 +525,73 @@ BlockChoices peel_block(const Blocks& blocks, const PageStore& store, const Glob
     }
 }
 
-// The deferred choices made at both ends: each appears twice.
-std::vector<Edge> mutual_deferred(std::vector<Edge> deferred) {
-    std::sort(deferred.begin(), deferred.end());
-    std::vector<Edge> mutual;
-    for (std::size_t k = 1; k < deferred.size(); ++k)
-        if (deferred[k] == deferred[k - 1]) mutual.push_back(deferred[k]);
-    return mutual;
+// The deferred choices made at both ends (each appears twice), appended to
+// the block's edges, with their coordinates when it has them.
+void add_mutual_deferred(BlockChoices& block) {
+    std::vector<std::uint32_t> order(block.deferred.size());
+    std::iota(order.begin(), order.end(), std::uint32_t{0});
+    std::sort(order.begin(), order.end(), [&](std::uint32_t l, std::uint32_t r) { return block.deferred[l] < block.deferred[r]; });
+    const bool with_xy = !block.deferred_xy.empty();
+    for (std::size_t k = 1; k < order.size(); ++k) {
+        if (!(block.deferred[order[k]] == block.deferred[order[k - 1]])) continue;
+        block.edges.push_back(block.deferred[order[k]]);
+        if (with_xy) block.edge_xy.push_back(block.deferred_xy[2 * order[k]]), block.edge_xy.push_back(block.deferred_xy[2 * order[k] + 1]);
+    }
 }
 
-// Reads every point and runs the in-memory path: for degenerate input (collinear, overflowing).
-void run_in_memory(const PointScan& scan, const StreamOptions& options, const EdgeSink& sink, StreamStats& stats) {
-    std::vector<Point> points;
-    scan([&](std::span<const Point> chunk) { points.insert(points.end(), chunk.begin(), chunk.end()); });
-    Options in_memory;
-    in_memory.threads = options.threads;
-    in_memory.tile_points = options.tile_points;
-    const Reconstruction r = reconstruct(points, in_memory);
-    sink(r.edges);
-    stats.fell_back = true;
-    stats.vertices = r.stats.vertices, stats.duplicates = r.stats.duplicates, stats.output_edges = r.edges.size();
+// The block's own points (ascending id: the list is in input order), for the curves.
+std::vector<SpilledPoint> owned_points(const Window& w) {
+    std::vector<SpilledPoint> owned;
+    for (std::size_t k = 0; k < w.xy.size(); ++k)
+        if (w.own[k]) owned.push_back(SpilledPoint{w.xy[k], w.id[k]});
+    if (!std::is_sorted(owned.begin(), owned.end(), [](const SpilledPoint& l, const SpilledPoint& r) { return l.id < r.id; }))
+        std::sort(owned.begin(), owned.end(), [](const SpilledPoint& l, const SpilledPoint& r) { return l.id < r.id; });
+    return owned;
 }
+
+// Where a streaming run's results go: edges in order, or curves.
+struct Sinks {
+    const EdgeSink* edges = nullptr;
+    const CurvesSink* curves = nullptr;
+};
 
 // The folder for spill files.
 std::string spill_folder(const StreamOptions& options) {
     if (!options.tmp_dir.empty()) return options.tmp_dir;
     const char* tmp = std::getenv("TMPDIR");
     return tmp && *tmp ? tmp : "/tmp";
+}
+
+// Counts the store's curves into stats and hands the store to sink.
+void hand_on_curves(CurveStore& store, const CurvesSink& sink, StreamStats& stats) {
+    store.nest();
+    stats.closed_curves = store.closed(), stats.open_curves = store.size() - store.closed();
+    stats.holes = store.holes(), stats.isolated_points = store.isolated();
+    sink(store);
+}
+
+// Reads every point and runs the in-memory path: for degenerate input (collinear, overflowing).
+void run_in_memory(const PointScan& scan, const StreamOptions& options, const Sinks& sinks, StreamStats& stats) {
+    std::vector<Point> points;
+    scan([&](std::span<const Point> chunk) { points.insert(points.end(), chunk.begin(), chunk.end()); });
+    Options in_memory;
+    in_memory.threads = options.threads;
+    in_memory.tile_points = options.tile_points;
+    const Reconstruction r = reconstruct(points, in_memory);
+    stats.fell_back = true;
+    stats.vertices = r.stats.vertices, stats.duplicates = r.stats.duplicates, stats.output_edges = r.edges.size();
+    if (sinks.edges) (*sinks.edges)(r.edges);
+    if (!sinks.curves) return;
+    CurveStore store(spill_folder(options), {}, points.size());
+    std::vector<Point> xy;
+    for (std::size_t c = 0; c < r.curves.size(); ++c) {
+        const auto ids = r.curves.vertices(c);
+        xy.clear();
+        for (PointId id : ids) xy.push_back(points[id]);
+        store.add_curve(r.curves.info[c].kind, ids, xy);
+    }
+    for (PointId id : r.isolated) store.add_isolated(id, points[id]);
+    hand_on_curves(store, *sinks.curves, stats);
 }
 
 // Reports progress when asked.
@@ -549,15 +605,17 @@ std::size_t next_block(const Blocks& blocks, const PageStore& store, std::size_t
     return b;
 }
 
-// Peels every block in row order into runs. While a block is peeled, the
-// next block's first window is read and the previous block's edges are
-// grouped and written, beside it: the tiles leave gaps that these serial steps fill.
-void peel_blocks(const Blocks& blocks, PageStore& store, const GlobalHull& hull,
-                 const StreamOptions& options, EdgeRuns& runs, StreamStats& stats) {
+// Peels every block in row order into runs, or into curves. While a block is
+// peeled, the next block's first window is read and the previous block's
+// edges are grouped and written (or joined into curves), beside it: the tiles
+// leave gaps that these serial steps fill.
+void peel_blocks(const Blocks& blocks, PageStore& store, const GlobalHull& hull, const StreamOptions& options,
+                 EdgeRuns* runs, CurveFeed* curves, StreamStats& stats) {
     CrossChoices cross(blocks.count());
     std::uint64_t done = 0;
     Window next_window;
     std::vector<Edge> finished;  // the previous block's edges, being sorted and written
+    BlockCurveInput finished_curves;
     tbb::task_group loading, finishing;  // declared after what they use: on unwinding they wait first
     std::size_t b = next_block(blocks, store, 0);
     if (b < blocks.count()) next_window = first_window(blocks, store, b);
@@ -566,14 +624,29 @@ void peel_blocks(const Blocks& blocks, PageStore& store, const GlobalHull& hull,
         Window w = std::move(next_window);
         const std::size_t after = next_block(blocks, store, b + 1);
         if (after < blocks.count()) loading.run([&, after] { next_window = first_window(blocks, store, after); });
-        BlockChoices block = peel_block(blocks, store, hull, b, std::move(w), options, stats);
-        std::vector<Edge>& edges = block.edges;
-        append(edges, mutual_deferred(std::move(block.deferred)));
-        cross.settle(b, block.cross, blocks, edges);
+        BlockCurveInput input;
+        if (curves) input.block = b, input.owned = owned_points(w);
+        BlockChoices block = peel_block(blocks, store, hull, b, std::move(w), options, curves != nullptr, stats);
+        add_mutual_deferred(block);
+        if (curves) input.edge_xy = std::move(block.edge_xy);
+        cross.settle(b, block.cross, blocks, block.edges, curves ? &input : nullptr);
         stats.vertices += block.vertices, stats.duplicates += block.duplicates;
         finishing.wait();
-        finished = std::move(edges);
-        finishing.run([&] { runs.add(finished); });
+        finished = std::move(block.edges);
+        if (curves) {
+            std::sort(block.duplicates_of_block.begin(), block.duplicates_of_block.end());
+            input.duplicates = std::move(block.duplicates_of_block);
+            finished_curves = std::move(input);
+        }
+        finishing.run([&] {
+            if (runs) runs->add(finished);
+            if (curves) {
+                stats.output_edges += finished.size();
+                finished_curves.edges = std::move(finished);
+                curves->add(finished_curves);
+                finished_curves = BlockCurveInput{};
+            }
+        });
         done += store.count(b);
         report(options, 0.25 + 0.65 * double(done) / double(stats.points));
         loading.wait();
@@ -582,8 +655,26 @@ void peel_blocks(const Blocks& blocks, PageStore& store, const GlobalHull& hull,
     finishing.wait();
 }
 
+// Cuts of the x axis into sweep bands of about band_points points: each
+// block column is cut evenly by the points its blocks hold.
+std::vector<double> band_cuts(const Blocks& blocks, const PageStore& store, std::size_t band_points) {
+    const Grid& g = blocks.occupancy.grid;
+    std::vector<double> cuts;
+    for (std::uint32_t bx = 0; bx < blocks.nx; ++bx) {
+        std::uint64_t points = 0;
+        for (std::uint32_t by = 0; by < blocks.ny; ++by) points += store.count(std::size_t{by} * blocks.nx + bx);
+        const double x0 = g.min_x + double(bx * blocks.side) * g.cell_w;
+        const double width = double(blocks.side) * g.cell_w;
+        const std::uint64_t parts = std::max<std::uint64_t>(1, (points + band_points - 1) / band_points);
+        if (bx > 0) cuts.push_back(x0);
+        for (std::uint64_t k = 1; k < parts; ++k) cuts.push_back(x0 + width * double(k) / double(parts));
+    }
+    std::sort(cuts.begin(), cuts.end());
+    return cuts;
+}
+
 // The whole streaming run, inside the caller's arena.
-StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeSink& sink) {
+StreamStats run(const PointScan& scan, const StreamOptions& options, const Sinks& sinks) {
     StreamStats stats;
     StageClock laps(stats.stages);
     const FirstPass pass = first_pass(scan);
@@ -596,7 +687,7 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
         if (pass.points >= 3) blocks = make_blocks(pass, block_points_of(options));
     } catch (const NotTileable&) {
     }
-    if (!blocks) return run_in_memory(scan, options, sink, stats), stats;
+    if (!blocks) return run_in_memory(scan, options, sinks, stats), stats;
     const std::string folder = spill_folder(options);
     std::optional<PageStore> store(std::in_place, folder, 2 * blocks->count(), kPageBufferBytes);
     HullCandidates candidates(pass.octagon);
@@ -608,24 +699,42 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
     try {
         hull = candidates.hull();
     } catch (const NotTileable&) {
-        return run_in_memory(scan, options, sink, stats), stats;
+        return run_in_memory(scan, options, sinks, stats), stats;
     }
     stats.hull_vertices = hull.vertices.size();
     laps.lap("hull");
-    EdgeRuns runs(folder, pass.points);
+    std::optional<EdgeRuns> runs;
+    std::optional<CurveStore> curves;
+    std::optional<CurveFeed> feed;
+    if (sinks.edges) runs.emplace(folder, pass.points);
+    if (sinks.curves) {
+        const std::size_t band_points = options.memory_mb * (std::size_t{1} << 20) / 4 / kBytesPerSweepRecord;
+        curves.emplace(folder, band_cuts(*blocks, *store, std::max<std::size_t>(band_points, 1024)), pass.points);
+        feed.emplace(pass.points, blocks->count(), *curves);
+    }
     try {
-        peel_blocks(*blocks, *store, hull, options, runs, stats);
+        peel_blocks(*blocks, *store, hull, options, runs ? &*runs : nullptr, feed ? &*feed : nullptr, stats);
     } catch (const NotTileable&) {
         stats = StreamStats{};
         stats.points = pass.points;
-        return run_in_memory(scan, options, sink, stats), stats;
+        feed.reset(), curves.reset();
+        return run_in_memory(scan, options, sinks, stats), stats;
     }
     store.reset();  // its page-cache pages serve the output's writes
-    stats.spill_bytes += runs.bytes();
     laps.lap("blocks");
-    runs.merge(sink);
-    stats.output_edges = runs.total();
-    laps.lap("merge");
+    if (runs) {
+        stats.spill_bytes += runs->bytes();
+        runs->merge(*sinks.edges);
+        stats.output_edges = runs->total();
+        laps.lap("merge");
+    }
+    if (curves) {
+        feed->finish();
+        feed.reset();
+        hand_on_curves(*curves, *sinks.curves, stats);
+        stats.spill_bytes += curves->bytes();
+        laps.lap("curves");
+    }
     report(options, 1.0);
     return stats;
 }
@@ -634,7 +743,11 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const EdgeS
 }  // namespace stream
 
 StreamStats reconstruct_streaming(const PointScan& scan, const StreamOptions& options, const EdgeSink& sink) {
-    return run_in_arena(options.threads, [&] { return stream::run(scan, options, sink); });
+    return run_in_arena(options.threads, [&] { return stream::run(scan, options, {&sink, nullptr}); });
+}
+
+StreamStats reconstruct_streaming_curves(const PointScan& scan, const StreamOptions& options, const CurvesSink& sink) {
+    return run_in_arena(options.threads, [&] { return stream::run(scan, options, {nullptr, &sink}); });
 }
 
 }  // namespace peel

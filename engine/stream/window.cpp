@@ -187,10 +187,15 @@ std::size_t run_tiles(const CellBins& bins, const HullEdges& hull, const std::ve
     return triangulated;
 }
 
+// Appends the coordinates of p and q in the id order of their edge.
+void push_ends(std::vector<Point>& xy, PointId p, const Point& p_xy, PointId q, const Point& q_xy) {
+    xy.push_back(p < q ? p_xy : q_xy), xy.push_back(p < q ? q_xy : p_xy);
+}
+
 // Sorts the choices of the decided vertices at bin positions [begin, end)
 // into final edges, deferred and cross-block ones; lists the failed vertices.
 void collect_range(const CellBins& bins, const ByPosition& at, const WindowCheck& check, const ShortestTwo& shortest,
-                   PointId begin, PointId end, WindowOutcome& out) {
+                   PointId begin, PointId end, bool with_xy, WindowOutcome& out) {
     const auto decided = [&](PointId k) { return check.checks(k) && !check.failed(k); };
     for (PointId k = begin; k < end; ++k) {
         if (!check.checks(k)) continue;
@@ -201,27 +206,35 @@ void collect_range(const CellBins& bins, const ByPosition& at, const WindowCheck
         ++out.decided;
         for (PointId c : {shortest.first(k), shortest.second(k)}) {
             if (c == ShortestTwo::kNone) continue;
-            if (!at.own[c]) out.cross.push_back(CrossChoice{at.id[k], at.id[c], bins.xy[c]});
-            else if (!decided(c)) out.deferred.push_back(make_edge(at.id[k], at.id[c]));
-            else if (at.id[k] < at.id[c] && shortest.keeps(c, k)) out.edges.push_back(Edge{at.id[k], at.id[c]});
+            if (!at.own[c]) {
+                out.cross.push_back(CrossChoice{at.id[k], at.id[c], bins.xy[k], bins.xy[c]});
+            } else if (!decided(c)) {
+                out.deferred.push_back(make_edge(at.id[k], at.id[c]));
+                if (with_xy) push_ends(out.deferred_xy, at.id[k], bins.xy[k], at.id[c], bins.xy[c]);
+            } else if (at.id[k] < at.id[c] && shortest.keeps(c, k)) {
+                out.edges.push_back(Edge{at.id[k], at.id[c]});
+                if (with_xy) out.edge_xy.push_back(bins.xy[k]), out.edge_xy.push_back(bins.xy[c]);
+            }
         }
     }
 }
 
 // collect_range over all positions, in parallel chunks joined in position order.
 void collect_choices(const CellBins& bins, const ByPosition& at, const WindowCheck& check,
-                     const ShortestTwo& shortest, WindowOutcome& out) {
+                     const ShortestTwo& shortest, bool with_xy, WindowOutcome& out) {
     constexpr std::size_t kChunk = 1 << 16;
     std::vector<WindowOutcome> parts((bins.xy.size() + kChunk - 1) / kChunk);
     tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t p) {
         const auto end = static_cast<PointId>(std::min(bins.xy.size(), (p + 1) * kChunk));
-        collect_range(bins, at, check, shortest, static_cast<PointId>(p * kChunk), end, parts[p]);
+        collect_range(bins, at, check, shortest, static_cast<PointId>(p * kChunk), end, with_xy, parts[p]);
     });
     for (const WindowOutcome& part : parts) {
         out.failed.insert(out.failed.end(), part.failed.begin(), part.failed.end());
         out.cross.insert(out.cross.end(), part.cross.begin(), part.cross.end());
         out.deferred.insert(out.deferred.end(), part.deferred.begin(), part.deferred.end());
         out.edges.insert(out.edges.end(), part.edges.begin(), part.edges.end());
+        out.edge_xy.insert(out.edge_xy.end(), part.edge_xy.begin(), part.edge_xy.end());
+        out.deferred_xy.insert(out.deferred_xy.end(), part.deferred_xy.begin(), part.deferred_xy.end());
         out.decided += part.decided;
     }
     std::sort(out.failed.begin(), out.failed.end());
@@ -230,7 +243,7 @@ void collect_choices(const CellBins& bins, const ByPosition& at, const WindowChe
 }  // namespace
 
 WindowOutcome peel_window(const Window& window, const Occupancy& occupancy, const GlobalHull& global,
-                          double tile_points) {
+                          double tile_points, bool with_coordinates) {
     const CellBins bins = bin_points(window.xy, kPointsPerCell);
     const HullEdges hull = global_hull(bins);  // the window's own hull; the check compares with the global one
     WindowOutcome out;
@@ -242,8 +255,11 @@ WindowOutcome peel_window(const Window& window, const Occupancy& occupancy, cons
     out.tiles = tiles.size();
     out.needed = check.needed();
     out.reach = check.reach();
-    collect_choices(bins, at, check, shortest, out);
-    for (PointId d : bins.duplicates) out.duplicates += window.check[d];
+    collect_choices(bins, at, check, shortest, with_coordinates, out);
+    for (PointId d : bins.duplicates) {
+        out.duplicates += window.check[d];
+        if (with_coordinates && window.check[d]) out.duplicates_of_block.push_back(window.id[d]);
+    }
     return out;
 }
 

@@ -80,13 +80,16 @@ struct Window {
 // A decided vertex's choice of a G-neighbour in another block (Step 2 across blocks).
 struct CrossChoice {
     PointId from, to;  // input ids
-    Point to_xy;
+    Point from_xy, to_xy;
 };
 
 // What peel_window found.
 struct WindowOutcome {
     std::vector<Edge> edges;          // final: between block vertices decided here, chosen at both ends
     std::vector<Edge> deferred;       // a decided vertex's choice of a block vertex decided in another window
+    std::vector<Point> edge_xy;       // with coordinates: the ends of each edge, then of each deferred choice,
+    std::vector<Point> deferred_xy;   //   in the edge's id order (a, b)
+    std::vector<PointId> duplicates_of_block;  // with coordinates: the checked duplicates' ids
     std::vector<CrossChoice> cross;   // decided vertices' choices of vertices outside the block
     std::vector<PointId> failed;      // checked vertices (input ids, ascending) whose stars reach past the window
     std::vector<std::size_t> needed;  // unloaded occupied cells their stars reach (sorted)
@@ -96,8 +99,9 @@ struct WindowOutcome {
 
 // Triangulates the window with the tiled engine (tiles of about tile_points
 // points) and checks every owned star against the occupancy and the global
-// hull. Throws NotTileable on degenerate windows.
+// hull; with_coordinates also gives the edges' coordinates and the duplicates.
+// Throws NotTileable on degenerate windows.
 WindowOutcome peel_window(const Window& window, const Occupancy& occupancy, const GlobalHull& hull,
-                          double tile_points);
+                          double tile_points, bool with_coordinates = false);
 
 }  // namespace peel::stream

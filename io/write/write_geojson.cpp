@@ -60,8 +60,10 @@ Properties polygon_properties(const Polygon& shape, std::span<const Point> point
     return p;
 }
 
+}  // namespace
+
 // Writes one Polygon feature (rings closed) or one LineString feature.
-void write_shape(AtomicFile& out, const Polygon& shape, std::span<const Point> points, const Curves& curves) {
+void write_geojson_shape(AtomicFile& out, const Polygon& shape, std::span<const Point> points, const Curves& curves) {
     if (curves.info[shape.outer].kind == CurveKind::open) {
         const Properties p{"open", curves.info[shape.outer].count, curve_length(curves, shape.outer, points), 0.0,
                            std::nullopt};
@@ -80,6 +82,8 @@ void write_shape(AtomicFile& out, const Polygon& shape, std::span<const Point> p
     out.write("]}}");
 }
 
+namespace {
+
 // Writes the MultiPoint feature of all isolated points.
 void write_isolated(AtomicFile& out, std::span<const PointId> isolated, std::span<const Point> points) {
     begin_feature(out, Properties{"isolated", isolated.size(), 0.0, 0.0, std::nullopt}, "MultiPoint");
@@ -89,6 +93,23 @@ void write_isolated(AtomicFile& out, std::span<const PointId> isolated, std::spa
 
 }  // namespace
 
+void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBatches& batches) {
+    begin_feature(out, Properties{"isolated", count, 0.0, 0.0, std::nullopt}, "MultiPoint");
+    out.write(kPositions.open);
+    bool first = true;
+    batches([&](std::span<const Point> xy) {
+        for (const Point& p : xy) {
+            if (!first) out.write(kPositions.point_sep);
+            first = false;
+            out.write(kPositions.point_open);
+            write_xy(out, p, kPositions.coord_sep);
+            out.write(kPositions.point_close);
+        }
+    });
+    out.write(kPositions.close);
+    out.write("}}");
+}
+
 // Each feature between its separators: first_before (or before) ahead of it, after behind it.
 std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> points, const Reconstruction& result,
                                    const FeatureSeparators& sep) {
@@ -97,7 +118,7 @@ std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> point
     auto next_feature = [&] { out.write(written++ == 0 ? sep.first_before : sep.before); };
     for (const Polygon& shape : shapes_in_curve_order(result.curves)) {
         next_feature();
-        write_shape(out, shape, points, result.curves);
+        write_geojson_shape(out, shape, points, result.curves);
         out.write(sep.after);
     }
     if (!result.isolated.empty()) {

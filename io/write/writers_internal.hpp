@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -55,6 +56,22 @@ void write_ply_vertices(AtomicFile& out, std::span<const Point> points);
 
 // Writes one 8-byte record (vertex1, vertex2) per edge (.ply).
 void write_ply_edges(AtomicFile& out, std::span<const Edge> edges);
+
+// The .csv header line.
+constexpr std::string_view kCsvHeader = "curve,kind,order,point,x,y\n";
+
+// Writes one .csv row: curve,kind,order,point,x,y.
+void write_csv_row(AtomicFile& out, std::size_t curve, std::string_view kind, std::size_t order, PointId id,
+                   const Point& xy);
+
+// Writes one GeoJSON Polygon feature (rings closed) or LineString feature (open outer curve).
+void write_geojson_shape(AtomicFile& out, const Polygon& shape, std::span<const Point> points, const Curves& curves);
+
+// Hands every batch of points to the visitor, in order.
+using PointBatches = std::function<void(const std::function<void(std::span<const Point>)>&)>;
+
+// Writes the GeoJSON MultiPoint feature of `count` isolated points, given in batches.
+void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBatches& batches);
 
 // True when curve c is a closed curve at odd depth (a hole).
 bool is_hole(const Curves& curves, std::size_t c);

@@ -86,7 +86,8 @@ std::size_t memory_budget_mb(const cli::ReconstructArgs& args) {
 
 // Why the streaming path cannot run these arguments; empty when it can.
 std::string streaming_blocker(const cli::ReconstructArgs& args, io::Format format) {
-    if (!io::StreamWriter::supports(format)) return "the streaming path writes .edges, .obj and .ply only";
+    if (!io::StreamWriter::supports(format) && !io::streams_curves(format))
+        return "the streaming path writes .edges, .obj, .ply, .csv and .geojsonl only";
     if (args.mu.on()) return "the streaming path has no --mu";
     if (args.theta.on()) return "the streaming path has no --theta";
     if (args.drop_chains) return "the streaming path has no --drop-chains";
@@ -113,6 +114,14 @@ bool use_streaming(const cli::ReconstructArgs& args, io::Format format) {
     return false;
 }
 
+// Ends a streaming run: the progress line, the report and the summary.
+int finish_streaming(const cli::ReconstructArgs& args, const StreamStats& stats, cli::ProgressLine& progress) {
+    progress.finish();
+    if (!args.report.empty()) write_text_file(args.report, cli::stream_report_json(args, stats));
+    if (!args.quiet) std::cerr << cli::stream_summary_text(args, stats);
+    return kExitOk;
+}
+
 // `peel reconstruct` on the streaming path: the points (.obj, .ply) as the first pass
 // reads them, the edges as the merge of the blocks' runs yields them.
 int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::ProgressLine& progress) {
@@ -124,6 +133,12 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::Prog
     options.memory_mb = memory_budget_mb(args);
     options.block_points = args.block_points;
     options.progress = [&](double done) { progress.update(done); };
+    if (io::streams_curves(format)) {
+        const StreamStats stats = reconstruct_streaming_curves(
+            [&](const std::function<void(std::span<const Point>)>& visit) { input.scan(visit); }, options,
+            [&](const StreamedCurves& curves) { io::write_streamed_curves(args.output, format, curves); });
+        return finish_streaming(args, stats, progress);
+    }
     io::StreamWriter output(args.output, format);
     bool first_pass = true;
     const auto scan = [&](const std::function<void(std::span<const Point>)>& visit) {
@@ -136,10 +151,7 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::Prog
     const StreamStats stats =
         reconstruct_streaming(scan, options, [&](std::span<const Edge> edges) { output.write_edges(edges); });
     output.commit();
-    progress.finish();
-    if (!args.report.empty()) write_text_file(args.report, cli::stream_report_json(args, stats));
-    if (!args.quiet) std::cerr << cli::stream_summary_text(args, stats);
-    return kExitOk;
+    return finish_streaming(args, stats, progress);
 }
 
 // `peel reconstruct`.

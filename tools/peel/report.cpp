@@ -75,6 +75,8 @@ std::vector<std::pair<const char*, std::size_t>> stream_counts(const StreamStats
             {"regrown_windows", s.regrown},  {"window_points", s.window_points},
             {"largest_window", s.largest_window}, {"hull_vertices", s.hull_vertices},
             {"spill_bytes", static_cast<std::size_t>(s.spill_bytes)},
+            {"closed_curves", s.closed_curves},   {"open_curves", s.open_curves},
+            {"holes", s.holes},                   {"isolated_points", s.isolated_points},
             {"fell_back_in_memory", s.fell_back ? 1u : 0u}};
 }
 
@@ -127,6 +129,9 @@ std::string stream_summary_text(const ReconstructArgs& args, const StreamStats& 
     out.precision(3);
     out << "peel: streaming: " << stats.points << " points (" << stats.duplicates << " duplicates), "
         << stats.output_edges << " output edges";
+    if (stats.closed_curves + stats.open_curves + stats.isolated_points > 0)
+        out << ", " << stats.closed_curves << " closed curves (" << stats.holes << " holes), " << stats.open_curves
+            << " open, " << stats.isolated_points << " isolated points";
     if (stats.fell_back) out << " (degenerate input: ran in memory on the global path)";
     out << "\npeel: " << stats.blocks << " blocks, " << stats.windows << " windows (" << stats.regrown
         << " regrown), largest " << stats.largest_window << " points, " << stats.spill_bytes / (1 << 20)

@@ -9,6 +9,7 @@
 
 #include "peel/io/atomic_file.hpp"
 #include "peel/reconstruct.hpp"
+#include "peel/stream.hpp"
 
 namespace peel::io {
 
@@ -63,6 +64,13 @@ private:
     std::uint64_t edges_ = 0;
     bool edges_begun_ = false;
 };
+
+// True for the curve formats a streaming run writes from its curves.
+inline bool streams_curves(Format f) { return f == Format::csv || f == Format::geojsonl; }
+
+// Writes a streaming run's curves as .csv or .geojsonl atomically: the bytes
+// write_result writes for the same points in memory. Throws IoError.
+void write_streamed_curves(const std::string& path, Format f, const StreamedCurves& curves);
 
 // Writes points as "x y" lines atomically.
 void write_points(const std::string& path, std::span<const Point> points);

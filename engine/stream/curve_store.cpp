@@ -1,0 +1,234 @@
+// Keeps finished curves on disk, nests the closed ones by a plane sweep in
+// (x, y) order, band by band, and hands them out in the in-memory order.
+//
+// The sweep asks, at each closed curve's lex-smallest vertex v, for the
+// curve edge directly below v among those active there (lo < v < hi); as in
+// nest_closed_curves, v is inside that edge's curve when its interior is
+// above the edge, and otherwise shares its parent. Active edges are kept in
+// vertical order (they never cross); a band's records are read and sorted
+// whole, the active edges carry over from band to band.
+#include "engine/stream/curve_store.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <queue>
+#include <set>
+#include <stdexcept>
+
+#include <tbb/parallel_sort.h>
+
+#include "engine/geometry/orientation.hpp"
+
+namespace peel::stream {
+namespace {
+
+constexpr std::size_t kSliceIds = std::size_t{1} << 20;          // isolated points: ids a list
+constexpr std::size_t kBufferBytes = std::size_t{8} << 20;       // curve bytes buffered before a write
+constexpr std::size_t kListBufferBytes = std::size_t{32} << 20;  // all page buffers of a record store
+
+// Records a page for `lists` lists of records of `bytes` bytes within kListBufferBytes.
+std::size_t page_records(std::size_t lists, std::size_t bytes) {
+    return std::clamp<std::size_t>(kListBufferBytes / std::max<std::size_t>(1, lists) / bytes, 64, 4096);
+}
+
+// An edge in the sweep's status.
+struct ActiveEdge {
+    Point lo, hi;
+    std::uint32_t curve;
+    bool above;
+};
+
+// Vertical order of active edges, and of an active edge and a point on no edge.
+struct Below {
+    using is_transparent = void;
+    bool operator()(const ActiveEdge& a, const ActiveEdge& b) const {
+        if (a.lo == b.lo) return orientation(a.lo, a.hi, b.hi) > 0;
+        if (lex_less(b.lo, a.lo)) return orientation(b.lo, b.hi, a.lo) < 0;
+        return orientation(a.lo, a.hi, b.lo) > 0;
+    }
+    bool operator()(const ActiveEdge& e, const Point& v) const { return orientation(e.lo, e.hi, v) > 0; }
+    bool operator()(const Point& v, const ActiveEdge& e) const { return orientation(e.lo, e.hi, v) < 0; }
+};
+
+using Status = std::set<ActiveEdge, Below>;
+
+// An active edge and where it ends: the sweep drops it there.
+struct Ending {
+    Point hi;
+    Status::iterator at;
+};
+
+// Lex-larger end first, so that the queue's top is the edge that ends first.
+struct EndsLater {
+    bool operator()(const Ending& l, const Ending& r) const { return lex_less(r.hi, l.hi); }
+};
+
+}  // namespace
+
+CurveStore::CurveStore(const std::string& folder, std::vector<double> band_cuts, std::size_t points)
+    : cuts_(std::move(band_cuts)),
+      curves_(folder),
+      sweep_(folder, cuts_.size() + 1, page_records(cuts_.size() + 1, sizeof(SweepRecord))),
+      isolated_lists_(folder, points / kSliceIds + 1, page_records(points / kSliceIds + 1, sizeof(SpilledPoint))),
+      slice_ids_(kSliceIds) {}
+
+std::size_t CurveStore::band_of(double x) const {
+    return static_cast<std::size_t>(std::upper_bound(cuts_.begin(), cuts_.end(), x) - cuts_.begin());
+}
+
+void CurveStore::add_curve(CurveKind kind, std::span<const PointId> ids_in, std::span<const Point> xy_in) {
+    const std::size_t n = ids_in.size();
+    std::vector<PointId> ids(ids_in.begin(), ids_in.end());
+    std::vector<Point> xy(xy_in.begin(), xy_in.end());
+    if (kind == CurveKind::closed) {
+        const auto first = std::min_element(xy.begin(), xy.end(), lex_less) - xy.begin();
+        std::rotate(ids.begin(), ids.begin() + first, ids.end());
+        std::rotate(xy.begin(), xy.begin() + first, xy.end());
+    } else if (lex_less(xy.back(), xy.front())) {
+        std::reverse(ids.begin(), ids.end()), std::reverse(xy.begin(), xy.end());
+    }
+    Entry e{xy[0], curves_.size() + buffer_.size(), static_cast<std::uint32_t>(n), kNone, false};
+    if (kind == CurveKind::closed) {
+        e.closed = static_cast<std::uint32_t>(closed_count_++);
+        e.ccw = orientation(xy.back(), xy[0], xy[1]) > 0;
+        sweep_.add(band_of(xy[0].x), SweepRecord{xy[0], xy[0], e.closed, 1, 0});
+        for (std::size_t i = 0; i < n; ++i) {
+            const Point &from = xy[i], &to = xy[(i + 1) % n];
+            const bool rightward = lex_less(from, to);
+            const Point &lo = rightward ? from : to, &hi = rightward ? to : from;
+            sweep_.add(band_of(lo.x), SweepRecord{lo, hi, e.closed, 0, static_cast<std::uint8_t>(rightward == e.ccw)});
+        }
+    }
+    index_.push_back(e);
+    const auto put = [&](const void* data, std::size_t bytes) {
+        const auto* p = static_cast<const char*>(data);
+        buffer_.insert(buffer_.end(), p, p + bytes);
+    };
+    put(ids.data(), n * sizeof(PointId));
+    put(xy.data(), n * sizeof(Point));
+    if (buffer_.size() >= kBufferBytes) flush();
+}
+
+void CurveStore::add_isolated(PointId id, const Point& xy) {
+    isolated_lists_.add(id / slice_ids_, SpilledPoint{xy, id});
+    ++isolated_;
+}
+
+void CurveStore::flush() {
+    if (!buffer_.empty()) curves_.append(buffer_.data(), buffer_.size());
+    buffer_.clear();
+}
+
+void CurveStore::nest() {
+    flush();
+    parent_.assign(closed_count_, kNone);
+    depth_.assign(closed_count_, 0);
+    Status status;
+    std::priority_queue<Ending, std::vector<Ending>, EndsLater> ends;
+    for (std::size_t band = 0; band < sweep_.lists(); ++band) {
+        std::vector<SweepRecord> records = sweep_.read(band);
+        tbb::parallel_sort(records.begin(), records.end(), [](const SweepRecord& l, const SweepRecord& r) {
+            if (!(l.a == r.a)) return lex_less(l.a, r.a);
+            return l.query > r.query;
+        });
+        for (const SweepRecord& r : records) {
+            while (!ends.empty() && !lex_less(r.a, ends.top().hi)) status.erase(ends.top().at), ends.pop();
+            if (!r.query) {
+                const auto [at, fresh] = status.insert(ActiveEdge{r.a, r.b, r.curve, r.above != 0});
+                if (!fresh) throw std::logic_error("curve nesting: two curve edges cross");
+                ends.push(Ending{r.b, at});
+                continue;
+            }
+            auto below = status.lower_bound(r.a);
+            if (below == status.begin()) continue;  // nothing below: depth 0
+            --below;
+            const std::uint32_t owner = below->curve;
+            parent_[r.curve] = below->above ? owner : parent_[owner];
+            depth_[r.curve] = depth_[owner] + (below->above ? 1 : 0);
+        }
+    }
+    holes_ = static_cast<std::size_t>(std::count_if(depth_.begin(), depth_.end(), [](int d) { return d % 2 != 0; }));
+    order_.resize(index_.size());
+    std::iota(order_.begin(), order_.end(), std::uint32_t{0});
+    tbb::parallel_sort(order_.begin(), order_.end(), [&](std::uint32_t l, std::uint32_t r) {
+        const bool l_closed = index_[l].closed != kNone, r_closed = index_[r].closed != kNone;
+        if (l_closed != r_closed) return l_closed;
+        return lex_less(index_[l].first, index_[r].first);
+    });
+}
+
+void CurveStore::read(const Entry& e, std::vector<PointId>& ids, std::vector<Point>& xy) const {
+    ids.resize(e.count), xy.resize(e.count);
+    curves_.read(e.offset, ids.data(), e.count * sizeof(PointId));
+    curves_.read(e.offset + e.count * sizeof(PointId), xy.data(), e.count * sizeof(Point));
+    if (e.closed != kNone && e.ccw != (depth(e.closed) % 2 == 0)) {
+        std::reverse(ids.begin() + 1, ids.end());
+        std::reverse(xy.begin() + 1, xy.end());
+    }
+}
+
+void CurveStore::for_each_curve(const std::function<void(std::size_t, const Curve&)>& visit) const {
+    std::vector<PointId> ids;
+    std::vector<Point> xy;
+    for (std::size_t k = 0; k < order_.size(); ++k) {
+        const Entry& e = index_[order_[k]];
+        read(e, ids, xy);
+        const bool closed = e.closed != kNone;
+        visit(k, Curve{closed ? CurveKind::closed : CurveKind::open, closed ? depth(e.closed) : -1, ids, xy});
+    }
+}
+
+void CurveStore::for_each_shape(const std::function<void(const Curve&, std::span<const Curve>)>& visit) const {
+    // Holes by the curve-order rank of their outer boundary, then by their own.
+    std::vector<std::uint32_t> rank_of_closed(closed_count_);
+    for (std::uint32_t k = 0; k < order_.size(); ++k)
+        if (index_[order_[k]].closed != kNone) rank_of_closed[index_[order_[k]].closed] = k;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> holes;
+    for (std::uint32_t c = 0; c < closed_count_; ++c)
+        if (depth_[c] % 2 != 0) holes.emplace_back(rank_of_closed[parent_[c]], rank_of_closed[c]);
+    std::sort(holes.begin(), holes.end());
+    std::size_t next_hole = 0;
+    std::vector<PointId> ids;
+    std::vector<Point> xy;
+    std::vector<std::vector<PointId>> hole_ids;
+    std::vector<std::vector<Point>> hole_xy;
+    std::vector<Curve> hole_curves;
+    for (std::uint32_t k = 0; k < order_.size(); ++k) {
+        const Entry& e = index_[order_[k]];
+        if (e.closed != kNone && depth(e.closed) % 2 != 0) continue;  // a hole: written with its outer boundary
+        read(e, ids, xy);
+        if (e.closed == kNone) {
+            visit(Curve{CurveKind::open, -1, ids, xy}, {});
+            continue;
+        }
+        std::size_t count = 0;
+        for (; next_hole < holes.size() && holes[next_hole].first == k; ++next_hole, ++count) {
+            if (hole_ids.size() <= count) hole_ids.emplace_back(), hole_xy.emplace_back();
+            const Entry& h = index_[order_[holes[next_hole].second]];
+            read(h, hole_ids[count], hole_xy[count]);
+        }
+        hole_curves.clear();
+        for (std::size_t i = 0; i < count; ++i) {
+            const Entry& h = index_[order_[holes[next_hole - count + i].second]];
+            hole_curves.push_back(Curve{CurveKind::closed, depth(h.closed), hole_ids[i], hole_xy[i]});
+        }
+        visit(Curve{CurveKind::closed, depth(e.closed), ids, xy}, hole_curves);
+    }
+}
+
+void CurveStore::for_each_isolated(
+    const std::function<void(std::span<const PointId>, std::span<const Point>)>& visit) const {
+    std::vector<PointId> ids;
+    std::vector<Point> xy;
+    for (std::size_t k = 0; k < isolated_lists_.lists(); ++k) {
+        std::vector<SpilledPoint> points = isolated_lists_.read(k);
+        if (points.empty()) continue;
+        std::sort(points.begin(), points.end(), [](const SpilledPoint& l, const SpilledPoint& r) { return l.id < r.id; });
+        ids.resize(points.size()), xy.resize(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) ids[i] = points[i].id, xy[i] = points[i].xy;
+        visit(ids, xy);
+    }
+}
+
+}  // namespace peel::stream
