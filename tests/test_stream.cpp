@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <numeric>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +15,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/geometry/orientation.hpp"
+#include "engine/stream/curve_pieces.hpp"
 #include "engine/stream/spill.hpp"
 #include "engine/triangulate/hull.hpp"
 #include "peel/generate/scenes.hpp"
@@ -300,4 +304,68 @@ TEST_CASE("the page store reads every list back in order, written in the backgro
         }
     }
     CHECK(fs::is_empty(dir));  // the spill file has no name
+}
+
+TEST_CASE("the id map agrees with std::map through inserts, overwrites and erases", "[stream][curves]") {
+    stream::IdMap map;
+    std::map<PointId, std::uint32_t> expected;
+    std::uint64_t state = 12345;
+    const auto next = [&] { return state = state * 6364136223846793005ull + 1442695040888963407ull, state >> 33; };
+    for (int step = 0; step < 200000; ++step) {
+        const auto key = static_cast<PointId>(next() % 5000);  // few keys: long probe runs, many erases
+        if (next() % 3 == 0) {
+            map.erase(key), expected.erase(key);
+        } else {
+            const auto value = static_cast<std::uint32_t>(next());
+            map.set(key, value), expected[key] = value;
+        }
+        if (step % 997 == 0)
+            for (PointId k = 0; k < 5000; ++k) {
+                const auto it = expected.find(k);
+                REQUIRE(map.find(k) == (it == expected.end() ? stream::IdMap::kMissing : it->second));
+            }
+    }
+    CHECK(map.size() == expected.size());
+}
+
+TEST_CASE("curve pieces join edges given in any order into the same curves", "[stream][curves]") {
+    // Two cycles (5 and 3 vertices) and two paths (4 vertices, and one edge); the
+    // ends are said final after all edges (odd rounds) or right after their edge (even ones).
+    const std::vector<Edge> edges{{0, 1}, {1, 2}, {2, 3}, {3, 4}, {0, 4}, {5, 6}, {6, 7}, {5, 7},
+                                  {8, 9}, {9, 10}, {10, 11}, {12, 13}};
+    const std::vector<PointId> ends{8, 11, 12, 13};
+    std::vector<std::size_t> order(edges.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    for (int round = 0; round < 200; ++round) {
+        std::vector<std::vector<PointId>> curves;
+        std::vector<CurveKind> kinds;
+        stream::CurvePieces pieces([&](CurveKind kind, std::span<const PointId> ids, std::span<const Point> xy) {
+            for (std::size_t i = 0; i < ids.size(); ++i) REQUIRE(xy[i].x == double(ids[i]));
+            std::vector<PointId> sorted(ids.begin(), ids.end());
+            std::sort(sorted.begin(), sorted.end());
+            curves.push_back(sorted), kinds.push_back(kind);
+        });
+        std::shuffle(order.begin(), order.end(), std::mt19937(round));
+        // An end is final right after its only edge: a path may be handed on before its middle is joined.
+        for (std::size_t k : order) {
+            const Edge& e = edges[k];
+            pieces.add_edge(e.a, Point{double(e.a), 0}, e.b, Point{double(e.b), 0});
+            for (PointId v : {e.a, e.b})
+                if (round % 2 == 0 && std::find(ends.begin(), ends.end(), v) != ends.end()) pieces.end_final(v);
+        }
+        if (round % 2 != 0) {
+            CHECK(pieces.open_pieces() == 2);
+            for (PointId v : ends) pieces.end_final(v);
+        }
+        CHECK(pieces.open_pieces() == 0);
+        CHECK(pieces.open_vertices() == 0);
+        REQUIRE(curves.size() == 4);
+        std::vector<std::pair<std::vector<PointId>, CurveKind>> got;
+        for (std::size_t c = 0; c < curves.size(); ++c) got.emplace_back(curves[c], kinds[c]);
+        std::sort(got.begin(), got.end());
+        CHECK(got[0] == std::pair{std::vector<PointId>{0, 1, 2, 3, 4}, CurveKind::closed});
+        CHECK(got[1] == std::pair{std::vector<PointId>{5, 6, 7}, CurveKind::closed});
+        CHECK(got[2] == std::pair{std::vector<PointId>{8, 9, 10, 11}, CurveKind::open});
+        CHECK(got[3] == std::pair{std::vector<PointId>{12, 13}, CurveKind::open});
+    }
 }

@@ -2,29 +2,60 @@
 #include "engine/stream/curve_pieces.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <stdexcept>
 
 namespace peel::stream {
 
+void IdMap::rehash(std::size_t capacity) {
+    std::vector<Slot> old(capacity, Slot{kEmpty, 0});
+    old.swap(slots_);
+    mask_ = capacity - 1, size_ = 0;
+    shift_ = 64 - static_cast<unsigned>(std::countr_zero(capacity));
+    for (const Slot& s : old)
+        if (s.key != kEmpty) set(s.key, s.value);
+}
+
+void IdMap::set(PointId key, std::uint32_t value) {
+    if (2 * (size_ + 1) > slots_.size()) rehash(2 * slots_.size());
+    std::size_t i = home(key);
+    while (slots_[i].key != kEmpty && slots_[i].key != key) i = (i + 1) & mask_;
+    if (slots_[i].key == kEmpty) ++size_;
+    slots_[i] = Slot{key, value};
+}
+
+void IdMap::erase(PointId key) {
+    std::size_t i = home(key);
+    while (slots_[i].key != key) {
+        if (slots_[i].key == kEmpty) return;
+        i = (i + 1) & mask_;
+    }
+    // Backward shift: move up every later slot of the run that may sit at the hole.
+    for (std::size_t j = (i + 1) & mask_; slots_[j].key != kEmpty; j = (j + 1) & mask_) {
+        const std::size_t h = home(slots_[j].key);
+        if (((j - h) & mask_) >= ((j - i) & mask_)) slots_[i] = slots_[j], i = j;
+    }
+    slots_[i].key = kEmpty;
+    --size_;
+}
+
 void CurvePieces::add_edge(PointId a, const Point& a_xy, PointId b, const Point& b_xy) {
-    const auto ia = end_of_.find(a), ib = end_of_.find(b);
-    const bool at_a = ia != end_of_.end(), at_b = ib != end_of_.end();
+    const std::uint32_t pa = end_of_.find(a), pb = end_of_.find(b);
+    const bool at_a = pa != IdMap::kMissing, at_b = pb != IdMap::kMissing;
     if (!at_a && !at_b) return start(a, a_xy, b, b_xy);
-    if (!at_b) return extend(ia->second, a, b, b_xy);
-    if (!at_a) return extend(ib->second, b, a, a_xy);
-    const std::uint32_t pa = ia->second, pb = ib->second;
+    if (!at_b) return extend(pa, a, b, b_xy);
+    if (!at_a) return extend(pb, b, a, a_xy);
     if (pa != pb) return join(pa, a, pb, b);
     end_of_.erase(a), end_of_.erase(b);
     finish(pa, CurveKind::closed);
 }
 
 void CurvePieces::end_final(PointId v) {
-    const auto it = end_of_.find(v);
-    if (it == end_of_.end()) throw std::logic_error("curve pieces: a final end that no piece has");
-    Piece& piece = pieces_[it->second];
+    const std::uint32_t p = end_of_.find(v);
+    if (p == IdMap::kMissing) throw std::logic_error("curve pieces: a final end that no piece has");
+    Piece& piece = pieces_[p];
     (piece.ids.front() == v ? piece.front_final : piece.back_final) = true;
     if (!piece.front_final || !piece.back_final) return;
-    const std::uint32_t p = it->second;
     end_of_.erase(piece.ids.front()), end_of_.erase(piece.ids.back());
     finish(p, CurveKind::open);
 }
@@ -36,7 +67,7 @@ void CurvePieces::start(PointId a, const Point& a_xy, PointId b, const Point& b_
     Piece& piece = pieces_[p];
     piece.ids = {a, b}, piece.xy = {a_xy, b_xy};
     piece.front_final = piece.back_final = false;
-    end_of_[a] = p, end_of_[b] = p;
+    end_of_.set(a, p), end_of_.set(b, p);
     held_ += 2;
 }
 
@@ -45,7 +76,7 @@ void CurvePieces::extend(std::uint32_t p, PointId a, PointId b, const Point& b_x
     if (piece.ids.front() == a) piece.ids.push_front(b), piece.xy.push_front(b_xy), piece.front_final = false;
     else piece.ids.push_back(b), piece.xy.push_back(b_xy), piece.back_final = false;
     end_of_.erase(a);
-    end_of_[b] = p;
+    end_of_.set(b, p);
     ++held_;
 }
 
@@ -65,7 +96,7 @@ void CurvePieces::join(std::uint32_t pa, PointId a, std::uint32_t pb, PointId b)
     }
     (at_back ? big.back_final : big.front_final) = small_final;
     end_of_.erase(a), end_of_.erase(b);
-    end_of_[at_back ? big.ids.back() : big.ids.front()] = pa;
+    end_of_.set(at_back ? big.ids.back() : big.ids.front(), pa);
     small.ids.clear(), small.xy.clear();
     free_.push_back(pb);
     if (big.front_final && big.back_final) {

@@ -6,13 +6,47 @@
 #include <deque>
 #include <functional>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "peel/curves.hpp"
 #include "peel/types.hpp"
 
 namespace peel::stream {
+
+// A map from point ids to 32-bit values, open addressing with linear probing
+// (the curve pieces look up two ends an edge: std::unordered_map's nodes were
+// a tenth of a curve run).
+class IdMap {
+public:
+    static constexpr std::uint32_t kMissing = ~std::uint32_t{0};
+
+    IdMap() { rehash(16); }
+    // The value of key, or kMissing.
+    std::uint32_t find(PointId key) const {
+        for (std::size_t i = home(key);; i = (i + 1) & mask_) {
+            if (slots_[i].key == key) return slots_[i].value;
+            if (slots_[i].key == kEmpty) return kMissing;
+        }
+    }
+    // Sets the value of key (key must not be ~0).
+    void set(PointId key, std::uint32_t value);
+    // Removes key if present.
+    void erase(PointId key);
+    std::size_t size() const { return size_; }
+
+private:
+    static constexpr PointId kEmpty = ~PointId{0};
+    struct Slot {
+        PointId key;
+        std::uint32_t value;
+    };
+    std::size_t home(PointId key) const { return std::size_t((std::uint64_t(key) * 0x9E3779B97F4A7C15ull) >> shift_); }
+    void rehash(std::size_t capacity);
+
+    std::vector<Slot> slots_;
+    std::size_t mask_ = 0, size_ = 0;
+    unsigned shift_ = 60;
+};
 
 // Joins final edges into paths; hands a cycle on as a closed curve when its
 // last edge comes, and a path as an open curve once both its ends are final.
@@ -50,7 +84,7 @@ private:
     CurveOut out_;
     std::vector<Piece> pieces_;
     std::vector<std::uint32_t> free_;
-    std::unordered_map<PointId, std::uint32_t> end_of_;  // each path end: its piece
+    IdMap end_of_;  // each path end: its piece
     std::size_t held_ = 0;
     std::vector<PointId> ids_;  // scratch for finish
     std::vector<Point> xy_;

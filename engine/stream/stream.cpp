@@ -32,6 +32,7 @@ constexpr double kPointsPerOccupancyCell = 32.0;
 constexpr double kOccupancyCellsMax = double(1 << 24);
 constexpr std::size_t kCandidatesFirstCap = std::size_t{1} << 20;  // hull candidates kept before reducing
 constexpr std::size_t kBytesPerWindowPoint = 160;  // window memory per point (bins, scratch, choices, CGAL)
+constexpr std::size_t kBytesPerCurvePoint = 128;   // with curves: the block's points and edge ends, two blocks at once
 constexpr std::size_t kBlockPointsMax = std::size_t{1} << 23;
 constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of the spill together
 constexpr double kBlocksMax = 65536;
@@ -83,10 +84,11 @@ struct Blocks {
 };
 
 // Points per block from the options.
-std::size_t block_points_of(const StreamOptions& options) {
+std::size_t block_points_of(const StreamOptions& options, bool curves) {
     if (options.block_points > 0) return options.block_points;
     const std::size_t budget = options.memory_mb * (std::size_t{1} << 20) / 2;  // half for the window
-    return std::clamp<std::size_t>(budget / kBytesPerWindowPoint, std::size_t{1} << 16, kBlockPointsMax);
+    const std::size_t per_point = kBytesPerWindowPoint + (curves ? kBytesPerCurvePoint : 0);
+    return std::clamp<std::size_t>(budget / per_point, std::size_t{1} << 16, kBlockPointsMax);
 }
 
 // Lays the occupancy grid and the blocks over the bounds.
@@ -684,7 +686,7 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const Sinks
     report(options, 0.1);
     std::optional<Blocks> blocks;
     try {
-        if (pass.points >= 3) blocks = make_blocks(pass, block_points_of(options));
+        if (pass.points >= 3) blocks = make_blocks(pass, block_points_of(options, sinks.curves != nullptr));
     } catch (const NotTileable&) {
     }
     if (!blocks) return run_in_memory(scan, options, sinks, stats), stats;

@@ -2,9 +2,12 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <charconv>
 #include <cstdint>
 #include <cctype>
 #include <utility>
+
+#include <tbb/parallel_for.h>
 
 #include "peel/io/error.hpp"
 #include "peel/io/writers.hpp"
@@ -133,16 +136,52 @@ void write_points_npy(const std::string& path, std::span<const Point> points) {
 
 namespace detail {
 
+void TextBuffer::write_number(double value) {
+    char text[32];
+    const auto result = std::to_chars(text, text + sizeof text, value);
+    text_.append(text, static_cast<std::size_t>(result.ptr - text));
+}
+
+void TextBuffer::write_number(unsigned long long value) {
+    char text[24];
+    const auto result = std::to_chars(text, text + sizeof text, value);
+    text_.append(text, static_cast<std::size_t>(result.ptr - text));
+}
+
+void write_formatted(AtomicFile& out, std::size_t count, const std::function<std::size_t(std::size_t)>& weight,
+                     const std::function<void(std::size_t, TextBuffer&)>& format) {
+    constexpr std::size_t kPieceWeight = std::size_t{1} << 14, kPiecesAtOnce = 32;
+    std::vector<std::pair<std::size_t, std::size_t>> pieces;
+    std::vector<TextBuffer> text(kPiecesAtOnce);
+    for (std::size_t k = 0; k < count;) {
+        pieces.clear();
+        while (k < count && pieces.size() < kPiecesAtOnce) {
+            const std::size_t first = k;
+            for (std::size_t w = 0; k < count && w < kPieceWeight;) w += std::max<std::size_t>(1, weight(k++));
+            pieces.emplace_back(first, k);
+        }
+        tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) {
+            text[i].clear();
+            for (std::size_t j = pieces[i].first; j < pieces[i].second; ++j) format(j, text[i]);
+        });
+        for (std::size_t i = 0; i < pieces.size(); ++i) out.write(text[i].text());
+    }
+}
+
 // x, sep, y.
-void write_xy(AtomicFile& out, const Point& p, std::string_view sep) {
+template <class Out>
+void write_xy(Out& out, const Point& p, std::string_view sep) {
     out.write_number(p.x);
     out.write(sep);
     out.write_number(p.y);
 }
+template void write_xy(AtomicFile&, const Point&, std::string_view);
+template void write_xy(TextBuffer&, const Point&, std::string_view);
 
 // The list in style, index wrapping to repeat the first point of a closed ring.
-void write_coords(AtomicFile& out, std::span<const PointId> ids, std::span<const Point> points,
-                  const CoordStyle& style, bool closed) {
+template <class Out>
+void write_coords(Out& out, std::span<const PointId> ids, std::span<const Point> points, const CoordStyle& style,
+                  bool closed) {
     out.write(style.open);
     const std::size_t count = ids.size() + (closed && !ids.empty() ? 1 : 0);
     for (std::size_t i = 0; i < count; ++i) {
@@ -153,6 +192,8 @@ void write_coords(AtomicFile& out, std::span<const PointId> ids, std::span<const
     }
     out.write(style.close);
 }
+template void write_coords(AtomicFile&, std::span<const PointId>, std::span<const Point>, const CoordStyle&, bool);
+template void write_coords(TextBuffer&, std::span<const PointId>, std::span<const Point>, const CoordStyle&, bool);
 
 // Closed and at odd depth.
 bool is_hole(const Curves& curves, std::size_t c) {

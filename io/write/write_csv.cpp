@@ -14,7 +14,7 @@ std::string_view kind_of(const Curves& curves, std::size_t c) {
 }  // namespace
 
 // Writes one row: curve,kind,order,point,x,y.
-void write_csv_row(AtomicFile& out, std::size_t curve, std::string_view kind, std::size_t order, PointId id,
+void write_csv_row(TextBuffer& out, std::size_t curve, std::string_view kind, std::size_t order, PointId id,
                    const Point& xy) {
     out.write_number(static_cast<unsigned long long>(curve));
     out.write(",");
@@ -33,12 +33,15 @@ void write_csv(const std::string& path, std::span<const Point> points, const Rec
     AtomicFile out(path);
     out.write(kCsvHeader);
     const Curves& curves = result.curves;
-    for (std::size_t c = 0; c < curves.size(); ++c) {
-        const auto ids = curves.vertices(c);
-        for (std::size_t i = 0; i < ids.size(); ++i) write_csv_row(out, c, kind_of(curves, c), i, ids[i], points[ids[i]]);
-    }
-    for (std::size_t k = 0; k < result.isolated.size(); ++k)
-        write_csv_row(out, curves.size() + k, "isolated", 0, result.isolated[k], points[result.isolated[k]]);
+    write_formatted(out, curves.size(), [&](std::size_t c) { return curves.info[c].count; },
+                    [&](std::size_t c, TextBuffer& text) {
+                        const auto ids = curves.vertices(c);
+                        for (std::size_t i = 0; i < ids.size(); ++i)
+                            write_csv_row(text, c, kind_of(curves, c), i, ids[i], points[ids[i]]);
+                    });
+    write_formatted(out, result.isolated.size(), [](std::size_t) { return 1; }, [&](std::size_t k, TextBuffer& text) {
+        write_csv_row(text, curves.size() + k, "isolated", 0, result.isolated[k], points[result.isolated[k]]);
+    });
     out.commit();
 }
 

@@ -8,6 +8,8 @@ namespace peel::io::detail {
 
 namespace {
 
+constexpr std::size_t kIsolatedBatch = std::size_t{1} << 16;
+
 // A GeoJSON position list: "[[x,y],[x,y],...]".
 constexpr CoordStyle kPositions{"[", "[", ",", "]", ",", "]"};
 
@@ -21,7 +23,8 @@ struct Properties {
 };
 
 // Writes a JSON number, or null when it is not finite (JSON has no inf or nan).
-void write_json_number(AtomicFile& out, double value) {
+template <class Out>
+void write_json_number(Out& out, double value) {
     if (std::isfinite(value))
         out.write_number(value);
     else
@@ -29,7 +32,8 @@ void write_json_number(AtomicFile& out, double value) {
 }
 
 // Writes the opening of a feature up to its coordinates, properties included.
-void begin_feature(AtomicFile& out, const Properties& p, std::string_view geometry_type) {
+template <class Out>
+void begin_feature(Out& out, const Properties& p, std::string_view geometry_type) {
     out.write("{\"type\":\"Feature\",\"properties\":{\"kind\":\"");
     out.write(p.kind);
     out.write("\",\"points\":");
@@ -63,7 +67,7 @@ Properties polygon_properties(const Polygon& shape, std::span<const Point> point
 }  // namespace
 
 // Writes one Polygon feature (rings closed) or one LineString feature.
-void write_geojson_shape(AtomicFile& out, const Polygon& shape, std::span<const Point> points, const Curves& curves) {
+void write_geojson_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves) {
     if (curves.info[shape.outer].kind == CurveKind::open) {
         const Properties p{"open", curves.info[shape.outer].count, curve_length(curves, shape.outer, points), 0.0,
                            std::nullopt};
@@ -82,29 +86,19 @@ void write_geojson_shape(AtomicFile& out, const Polygon& shape, std::span<const 
     out.write("]}}");
 }
 
-namespace {
-
-// Writes the MultiPoint feature of all isolated points.
-void write_isolated(AtomicFile& out, std::span<const PointId> isolated, std::span<const Point> points) {
-    begin_feature(out, Properties{"isolated", isolated.size(), 0.0, 0.0, std::nullopt}, "MultiPoint");
-    write_coords(out, isolated, points, kPositions, false);
-    out.write("}}");
-}
-
-}  // namespace
 
 void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBatches& batches) {
     begin_feature(out, Properties{"isolated", count, 0.0, 0.0, std::nullopt}, "MultiPoint");
     out.write(kPositions.open);
-    bool first = true;
+    std::size_t done = 0;
     batches([&](std::span<const Point> xy) {
-        for (const Point& p : xy) {
-            if (!first) out.write(kPositions.point_sep);
-            first = false;
-            out.write(kPositions.point_open);
-            write_xy(out, p, kPositions.coord_sep);
-            out.write(kPositions.point_close);
-        }
+        write_formatted(out, xy.size(), [](std::size_t) { return 1; }, [&](std::size_t k, TextBuffer& text) {
+            if (done + k > 0) text.write(kPositions.point_sep);
+            text.write(kPositions.point_open);
+            write_xy(text, xy[k], kPositions.coord_sep);
+            text.write(kPositions.point_close);
+        });
+        done += xy.size();
     });
     out.write(kPositions.close);
     out.write("}}");
@@ -113,17 +107,29 @@ void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBat
 // Each feature between its separators: first_before (or before) ahead of it, after behind it.
 std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> points, const Reconstruction& result,
                                    const FeatureSeparators& sep) {
-    std::size_t written = 0;
-    // Opens the next feature.
-    auto next_feature = [&] { out.write(written++ == 0 ? sep.first_before : sep.before); };
-    for (const Polygon& shape : shapes_in_curve_order(result.curves)) {
-        next_feature();
-        write_geojson_shape(out, shape, points, result.curves);
-        out.write(sep.after);
-    }
+    const std::vector<Polygon> shapes = shapes_in_curve_order(result.curves);
+    const auto weight = [&](std::size_t k) {
+        std::size_t vertices = result.curves.info[shapes[k].outer].count;
+        for (std::size_t hole : shapes[k].holes) vertices += result.curves.info[hole].count;
+        return vertices;
+    };
+    write_formatted(out, shapes.size(), weight, [&](std::size_t k, TextBuffer& text) {
+        text.write(k == 0 ? sep.first_before : sep.before);
+        write_geojson_shape(text, shapes[k], points, result.curves);
+        text.write(sep.after);
+    });
+    std::size_t written = shapes.size();
     if (!result.isolated.empty()) {
-        next_feature();
-        write_isolated(out, result.isolated, points);
+        out.write(written++ == 0 ? sep.first_before : sep.before);
+        write_geojson_multipoint(out, result.isolated.size(), [&](const std::function<void(std::span<const Point>)>& visit) {
+            std::vector<Point> xy;
+            for (std::size_t at = 0; at < result.isolated.size(); at += kIsolatedBatch) {
+                xy.clear();
+                for (std::size_t k = at; k < std::min(result.isolated.size(), at + kIsolatedBatch); ++k)
+                    xy.push_back(points[result.isolated[k]]);
+                visit(xy);
+            }
+        });
         out.write(sep.after);
     }
     return written;

@@ -1,5 +1,6 @@
-// The .csv and .geojsonl formats from a streaming run's curves, a curve (or
-// a polygon with its holes) at a time: the bytes of the in-memory writers.
+// The .csv and .geojsonl formats from a streaming run's curves: the curves
+// come one at a time and are gathered into batches, which are formatted in
+// parallel pieces like the in-memory writers' (and to their bytes).
 #include <numeric>
 #include <stdexcept>
 
@@ -9,42 +10,95 @@
 namespace peel::io {
 namespace {
 
+constexpr std::size_t kBatchVertices = std::size_t{1} << 20;  // vertices gathered before they are formatted
+
 // The kind column of a curve.
 std::string_view kind_of(const StreamedCurves::Curve& c) {
     if (c.kind == CurveKind::open) return "open";
     return c.depth % 2 != 0 ? "hole" : "outer";
 }
 
+// Shapes (or curves: shapes without holes) gathered for formatting: each one
+// a small Curves over its own points, its outer boundary first.
+class ShapeBatch {
+public:
+    // Adds a shape; the first of its curves numbered `index`.
+    void add(std::size_t index, const StreamedCurves::Curve& outer, std::span<const StreamedCurves::Curve> holes) {
+        Shape& s = shapes_.emplace_back();
+        s.index = index;
+        add_curve(s, outer);
+        for (const StreamedCurves::Curve& hole : holes) s.polygon.holes.push_back(s.curves.size()), add_curve(s, hole);
+        vertices_ += s.points.size();
+    }
+    bool full() const { return vertices_ >= kBatchVertices; }
+    // Writes the shapes through format(shape, text) and empties the batch.
+    template <class Format>
+    void write(AtomicFile& out, Format format) {
+        detail::write_formatted(out, shapes_.size(), [&](std::size_t k) { return shapes_[k].points.size(); },
+                                [&](std::size_t k, detail::TextBuffer& text) { format(shapes_[k], text); });
+        shapes_.clear(), vertices_ = 0;
+    }
+
+    struct Shape {
+        std::size_t index = 0;
+        Curves curves;
+        std::vector<Point> points;
+        std::vector<PointId> ids;  // input ids, by local index
+        Polygon polygon{0, {}};
+    };
+
+private:
+    static void add_curve(Shape& s, const StreamedCurves::Curve& c) {
+        const std::size_t first = s.points.size();
+        s.curves.info.push_back(CurveInfo{c.kind, first, c.ids.size(), c.depth, -1});
+        s.points.insert(s.points.end(), c.xy.begin(), c.xy.end());
+        s.ids.insert(s.ids.end(), c.ids.begin(), c.ids.end());
+        s.curves.ids.resize(s.points.size());
+        std::iota(s.curves.ids.begin() + static_cast<std::ptrdiff_t>(first), s.curves.ids.end(), PointId(first));
+    }
+
+    std::vector<Shape> shapes_;
+    std::size_t vertices_ = 0;
+};
+
+// Rows of one curve (a shape of one curve in the batch).
+void format_csv_curve(const ShapeBatch::Shape& s, detail::TextBuffer& text) {
+    const CurveInfo& info = s.curves.info[0];
+    const StreamedCurves::Curve c{info.kind, info.depth, s.ids, s.points};
+    for (std::size_t i = 0; i < s.ids.size(); ++i)
+        detail::write_csv_row(text, s.index, kind_of(c), i, s.ids[i], s.points[i]);
+}
+
 // Rows of every curve vertex, then of every isolated point.
 void write_csv_streamed(AtomicFile& out, const StreamedCurves& curves) {
     out.write(detail::kCsvHeader);
+    ShapeBatch batch;
     curves.for_each_curve([&](std::size_t index, const StreamedCurves::Curve& c) {
-        for (std::size_t i = 0; i < c.ids.size(); ++i) detail::write_csv_row(out, index, kind_of(c), i, c.ids[i], c.xy[i]);
+        batch.add(index, c, {});
+        if (batch.full()) batch.write(out, format_csv_curve);
     });
+    batch.write(out, format_csv_curve);
     std::size_t index = curves.size();
     curves.for_each_isolated([&](std::span<const PointId> ids, std::span<const Point> xy) {
-        for (std::size_t i = 0; i < ids.size(); ++i) detail::write_csv_row(out, index++, "isolated", 0, ids[i], xy[i]);
+        detail::write_formatted(out, ids.size(), [](std::size_t) { return 1; }, [&](std::size_t i, detail::TextBuffer& text) {
+            detail::write_csv_row(text, index + i, "isolated", 0, ids[i], xy[i]);
+        });
+        index += ids.size();
     });
 }
 
-// One feature a line: each shape as one small Curves over its own points, then the isolated MultiPoint.
+// One feature a line: each shape, then the isolated MultiPoint.
 void write_geojsonl_streamed(AtomicFile& out, const StreamedCurves& curves) {
-    Curves shape_curves;
-    std::vector<Point> shape_points;
-    const auto add = [&](const StreamedCurves::Curve& c) {
-        shape_curves.info.push_back(CurveInfo{c.kind, shape_points.size(), c.ids.size(), c.depth, -1});
-        shape_points.insert(shape_points.end(), c.xy.begin(), c.xy.end());
+    const auto format = [](const ShapeBatch::Shape& s, detail::TextBuffer& text) {
+        detail::write_geojson_shape(text, s.polygon, s.points, s.curves);
+        text.write("\n");
     };
+    ShapeBatch batch;
     curves.for_each_shape([&](const StreamedCurves::Curve& outer, std::span<const StreamedCurves::Curve> holes) {
-        shape_curves.info.clear(), shape_points.clear();
-        add(outer);
-        Polygon shape{0, {}};
-        for (const StreamedCurves::Curve& hole : holes) shape.holes.push_back(shape_curves.info.size()), add(hole);
-        shape_curves.ids.resize(shape_points.size());
-        std::iota(shape_curves.ids.begin(), shape_curves.ids.end(), PointId{0});
-        detail::write_geojson_shape(out, shape, shape_points, shape_curves);
-        out.write("\n");
+        batch.add(0, outer, holes);
+        if (batch.full()) batch.write(out, format);
     });
+    batch.write(out, format);
     if (curves.isolated() == 0) return;
     detail::write_geojson_multipoint(out, curves.isolated(), [&](const std::function<void(std::span<const Point>)>& visit) {
         curves.for_each_isolated([&](std::span<const PointId>, std::span<const Point> xy) { visit(xy); });

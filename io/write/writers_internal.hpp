@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <span>
 #include <string>
 #include <string_view>
@@ -26,12 +27,34 @@ struct CoordStyle {
     std::string_view close;        // after the list
 };
 
+// Text formatted in memory, with AtomicFile's calls: pieces of a file
+// formatted in parallel (number formatting is most of a text writer's time).
+class TextBuffer {
+public:
+    void write(std::string_view bytes) { text_.append(bytes); }
+    void write_number(double value);
+    void write_number(unsigned long long value);
+    void clear() { text_.clear(); }
+    const std::string& text() const { return text_; }
+
+private:
+    std::string text_;
+};
+
+// Writes items [0, count) to out in order: pieces of about kPieceWeight
+// weight (weight(k) of item k, at least 1 each) are formatted into buffers on
+// all threads by format(k, buffer), a few dozen pieces at a time.
+void write_formatted(AtomicFile& out, std::size_t count, const std::function<std::size_t(std::size_t)>& weight,
+                     const std::function<void(std::size_t, TextBuffer&)>& format);
+
 // Writes "x<sep>y" with both coordinates in shortest round-trip form.
-void write_xy(AtomicFile& out, const Point& p, std::string_view sep);
+template <class Out>
+void write_xy(Out& out, const Point& p, std::string_view sep);
 
 // Writes the points of ids as one list; a closed ring repeats its first point at the end.
-void write_coords(AtomicFile& out, std::span<const PointId> ids, std::span<const Point> points,
-                  const CoordStyle& style, bool closed);
+template <class Out>
+void write_coords(Out& out, std::span<const PointId> ids, std::span<const Point> points, const CoordStyle& style,
+                  bool closed);
 
 // Writes one "v x y 0" line per point (.obj).
 void write_obj_vertices(AtomicFile& out, std::span<const Point> points);
@@ -61,11 +84,11 @@ void write_ply_edges(AtomicFile& out, std::span<const Edge> edges);
 constexpr std::string_view kCsvHeader = "curve,kind,order,point,x,y\n";
 
 // Writes one .csv row: curve,kind,order,point,x,y.
-void write_csv_row(AtomicFile& out, std::size_t curve, std::string_view kind, std::size_t order, PointId id,
+void write_csv_row(TextBuffer& out, std::size_t curve, std::string_view kind, std::size_t order, PointId id,
                    const Point& xy);
 
 // Writes one GeoJSON Polygon feature (rings closed) or LineString feature (open outer curve).
-void write_geojson_shape(AtomicFile& out, const Polygon& shape, std::span<const Point> points, const Curves& curves);
+void write_geojson_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves);
 
 // Hands every batch of points to the visitor, in order.
 using PointBatches = std::function<void(const std::function<void(std::span<const Point>)>&)>;
