@@ -1,23 +1,23 @@
-// Keeps finished curves on disk, nests the closed ones by a plane sweep in
-// (x, y) order, band by band, and hands them out in the in-memory order.
+// Keeps finished curves on disk, nests the closed ones band by band in x,
+// and hands them out in the in-memory order.
 //
-// The sweep asks, at each closed curve's lex-smallest vertex v, for the
-// curve edge directly below v among those active there (lo < v < hi); as in
-// nest_closed_curves, v is inside that edge's curve when its interior is
-// above the edge, and otherwise shares its parent. Active edges are kept in
-// vertical order (they never cross); a band's records are read and sorted
-// whole, the active edges carry over from band to band.
+// As in nest_closed_curves, each closed curve's lex-smallest vertex v asks
+// for the curve edge directly below it among those active there
+// (lo < v < hi in (x, y) order): v is inside that edge's curve when its
+// interior is above the edge, and otherwise shares its parent. Edges are kept
+// in the band of their lo end; a band's queries look among its edges and
+// those of earlier bands that reach into it (carried from band to band), by
+// the same column buckets as in memory.
 #include "engine/stream/curve_store.hpp"
 
 #include <algorithm>
 #include <cstring>
 #include <numeric>
-#include <queue>
-#include <set>
 #include <stdexcept>
 
 #include <tbb/parallel_sort.h>
 
+#include "engine/curves/columns.hpp"
 #include "engine/geometry/orientation.hpp"
 
 namespace peel::stream {
@@ -32,44 +32,12 @@ std::size_t page_records(std::size_t lists, std::size_t bytes) {
     return std::clamp<std::size_t>(kListBufferBytes / std::max<std::size_t>(1, lists) / bytes, 64, 4096);
 }
 
-// An edge in the sweep's status.
-struct ActiveEdge {
-    Point lo, hi;
-    std::uint32_t curve;
-    bool above;
-};
-
-// Vertical order of active edges, and of an active edge and a point on no edge.
-struct Below {
-    using is_transparent = void;
-    bool operator()(const ActiveEdge& a, const ActiveEdge& b) const {
-        if (a.lo == b.lo) return orientation(a.lo, a.hi, b.hi) > 0;
-        if (lex_less(b.lo, a.lo)) return orientation(b.lo, b.hi, a.lo) < 0;
-        return orientation(a.lo, a.hi, b.lo) > 0;
-    }
-    bool operator()(const ActiveEdge& e, const Point& v) const { return orientation(e.lo, e.hi, v) > 0; }
-    bool operator()(const Point& v, const ActiveEdge& e) const { return orientation(e.lo, e.hi, v) < 0; }
-};
-
-using Status = std::set<ActiveEdge, Below>;
-
-// An active edge and where it ends: the sweep drops it there.
-struct Ending {
-    Point hi;
-    Status::iterator at;
-};
-
-// Lex-larger end first, so that the queue's top is the edge that ends first.
-struct EndsLater {
-    bool operator()(const Ending& l, const Ending& r) const { return lex_less(r.hi, l.hi); }
-};
-
 }  // namespace
 
 CurveStore::CurveStore(const std::string& folder, std::vector<double> band_cuts, std::size_t points)
     : cuts_(std::move(band_cuts)),
       curves_(folder),
-      sweep_(folder, cuts_.size() + 1, page_records(cuts_.size() + 1, sizeof(SweepRecord))),
+      bands_(folder, cuts_.size() + 1, page_records(cuts_.size() + 1, sizeof(NestRecord))),
       isolated_lists_(folder, points / kSliceIds + 1, page_records(points / kSliceIds + 1, sizeof(SpilledPoint))),
       slice_ids_(kSliceIds) {}
 
@@ -92,12 +60,12 @@ void CurveStore::add_curve(CurveKind kind, std::span<const PointId> ids_in, std:
     if (kind == CurveKind::closed) {
         e.closed = static_cast<std::uint32_t>(closed_count_++);
         e.ccw = orientation(xy.back(), xy[0], xy[1]) > 0;
-        sweep_.add(band_of(xy[0].x), SweepRecord{xy[0], xy[0], e.closed, 1, 0});
+        bands_.add(band_of(xy[0].x), NestRecord{xy[0], xy[0], e.closed, 1, 0});
         for (std::size_t i = 0; i < n; ++i) {
             const Point &from = xy[i], &to = xy[(i + 1) % n];
             const bool rightward = lex_less(from, to);
             const Point &lo = rightward ? from : to, &hi = rightward ? to : from;
-            sweep_.add(band_of(lo.x), SweepRecord{lo, hi, e.closed, 0, static_cast<std::uint8_t>(rightward == e.ccw)});
+            bands_.add(band_of(lo.x), NestRecord{lo, hi, e.closed, 0, static_cast<std::uint8_t>(rightward == e.ccw)});
         }
     }
     index_.push_back(e);
@@ -124,29 +92,14 @@ void CurveStore::nest() {
     flush();
     parent_.assign(closed_count_, kNone);
     depth_.assign(closed_count_, 0);
-    Status status;
-    std::priority_queue<Ending, std::vector<Ending>, EndsLater> ends;
-    for (std::size_t band = 0; band < sweep_.lists(); ++band) {
-        std::vector<SweepRecord> records = sweep_.read(band);
-        tbb::parallel_sort(records.begin(), records.end(), [](const SweepRecord& l, const SweepRecord& r) {
-            if (!(l.a == r.a)) return lex_less(l.a, r.a);
-            return l.query > r.query;
-        });
-        for (const SweepRecord& r : records) {
-            while (!ends.empty() && !lex_less(r.a, ends.top().hi)) status.erase(ends.top().at), ends.pop();
-            if (!r.query) {
-                const auto [at, fresh] = status.insert(ActiveEdge{r.a, r.b, r.curve, r.above != 0});
-                if (!fresh) throw std::logic_error("curve nesting: two curve edges cross");
-                ends.push(Ending{r.b, at});
-                continue;
-            }
-            auto below = status.lower_bound(r.a);
-            if (below == status.begin()) continue;  // nothing below: depth 0
-            --below;
-            const std::uint32_t owner = below->curve;
-            parent_[r.curve] = below->above ? owner : parent_[owner];
-            depth_[r.curve] = depth_[owner] + (below->above ? 1 : 0);
-        }
+    std::vector<NestRecord> carried;  // edges of earlier bands that reach into this one
+    for (std::size_t band = 0; band < bands_.lists(); ++band) {
+        std::vector<NestRecord> edges = std::move(carried), queries;
+        for (const NestRecord& r : bands_.read(band)) (r.query ? queries : edges).push_back(r);
+        if (!queries.empty()) nest_band(edges, queries);
+        carried.clear();
+        for (const NestRecord& e : edges)
+            if (band_of(e.b.x) > band) carried.push_back(e);
     }
     holes_ = static_cast<std::size_t>(std::count_if(depth_.begin(), depth_.end(), [](int d) { return d % 2 != 0; }));
     order_.resize(index_.size());
@@ -156,6 +109,22 @@ void CurveStore::nest() {
         if (l_closed != r_closed) return l_closed;
         return lex_less(index_[l].first, index_[r].first);
     });
+}
+
+void CurveStore::nest_band(const std::vector<NestRecord>& edges, std::vector<NestRecord>& queries) {
+    tbb::parallel_sort(queries.begin(), queries.end(),
+                       [](const NestRecord& l, const NestRecord& r) { return lex_less(l.a, r.a); });
+    const auto ends = [&](std::size_t i) { return std::pair<const Point&, const Point&>{edges[i].a, edges[i].b}; };
+    const EdgeColumns columns(edges.size(), ends, queries.size());
+    std::vector<std::uint32_t> below(queries.size());
+    tbb::parallel_for(std::size_t{0}, queries.size(), [&](std::size_t q) { below[q] = columns.below(queries[q].a); });
+    // In (x, y) order: the curve of the edge below starts earlier, so its parent is known.
+    for (std::size_t q = 0; q < queries.size(); ++q) {
+        if (below[q] == kNoEdge) continue;  // nothing below: depth 0
+        const NestRecord& e = edges[below[q]];
+        parent_[queries[q].curve] = e.above ? e.curve : parent_[e.curve];
+        depth_[queries[q].curve] = depth_[e.curve] + (e.above ? 1 : 0);
+    }
 }
 
 void CurveStore::read(const Entry& e, std::vector<PointId>& ids, std::vector<Point>& xy) const {

@@ -1,5 +1,5 @@
 // The curves of a streaming run on disk: finished curves as they come, then
-// nested by a sweep over x bands and handed out in the in-memory curve order.
+// nested band by band in x and handed out in the in-memory curve order.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +16,7 @@ namespace peel::stream {
 // the last add, then the StreamedCurves visits.
 class CurveStore final : public StreamedCurves {
 public:
-    // band_cuts: ascending x values that cut the plane into the sweep's bands
+    // band_cuts: ascending x values that cut the plane into the nesting bands
     // (each about as many points as memory allows); points: the input size.
     CurveStore(const std::string& folder, std::vector<double> band_cuts, std::size_t points);
 
@@ -30,16 +30,16 @@ public:
     std::size_t closed() const { return closed_count_; }
     std::size_t holes() const { return holes_; }
     std::size_t isolated() const override { return isolated_; }
-    std::uint64_t bytes() const { return curves_.size() + buffer_.size() + sweep_.bytes() + isolated_lists_.bytes(); }
+    std::uint64_t bytes() const { return curves_.size() + buffer_.size() + bands_.bytes() + isolated_lists_.bytes(); }
 
     std::size_t size() const override { return index_.size(); }
     void for_each_curve(const std::function<void(std::size_t, const Curve&)>& visit) const override;
     void for_each_shape(const std::function<void(const Curve&, std::span<const Curve>)>& visit) const override;
     void for_each_isolated(const std::function<void(std::span<const PointId>, std::span<const Point>)>& visit) const override;
 
-    // One record of the nesting sweep: a closed curve's first vertex (a query)
-    // or one of its edges, lo = a and hi = b in (x, y) order.
-    struct SweepRecord {
+    // One record of the nesting: a closed curve's first vertex (a query) or
+    // one of its edges, lo = a and hi = b in (x, y) order.
+    struct NestRecord {
         Point a, b;
         std::uint32_t curve;  // closed-curve number
         std::uint8_t query;   // 1: a is the curve's first vertex
@@ -58,8 +58,11 @@ private:
         bool ccw;                // closed: as kept, counter-clockwise
     };
 
-    // The sweep band holding x.
+    // The nesting band holding x.
     std::size_t band_of(double x) const;
+    // Sets parent and depth of the curves whose first vertex is among queries,
+    // from the edges that may lie below them (in this band or reaching into it).
+    void nest_band(const std::vector<NestRecord>& edges, std::vector<NestRecord>& queries);
     // Writes the buffered curve bytes to the file.
     void flush();
     // Reads curve e into ids and xy, oriented for its depth.
@@ -70,7 +73,7 @@ private:
     std::vector<double> cuts_;
     SpillFile curves_;
     std::vector<char> buffer_;
-    RecordLists<SweepRecord> sweep_;
+    RecordLists<NestRecord> bands_;
     RecordLists<SpilledPoint> isolated_lists_;  // by id slice
     std::size_t slice_ids_;
     std::vector<Entry> index_;

@@ -36,7 +36,7 @@ constexpr std::size_t kBytesPerCurvePoint = 128;   // with curves: the block's p
 constexpr std::size_t kBlockPointsMax = std::size_t{1} << 23;
 constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of the spill together
 constexpr double kBlocksMax = 65536;
-constexpr std::size_t kBytesPerSweepRecord = 56;  // a nesting sweep record, sorted, with the status
+constexpr std::size_t kBytesPerNestRecord = 56;  // a nesting record, its band read whole, with its columns
 
 // What the first pass learns.
 struct FirstPass {
@@ -564,9 +564,10 @@ std::string spill_folder(const StreamOptions& options) {
     return tmp && *tmp ? tmp : "/tmp";
 }
 
-// Counts the store's curves into stats and hands the store to sink.
-void hand_on_curves(CurveStore& store, const CurvesSink& sink, StreamStats& stats) {
+// Nests the store's curves, counts them into stats and hands the store to sink.
+void hand_on_curves(CurveStore& store, const CurvesSink& sink, StreamStats& stats, StageClock* laps = nullptr) {
     store.nest();
+    if (laps) laps->lap("nesting");
     stats.closed_curves = store.closed(), stats.open_curves = store.size() - store.closed();
     stats.holes = store.holes(), stats.isolated_points = store.isolated();
     sink(store);
@@ -657,7 +658,7 @@ void peel_blocks(const Blocks& blocks, PageStore& store, const GlobalHull& hull,
     finishing.wait();
 }
 
-// Cuts of the x axis into sweep bands of about band_points points: each
+// Cuts of the x axis into nesting bands of about band_points points: each
 // block column is cut evenly by the points its blocks hold.
 std::vector<double> band_cuts(const Blocks& blocks, const PageStore& store, std::size_t band_points) {
     const Grid& g = blocks.occupancy.grid;
@@ -710,7 +711,7 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const Sinks
     std::optional<CurveFeed> feed;
     if (sinks.edges) runs.emplace(folder, pass.points);
     if (sinks.curves) {
-        const std::size_t band_points = options.memory_mb * (std::size_t{1} << 20) / 4 / kBytesPerSweepRecord;
+        const std::size_t band_points = options.memory_mb * (std::size_t{1} << 20) / 4 / kBytesPerNestRecord;
         curves.emplace(folder, band_cuts(*blocks, *store, std::max<std::size_t>(band_points, 1024)), pass.points);
         feed.emplace(pass.points, blocks->count(), *curves);
     }
@@ -733,9 +734,10 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const Sinks
     if (curves) {
         feed->finish();
         feed.reset();
-        hand_on_curves(*curves, *sinks.curves, stats);
-        stats.spill_bytes += curves->bytes();
         laps.lap("curves");
+        hand_on_curves(*curves, *sinks.curves, stats, &laps);
+        stats.spill_bytes += curves->bytes();
+        laps.lap("write");
     }
     report(options, 1.0);
     return stats;

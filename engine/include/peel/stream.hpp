@@ -94,7 +94,7 @@ StreamStats reconstruct_streaming(const PointScan& scan, const StreamOptions& op
 
 // The same run, assembling the final edges into curves out of core as the
 // blocks are peeled (memory follows the curves not yet closed by the blocks
-// done, and 40 bytes a curve), nesting them by a sweep over x bands, then
+// done, and about 50 bytes a curve), nesting them band by band in x, then
 // handing them to sink. The edges are not merged.
 StreamStats reconstruct_streaming_curves(const PointScan& scan, const StreamOptions& options, const CurvesSink& sink);
 
