@@ -590,7 +590,7 @@ std::string fixed_ply(const std::vector<Point>& pts, bool big, std::size_t trail
 
 }  // namespace
 
-TEST_CASE("the point stream reads binary PLY records in pieces, other PLY files whole, and names truncation as the whole-file reader", "[readers][stream][ply]") {
+TEST_CASE("the point stream reads binary PLY records in pieces, list PLY files whole, and names truncation as the whole-file reader", "[readers][stream][ply]") {
     std::vector<Point> pts;
     for (int i = 0; i < 2500; ++i) pts.push_back({i * 0.125, float(i % 53) - 7.5f});
     const std::string text = write_temp("stream_ply_before.csv", awkward_text(300));
@@ -611,10 +611,42 @@ TEST_CASE("the point stream reads binary PLY records in pieces, other PLY files 
             REQUIRE_THROWS_WITH(streamed_points({short_ply}, 1000), expected);
         }
     }
-    // List properties and ascii bodies: the whole-file reader.
+    // List properties: the whole-file reader.
     const std::string lists = write_temp("stream_lists.ply", binary_ply(kPoints, false, "float", "double", true));
-    const std::string ascii = write_temp("stream_ascii.ply", ascii_ply(kPoints, "double"));
-    for (const std::string& path : {lists, ascii}) CHECK(streamed_points({path}, 64) == peel::io::read_points({path}));
+    CHECK(streamed_points({lists}, 64) == peel::io::read_points({lists}));
+}
+
+TEST_CASE("the point stream reads ascii PLY lines in pieces, errors as the whole-file reader's", "[readers][stream][ply]") {
+    std::vector<Point> many;
+    for (std::size_t i = 0; i < 20000; ++i) many.push_back({static_cast<double>(i) * 0.25, 1e-3 * static_cast<double>(i)});
+    std::string text = ascii_ply(many, "double");  // a camera element before the vertices, a face after
+    text.insert(text.find("\n", text.size() / 2) + 1, "\n  \n");
+    std::string crlf;
+    for (const char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    const std::string before = write_temp("stream_ascii_before.csv", awkward_text(300));
+    for (const std::string& body : {text, crlf}) {
+        const std::string ply = write_temp("stream_ascii.ply", body);
+        const std::vector<Point> whole = peel::io::read_points({before, ply});
+        REQUIRE(whole.size() == 20300);
+        for (std::size_t piece : {std::size_t{64}, std::size_t{5000}, std::size_t{1} << 25}) {
+            INFO(piece << " bytes a piece");
+            CHECK(streamed_points({before, ply}, piece) == whole);
+        }
+    }
+    std::string bad = text;
+    std::size_t at = 0;
+    for (int k = 0; k < 16 + 1 + 15000; ++k) at = bad.find('\n', at) + 1;  // header, camera, 15000 vertices
+    bad[bad.find(' ', at) + 1] = 'q';
+    const std::size_t face_line = text.size() - std::string("3 0 1 2\n").size();
+    const std::string no_vertex = text.substr(0, text.rfind('\n', face_line - 2) + 1);
+    const std::string no_face = text.substr(0, face_line);
+    for (const auto& [name, body] : {std::pair{"bad", bad}, {"no_vertex", no_vertex}, {"no_face", no_face}}) {
+        const std::string path = write_temp(std::string("stream_ascii_") + name + ".ply", body);
+        const std::string expected = whole_file_error(path);
+        INFO(name << ": " << expected);
+        REQUIRE_FALSE(expected.empty());
+        for (std::size_t piece : {std::size_t{100}, std::size_t{1} << 20}) REQUIRE_THROWS_WITH(streamed_points({path}, piece), expected);
+    }
 }
 
 TEST_CASE("the point stream names the file and the line of a bad line deep in a text file", "[readers][stream]") {

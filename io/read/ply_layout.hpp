@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -36,5 +37,32 @@ std::optional<PlyRecords> ply_fixed_records(std::string_view head, std::uint64_t
 // first_record (from 0). Throws IoError naming a vertex that is not finite.
 std::vector<Point> ply_records(const char* base, std::size_t count, const PlyRecords& records, const std::string& name,
                                std::uint64_t first_record);
+
+// True when head holds a whole PLY header that says ascii. Throws IoError on a bad header.
+bool ply_ascii_body(std::string_view head, const std::string& name);
+
+// An ascii PLY body read in pieces, each made of whole lines (the first
+// piece starts at body_offset()): the vertex records' points as they come,
+// the other elements' records stepped over, errors as the whole-file reader's.
+class PlyAsciiPieces {
+public:
+    // Parses the header, which head holds whole. Throws IoError.
+    PlyAsciiPieces(std::string_view head, std::string name);
+    ~PlyAsciiPieces();
+
+    // Where the body starts in the file.
+    std::size_t body_offset() const;
+    // The points of the vertex lines in the next piece. Throws IoError naming the line.
+    std::vector<Point> parse(std::string_view piece);
+    // True once every element's records are read (the rest of the file is not looked at).
+    bool done() const;
+    // Throws the truncation error of the first record missing, if any (after the last piece).
+    void finish() const;
+
+private:
+    struct State;
+    std::string name_;
+    std::unique_ptr<State> state_;
+};
 
 }  // namespace peel::io::detail

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <exception>
 #include <optional>
+#include <stdexcept>
 
 #include "peel/io/error.hpp"
 #include "read/binary.hpp"
@@ -364,6 +365,31 @@ public:
             if (!next(line)) truncated(e, r + 1);
     }
 
+    // A body piece: the data from pos on, whose first line is line + 1 of the file.
+    AsciiBody(std::string_view data, std::size_t pos, std::size_t line, const std::string& name)
+        : data_(data), pos_(pos), line_(line), name_(name) {}
+
+    // Walks the records from record `record` (0-based) of element `element` on
+    // until the data ends, appending the vertices' points; both are moved on.
+    void walk(const Header& h, const VertexColumns& c, std::size_t& element, std::uint64_t& record,
+              std::vector<Point>& out) {
+        std::string_view line;
+        while (element < h.elements.size()) {
+            const Element& e = h.elements[element];
+            if (record == e.count) {
+                ++element, record = 0;
+                continue;
+            }
+            if (!next(line)) return;
+            ++record;
+            if (element == c.element) out.push_back(vertex(e, c, line, record));
+        }
+    }
+    // Lines read so far (with those before the data).
+    std::size_t line() const { return line_; }
+    // Throws the truncation error of the record after `record` of e, on the line after the last.
+    [[noreturn]] void truncated_after(const Element& e, std::uint64_t record) { truncated(e, record + 1); }
+
     // Reads x, y of every vertex record; a large body in chunks in parallel.
     std::vector<Point> vertices(const Element& e, const VertexColumns& c) {
         const std::size_t left = pos_ < data_.size() ? data_.size() - pos_ : 0;
@@ -387,10 +413,6 @@ private:
         std::size_t lines = 0, records = 0;
         std::size_t lines_before = 0, records_before = 0;
     };
-
-    // A body that starts at pos, on the line after line.
-    AsciiBody(std::string_view data, std::size_t pos, std::size_t line, const std::string& name)
-        : data_(data), pos_(pos), line_(line), name_(name) {}
 
     // Cuts the rest of the data into chunks of about kAsciiChunk bytes ending after a LF.
     std::vector<Chunk> cut_chunks() const {
@@ -557,6 +579,48 @@ std::optional<PlyRecords> ply_fixed_records(std::string_view head, std::uint64_t
         pos += e.count * size;
     }
     return r;
+}
+
+bool ply_ascii_body(std::string_view head, const std::string& name) {
+    if (head.find("end_header") == std::string_view::npos) return false;
+    return HeaderParser(head, name).parse().encoding == Encoding::ascii;
+}
+
+// Where the walk stands between pieces.
+struct PlyAsciiPieces::State {
+    Header header;
+    VertexColumns columns;
+    std::size_t element = 0;
+    std::uint64_t record = 0;
+    std::size_t line = 0;
+};
+
+PlyAsciiPieces::PlyAsciiPieces(std::string_view head, std::string name) : name_(std::move(name)) {
+    Header h = HeaderParser(head, name_).parse();
+    const VertexColumns c = vertex_columns(h, name_);
+    if (h.encoding != Encoding::ascii) throw std::invalid_argument("PlyAsciiPieces: not an ascii PLY file");
+    state_ = std::make_unique<State>(State{std::move(h), c, 0, 0, 0});
+    state_->line = state_->header.body_line;
+}
+
+PlyAsciiPieces::~PlyAsciiPieces() = default;
+
+std::size_t PlyAsciiPieces::body_offset() const { return state_->header.body; }
+
+std::vector<Point> PlyAsciiPieces::parse(std::string_view piece) {
+    std::vector<Point> points;
+    AsciiBody body(piece, 0, state_->line, name_);
+    body.walk(state_->header, state_->columns, state_->element, state_->record, points);
+    state_->line = body.line();
+    return points;
+}
+
+bool PlyAsciiPieces::done() const { return state_->element >= state_->header.elements.size(); }
+
+void PlyAsciiPieces::finish() const {
+    if (done()) return;
+    AsciiBody body({}, 0, state_->line, name_);
+    body.truncated_after(state_->header.elements[state_->element], state_->record);
 }
 
 std::vector<Point> ply_records(const char* base, std::size_t count, const PlyRecords& r, const std::string& name,

@@ -100,34 +100,17 @@ std::optional<detail::PlyRecords> ply_records_of(const std::string& path) {
     return detail::ply_fixed_records(head_of(file, kPlyHeadBytes), size, path);
 }
 
-// Streams the vertex records of a binary PLY file in pieces, or reads it whole
-// (ascii, or list properties: the records have no fixed place).
-void scan_ply(const std::string& path, std::size_t piece_bytes,
-              const std::function<void(std::span<const Point>)>& visit) {
-    const std::optional<detail::PlyRecords> records = ply_records_of(path);
-    if (!records) return scan_whole(path, visit);
-    scan_records(
-        path, {records->offset, records->stride, records->count}, piece_bytes,
-        [&](const char* bytes, std::size_t n, std::uint64_t first) {
-            return detail::ply_records(bytes, n, *records, path, first);
-        },
-        [](std::uint64_t) { return std::string("the file shrank while it was read"); }, visit);
-    if (!records->trailing_error.empty()) throw IoError(path, records->trailing_record, records->trailing_error);
-}
-
 // The end of the last whole line in text (0 if none): just past its last '\n'.
 std::size_t whole_lines(std::string_view text) {
     const std::size_t last = text.find_last_of('\n');
     return last == std::string_view::npos ? 0 : last + 1;
 }
 
-// Streams the lines of a text file in pieces that end at line breaks.
-void scan_text(const std::string& path, std::size_t piece_bytes,
-               const std::function<void(std::span<const Point>)>& visit) {
-    const detail::FileHandle file(path);
-    detail::TextPieces pieces(path);
+// Hands the file from offset on to take() in pieces of about piece_bytes that
+// end at line breaks (the last piece: at the end of the file), until take() says stop.
+template <class Take>
+void for_each_line_piece(const detail::FileHandle& file, std::uint64_t offset, std::size_t piece_bytes, Take take) {
     std::string buffer;
-    std::uint64_t offset = 0;
     for (;;) {
         const std::size_t kept = buffer.size();
         buffer.resize(kept + piece_bytes);
@@ -137,13 +120,55 @@ void scan_text(const std::string& path, std::size_t piece_bytes,
         const bool at_end = got == 0;
         const std::size_t cut = at_end ? buffer.size() : whole_lines(buffer);
         if (cut == 0 && !at_end) continue;  // a line longer than a piece: read on
-        if (cut > 0) {
-            const std::vector<Point> points = pieces.parse(std::string_view(buffer).substr(0, cut));
-            if (!points.empty()) visit(points);
-        }
+        if (cut > 0 && !take(std::string_view(buffer).substr(0, cut))) return;
         if (at_end) return;
         buffer.erase(0, cut);
     }
+}
+
+// Streams the vertex lines of an ascii PLY file in pieces of whole lines.
+void scan_ply_ascii(const std::string& path, std::string_view head, std::size_t piece_bytes,
+                    const std::function<void(std::span<const Point>)>& visit) {
+    detail::PlyAsciiPieces pieces(head, path);
+    for_each_line_piece(detail::FileHandle(path), pieces.body_offset(), piece_bytes, [&](std::string_view text) {
+        const std::vector<Point> points = pieces.parse(text);
+        if (!points.empty()) visit(points);
+        return !pieces.done();
+    });
+    pieces.finish();
+}
+
+// Streams the vertex records of a binary PLY file (no list property) or the
+// vertex lines of an ascii one in pieces; reads others whole (binary with
+// lists: the records have no fixed place; pipes; headers over a megabyte).
+void scan_ply(const std::string& path, std::size_t piece_bytes,
+              const std::function<void(std::span<const Point>)>& visit) {
+    const std::optional<detail::PlyRecords> records = ply_records_of(path);
+    if (!records) {
+        if (detail::regular_file_size(path) > 0) {
+            const std::string head = head_of(detail::FileHandle(path), kPlyHeadBytes);
+            if (detail::ply_ascii_body(head, path)) return scan_ply_ascii(path, head, piece_bytes, visit);
+        }
+        return scan_whole(path, visit);
+    }
+    scan_records(
+        path, {records->offset, records->stride, records->count}, piece_bytes,
+        [&](const char* bytes, std::size_t n, std::uint64_t first) {
+            return detail::ply_records(bytes, n, *records, path, first);
+        },
+        [](std::uint64_t) { return std::string("the file shrank while it was read"); }, visit);
+    if (!records->trailing_error.empty()) throw IoError(path, records->trailing_record, records->trailing_error);
+}
+
+// Streams the lines of a text file in pieces that end at line breaks.
+void scan_text(const std::string& path, std::size_t piece_bytes,
+               const std::function<void(std::span<const Point>)>& visit) {
+    detail::TextPieces pieces(path);
+    for_each_line_piece(detail::FileHandle(path), 0, piece_bytes, [&](std::string_view text) {
+        const std::vector<Point> points = pieces.parse(text);
+        if (!points.empty()) visit(points);
+        return true;
+    });
 }
 
 // The format of a file from its first bytes and its name.
