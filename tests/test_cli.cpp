@@ -383,8 +383,8 @@ TEST_CASE("the streaming path writes the in-memory bytes from text, NPY and seve
     CHECK(read_file(report).find("\"path\": \"streaming\"") != std::string::npos);
     // .obj and .ply stream too: the points as the first pass reads them, then the edges (and
     // the .ply header, reserved at the start, written over with the counts at the end);
-    // .csv and .geojsonl from the curves assembled and nested out of core.
-    for (const char* ext : {"obj", "ply", "csv", "geojsonl"}) {
+    // the curve formats from the curves assembled and nested out of core.
+    for (const char* ext : {"obj", "ply", "csv", "geojsonl", "geojson", "wkt"}) {
         INFO(ext);
         const std::string both = temp_path(std::string("cli_stream_out.") + ext);
         const std::string in_memory = reconstruct_bytes(npy, both);
@@ -403,11 +403,11 @@ TEST_CASE("the streaming path writes the in-memory bytes from text, NPY and seve
 
 TEST_CASE("the streaming path refuses what it cannot do and names bad spill folders", "[cli][stream][errors]") {
     const std::string input = small_scene("cli_stream_err");
-    const std::string out = temp_path("cli_stream_err.geojson");
+    const std::string out = temp_path("cli_stream_err.svg");
     std::filesystem::remove(out);
     auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream");
     CHECK(r.exit_code == 2);
-    CHECK(r.output.find("--stream: the streaming path writes .edges, .obj, .ply, .csv and .geojsonl only") !=
+    CHECK(r.output.find("--stream: the streaming path does not write .svg (it draws every input point)") !=
           std::string::npos);
     const std::string edges = temp_path("cli_stream_err.edges");
     std::filesystem::remove(edges);
@@ -421,8 +421,8 @@ TEST_CASE("the streaming path refuses what it cannot do and names bad spill fold
     REQUIRE(run_peel("generate mixed --points 30000 --seed 5 -q -o " + shell_quoted(big)).exit_code == 0);
     r = run_peel("reconstruct " + shell_quoted(big + ".xy") + " -o " + shell_quoted(out) + " --memory 1");
     CHECK(r.exit_code == 0);
-    CHECK(r.output.find("over the budget of 1 MiB, but the streaming path writes .edges, .obj, .ply, .csv and "
-                        ".geojsonl only: running in memory") != std::string::npos);
+    CHECK(r.output.find("over the budget of 1 MiB, but the streaming path does not write .svg (it draws every "
+                        "input point): running in memory") != std::string::npos);
     const std::string missing = temp_path("cli_no_such_spill_folder");
     r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(edges) + " --stream --tmp " +
                  shell_quoted(missing));

@@ -1,5 +1,6 @@
 // The streaming path writes the in-memory path's edges, edge for edge, on the hard cases.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -69,39 +70,32 @@ std::string file_bytes(const std::string& path) {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// The .csv and .geojsonl files of the in-memory path.
-struct CurveFiles {
-    std::string csv, geojsonl;
-};
+// The curve formats a streaming run writes.
+constexpr std::array kCurveFormats{io::Format::csv, io::Format::geojsonl, io::Format::geojson, io::Format::wkt};
 
-// The in-memory path's curve files for points.
-CurveFiles memory_curve_files(const std::vector<Point>& points, const Reconstruction& memory) {
+// The bytes of each curve format written by the in-memory path.
+std::vector<std::string> memory_curve_files(const std::vector<Point>& points, const Reconstruction& memory) {
     const std::string path = testing::temp_path("stream_memory_curves_" + std::to_string(::getpid()));
-    io::write_result(path, io::Format::csv, points, memory);
-    CurveFiles files{file_bytes(path), ""};
-    io::write_result(path, io::Format::geojsonl, points, memory);
-    files.geojsonl = file_bytes(path);
+    std::vector<std::string> files;
+    for (io::Format f : kCurveFormats) io::write_result(path, f, points, memory), files.push_back(file_bytes(path));
     fs::remove(path);
     return files;
 }
 
 // Requires the curve files of a streaming run to be those of the in-memory path, byte for byte.
 void require_streamed_curves_equal(const std::vector<Point>& points, const Reconstruction& memory,
-                                   const CurveFiles& expected, std::size_t block_points, unsigned threads) {
+                                   const std::vector<std::string>& expected, std::size_t block_points, unsigned threads) {
     StreamOptions options;
     options.block_points = block_points;
     options.threads = threads;
     options.tile_points = 1000;
     options.tmp_dir = spill_folder();
     const std::string path = testing::temp_path("stream_curves_" + std::to_string(::getpid()));
-    CurveFiles got;
+    std::vector<std::string> got;
     const StreamStats stats = reconstruct_streaming_curves(scan_of(points, 1777), options, [&](const StreamedCurves& curves) {
         CHECK(curves.size() == memory.curves.size());
         CHECK(curves.isolated() == memory.isolated.size());
-        io::write_streamed_curves(path, io::Format::csv, curves);
-        got.csv = file_bytes(path);
-        io::write_streamed_curves(path, io::Format::geojsonl, curves);
-        got.geojsonl = file_bytes(path);
+        for (io::Format f : kCurveFormats) io::write_streamed_curves(path, f, curves), got.push_back(file_bytes(path));
     });
     fs::remove(path);
     CHECK(fs::is_empty(options.tmp_dir));
@@ -110,8 +104,10 @@ void require_streamed_curves_equal(const std::vector<Point>& points, const Recon
     CHECK(stats.output_edges == memory.edges.size());
     CHECK(stats.closed_curves == memory.stats.closed_curves);
     CHECK(stats.holes == memory.stats.holes);
-    REQUIRE(got.csv == expected.csv);
-    REQUIRE(got.geojsonl == expected.geojsonl);
+    for (std::size_t k = 0; k < kCurveFormats.size(); ++k) {
+        INFO(io::format_name(kCurveFormats[k]));
+        REQUIRE(got[k] == expected[k]);
+    }
 }
 
 // Requires the streaming edges, and the streaming curve files, to equal the
@@ -119,7 +115,7 @@ void require_streamed_curves_equal(const std::vector<Point>& points, const Recon
 void require_streaming_equals_memory(const std::vector<Point>& points, std::initializer_list<std::size_t> block_sizes,
                                      std::initializer_list<unsigned> thread_counts = {1, 2}) {
     const Reconstruction memory = reconstruct(points);
-    const CurveFiles curve_files = memory_curve_files(points, memory);
+    const std::vector<std::string> curve_files = memory_curve_files(points, memory);
     for (std::size_t block_points : block_sizes) {
         for (unsigned threads : thread_counts) {
             const auto [edges, stats] = streamed(points, block_points, threads);

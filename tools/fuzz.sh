@@ -28,6 +28,14 @@ binary_seeds=build-fuzz/binary-seeds
 rm -rf "$binary_seeds" && mkdir -p "$binary_seeds"
 python3 bench/make_read_inputs.py 40 "$binary_seeds" > /dev/null
 build-fuzz/bin/peel reconstruct "$seeds/mixed-300.xy" -o "$binary_seeds/peel-output.ply" -q
+# An ascii PLY: an element before the vertices, extra and list properties, an element after.
+{
+  printf 'ply\nformat ascii 1.0\ncomment seed\nelement camera 1\nproperty float px\n'
+  printf 'element vertex 40\nproperty double x\nproperty uchar k\nproperty list uchar int ids\nproperty double y\n'
+  printf 'element face 1\nproperty list uchar int vertex_indices\nend_header\n2.5\n'
+  awk 'NF >= 2 && $1 !~ /^#/ { if (n++ < 40) print $1, 7, "2 1 3", $2 }' "$seeds/mixed-300.xy"
+  printf '3 0 1 2\n'
+} > "$binary_seeds/ascii.ply"
 
 # Writes the seeds of one fuzzer into its corpus folder.
 seed_corpus() {

@@ -168,6 +168,33 @@ void write_formatted(AtomicFile& out, std::size_t count, const std::function<std
     }
 }
 
+void write_point_batches(AtomicFile& out, const CoordStyle& style, const PointBatches& batches) {
+    out.write(style.open);
+    std::size_t done = 0;
+    batches([&](std::span<const Point> xy) {
+        write_formatted(out, xy.size(), [](std::size_t) { return 1; }, [&](std::size_t k, TextBuffer& text) {
+            if (done + k > 0) text.write(style.point_sep);
+            text.write(style.point_open);
+            write_xy(text, xy[k], style.coord_sep);
+            text.write(style.point_close);
+        });
+        done += xy.size();
+    });
+    out.write(style.close);
+}
+
+PointBatches batches_of(std::span<const PointId> ids, std::span<const Point> points) {
+    return [ids, points](const std::function<void(std::span<const Point>)>& visit) {
+        constexpr std::size_t kBatch = std::size_t{1} << 16;
+        std::vector<Point> xy;
+        for (std::size_t at = 0; at < ids.size(); at += kBatch) {
+            xy.clear();
+            for (std::size_t k = at; k < std::min(ids.size(), at + kBatch); ++k) xy.push_back(points[ids[k]]);
+            visit(xy);
+        }
+    };
+}
+
 // x, sep, y.
 template <class Out>
 void write_xy(Out& out, const Point& p, std::string_view sep) {
@@ -199,6 +226,12 @@ template void write_coords(TextBuffer&, std::span<const PointId>, std::span<cons
 bool is_hole(const Curves& curves, std::size_t c) {
     const CurveInfo& info = curves.info[c];
     return info.kind == CurveKind::closed && info.depth % 2 != 0;
+}
+
+std::size_t shape_vertices(const Polygon& shape, const Curves& curves) {
+    std::size_t vertices = curves.info[shape.outer].count;
+    for (std::size_t hole : shape.holes) vertices += curves.info[hole].count;
+    return vertices;
 }
 
 // Polygons plus open curves, sorted by their first curve index.

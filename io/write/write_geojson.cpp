@@ -8,8 +8,6 @@ namespace peel::io::detail {
 
 namespace {
 
-constexpr std::size_t kIsolatedBatch = std::size_t{1} << 16;
-
 // A GeoJSON position list: "[[x,y],[x,y],...]".
 constexpr CoordStyle kPositions{"[", "[", ",", "]", ",", "]"};
 
@@ -89,18 +87,7 @@ void write_geojson_shape(TextBuffer& out, const Polygon& shape, std::span<const 
 
 void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBatches& batches) {
     begin_feature(out, Properties{"isolated", count, 0.0, 0.0, std::nullopt}, "MultiPoint");
-    out.write(kPositions.open);
-    std::size_t done = 0;
-    batches([&](std::span<const Point> xy) {
-        write_formatted(out, xy.size(), [](std::size_t) { return 1; }, [&](std::size_t k, TextBuffer& text) {
-            if (done + k > 0) text.write(kPositions.point_sep);
-            text.write(kPositions.point_open);
-            write_xy(text, xy[k], kPositions.coord_sep);
-            text.write(kPositions.point_close);
-        });
-        done += xy.size();
-    });
-    out.write(kPositions.close);
+    write_point_batches(out, kPositions, batches);
     out.write("}}");
 }
 
@@ -108,11 +95,7 @@ void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBat
 std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> points, const Reconstruction& result,
                                    const FeatureSeparators& sep) {
     const std::vector<Polygon> shapes = shapes_in_curve_order(result.curves);
-    const auto weight = [&](std::size_t k) {
-        std::size_t vertices = result.curves.info[shapes[k].outer].count;
-        for (std::size_t hole : shapes[k].holes) vertices += result.curves.info[hole].count;
-        return vertices;
-    };
+    const auto weight = [&](std::size_t k) { return shape_vertices(shapes[k], result.curves); };
     write_formatted(out, shapes.size(), weight, [&](std::size_t k, TextBuffer& text) {
         text.write(k == 0 ? sep.first_before : sep.before);
         write_geojson_shape(text, shapes[k], points, result.curves);
@@ -121,15 +104,7 @@ std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> point
     std::size_t written = shapes.size();
     if (!result.isolated.empty()) {
         out.write(written++ == 0 ? sep.first_before : sep.before);
-        write_geojson_multipoint(out, result.isolated.size(), [&](const std::function<void(std::span<const Point>)>& visit) {
-            std::vector<Point> xy;
-            for (std::size_t at = 0; at < result.isolated.size(); at += kIsolatedBatch) {
-                xy.clear();
-                for (std::size_t k = at; k < std::min(result.isolated.size(), at + kIsolatedBatch); ++k)
-                    xy.push_back(points[result.isolated[k]]);
-                visit(xy);
-            }
-        });
+        write_geojson_multipoint(out, result.isolated.size(), batches_of(result.isolated, points));
         out.write(sep.after);
     }
     return written;
@@ -138,9 +113,8 @@ std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> point
 // Features in curve order, one per line, then the MultiPoint of the isolated points.
 void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
     AtomicFile out(path);
-    out.write("{\"type\":\"FeatureCollection\",\"features\":[");
-    const std::size_t written = write_geojson_features(out, points, result, {"\n", ",\n", ""});
-    out.write(written == 0 ? "]}\n" : "\n]}\n");
+    out.write(kGeojsonHead);
+    out.write(geojson_tail(write_geojson_features(out, points, result, kGeojsonSeparators)));
     out.commit();
 }
 

@@ -1,4 +1,4 @@
-// The .csv and .geojsonl formats from a streaming run's curves: the curves
+// The .csv, .geojson(l) and .wkt formats from a streaming run's curves: the curves
 // come one at a time and are gathered into batches, which are formatted in
 // parallel pieces like the in-memory writers' (and to their bytes).
 #include <numeric>
@@ -87,32 +87,63 @@ void write_csv_streamed(AtomicFile& out, const StreamedCurves& curves) {
     });
 }
 
-// One feature a line: each shape, then the isolated MultiPoint.
-void write_geojsonl_streamed(AtomicFile& out, const StreamedCurves& curves) {
-    const auto format = [](const ShapeBatch::Shape& s, detail::TextBuffer& text) {
-        detail::write_geojson_shape(text, s.polygon, s.points, s.curves);
-        text.write("\n");
-    };
+// Every shape through format(shape, text, number) in order; returns how many.
+template <class Format>
+std::size_t write_shapes(AtomicFile& out, const StreamedCurves& curves, Format format) {
+    std::size_t shapes = 0;
     ShapeBatch batch;
+    const auto write = [&](const ShapeBatch::Shape& s, detail::TextBuffer& text) { format(s, text); };
     curves.for_each_shape([&](const StreamedCurves::Curve& outer, std::span<const StreamedCurves::Curve> holes) {
-        batch.add(0, outer, holes);
-        if (batch.full()) batch.write(out, format);
+        batch.add(shapes++, outer, holes);
+        if (batch.full()) batch.write(out, write);
     });
-    batch.write(out, format);
-    if (curves.isolated() == 0) return;
-    detail::write_geojson_multipoint(out, curves.isolated(), [&](const std::function<void(std::span<const Point>)>& visit) {
+    batch.write(out, write);
+    return shapes;
+}
+
+// The isolated points, in batches.
+detail::PointBatches isolated_batches(const StreamedCurves& curves) {
+    return [&curves](const std::function<void(std::span<const Point>)>& visit) {
         curves.for_each_isolated([&](std::span<const PointId>, std::span<const Point> xy) { visit(xy); });
+    };
+}
+
+// The GeoJSON features between their separators, then the isolated MultiPoint; returns how many.
+std::size_t write_features_streamed(AtomicFile& out, const StreamedCurves& curves, const detail::FeatureSeparators& sep) {
+    std::size_t written = write_shapes(out, curves, [&](const ShapeBatch::Shape& s, detail::TextBuffer& text) {
+        text.write(s.index == 0 ? sep.first_before : sep.before);
+        detail::write_geojson_shape(text, s.polygon, s.points, s.curves);
+        text.write(sep.after);
     });
-    out.write("\n");
+    if (curves.isolated() == 0) return written;
+    out.write(written++ == 0 ? sep.first_before : sep.before);
+    detail::write_geojson_multipoint(out, curves.isolated(), isolated_batches(curves));
+    out.write(sep.after);
+    return written;
+}
+
+// Shapes a line, then the MULTIPOINT line.
+void write_wkt_streamed(AtomicFile& out, const StreamedCurves& curves) {
+    write_shapes(out, curves, [](const ShapeBatch::Shape& s, detail::TextBuffer& text) {
+        detail::write_wkt_shape(text, s.polygon, s.points, s.curves);
+    });
+    if (curves.isolated() > 0) detail::write_wkt_multipoint(out, isolated_batches(curves));
 }
 
 }  // namespace
 
 void write_streamed_curves(const std::string& path, Format f, const StreamedCurves& curves) {
     AtomicFile out(path);
-    if (f == Format::csv) write_csv_streamed(out, curves);
-    else if (f == Format::geojsonl) write_geojsonl_streamed(out, curves);
-    else throw std::invalid_argument("write_streamed_curves: not a curve format a streaming run writes");
+    switch (f) {
+        case Format::csv: write_csv_streamed(out, curves); break;
+        case Format::geojsonl: write_features_streamed(out, curves, detail::kGeojsonlSeparators); break;
+        case Format::geojson:
+            out.write(detail::kGeojsonHead);
+            out.write(detail::geojson_tail(write_features_streamed(out, curves, detail::kGeojsonSeparators)));
+            break;
+        case Format::wkt: write_wkt_streamed(out, curves); break;
+        default: throw std::invalid_argument("write_streamed_curves: not a curve format a streaming run writes");
+    }
     out.commit();
 }
 

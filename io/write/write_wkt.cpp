@@ -10,8 +10,9 @@ constexpr CoordStyle kRing{"(", "", " ", "", ", ", ")"};
 // The points of a MULTIPOINT: "((x y), (x y), ...)".
 constexpr CoordStyle kMultiPoint{"(", "(", " ", ")", ", ", ")"};
 
-// Writes one polygon (outer ring, then its holes) or one open curve.
-void write_shape(AtomicFile& out, const Polygon& shape, std::span<const Point> points, const Curves& curves) {
+}  // namespace
+
+void write_wkt_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves) {
     if (curves.info[shape.outer].kind == CurveKind::open) {
         out.write("LINESTRING ");
         write_coords(out, curves.vertices(shape.outer), points, kRing, false);
@@ -27,17 +28,19 @@ void write_shape(AtomicFile& out, const Polygon& shape, std::span<const Point> p
     out.write(")\n");
 }
 
-}  // namespace
+void write_wkt_multipoint(AtomicFile& out, const PointBatches& batches) {
+    out.write("MULTIPOINT ");
+    write_point_batches(out, kMultiPoint, batches);
+    out.write("\n");
+}
 
 // Shapes in curve order, then one MULTIPOINT of the isolated points if any.
 void write_wkt(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
     AtomicFile out(path);
-    for (const Polygon& shape : shapes_in_curve_order(result.curves)) write_shape(out, shape, points, result.curves);
-    if (!result.isolated.empty()) {
-        out.write("MULTIPOINT ");
-        write_coords(out, result.isolated, points, kMultiPoint, false);
-        out.write("\n");
-    }
+    const std::vector<Polygon> shapes = shapes_in_curve_order(result.curves);
+    write_formatted(out, shapes.size(), [&](std::size_t k) { return shape_vertices(shapes[k], result.curves); },
+                    [&](std::size_t k, TextBuffer& text) { write_wkt_shape(text, shapes[k], points, result.curves); });
+    if (!result.isolated.empty()) write_wkt_multipoint(out, batches_of(result.isolated, points));
     out.commit();
 }
 

@@ -47,6 +47,15 @@ private:
 void write_formatted(AtomicFile& out, std::size_t count, const std::function<std::size_t(std::size_t)>& weight,
                      const std::function<void(std::size_t, TextBuffer&)>& format);
 
+// Hands every batch of points to the visitor, in order.
+using PointBatches = std::function<void(const std::function<void(std::span<const Point>)>&)>;
+
+// Writes the points of every batch as one list in style (formatted in parallel per batch).
+void write_point_batches(AtomicFile& out, const CoordStyle& style, const PointBatches& batches);
+
+// The points of ids, in batches.
+PointBatches batches_of(std::span<const PointId> ids, std::span<const Point> points);
+
 // Writes "x<sep>y" with both coordinates in shortest round-trip form.
 template <class Out>
 void write_xy(Out& out, const Point& p, std::string_view sep);
@@ -80,6 +89,13 @@ void write_ply_vertices(AtomicFile& out, std::span<const Point> points);
 // Writes one 8-byte record (vertex1, vertex2) per edge (.ply).
 void write_ply_edges(AtomicFile& out, std::span<const Edge> edges);
 
+// What goes around each GeoJSON feature.
+struct FeatureSeparators {
+    std::string_view first_before;  // ahead of the first feature
+    std::string_view before;        // ahead of every other feature
+    std::string_view after;         // behind every feature
+};
+
 // The .csv header line.
 constexpr std::string_view kCsvHeader = "curve,kind,order,point,x,y\n";
 
@@ -90,8 +106,18 @@ void write_csv_row(TextBuffer& out, std::size_t curve, std::string_view kind, st
 // Writes one GeoJSON Polygon feature (rings closed) or LineString feature (open outer curve).
 void write_geojson_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves);
 
-// Hands every batch of points to the visitor, in order.
-using PointBatches = std::function<void(const std::function<void(std::span<const Point>)>&)>;
+// Writes one WKT POLYGON (outer ring, then its holes) or LINESTRING line.
+void write_wkt_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves);
+
+// Writes the WKT MULTIPOINT line of the isolated points, given in batches.
+void write_wkt_multipoint(AtomicFile& out, const PointBatches& batches);
+
+// The GeoJSON text before the first feature, between features and after the last.
+constexpr std::string_view kGeojsonHead = "{\"type\":\"FeatureCollection\",\"features\":[";
+constexpr FeatureSeparators kGeojsonSeparators{"\n", ",\n", ""};
+inline std::string_view geojson_tail(std::size_t features) { return features == 0 ? "]}\n" : "\n]}\n"; }
+// GeoJSON Sequence: a feature a line.
+constexpr FeatureSeparators kGeojsonlSeparators{"", "", "\n"};
 
 // Writes the GeoJSON MultiPoint feature of `count` isolated points, given in batches.
 void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBatches& batches);
@@ -99,16 +125,12 @@ void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBat
 // True when curve c is a closed curve at odd depth (a hole).
 bool is_hole(const Curves& curves, std::size_t c);
 
+// Vertices of a shape's curves together.
+std::size_t shape_vertices(const Polygon& shape, const Curves& curves);
+
 // The output geometries in curve order: every outer boundary with its holes,
 // and every open curve (as a Polygon whose outer is the curve, with no holes).
 std::vector<Polygon> shapes_in_curve_order(const Curves& curves);
-
-// What goes around each GeoJSON feature.
-struct FeatureSeparators {
-    std::string_view first_before;  // ahead of the first feature
-    std::string_view before;        // ahead of every other feature
-    std::string_view after;         // behind every feature
-};
 
 // Writes every feature (shapes in curve order, then the isolated MultiPoint); returns how many.
 std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> points, const Reconstruction& result,

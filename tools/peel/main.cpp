@@ -87,7 +87,8 @@ std::size_t memory_budget_mb(const cli::ReconstructArgs& args) {
 // Why the streaming path cannot run these arguments; empty when it can.
 std::string streaming_blocker(const cli::ReconstructArgs& args, io::Format format) {
     if (!io::StreamWriter::supports(format) && !io::streams_curves(format))
-        return "the streaming path writes .edges, .obj, .ply, .csv and .geojsonl only";
+        return "the streaming path does not write ." + std::string(io::format_name(format)) +
+               " (it draws every input point)";
     if (args.mu.on()) return "the streaming path has no --mu";
     if (args.theta.on()) return "the streaming path has no --theta";
     if (args.drop_chains) return "the streaming path has no --drop-chains";

@@ -65,10 +65,12 @@ private:
     bool edges_begun_ = false;
 };
 
-// True for the curve formats a streaming run writes from its curves.
-inline bool streams_curves(Format f) { return f == Format::csv || f == Format::geojsonl; }
+// True for the curve formats a streaming run writes from its curves (all but .svg, which draws every input point).
+inline bool streams_curves(Format f) {
+    return f == Format::csv || f == Format::geojsonl || f == Format::geojson || f == Format::wkt;
+}
 
-// Writes a streaming run's curves as .csv or .geojsonl atomically: the bytes
+// Writes a streaming run's curves as .csv, .geojsonl, .geojson or .wkt atomically: the bytes
 // write_result writes for the same points in memory. Throws IoError.
 void write_streamed_curves(const std::string& path, Format f, const StreamedCurves& curves);
 
