@@ -198,7 +198,7 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
         {"--progress", "", "", "show the progress line on stderr (default: only when stderr is a terminal)",
          [](A& a, std::string_view) { a.progress = true; },
          [](const A& a) { return a.progress ? "true" : "false"; }},
-        {"--stream", "", "", "take the out-of-core streaming path (.edges, .obj or .ply output, Steps 1-2 only) "
+        {"--stream", "", "", "take the out-of-core streaming path (any output but .svg, Steps 1-2 only) "
          "even when the input fits in --memory; it starts by itself when the input would not fit",
          [](A& a, std::string_view) { a.stream = true; }, [](const A& a) { return a.stream ? "true" : "false"; }},
         {"--memory", "", "MB", "memory budget in MiB; inputs needing more stream through spill files "
