@@ -342,14 +342,19 @@ TEST_CASE("a full disk is exit 1 naming the file, and leaves no partial or tempo
         CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 1);
         fs::remove(out);
     }
-    // The streaming path's .ply (1.4 MB of records) fills it as it goes; the spill folder is elsewhere.
-    const std::string out = dir + "/out.ply";
-    const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream --tmp " +
-                            shell_quoted(fresh_folder("faults_disk_spill")));
-    INFO(r.output);
-    CHECK(r.exit_code == 1);
-    CHECK(r.output.find(out + ": write failed: No space left on device") != std::string::npos);
-    CHECK(fs::is_empty(dir));
+    // The streaming path's .ply (1.4 MB of records) fills it as it goes, and so does its .csv
+    // (3.5 MB, written from the out-of-core curves); the spill folder is elsewhere and left empty.
+    for (const char* ext : {"ply", "csv"}) {
+        const std::string out = dir + "/out." + ext;
+        const std::string spill = fresh_folder("faults_disk_spill");
+        const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream --tmp " +
+                                shell_quoted(spill));
+        INFO(ext << ": " << r.output);
+        CHECK(r.exit_code == 1);
+        CHECK(r.output.find(out + ": write failed: No space left on device") != std::string::npos);
+        CHECK(fs::is_empty(dir));
+        CHECK(fs::is_empty(spill));
+    }
 }
 
 TEST_CASE("a full spill disk is exit 1 naming the spill folder, and leaves nothing behind", "[faults][stream]") {
@@ -361,15 +366,41 @@ TEST_CASE("a full spill disk is exit 1 naming the spill folder, and leaves nothi
         WARN("cannot mount a 1 MB tmpfs here (needs root and CAP_SYS_ADMIN): a full spill disk not checked");
         return;
     }
-    const std::string out = temp_path("faults_spill_out.edges");
-    fs::remove(out);
-    const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream --tmp " +
+    for (const char* ext : {"edges", "csv"}) {
+        const std::string out = temp_path(std::string("faults_spill_out.") + ext);
+        fs::remove(out);
+        const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --stream --tmp " +
+                                shell_quoted(dir));
+        INFO(ext << ": " << r.output);
+        CHECK(r.exit_code == 1);
+        CHECK(r.output.find("spill file in " + dir + ": write failed") != std::string::npos);
+        CHECK(r.output.find("No space left on device") != std::string::npos);
+        CHECK_FALSE(fs::exists(out));
+        CHECK(fs::is_empty(dir));
+    }
+}
+
+TEST_CASE("a spill disk that holds the points but not the curves is exit 1, and leaves nothing behind",
+          "[faults][stream]") {
+    const std::string input = temp_path("faults_curve_spill.xy");
+    REQUIRE(run_peel("generate mixed --points 60000 --seed 26 -q -o " + shell_quoted(temp_path("faults_curve_spill")))
+                .exit_code == 0);
+    const std::string dir = fresh_folder("faults_curve_spill_fs");
+    const SmallFilesystem disk(dir, "3m");  // the points' spill is 1.5 MB, the curves' 2.8 MB more
+    if (!disk.mounted()) {
+        WARN("cannot mount a 3 MB tmpfs here (needs root and CAP_SYS_ADMIN): a full curve spill not checked");
+        return;
+    }
+    const std::string edges = temp_path("faults_curve_spill_out.edges"), csv = temp_path("faults_curve_spill_out.csv");
+    fs::remove(edges), fs::remove(csv);
+    CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(edges) + " -q --stream --tmp " +
+                   shell_quoted(dir)).exit_code == 0);
+    const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(csv) + " --stream --tmp " +
                             shell_quoted(dir));
     INFO(r.output);
     CHECK(r.exit_code == 1);
     CHECK(r.output.find("spill file in " + dir + ": write failed") != std::string::npos);
-    CHECK(r.output.find("No space left on device") != std::string::npos);
-    CHECK_FALSE(fs::exists(out));
+    CHECK_FALSE(fs::exists(csv));
     CHECK(fs::is_empty(dir));
 }
 
