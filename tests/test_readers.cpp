@@ -616,6 +616,57 @@ TEST_CASE("the point stream reads binary PLY records in pieces, list PLY files w
     CHECK(streamed_points({lists}, 64) == peel::io::read_points({lists}));
 }
 
+namespace {
+
+// A binary mesh PLY: fixed vertex records, then faces (a signed list count, so
+// one can be negative) and `trailing` stat records after them.
+std::string mesh_ply(const std::vector<Point>& pts, bool big, std::size_t faces, std::size_t trailing) {
+    std::string s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\nelement vertex " + std::to_string(pts.size()) +
+                    "\nproperty float x\nproperty float y\nproperty uchar k\nelement face " + std::to_string(faces) +
+                    "\nproperty list char int vertex_indices\nproperty uchar flag\nelement stat " +
+                    std::to_string(trailing) + "\nproperty double value\nend_header\n";
+    for (const Point& p : pts) put(s, static_cast<float>(p.x), big), put(s, static_cast<float>(p.y), big), put(s, std::uint8_t{1}, big);
+    for (std::size_t f = 0; f < faces; ++f) {
+        put(s, static_cast<std::int8_t>(f % 5), big);
+        for (std::size_t k = 0; k < f % 5; ++k) put(s, static_cast<std::int32_t>(k), big);
+        put(s, std::uint8_t{3}, big);
+    }
+    for (std::size_t i = 0; i < trailing; ++i) put(s, 2.0, big);
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("the point stream reads mesh PLY vertices in pieces and walks the faces after them as the whole-file reader",
+          "[readers][stream][ply]") {
+    std::vector<Point> pts;
+    for (int i = 0; i < 3000; ++i) pts.push_back({i * 0.5, float(i % 61) - 2.25f});
+    for (bool big : {false, true}) {
+        INFO((big ? "big" : "little") << " endian");
+        const std::string bytes = mesh_ply(pts, big, 4000, 3);
+        const std::string ply = write_temp("stream_mesh.ply", bytes);
+        const std::vector<Point> whole = peel::io::read_points({ply});
+        REQUIRE(whole.size() == 3000);
+        for (std::size_t piece : {std::size_t{64}, std::size_t{1000}, std::size_t{1} << 25}) CHECK(streamed_points({ply}, piece) == whole);
+        CHECK(peel::io::PointStream({ply}).estimated_points() == 3000);
+        std::string negative = bytes;
+        const std::size_t faces_at = bytes.find("end_header\n") + 11 + 3000 * 9;
+        negative[faces_at + 1 + 1] = static_cast<char>(-2);  // face 2's count (face 1: count 0, flag)
+        const std::pair<std::string, std::string> cases[] = {
+            {bytes.substr(0, bytes.size() - 8 * 3 - 5), ":4000: face 4000: the file is truncated"},  // in the faces
+            {bytes.substr(0, bytes.size() - 4), ":3: stat 3: the file is truncated"},               // in the stats
+            {negative, ":2: face 2: list vertex_indices has a negative length"}};
+        for (const auto& [broken, what] : cases) {
+            const std::string path = write_temp("stream_mesh_broken.ply", broken);
+            const std::string expected = whole_file_error(path);
+            INFO(expected);
+            REQUIRE_THAT(expected, Catch::Contains(what));
+            for (std::size_t piece : {std::size_t{100}, std::size_t{1} << 20}) REQUIRE_THROWS_WITH(streamed_points({path}, piece), expected);
+        }
+    }
+}
+
 TEST_CASE("the point stream reads ascii PLY lines in pieces, errors as the whole-file reader's", "[readers][stream][ply]") {
     std::vector<Point> many;
     for (std::size_t i = 0; i < 20000; ++i) many.push_back({static_cast<double>(i) * 0.25, 1e-3 * static_cast<double>(i)});

@@ -26,12 +26,23 @@ struct PlyRecords {
     // which the whole-file reader reports once the vertices are read.
     std::string trailing_error;
     std::uint64_t trailing_record = 0;
+    // An element after the vertices holds list properties: from the first such
+    // element (tail_element, at byte tail_offset) on, ply_check_tail walks the records.
+    bool tail_lists = false;
+    std::size_t tail_element = 0;
+    std::uint64_t tail_offset = 0;
 };
 
 // The vertex records from the file's first bytes and its size; nothing for an
-// ascii body, a header longer than head, or a list property in any element.
+// ascii body, a header longer than head, or a list property in the vertex
+// element or one before it.
 // Throws IoError as the whole-file reader does (header, truncation before or in the vertices).
 std::optional<PlyRecords> ply_fixed_records(std::string_view head, std::uint64_t file_size, const std::string& name);
+
+// Walks the records of the elements after the vertices from records.tail_element
+// on, reading the file at path in pieces. Throws the IoError of the whole-file
+// reader for the first short record or negative list length.
+void ply_check_tail(std::string_view head, const std::string& path, const PlyRecords& records);
 
 // Converts count vertex records stored at base, the first being record
 // first_record (from 0). Throws IoError naming a vertex that is not finite.

@@ -138,17 +138,18 @@ void scan_ply_ascii(const std::string& path, std::string_view head, std::size_t 
     pieces.finish();
 }
 
-// Streams the vertex records of a binary PLY file (no list property) or the
-// vertex lines of an ascii one in pieces; reads others whole (binary with
-// lists: the records have no fixed place; pipes; headers over a megabyte).
+// Streams the vertex records of a binary PLY file (lists only after the
+// vertices: those elements are walked after them) or the vertex lines of an
+// ascii one in pieces; reads others whole (lists in or before the vertices:
+// the records have no fixed place; pipes; headers over a megabyte).
 void scan_ply(const std::string& path, std::size_t piece_bytes,
               const std::function<void(std::span<const Point>)>& visit) {
-    const std::optional<detail::PlyRecords> records = ply_records_of(path);
+    const std::uint64_t size = detail::regular_file_size(path);
+    if (size == 0) return scan_whole(path, visit);  // a pipe
+    const std::string head = head_of(detail::FileHandle(path), kPlyHeadBytes);
+    const std::optional<detail::PlyRecords> records = detail::ply_fixed_records(head, size, path);
     if (!records) {
-        if (detail::regular_file_size(path) > 0) {
-            const std::string head = head_of(detail::FileHandle(path), kPlyHeadBytes);
-            if (detail::ply_ascii_body(head, path)) return scan_ply_ascii(path, head, piece_bytes, visit);
-        }
+        if (detail::ply_ascii_body(head, path)) return scan_ply_ascii(path, head, piece_bytes, visit);
         return scan_whole(path, visit);
     }
     scan_records(
@@ -158,6 +159,7 @@ void scan_ply(const std::string& path, std::size_t piece_bytes,
         },
         [](std::uint64_t) { return std::string("the file shrank while it was read"); }, visit);
     if (!records->trailing_error.empty()) throw IoError(path, records->trailing_record, records->trailing_error);
+    detail::ply_check_tail(head, path, *records);
 }
 
 // Streams the lines of a text file in pieces that end at line breaks.
