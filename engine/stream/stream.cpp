@@ -1,6 +1,7 @@
 // The streaming path: a first pass learns the bounds, a second bins the points
 // into per-block page lists with halos; blocks are then peeled one window at a
-// time in row order, and their final edges merged from sorted runs.
+// time in row order, and their final edges merged from sorted runs, or joined
+// into curves as they come (curve_feed, curve_store).
 #include "peel/stream.hpp"
 
 #include <algorithm>

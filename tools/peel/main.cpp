@@ -124,7 +124,8 @@ int finish_streaming(const cli::ReconstructArgs& args, const StreamStats& stats,
 }
 
 // `peel reconstruct` on the streaming path: the points (.obj, .ply) as the first pass
-// reads them, the edges as the merge of the blocks' runs yields them.
+// reads them, the edges as the merge of the blocks' runs yields them; or the
+// curve formats from the curves once they are all assembled and nested.
 int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::ProgressLine& progress) {
     const io::PointStream input(args.inputs);
     StreamOptions options;
