@@ -365,3 +365,26 @@ TEST_CASE("curve pieces join edges given in any order into the same curves", "[s
         CHECK(got[3] == std::pair{std::vector<PointId>{12, 13}, CurveKind::open});
     }
 }
+
+TEST_CASE("a streaming curve run reports progress in order, through the blocks and the write, to the end",
+          "[stream][curves][progress]") {
+    const auto points = scene("mixed", 20000, 21, 0.0, 0.05);
+    StreamOptions options;
+    options.block_points = 3000;
+    options.tmp_dir = spill_folder();
+    std::vector<double> seen;
+    options.progress = [&](double done) { seen.push_back(done); };
+    bool written = false;
+    reconstruct_streaming_curves(scan_of(points, 1777), options, [&](const StreamedCurves& curves) {
+        const std::size_t before = seen.size();
+        curves.for_each_curve([](std::size_t, const StreamedCurves::Curve&) {});
+        CHECK(seen.size() > before);  // the visits report too
+        written = true;
+    });
+    REQUIRE(written);
+    REQUIRE(seen.size() > 3);
+    CHECK(std::is_sorted(seen.begin(), seen.end()));
+    CHECK(seen.front() >= 0.0);
+    CHECK(seen.back() == 1.0);
+    CHECK(std::count_if(seen.begin(), seen.end(), [](double d) { return d > 0.25 && d <= 0.75; }) > 1);
+}

@@ -141,6 +141,7 @@ void CurveStore::for_each_curve(const std::function<void(std::size_t, const Curv
     std::vector<PointId> ids;
     std::vector<Point> xy;
     for (std::size_t k = 0; k < order_.size(); ++k) {
+        visited(k);
         const Entry& e = index_[order_[k]];
         read(e, ids, xy);
         const bool closed = e.closed != kNone;
@@ -164,6 +165,7 @@ void CurveStore::for_each_shape(const std::function<void(const Curve&, std::span
     std::vector<std::vector<Point>> hole_xy;
     std::vector<Curve> hole_curves;
     for (std::uint32_t k = 0; k < order_.size(); ++k) {
+        visited(k);
         const Entry& e = index_[order_[k]];
         if (e.closed != kNone && depth(e.closed) % 2 != 0) continue;  // a hole: written with its outer boundary
         read(e, ids, xy);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -26,6 +27,8 @@ public:
     void add_isolated(PointId id, const Point& xy);
     // Finds every closed curve's parent and depth and the curve order.
     void nest();
+    // Calls progress with the fraction of the curves visited so far, now and then, during the visits.
+    void on_progress(std::function<void(double)> progress) { progress_ = std::move(progress); }
 
     std::size_t closed() const { return closed_count_; }
     std::size_t holes() const { return holes_; }
@@ -67,6 +70,10 @@ private:
     void flush();
     // Reads curve e into ids and xy, oriented for its depth.
     void read(const Entry& e, std::vector<PointId>& ids, std::vector<Point>& xy) const;
+    // Reports k of the curves visited, every few thousand.
+    void visited(std::size_t k) const {
+        if (progress_ && k % 4096 == 0) progress_(double(k) / double(order_.size()));
+    }
     // Depth of closed curve k.
     int depth(std::uint32_t closed) const { return depth_[closed]; }
 
@@ -80,6 +87,7 @@ private:
     std::vector<std::uint32_t> parent_;  // per closed curve: enclosing closed curve or kNone
     std::vector<int> depth_;
     std::vector<std::uint32_t> order_;   // index_ positions in curve order
+    std::function<void(double)> progress_;
     std::size_t closed_count_ = 0, holes_ = 0, isolated_ = 0;
 };
 

@@ -652,7 +652,7 @@ void peel_blocks(const Blocks& blocks, PageStore& store, const GlobalHull& hull,
             }
         });
         done += store.count(b);
-        report(options, 0.25 + 0.65 * double(done) / double(stats.points));
+        report(options, 0.25 + (curves ? 0.5 : 0.65) * double(done) / double(stats.points));
         loading.wait();
         b = after;
     }
@@ -736,6 +736,7 @@ StreamStats run(const PointScan& scan, const StreamOptions& options, const Sinks
         feed->finish();
         feed.reset();
         laps.lap("curves");
+        curves->on_progress([&](double done) { report(options, 0.8 + 0.2 * done); });
         hand_on_curves(*curves, *sinks.curves, stats, &laps);
         stats.spill_bytes += curves->bytes();
         laps.lap("write");
