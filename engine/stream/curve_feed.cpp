@@ -10,7 +10,7 @@ namespace peel::stream {
 
 CurveFeed::CurveFeed(std::size_t points, std::size_t blocks, CurveStore& store)
     : store_(store),
-      pieces_([&store](CurveKind kind, std::span<const PointId> ids, std::span<const Point> xy) {
+      pieces_([&store](CurveKind kind, std::span<PointId> ids, std::span<Point> xy) {
           store.add_curve(kind, ids, xy);
       }),
       degree_(points / 4 + 1, 0),

@@ -52,8 +52,9 @@ private:
 // last edge comes, and a path as an open curve once both its ends are final.
 class CurvePieces {
 public:
-    // Receives a finished curve: its vertices in walk order and their coordinates.
-    using CurveOut = std::function<void(CurveKind, std::span<const PointId>, std::span<const Point>)>;
+    // Receives a finished curve: its vertices in walk order and their coordinates
+    // (scratch the receiver may reorder).
+    using CurveOut = std::function<void(CurveKind, std::span<PointId>, std::span<Point>)>;
 
     explicit CurvePieces(CurveOut out) : out_(std::move(out)) {}
 

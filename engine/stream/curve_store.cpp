@@ -11,7 +11,6 @@
 #include "engine/stream/curve_store.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <numeric>
 #include <stdexcept>
 
@@ -38,17 +37,14 @@ CurveStore::CurveStore(const std::string& folder, std::vector<double> band_cuts,
     : cuts_(std::move(band_cuts)),
       curves_(folder),
       bands_(folder, cuts_.size() + 1, page_records(cuts_.size() + 1, sizeof(NestRecord))),
-      isolated_lists_(folder, points / kSliceIds + 1, page_records(points / kSliceIds + 1, sizeof(SpilledPoint))),
-      slice_ids_(kSliceIds) {}
+      isolated_lists_(folder, points / kSliceIds + 1, page_records(points / kSliceIds + 1, sizeof(SpilledPoint))) {}
 
 std::size_t CurveStore::band_of(double x) const {
     return static_cast<std::size_t>(std::upper_bound(cuts_.begin(), cuts_.end(), x) - cuts_.begin());
 }
 
-void CurveStore::add_curve(CurveKind kind, std::span<const PointId> ids_in, std::span<const Point> xy_in) {
-    const std::size_t n = ids_in.size();
-    std::vector<PointId> ids(ids_in.begin(), ids_in.end());
-    std::vector<Point> xy(xy_in.begin(), xy_in.end());
+void CurveStore::add_curve(CurveKind kind, std::span<PointId> ids, std::span<Point> xy) {
+    const std::size_t n = ids.size();
     if (kind == CurveKind::closed) {
         const auto first = std::min_element(xy.begin(), xy.end(), lex_less) - xy.begin();
         std::rotate(ids.begin(), ids.begin() + first, ids.end());
@@ -79,7 +75,7 @@ void CurveStore::add_curve(CurveKind kind, std::span<const PointId> ids_in, std:
 }
 
 void CurveStore::add_isolated(PointId id, const Point& xy) {
-    isolated_lists_.add(id / slice_ids_, SpilledPoint{xy, id});
+    isolated_lists_.add(id / kSliceIds, SpilledPoint{xy, id});
     ++isolated_;
 }
 

@@ -21,8 +21,9 @@ public:
     // (each about as many points as memory allows); points: the input size.
     CurveStore(const std::string& folder, std::vector<double> band_cuts, std::size_t points);
 
-    // Keeps a finished curve, given in walk order (any start, any direction).
-    void add_curve(CurveKind kind, std::span<const PointId> ids, std::span<const Point> xy);
+    // Keeps a finished curve, given in walk order (any start, any direction);
+    // puts ids and xy into its canonical start and direction in place.
+    void add_curve(CurveKind kind, std::span<PointId> ids, std::span<Point> xy);
     // Keeps an isolated point.
     void add_isolated(PointId id, const Point& xy);
     // Finds every closed curve's parent and depth and the curve order.
@@ -82,7 +83,6 @@ private:
     std::vector<char> buffer_;
     RecordLists<NestRecord> bands_;
     RecordLists<SpilledPoint> isolated_lists_;  // by id slice
-    std::size_t slice_ids_;
     std::vector<Entry> index_;
     std::vector<std::uint32_t> parent_;  // per closed curve: enclosing closed curve or kNone
     std::vector<int> depth_;

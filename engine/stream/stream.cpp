@@ -547,8 +547,8 @@ std::vector<SpilledPoint> owned_points(const Window& w) {
     std::vector<SpilledPoint> owned;
     for (std::size_t k = 0; k < w.xy.size(); ++k)
         if (w.own[k]) owned.push_back(SpilledPoint{w.xy[k], w.id[k]});
-    if (!std::is_sorted(owned.begin(), owned.end(), [](const SpilledPoint& l, const SpilledPoint& r) { return l.id < r.id; }))
-        std::sort(owned.begin(), owned.end(), [](const SpilledPoint& l, const SpilledPoint& r) { return l.id < r.id; });
+    const auto by_id = [](const SpilledPoint& l, const SpilledPoint& r) { return l.id < r.id; };
+    if (!std::is_sorted(owned.begin(), owned.end(), by_id)) std::sort(owned.begin(), owned.end(), by_id);
     return owned;
 }
 
@@ -587,9 +587,11 @@ void run_in_memory(const PointScan& scan, const StreamOptions& options, const Si
     if (sinks.edges) (*sinks.edges)(r.edges);
     if (!sinks.curves) return;
     CurveStore store(spill_folder(options), {}, points.size());
+    std::vector<PointId> ids;
     std::vector<Point> xy;
     for (std::size_t c = 0; c < r.curves.size(); ++c) {
-        const auto ids = r.curves.vertices(c);
+        const auto vertices = r.curves.vertices(c);
+        ids.assign(vertices.begin(), vertices.end());
         xy.clear();
         for (PointId id : ids) xy.push_back(points[id]);
         store.add_curve(r.curves.info[c].kind, ids, xy);

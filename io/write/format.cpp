@@ -228,6 +228,11 @@ bool is_hole(const Curves& curves, std::size_t c) {
     return info.kind == CurveKind::closed && info.depth % 2 != 0;
 }
 
+std::string_view csv_kind(CurveKind kind, int depth) {
+    if (kind == CurveKind::open) return "open";
+    return depth % 2 != 0 ? "hole" : "outer";
+}
+
 std::size_t shape_vertices(const Polygon& shape, const Curves& curves) {
     std::size_t vertices = curves.info[shape.outer].count;
     for (std::size_t hole : shape.holes) vertices += curves.info[hole].count;

@@ -3,16 +3,6 @@
 
 namespace peel::io::detail {
 
-namespace {
-
-// The kind column of curve c.
-std::string_view kind_of(const Curves& curves, std::size_t c) {
-    if (curves.info[c].kind == CurveKind::open) return "open";
-    return is_hole(curves, c) ? "hole" : "outer";
-}
-
-}  // namespace
-
 // Writes one row: curve,kind,order,point,x,y.
 void write_csv_row(TextBuffer& out, std::size_t curve, std::string_view kind, std::size_t order, PointId id,
                    const Point& xy) {
@@ -37,7 +27,7 @@ void write_csv(const std::string& path, std::span<const Point> points, const Rec
                     [&](std::size_t c, TextBuffer& text) {
                         const auto ids = curves.vertices(c);
                         for (std::size_t i = 0; i < ids.size(); ++i)
-                            write_csv_row(text, c, kind_of(curves, c), i, ids[i], points[ids[i]]);
+                            write_csv_row(text, c, csv_kind(curves.info[c].kind, curves.info[c].depth), i, ids[i], points[ids[i]]);
                     });
     write_formatted(out, result.isolated.size(), [](std::size_t) { return 1; }, [&](std::size_t k, TextBuffer& text) {
         write_csv_row(text, curves.size() + k, "isolated", 0, result.isolated[k], points[result.isolated[k]]);

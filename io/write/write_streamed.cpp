@@ -12,12 +12,6 @@ namespace {
 
 constexpr std::size_t kBatchVertices = std::size_t{1} << 20;  // vertices gathered before they are formatted
 
-// The kind column of a curve.
-std::string_view kind_of(const StreamedCurves::Curve& c) {
-    if (c.kind == CurveKind::open) return "open";
-    return c.depth % 2 != 0 ? "hole" : "outer";
-}
-
 // Shapes (or curves: shapes without holes) gathered for formatting: each one
 // a small Curves over its own points, its outer boundary first.
 class ShapeBatch {
@@ -64,9 +58,8 @@ private:
 // Rows of one curve (a shape of one curve in the batch).
 void format_csv_curve(const ShapeBatch::Shape& s, detail::TextBuffer& text) {
     const CurveInfo& info = s.curves.info[0];
-    const StreamedCurves::Curve c{info.kind, info.depth, s.ids, s.points};
     for (std::size_t i = 0; i < s.ids.size(); ++i)
-        detail::write_csv_row(text, s.index, kind_of(c), i, s.ids[i], s.points[i]);
+        detail::write_csv_row(text, s.index, detail::csv_kind(info.kind, info.depth), i, s.ids[i], s.points[i]);
 }
 
 // Rows of every curve vertex, then of every isolated point.

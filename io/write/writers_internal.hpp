@@ -125,6 +125,9 @@ void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBat
 // True when curve c is a closed curve at odd depth (a hole).
 bool is_hole(const Curves& curves, std::size_t c);
 
+// The .csv kind column of a curve of this kind and depth: open, outer or hole.
+std::string_view csv_kind(CurveKind kind, int depth);
+
 // Vertices of a shape's curves together.
 std::size_t shape_vertices(const Polygon& shape, const Curves& curves);
 
