@@ -83,6 +83,7 @@ target_link_libraries(peel_engine PRIVATE CGAL::CGAL TBB::tbb flann::flann_cpp $
 
 # ---- peel::io : readers and writers ----------------------------------------------
 add_library(peel_io STATIC
+  io/spool/spool.cpp
   io/read/file_data.cpp
   io/read/text_reader.cpp
   io/read/edge_reader.cpp

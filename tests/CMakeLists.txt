@@ -40,6 +40,8 @@ target_include_directories(test_noise PRIVATE ${CMAKE_SOURCE_DIR})
 peel_add_test(test_chains test_chains.cpp test_support.cpp)
 peel_add_test(test_cli test_cli.cpp test_support.cpp binary_fixtures.cpp)
 add_dependencies(test_cli peel)
+peel_add_test(test_outputs test_outputs.cpp test_support.cpp binary_fixtures.cpp)
+add_dependencies(test_outputs peel)
 peel_add_test(test_evaluate test_evaluate.cpp)
 target_link_libraries(test_evaluate PRIVATE peel::evaluate)
 

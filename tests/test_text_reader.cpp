@@ -74,9 +74,26 @@ TEST_CASE("columns after x and y are ignored whatever they hold", "[text_reader]
 TEST_CASE("the first content line may be a header", "[text_reader]") {
     CHECK(parse("x y\n1 2\n") == std::vector<Point>{{1, 2}});
     CHECK(parse("lon,lat\n1,2\n") == std::vector<Point>{{1, 2}});
+    CHECK(parse("Longitude;Latitude\n1;2\n") == std::vector<Point>{{1, 2}});
+    CHECK(parse("easting northing\n1 2\n") == std::vector<Point>{{1, 2}});
     CHECK(parse("# made by hand\n\nX Y\n1 2\n") == std::vector<Point>{{1, 2}});
-    CHECK(parse("x y\n").empty());
-    CHECK(parse("1 label\n").empty());  // second field is text: a header
+}
+
+// Regression: "hello world" and any one-line non-numeric file read as a header and gave 0 points, exit 0.
+TEST_CASE("a header must name x and y columns, else the line is a bad point line", "[text_reader]") {
+    REQUIRE_THROWS_WITH(parse("hello world\n"), "pts.xy:1: expected a number, got \"hello\"");
+    REQUIRE_THROWS_WITH(parse("1 label\n"), "pts.xy:1: expected a number, got \"label\"");
+    REQUIRE_THROWS_WITH(parse("a b c\n1 2 3\n"), "pts.xy:1: expected a number, got \"a\"");
+    REQUIRE_THROWS_WITH(parse("x z\n1 2\n"), "pts.xy:1: expected a number, got \"x\"");  // no y: not a header
+    REQUIRE_THROWS_WITH(parse("\n# note\nlat only\n1 2\n"), "pts.xy:3: expected a number, got \"lat\"");
+}
+
+TEST_CASE("a text that is not empty but holds no point line is an error naming its first line", "[text_reader]") {
+    REQUIRE_THROWS_WITH(parse("x y\n"), "pts.xy:1: no points: the header \"x y\" has no point line after it");
+    REQUIRE_THROWS_WITH(parse("\n\n x,y \n# c\n"), "pts.xy:3: no points: the header \" x,y \" has no point line after it");
+    REQUIRE_THROWS_WITH(parse("# only\n# comments\n"),
+                        "pts.xy:1: no points: the file holds only comments and blank lines, the first \"# only\"");
+    REQUIRE_THROWS_WITH(parse("\n\r\n\r"), "pts.xy:1: no points: the file holds only blank lines");
 }
 
 TEST_CASE("a header naming x and y picks those columns", "[text_reader]") {
@@ -84,7 +101,7 @@ TEST_CASE("a header naming x and y picks those columns", "[text_reader]") {
     CHECK(parse("\"X\";\"Y\"\n1;2\n") == std::vector<Point>{{1, 2}});
     CHECK(parse("\"id\" ; \"Y\" ; \"X\"\nabc;2;1\n") == std::vector<Point>{{1, 2}});
     CHECK(parse("y x\n1 2\n") == std::vector<Point>{{2, 1}});
-    CHECK(parse("a x b\n1 2 3\n") == std::vector<Point>{{1, 2}});  // no y: columns 0 and 1
+    CHECK(parse("id lat lon\n7 2 1\n") == std::vector<Point>{{1, 2}});
 }
 
 TEST_CASE("only the first content line can be a header", "[text_reader]") {
@@ -193,10 +210,8 @@ TEST_CASE("the last line needs no line break", "[text_reader]") {
     CHECK(parse("1 2 # end") == std::vector<Point>{{1, 2}});
 }
 
-TEST_CASE("input without data lines gives no points", "[text_reader]") {
+TEST_CASE("an empty input gives no points", "[text_reader]") {
     CHECK(parse("").empty());
-    CHECK(parse("\n\r\n\r").empty());
-    CHECK(parse("# only\n# comments\n").empty());
     CHECK(parse("\xEF\xBB\xBF").empty());
     CHECK(read_text_points(write_temp("empty.xy", "")).empty());
 }

@@ -1,6 +1,8 @@
 // Tests of the output writers and AtomicFile: exact bytes, structure, round trips, failures.
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <charconv>
 #include <cstring>
 #include <limits>
@@ -1050,14 +1053,145 @@ TEST_CASE("AtomicFile turns a failing write into IoError and leaves no file", "[
 
 TEST_CASE("AtomicFile raises IoError when the rename fails", "[writers][atomic]") {
     const std::string path = tmp_path("a-folder");
-    fs::create_directories(path + "/inside");
     {
         io::AtomicFile out(path);
         out.write("x");
+        fs::create_directories(path + "/inside");  // a folder takes the name before the commit
         CHECK_THROWS_WITH(out.commit(), Catch::Contains(path) && Catch::Contains("cannot replace output"));
     }
     CHECK(fs::is_directory(path + "/inside"));
     CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+}
+
+TEST_CASE("AtomicFile refuses a folder and a loop of links, creating nothing", "[writers][atomic]") {
+    const std::string folder = tmp_path("out-folder");
+    fs::create_directories(folder + "/inside");
+    CHECK_THROWS_WITH(io::AtomicFile(folder), Catch::Contains(folder) && Catch::Contains("it is a folder"));
+    CHECK(fs::is_directory(folder + "/inside"));
+    const std::string loop = tmp_path("loop.txt");
+    fs::create_symlink(loop, loop);
+    CHECK_THROWS_WITH(io::AtomicFile(loop), Catch::Contains("too many levels of symbolic links"));
+    CHECK(fs::is_symlink(loop));
+    CHECK(temporaries_in(fs::path(loop).parent_path()) == 0);
+}
+
+// Regression: a symlink output was replaced by a file and its target left as it was.
+TEST_CASE("AtomicFile writes a symlink's target atomically in the target's folder and keeps the link",
+          "[writers][atomic]") {
+    const std::string target = tmp_path("sym-target.txt");
+    const fs::path other = fs::path(target).parent_path() / "other";
+    fs::create_directories(other);
+    const std::string real = (other / "real.txt").string();
+    plant(real, "old\n");
+    fs::create_symlink("other/real.txt", target);  // relative, taken from the link's folder
+    const std::string second = (fs::path(target).parent_path() / "second-link").string();
+    fs::create_symlink(target, second);  // a chain of two links
+    {
+        io::AtomicFile out(second);
+        CHECK_FALSE(out.direct());
+        out.write("new\n");
+        out.commit();
+    }
+    CHECK(fs::is_symlink(target));
+    CHECK(fs::is_symlink(second));
+    CHECK(slurp(real) == "new\n");
+    CHECK(temporaries_in(other) == 0);
+    SECTION("a dangling link creates its target") {
+        fs::remove(real);
+        io::AtomicFile out(target);
+        out.write("made\n");
+        out.commit();
+        CHECK(fs::is_symlink(target));
+        CHECK(slurp(real) == "made\n");
+    }
+}
+
+TEST_CASE("AtomicFile keeps the mode of the file it replaces", "[writers][atomic]") {
+    const std::string path = tmp_path("mode.txt");
+    plant(path, "old\n");
+    fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+    io::AtomicFile out(path);
+    out.write("new\n");
+    out.commit();
+    CHECK(fs::status(path).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read));
+    CHECK(slurp(path) == "new\n");
+}
+
+// Reads everything from fd until every writer closed it.
+std::string drain(int fd) {
+    std::string got;
+    char chunk[4096];
+    for (ssize_t n; (n = ::read(fd, chunk, sizeof chunk)) > 0;) got.append(chunk, static_cast<std::size_t>(n));
+    return got;
+}
+
+// Regression: a FIFO output was replaced by a regular file and its reader got 0 bytes.
+TEST_CASE("AtomicFile writes through a FIFO, a descriptor and /dev/null, with no rename", "[writers][atomic]") {
+    const std::string text = std::string(3000000, 'z') + "end\n";
+    SECTION("a FIFO, its header rewritten through a spool") {
+        const std::string fifo = tmp_path("out.fifo");
+        REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+        const bool rewrites = GENERATE(false, true);
+        auto reader = std::async(std::launch::async, [&] {
+            const int fd = ::open(fifo.c_str(), O_RDONLY);
+            std::string got = drain(fd);
+            ::close(fd);
+            return got;
+        });
+        {
+            io::AtomicFile out(fifo, rewrites, fs::path(fifo).parent_path().string());
+            CHECK(out.direct());
+            out.write("HEAD");
+            out.write(text);
+            if (rewrites) out.overwrite(0, "head");
+            else CHECK_THROWS_AS(out.overwrite(0, "head"), std::logic_error);
+            out.commit();
+        }
+        CHECK(reader.get() == (rewrites ? "head" : "HEAD") + text);
+        CHECK(fs::is_fifo(fifo));
+        CHECK(temporaries_in(fs::path(fifo).parent_path()) == 0);
+    }
+    SECTION("a pipe named /dev/fd/N, and /proc/self/fd/N") {
+        int ends[2];
+        REQUIRE(::pipe(ends) == 0);
+        auto reader = std::async(std::launch::async, [&] { return drain(ends[0]); });
+        for (const std::string prefix : {"/dev/fd/", "/proc/self/fd/"}) {
+            io::AtomicFile out(prefix + std::to_string(ends[1]));
+            CHECK(out.direct());
+            out.write(prefix);
+            out.commit();
+        }
+        ::close(ends[1]);
+        CHECK(reader.get() == "/dev/fd//proc/self/fd/");
+        ::close(ends[0]);
+    }
+    SECTION("/dev/null stays the device") {
+        io::AtomicFile out("/dev/null");
+        CHECK(out.direct());
+        out.write(text);
+        out.commit();
+        CHECK(fs::is_character_file("/dev/null"));
+    }
+}
+
+TEST_CASE("output identities: the same file through links, new files by path, and check_output", "[writers][atomic]") {
+    const std::string path = tmp_path("ident.txt");
+    plant(path, "x\n");
+    const std::string link = (fs::path(path).parent_path() / "link.txt").string();
+    fs::create_symlink(path, link);
+    REQUIRE(io::output_file_id(link).has_value());
+    CHECK(io::output_file_id(link) == io::input_file_id(path));
+    CHECK(io::same_output(path, link));
+    const std::string fresh = (fs::path(path).parent_path() / "fresh.txt").string();
+    CHECK_FALSE(io::output_file_id(fresh).has_value());
+    CHECK(io::same_output(fresh, (fs::path(path).parent_path() / "." / "fresh.txt").string()));
+    CHECK_FALSE(io::same_output(fresh, path));
+    CHECK_NOTHROW(io::check_output(fresh));
+    CHECK_FALSE(fs::exists(fresh));
+    CHECK_THROWS_WITH(io::check_output(fs::path(path).parent_path().string()), Catch::Contains("it is a folder"));
+    const std::string fifo = (fs::path(path).parent_path() / "probe.fifo").string();
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    CHECK_NOTHROW(io::check_output(fifo));  // returns at once: a FIFO is not opened to be checked
 }
 
 // ---------------------------------------------------------------- writers on failure

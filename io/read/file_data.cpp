@@ -15,6 +15,8 @@
 #include <tbb/parallel_for.h>
 
 #include "peel/io/error.hpp"
+#include "peel/io/read_points.hpp"
+#include "spool/spool.hpp"
 
 namespace peel::io::detail {
 namespace {
@@ -35,15 +37,30 @@ IoError open_error(const std::string& path, int error) {
     return IoError(path, 0, std::string("cannot open: ") + std::strerror(error));
 }
 
+// The descriptor standard input is read from once it was set aside, else -1.
+int& standard_input_file() {
+    static int fd = -1;
+    return fd;
+}
+
 }  // namespace
 
 std::uint64_t regular_file_size(const std::string& path) {
     struct stat info {};
-    if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return 0;
+    const int standard_input = path == kStandardInputName ? standard_input_file() : -1;
+    const int status = standard_input >= 0 ? ::fstat(standard_input, &info) : ::stat(path.c_str(), &info);
+    if (status != 0 || !S_ISREG(info.st_mode)) return 0;
     return static_cast<std::uint64_t>(info.st_size);
 }
 
-FileHandle::FileHandle(const std::string& path) : path_(path), fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+// Opens path read-only, or duplicates the set-aside standard input.
+static int open_input(const std::string& path) {
+    if (path == kStandardInputName && standard_input_file() >= 0)
+        return ::fcntl(standard_input_file(), F_DUPFD_CLOEXEC, 3);
+    return ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+}
+
+FileHandle::FileHandle(const std::string& path) : path_(path), fd_(open_input(path)) {
     if (fd_ < 0) throw open_error(path, errno);
 }
 
@@ -78,8 +95,9 @@ FileData::FileData(const std::string& path) {
     if (S_ISDIR(info.st_mode)) throw open_error(path, EISDIR);
     const std::size_t expected = S_ISREG(info.st_mode) ? static_cast<std::size_t>(info.st_size) : 0;
     grow(expected + 1);  // one spare byte: reaching it means the file grew
-    size_ = read_in_parallel(file, expected);  // pread leaves the file offset at 0
-    if (size_ > 0 && ::lseek(file.fd(), static_cast<off_t>(size_), SEEK_SET) < 0)
+    size_ = read_in_parallel(file, expected);  // pread leaves the file offset where it was
+    // A regular file reads on from there, whatever its offset (the set-aside standard input shares one).
+    if (S_ISREG(info.st_mode) && ::lseek(file.fd(), static_cast<off_t>(size_), SEEK_SET) < 0)
         throw IoError(path, 0, std::string("cannot read: ") + std::strerror(errno));
     for (;;) {
         if (size_ == capacity_) grow(2 * capacity_);
@@ -120,3 +138,26 @@ void FileData::grow(std::size_t capacity) {
 }
 
 }  // namespace peel::io::detail
+
+namespace peel::io {
+
+// A regular file read from its start is read where it is; anything else is copied aside first.
+void set_aside_standard_input(const std::string& scratch_dir) {
+    int& file = detail::standard_input_file();
+    if (file >= 0) return;
+    const std::string name(kStandardInputName);
+    struct stat info {};
+    if (::fstat(STDIN_FILENO, &info) != 0) throw IoError(name, 0, "cannot read: standard input is not open");
+    if (S_ISREG(info.st_mode) && ::lseek(STDIN_FILENO, 0, SEEK_CUR) == 0) {
+        file = ::fcntl(STDIN_FILENO, F_DUPFD_CLOEXEC, 3);
+        return;
+    }
+    const int scratch = detail::open_scratch(detail::scratch_folder(scratch_dir), name);
+    if (const int error = detail::copy_until_end(STDIN_FILENO, scratch)) {
+        ::close(scratch);
+        throw IoError(name, 0, "cannot set standard input aside: " + std::string(std::strerror(error)));
+    }
+    file = scratch;
+}
+
+}  // namespace peel::io

@@ -171,6 +171,7 @@ void scan_text(const std::string& path, std::size_t piece_bytes,
         if (!points.empty()) visit(points);
         return true;
     });
+    pieces.finish();
 }
 
 // The format of a file from its first bytes and its name.

@@ -19,6 +19,8 @@ public:
 
     // The points of the next piece. Throws IoError naming the file and line.
     std::vector<Point> parse(std::string_view piece);
+    // After the last piece: throws IoError when the file held bytes but no point line.
+    void finish() const;
 
 private:
     struct State;

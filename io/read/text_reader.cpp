@@ -30,6 +30,9 @@ constexpr std::size_t kParallelMin = std::size_t{1} << 20;
 // The first lines are looked for in a prefix of the data this long at first.
 constexpr std::size_t kHeaderWindow = std::size_t{1} << 16;
 
+// Bytes of a line quoted in the message of a file with no points.
+constexpr std::size_t kQuotedLine = 60;
+
 // Chunks are cut at the first line boundary at or after each multiple of this.
 constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 
@@ -178,44 +181,49 @@ bool is_blank_line(std::string_view line) {
     return std::all_of(line.begin(), line.end(), is_blank);
 }
 
-// True when the first content line is a header: one of its first two
-// fields is text rather than a number (an absent or empty field is neither).
-bool is_header(std::string_view line) {
-    FieldCursor fields(line);
-    std::string_view field;
-    double value = 0.0;
-    for (int i = 0; i < 2 && fields.next(field); ++i) {
-        if (!field.empty() && read_number(field, value) == NumberKind::not_number) return true;
-    }
-    return false;
-}
-
-// Strips optional double quotes from a header name.
+// Strips optional double quotes and surrounding blanks from a header name.
 std::string_view unquote(std::string_view name) {
+    while (!name.empty() && is_blank(name.front())) name.remove_prefix(1);
+    while (!name.empty() && is_blank(name.back())) name.remove_suffix(1);
     if (name.size() >= 2 && name.front() == '"' && name.back() == '"') {
         return name.substr(1, name.size() - 2);
     }
     return name;
 }
 
-// True when a header name is the single letter given, in either case.
-bool names_column(std::string_view field, char lower) {
+// True when a header field names the column given (ASCII letters, in either case).
+bool names_column(std::string_view field, std::string_view lower) {
     const std::string_view name = unquote(field);
-    return name.size() == 1 && (name[0] | 0x20) == lower;
+    if (name.size() != lower.size()) return false;
+    for (std::size_t i = 0; i < name.size(); ++i)
+        if ((name[i] | 0x20) != lower[i]) return false;
+    return true;
 }
 
-// Columns named x and y in a header line; columns 0 and 1 unless both appear.
-Columns header_columns(std::string_view line) {
-    constexpr std::size_t none = static_cast<std::size_t>(-1);
-    std::size_t x = none;
-    std::size_t y = none;
+// The column names a header may give x and y, in the order they are tried.
+constexpr std::pair<std::string_view, std::string_view> kCoordinateNames[] = {
+    {"x", "y"}, {"lon", "lat"}, {"long", "lat"}, {"lng", "lat"}, {"longitude", "latitude"},
+    {"easting", "northing"}, {"east", "north"},
+};
+
+// The column of the first field of line that names name; none when no field does.
+std::size_t column_named(std::string_view line, std::string_view name) {
     FieldCursor fields(line);
     std::string_view field;
-    for (std::size_t i = 0; fields.next(field); ++i) {
-        if (x == none && names_column(field, 'x')) x = i;
-        else if (y == none && names_column(field, 'y')) y = i;
+    for (std::size_t i = 0; fields.next(field); ++i)
+        if (names_column(field, name)) return i;
+    return static_cast<std::size_t>(-1);
+}
+
+// The columns a header line names x and y ("x", "lon", "easting" and their
+// partners); none when it names no such pair, and then it is no header.
+std::optional<Columns> header_columns(std::string_view line) {
+    constexpr std::size_t none = static_cast<std::size_t>(-1);
+    for (const auto& [x_name, y_name] : kCoordinateNames) {
+        const std::size_t x = column_named(line, x_name), y = column_named(line, y_name);
+        if (x != none && y != none && x != y) return Columns{x, y};
     }
-    return x != none && y != none ? Columns{x, y} : Columns{};
+    return std::nullopt;
 }
 
 // Reads one coordinate field; throws unless it is a finite number.
@@ -280,7 +288,8 @@ struct Body {
     std::size_t begin = 0;
     std::size_t lines_before = 0;
     Columns cols;
-    bool found = true;  // false: the text holds no content line (no header, no point)
+    bool found = true;    // false: the text holds no content line (no header, no point)
+    bool header = false;  // the first content line was a header, consumed
 };
 
 // Finds the first content line of text; a header there is consumed and
@@ -293,11 +302,31 @@ std::optional<Body> find_body_in(std::string_view text, bool whole) {
         line = strip_comment(line);
         if (is_blank_line(line)) continue;
         if (!whole && lines.offset() == text.size()) return std::nullopt;
-        if (!is_header(line)) return Body{start, lines.number() - 1, Columns{}};
-        return Body{lines.offset(), lines.number(), header_columns(line)};
+        const std::optional<Columns> named = header_columns(line);
+        if (!named) return Body{start, lines.number() - 1, Columns{}};
+        return Body{lines.offset(), lines.number(), *named, true, true};
     }
     if (!whole) return std::nullopt;
     return Body{text.size(), lines.number(), Columns{}, false};
+}
+
+// A text's first line that is not blank (with header: its first content line, the header),
+// cut to kQuotedLine bytes, and its number; 0 for none.
+std::pair<std::string, std::size_t> first_written_line(std::string_view text, std::size_t lines_before, bool header) {
+    LineCursor lines(text, lines_before);
+    std::string_view line;
+    while (lines.next(line))
+        if (!is_blank_line(header ? strip_comment(line) : line))
+            return {std::string(line.substr(0, kQuotedLine)), lines.number()};
+    return {"", 0};
+}
+
+// Raises the error of a text file that is not empty but holds no point line.
+[[noreturn]] void fail_no_points(const std::pair<std::string, std::size_t>& first, bool header,
+                                 const std::string& name) {
+    if (header) fail(name, first.second, "no points: the header " + quoted(first.first) + " has no point line after it");
+    if (first.second == 0) fail(name, 1, "no points: the file holds only blank lines");
+    fail(name, first.second, "no points: the file holds only comments and blank lines, the first " + quoted(first.first));
 }
 
 // Finds the body in growing prefixes of the data, so that a large file is
@@ -452,6 +481,11 @@ namespace detail {
 struct TextPieces::State {
     bool at_file_start = true;  // nothing seen yet: the next piece may start with a byte order mark
     bool body_found = false;
+    bool header = false;       // the first content line was a header
+    bool any_bytes = false;    // some byte after the byte order mark was seen
+    bool any_points = false;
+    std::pair<std::string, std::size_t> first_line{"", 0};   // the first line not blank, and its number
+    std::pair<std::string, std::size_t> header_line{"", 0};  // the header line, and its number
     std::size_t lines_before = 0;
     Columns cols;
 };
@@ -468,10 +502,20 @@ std::vector<Point> TextPieces::parse(std::string_view piece) {
         body = *find_body_in(piece, true);
         body.lines_before += st.lines_before;
         st.cols = body.cols, st.body_found = body.found;  // not found: only blank and comment lines so far
+        st.header = body.header;
+        if (st.header) st.header_line = first_written_line(piece, st.lines_before, true);
     }
+    if (st.first_line.second == 0) st.first_line = first_written_line(piece, st.lines_before, false);
     std::vector<Point> points = parse_body(piece, body, name_);
     st.lines_before += line_breaks(piece);
+    st.any_bytes = st.any_bytes || !piece.empty();
+    st.any_points = st.any_points || !points.empty();
     return points;
+}
+
+void TextPieces::finish() const {
+    const State& st = *state_;
+    if (!st.any_points && st.any_bytes) fail_no_points(st.header ? st.header_line : st.first_line, st.header, name_);
 }
 
 }  // namespace detail
@@ -480,7 +524,10 @@ std::vector<Point> TextPieces::parse(std::string_view piece) {
 // header. Large inputs are parsed in chunks in parallel.
 std::vector<Point> parse_text_points(std::string_view data, const std::string& name) {
     data = skip_bom(data);
-    return parse_body(data, find_body(data), name);
+    const Body body = find_body(data);
+    std::vector<Point> points = parse_body(data, body, name);
+    if (points.empty() && !data.empty()) fail_no_points(first_written_line(data, 0, body.header), body.header, name);
+    return points;
 }
 
 // Reads the whole file into memory, then parses it. read(2) rather than mmap:

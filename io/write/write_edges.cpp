@@ -63,7 +63,9 @@ void write_edges_format(const std::string& path, const Reconstruction& result) {
 namespace peel::io {
 
 // A .ply starts with a placeholder header of the final header's length.
-StreamWriter::StreamWriter(std::string path, Format format) : file_(std::move(path)), format_(format) {
+// It alone rewrites bytes: a direct output (a pipe) gets it through a spool in spool_dir.
+StreamWriter::StreamWriter(std::string path, Format format, const std::string& spool_dir)
+    : file_(std::move(path), format == Format::ply, spool_dir), format_(format) {
     if (format_ == Format::ply) file_.write(detail::ply_header(0, 0, false));
 }
 

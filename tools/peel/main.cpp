@@ -1,6 +1,7 @@
 // peel: reconstruct curves from planar point clouds.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <functional>
@@ -61,12 +62,43 @@ io::Format output_format(const cli::ReconstructArgs& args) {
                                "\" (edges, geojson, geojsonl, wkt, csv, svg, obj, ply)");
     }
     if (auto f = io::format_from_path(args.output)) return *f;
+    if (args.output == "-") throw cli::UsageError("-o - writes to standard output; name its format with --format");
     throw cli::UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");
 }
 
-// Fails early when a file cannot be created at path (nothing is left behind).
-void check_writable(const std::string& path) {
-    io::AtomicFile probe(path);
+// Refuses outputs that are one of the inputs (same device and inode, links
+// followed) or one another, before anything is read or written.
+void refuse_clobbering(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+    if (std::count(outputs.begin(), outputs.end(), "-") > 1)
+        throw cli::UsageError("only one output can be standard output (-)");
+    for (std::size_t k = 0; k < outputs.size(); ++k) {
+        for (std::size_t j = 0; j < k; ++j)
+            if (io::same_output(outputs[j], outputs[k]))
+                throw cli::UsageError("the outputs " + outputs[j] + " and " + outputs[k] + " are one file");
+        const auto output = io::output_file_id(outputs[k]);
+        if (!output) continue;
+        for (const std::string& input : inputs)
+            if (io::input_file_id(input) == output)
+                throw cli::UsageError("the output " + outputs[k] + " is the input " + input +
+                                      "; writing it would destroy the points before they are read");
+    }
+}
+
+// Sets standard input aside when it is one of the inputs ("-"), which then read under its name.
+std::vector<std::string> take_standard_input(std::vector<std::string> inputs, const std::string& scratch_dir) {
+    if (std::count(inputs.begin(), inputs.end(), "-") > 1) throw cli::UsageError("standard input (-) can be read once");
+    for (std::string& input : inputs) {
+        if (input != "-") continue;
+        io::set_aside_standard_input(scratch_dir);
+        input = std::string(io::kStandardInputName);
+    }
+    return inputs;
+}
+
+// The outputs checked before anything is read: writable, no input among them.
+void check_outputs(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+    refuse_clobbering(inputs, outputs);
+    for (const std::string& output : outputs) io::check_output(output);
 }
 
 // Writes text to path atomically.
@@ -141,7 +173,7 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::Prog
             [&](const StreamedCurves& curves) { io::write_streamed_curves(args.output, format, curves); });
         return finish_streaming(args, stats, progress);
     }
-    io::StreamWriter output(args.output, format);
+    io::StreamWriter output(args.output, format, args.tmp);
     bool first_pass = true;
     const auto scan = [&](const std::function<void(std::span<const Point>)>& visit) {
         input.scan([&](std::span<const Point> chunk) {
@@ -158,10 +190,12 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::Prog
 
 // `peel reconstruct`.
 int run_reconstruct(const std::vector<std::string_view>& argv) {
-    const cli::ReconstructArgs args = cli::parse_reconstruct(argv);
+    cli::ReconstructArgs args = cli::parse_reconstruct(argv);
     const io::Format format = output_format(args);
-    check_writable(args.output);
-    if (!args.report.empty()) check_writable(args.report);
+    std::vector<std::string> outputs{args.output};
+    if (!args.report.empty()) outputs.push_back(args.report);
+    check_outputs(args.inputs, outputs);
+    args.inputs = take_standard_input(std::move(args.inputs), args.tmp);
 
     const bool show_progress = args.progress || (!args.quiet && ::isatty(STDERR_FILENO));
     cli::ProgressLine progress(show_progress ? stderr : nullptr);
@@ -189,7 +223,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     if (io::StreamWriter::supports(format))
         options.edges_ready = [&](std::span<const Edge> edges) {
             const auto start = std::chrono::steady_clock::now();
-            early.emplace(args.output, format);
+            early.emplace(args.output, format, args.tmp);
             early->write_points(points);
             early->write_edges(edges);
             early->sync();  // beside the curves, not after them
@@ -213,8 +247,8 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
 // `peel simplify`.
 int run_simplify(const std::vector<std::string_view>& argv) {
     const cli::SimplifyArgs args = cli::parse_simplify(argv);
-    check_writable(args.output);
-    const std::vector<Point> points = io::read_point_file(args.input);
+    check_outputs({args.input}, {args.output});
+    const std::vector<Point> points = io::read_point_file(take_standard_input({args.input}, "").front());
     Options options;
     options.tiles = args.tiles;
     options.threads = args.threads;
@@ -222,7 +256,7 @@ int run_simplify(const std::vector<std::string_view>& argv) {
     options.mu = args.mu;
     const Reconstruction simplified = simplify(points, options);
     io::write_simplified(args.output, points, simplified);
-    if (!args.quiet) std::cerr << cli::noise_text(simplified.stats) << "peel: wrote " << args.output << "\n";
+    if (!args.quiet) std::cerr << cli::noise_text(simplified.stats) << "peel: wrote " << cli::output_name(args.output) << "\n";
     return kExitOk;
 }
 

@@ -137,7 +137,7 @@ std::string stream_summary_text(const ReconstructArgs& args, const StreamStats& 
         << " regrown), largest " << stats.largest_window << " points, " << stats.spill_bytes / (1 << 20)
         << " MiB spilled\npeel: " << std::fixed << sum_of(stats.stages) << " s;";
     for (const StageTime& t : stats.stages) out << " " << t.name << " " << t.seconds;
-    out << "\npeel: wrote " << args.output << "\n";
+    out << "\npeel: wrote " << output_name(args.output) << "\n";
     return out.str();
 }
 
@@ -187,7 +187,7 @@ std::string summary_text(const ReconstructArgs& args, const Stats& stats) {
         << "peel: " << (stats.tiles ? std::to_string(stats.tiles) + " tiles, " : std::string("global path, "))
         << std::fixed << sum_of(stats.stages) << " s;";
     for (const StageTime& t : stats.stages) out << " " << t.name << " " << t.seconds;
-    out << "\npeel: wrote " << args.output << "\n";
+    out << "\npeel: wrote " << output_name(args.output) << "\n";
     return out.str();
 }
 

@@ -24,4 +24,7 @@ std::string stream_summary_text(const ReconstructArgs& args, const StreamStats& 
 // A few human lines about a run, for stderr.
 std::string summary_text(const ReconstructArgs& args, const Stats& stats);
 
+// An output path as the summary names it ("-" is standard output).
+inline std::string output_name(const std::string& path) { return path == "-" ? "standard output" : path; }
+
 }  // namespace peel::cli

@@ -1,16 +1,48 @@
-// An output file that appears only when complete: write to a temporary, then rename.
+// An output file that appears only when complete: write to a temporary, then rename;
+// or, for a pipe, a device or standard output, written through without a rename.
 #pragma once
 
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <string_view>
 
 namespace peel::io {
 
+// Identity of a regular file: its device and inode.
+struct FileId {
+    std::uint64_t device = 0;
+    std::uint64_t inode = 0;
+    bool operator==(const FileId&) const = default;
+};
+
+// The regular file an input path reads ("-" is standard input), if it is one.
+std::optional<FileId> input_file_id(const std::string& path);
+
+// The regular file an output path would write through or replace, if one exists yet.
+std::optional<FileId> output_file_id(const std::string& path);
+
+// True when two output paths write one file: the same existing file, or
+// the same new one (their final targets, made absolute, are equal).
+bool same_output(const std::string& a, const std::string& b);
+
+// Fails early, with the IoError writing would give, when path cannot be
+// written; creates nothing, and opens no FIFO or device (a FIFO's reader
+// would see an end of file).
+void check_output(const std::string& path);
+
 // Buffered writer to a temporary in path's folder; commit() flushes, checks
 // for errors (disk full included) and renames onto path. If it is destroyed
 // without commit(), the temporary is removed and path is untouched.
+//
+// A path that resolves to a symlink's target replaces that target in its own
+// folder and the link stays; one that names a descriptor ("-",
+// /dev/stdout, /dev/fd/N), a FIFO, a device or a socket is written through as the bytes come, with no rename:
+// a reader there sees the bytes of a failed run up to the failure, and the
+// exit status tells. A writer that rewrites its first bytes last (rewrites:
+// the PLY header) spools a direct output to an unnamed file in spool_dir
+// (TMPDIR, else /tmp, when empty) and copies it through on commit.
 //
 // The temporary is an unnamed O_TMPFILE file where the filesystem supports
 // it, so a killed process leaves nothing behind: commit() links it as
@@ -20,7 +52,8 @@ namespace peel::io {
 // an hour old.
 class AtomicFile {
 public:
-    explicit AtomicFile(std::string path);  // throws IoError when the folder is not writable
+    // Throws IoError when the output cannot be created (folder not writable, a folder at path).
+    explicit AtomicFile(std::string path, bool rewrites = false, const std::string& spool_dir = {});
     ~AtomicFile();
     AtomicFile(const AtomicFile&) = delete;
     AtomicFile& operator=(const AtomicFile&) = delete;
@@ -44,13 +77,22 @@ public:
     // True while the temporary has no name (O_TMPFILE).
     bool unnamed() const { return tmp_path_.empty(); }
 
+    // True when the output is written through (a pipe, a device, standard output), not renamed.
+    bool direct() const { return direct_fd_ >= 0; }
+
 private:
+    void open_replacement(const std::string& target);
+    void open_direct(int fd, bool rewrites, const std::string& spool_dir);
+    void commit_direct();
     void flush_buffer();
     void start_writeback();
     int open_named();
     void link_temporary();
-    std::string path_;
+    std::string path_;    // as given: what messages name
+    std::string target_;  // the file replaced on commit (a symlink's final target)
     std::string tmp_path_;
+    int direct_fd_ = -1;  // the written-through output; file_ is then it or the spool
+    bool spooled_ = false;  // file_ is a spool, copied to direct_fd_ on commit
     std::FILE* file_ = nullptr;
     std::string buffer_;
     std::uint64_t size_ = 0;  // bytes written so far, buffered ones included

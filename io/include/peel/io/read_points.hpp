@@ -11,6 +11,16 @@
 
 namespace peel::io {
 
+// The name standard input ("-") is read and reported under once set aside.
+inline constexpr std::string_view kStandardInputName = "<stdin>";
+
+// Sets standard input aside, to be read like a file under kStandardInputName:
+// a regular file (peel < file) is read where it is; a pipe or a terminal is
+// first copied to an unnamed scratch file in scratch_dir (TMPDIR, else /tmp),
+// so that every reader, the streaming one included, may read it twice.
+// Throws IoError (a full scratch disk included). Later calls do nothing.
+void set_aside_standard_input(const std::string& scratch_dir = {});
+
 // Point file formats peel reads.
 enum class InputFormat { text, ply, las, npy };
 

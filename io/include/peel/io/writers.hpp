@@ -47,7 +47,8 @@ public:
     // True for the formats this writer can stream.
     static bool supports(Format f) { return f == Format::edges || f == Format::obj || f == Format::ply; }
 
-    StreamWriter(std::string path, Format format);  // throws IoError when the folder is not writable
+    // Throws IoError when the output cannot be created; spool_dir: see AtomicFile.
+    StreamWriter(std::string path, Format format, const std::string& spool_dir = {});
     // Appends points in id order, all before the first edge (.obj, .ply; ignored for .edges).
     void write_points(std::span<const Point> points);
     // Appends edges. Throws IoError.
