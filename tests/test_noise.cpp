@@ -126,6 +126,8 @@ std::size_t curves_closed_up(const generate::Scene& s, const std::vector<Edge>& 
 }  // namespace
 
 TEST_CASE("mu: the centres follow the greedy rule and the retained set rule", "[noise]") {
+    const bool keep_uncovered = GENERATE(false, true);
+    INFO("keep_uncovered " << keep_uncovered);
     for (double noise : {1.0, 3.0}) {
         const auto s = scene("circles", 2500, noise, 0.1, 7);
         const auto adjacent = delaunay_neighbours(s.points);
@@ -134,7 +136,9 @@ TEST_CASE("mu: the centres follow the greedy rule and the retained set rule", "[
             if (is_flower(s.points, v, adjacent[v])) flowers.push_back(v);
         REQUIRE(!flowers.empty());
         for (double mu : {0.5, 2.0, 6.0}) {
-            const Reconstruction r = simplify(s.points, with({Mode::value, mu}, {}));
+            Options options = with({Mode::value, mu}, {});
+            options.keep_uncovered = keep_uncovered;
+            const Reconstruction r = simplify(s.points, options);
             CHECK(r.stats.flower_vertices == flowers.size());
             // The centres are exactly the plain greedy selection over the flower vertices.
             REQUIRE(r.centres == brute_centres(s.points, flowers, mu));
@@ -146,13 +150,16 @@ TEST_CASE("mu: the centres follow the greedy rule and the retained set rule", "[
                                    [&](PointId c) { return squared_length(s.points[p], s.points[c]) <= mu * mu; });
             };
             for (PointId f : flowers) REQUIRE(near_a_centre(f));
-            // Removed: exactly the non-centres within μ of a centre.
+            // Removed: every other vertex; keeping the uncovered, exactly the non-centres within μ of a centre.
             std::vector<PointId> expected_removed;
             for (PointId p = 0; p < s.points.size(); ++p)
-                if (!std::binary_search(r.centres.begin(), r.centres.end(), p) && near_a_centre(p))
+                if (!std::binary_search(r.centres.begin(), r.centres.end(), p) &&
+                    !std::binary_search(r.duplicates.begin(), r.duplicates.end(), p) &&
+                    (!keep_uncovered || near_a_centre(p)))
                     expected_removed.push_back(p);
             REQUIRE(r.removed == expected_removed);
             CHECK(r.stats.simplified_away == expected_removed.size());
+            CHECK(r.stats.uncovered == (keep_uncovered ? r.stats.vertices - r.centres.size() - r.removed.size() : 0));
         }
     }
 }
@@ -249,22 +256,39 @@ TEST_CASE("theta auto: figure-eight crossings are restored", "[crossings]") {
     CHECK(double(good) >= 0.9 * double(curves));
 }
 
-TEST_CASE("mu auto: a noisy band is reconstructed close to its curves", "[noise]") {
-    const auto s = scene("circles", 20000, 0.5, 0.0, 1);
-    const Reconstruction r = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
-    verify_reconstruction(s.points, r);
-    REQUIRE(r.stats.noise_detected);
-    REQUIRE(r.stats.mu > 0.0);
-    // Every output vertex is an input sample (within the band), and every
-    // sample lies within μ of an output vertex: the output follows the band.
-    std::vector<Point> used;
-    for (const Edge& e : r.edges) used.push_back(s.points[e.a]), used.push_back(s.points[e.b]);
-    const PointIndex index(used);
-    std::size_t far = 0;
-    const double reach = 2 * r.stats.mu;
-    for (const Point& p : s.points) far += !index.any_within(p, reach * reach);
-    CHECK(far == 0);
-    CHECK(r.stats.closed_curves >= s.closed_curves * 9 / 10);
+// Regression: with the uncovered points kept, --mu auto gave 5-11 of 30 rings and 87-310 fragments on noise bands.
+TEST_CASE("mu auto: a noisy band comes back as its closed curves, close to them", "[noise]") {
+    for (double noise : {1.0, 2.0, 4.0}) {
+        INFO("noise " << noise);
+        const auto s = scene("circles", 20000, noise, 0.0, 1);
+        const Reconstruction r = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
+        verify_reconstruction(s.points, r);
+        REQUIRE(r.stats.noise_detected);
+        REQUIRE(r.stats.mu > 0.0);
+        CHECK(r.stats.mu_choice.find("fewest fragments") != std::string::npos);
+        CHECK(r.stats.closed_curves == s.closed_curves);
+        CHECK(r.stats.open_curves + r.stats.isolated_points == 0);
+        // The simplified set is the centres; every sample lies near one of them: the output follows the band.
+        std::vector<Point> used;
+        for (const Edge& e : r.edges) used.push_back(s.points[e.a]), used.push_back(s.points[e.b]);
+        const PointIndex index(used);
+        std::size_t far = 0;
+        const double reach = 4 * r.stats.mu;
+        for (const Point& p : s.points) far += !index.any_within(p, reach * reach);
+        CHECK(far <= s.points.size() / 50);
+    }
+}
+
+// Regression: a band the plain run already gets right (F1 1.0) lost curves under --mu auto.
+TEST_CASE("mu auto: where the plain output has no fragments it is the output, byte for byte", "[noise]") {
+    for (const char* kind : {"circles", "nested", "lattice"}) {
+        const auto s = scene(kind, 20000, std::string(kind) == "circles" ? 0.5 : 0.0, 0.0, 1);
+        const Reconstruction plain = reconstruct(s.points, with({}, {}, 0));
+        const Reconstruction automatic = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
+        CHECK(automatic.stats.mu == 0.0);
+        CHECK(automatic.edges == plain.edges);
+        CHECK(automatic.curves.ids == plain.curves.ids);
+    }
 }
 
 TEST_CASE("mu and theta: bad parameters are refused", "[noise]") {

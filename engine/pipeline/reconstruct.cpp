@@ -3,8 +3,9 @@
 #include "peel/reconstruct.hpp"
 
 #include <algorithm>
-#include <iterator>
+#include <charconv>
 #include <chrono>
+#include <iterator>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -31,12 +32,18 @@ namespace {
 // valid flower (bench/noise.py measures the fraction on clean and noisy scenes).
 constexpr double kNoiseFlowerFraction = 0.025;
 
-// `--mu auto` tries these multiples of the median spacing, smallest first, and
-// keeps the first whose simplified set has flowers at the level of clean
-// curve samples: below kCleanFlowerFraction of its vertices (clean generated
-// scenes measure 0.02-0.5 %, noise bands 3-11 %; see bench/noise.py).
+// `--mu auto` weighs the plain output against the centres at these multiples
+// of the median spacing, smallest first, by their fragments (open curves and
+// isolated points): the fewest wins, the plain output and then the smaller μ
+// on ties, and the search stops at none.
 constexpr double kAutoMuMultiples[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
-constexpr double kCleanFlowerFraction = 0.01;
+
+// A μ is only a candidate of `--mu auto` when its centres cover the input: at
+// most kMaxFarFraction of the vertices lies farther than kCoverReach μ from
+// every centre. A clean stretch of curve has no flowers, so the centres alone
+// would drop it; inside a noise band every point is that close to a centre.
+constexpr double kCoverReach = 4.0;
+constexpr double kMaxFarFraction = 0.02;
 
 // Fills the curve counts of the stats from the assembled curves.
 void count_curves(Reconstruction& r) {
@@ -272,19 +279,36 @@ struct Selection {
     double mu = 0.0;
     std::vector<PointId> centres;   // ascending
     std::vector<PointId> removed;   // ascending
-    std::vector<PointId> retained;  // ascending: centres and uncovered vertices
+    std::vector<PointId> retained;  // ascending: the centres (and the uncovered vertices when kept)
+    std::size_t uncovered = 0;      // uncovered vertices kept
 };
 
-// Runs the greedy selection and splits the vertices (DESIGN 2.7).
-Selection select(std::span<const Point> points, const Stars& stars, double mu) {
+// The vertices not in keep (both ascending).
+std::vector<PointId> vertices_except(std::span<const PointId> vertices, std::span<const PointId> keep) {
+    std::vector<PointId> rest;
+    rest.reserve(vertices.size() - keep.size());
+    std::set_difference(vertices.begin(), vertices.end(), keep.begin(), keep.end(), std::back_inserter(rest));
+    return rest;
+}
+
+// Runs the greedy selection and splits the vertices (DESIGN 2.7): the
+// centres are the simplified set; keep_uncovered adds the vertices that no
+// centre's disc covers, as the paper's text does.
+Selection select(std::span<const Point> points, const Stars& stars, double mu, bool keep_uncovered) {
     Selection s;
     s.mu = mu;
     std::vector<PointId> candidates;
     for (PointId p : stars.vertices)
         if (stars.summary.flower[p]) candidates.push_back(p);
     s.centres = select_centres(points, candidates, mu);
+    if (!keep_uncovered) {
+        s.retained = s.centres;
+        s.removed = vertices_except(stars.vertices, s.centres);
+        return s;
+    }
     const std::vector<std::uint8_t> covered = covered_by_centres(points, stars.vertices, s.centres, mu);
     for (PointId p : stars.vertices) (covered[p] ? s.removed : s.retained).push_back(p);
+    s.uncovered = s.retained.size() - s.centres.size();
     return s;
 }
 
@@ -300,6 +324,7 @@ void record_selection(const Stars& stars, const Selection& s, Reconstruction& r)
     st.dense_vertices = in.dense_vertices, st.dense_flower_vertices = in.dense_flower_vertices;
     st.median_spacing = in.median_spacing;
     st.mu = s.mu, st.centres = s.centres.size(), st.simplified_away = s.removed.size();
+    st.uncovered = s.uncovered;
 }
 
 // Steps 1-2, ϑ and curves on the retained vertices, renamed to input ids; outliers taken out when asked.
@@ -314,40 +339,88 @@ double mu_distance(const StageParameter& mu, double spacing) {
     return mu.mode == StageParameter::Mode::spacing_multiple ? mu.value * spacing : mu.value;
 }
 
-// The μ values to try: one, or for `--mu auto` the multiples of the spacing
-// (none on input that does not read as noisy: nothing to simplify).
-std::vector<double> mu_tries(const StageParameter& mu, const Stats& input) {
-    if (mu.mode != StageParameter::Mode::automatic) return {mu_distance(mu, input.median_spacing)};
-    if (!input.noise_detected || input.median_spacing <= 0.0) return {0.0};
-    std::vector<double> tries;
-    for (double m : kAutoMuMultiples) tries.push_back(m * input.median_spacing);
-    return tries;
+// Seconds since t0.
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Selects and reconstructs for each μ to try until the simplified set reads as
-// clean; when none does, the try whose retained set has the smallest flower
-// share is kept (larger μ can merge nearby curves and raise the share again).
+// Reconstructs one selection and gives it the μ stage's facts and times.
+Reconstruction reconstruct_selection(std::span<const Point> points, const Options& options, const Stars& stars,
+                                     const Selection& s, double select_seconds) {
+    Reconstruction r = reconstruct_retained(points, options, s);
+    std::vector<StageTime> stages = stars.base.stats.stages;
+    stages.push_back({"mu-select", select_seconds});
+    stages.insert(stages.end(), r.stats.stages.begin(), r.stats.stages.end());
+    r.stats.stages = std::move(stages);
+    r.stats.triangulated_points += stars.base.stats.triangulated_points;
+    r.stats.retained_flower_vertices = r.stats.flower_vertices;
+    record_selection(stars, s, r);
+    return r;
+}
+
+// The pieces a reconstruction breaks into: open curves and isolated points.
+std::size_t fragments(const Stats& s) { return s.open_curves + s.isolated_points; }
+
+// The vertices farther than kCoverReach μ from every centre.
+std::size_t far_vertices(std::span<const Point> points, const Stars& stars, const Selection& s) {
+    const std::vector<std::uint8_t> near = covered_by_centres(points, stars.vertices, s.centres, kCoverReach * s.mu);
+    std::size_t n = 0;
+    for (PointId p : stars.vertices) n += near[p];
+    return stars.vertices.size() - s.centres.size() - n;
+}
+
+// A number in the shortest form that reads back, for the reasons.
+std::string shortest(double v) {
+    char text[32];
+    return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
+}
+
+// `--mu auto`: the plain output, then the centres at each multiple of the
+// spacing that covers the input, until one has no fragments; the fewest
+// fragments wins (ties: the earlier try). Says why in stats.mu_choice.
+std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, const Options& options,
+                                               const Stars& stars) {
+    const Stats& input = stars.base.stats;
+    Selection plain{0.0, {}, {}, stars.vertices, 0};
+    std::pair<Selection, Reconstruction> best{plain, reconstruct_selection(points, options, stars, plain, 0.0)};
+    const std::size_t plain_fragments = fragments(best.second.stats);
+    std::string why = "plain: " + std::to_string(plain_fragments) + " fragments";
+    if (!input.noise_detected || input.median_spacing <= 0.0 || plain_fragments == 0) {
+        best.second.stats.mu_choice = input.noise_detected ? why : "no noise detected";
+        return best;
+    }
+    std::string tried;
+    for (double multiple : kAutoMuMultiples) {
+        const auto t0 = std::chrono::steady_clock::now();
+        Selection s = select(points, stars, multiple * input.median_spacing, options.keep_uncovered);
+        const std::size_t far = options.keep_uncovered ? 0 : far_vertices(points, stars, s);
+        const double seconds = seconds_since(t0);
+        tried += "; " + shortest(multiple) + "x: ";
+        if (double(far) > kMaxFarFraction * double(stars.vertices.size())) {
+            tried += std::to_string(far) + " points far from the centres";
+            continue;
+        }
+        Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
+        tried += std::to_string(fragments(r.stats)) + " fragments";
+        if (fragments(r.stats) < fragments(best.second.stats)) {
+            best = {std::move(s), std::move(r)};
+            why = shortest(multiple) + "x, fewest fragments";
+        }
+        if (fragments(best.second.stats) == 0) break;
+    }
+    best.second.stats.mu_choice = why + " (plain " + std::to_string(plain_fragments) + " fragments" + tried + ")";
+    return best;
+}
+
+// Selects and reconstructs at the μ asked for, or as `--mu auto` chooses.
 std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Point> points, const Options& options,
                                                               const Stars& stars) {
-    std::pair<Selection, Reconstruction> best;
-    double best_share = std::numeric_limits<double>::infinity();
-    for (double mu : mu_tries(options.mu, stars.base.stats)) {
-        const auto t0 = std::chrono::steady_clock::now();
-        Selection s = mu > 0.0 ? select(points, stars, mu) : Selection{0.0, {}, {}, stars.vertices};
-        const double select_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        Reconstruction r = reconstruct_retained(points, options, s);
-        std::vector<StageTime> stages = stars.base.stats.stages;
-        stages.push_back({"mu-select", select_seconds});
-        stages.insert(stages.end(), r.stats.stages.begin(), r.stats.stages.end());
-        r.stats.stages = std::move(stages);
-        r.stats.triangulated_points += stars.base.stats.triangulated_points;
-        const double share = r.stats.vertices ? double(r.stats.flower_vertices) / double(r.stats.vertices) : 0.0;
-        r.stats.retained_flower_vertices = r.stats.flower_vertices;
-        record_selection(stars, s, r);
-        if (share < best_share) best_share = share, best = {std::move(s), std::move(r)};
-        if (share < kCleanFlowerFraction) break;
-    }
-    return best;
+    if (options.mu.mode == StageParameter::Mode::automatic) return choose_mu(points, options, stars);
+    const auto t0 = std::chrono::steady_clock::now();
+    Selection s = select(points, stars, mu_distance(options.mu, stars.base.stats.median_spacing), options.keep_uncovered);
+    const double seconds = seconds_since(t0);
+    Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
+    return {std::move(s), std::move(r)};
 }
 
 // Reads the input's stars and its spacing when μ needs it.
@@ -459,7 +532,7 @@ Reconstruction simplify(std::span<const Point> points, const Options& options) {
         const double mu = mu_distance(options.mu, stars.base.stats.median_spacing);
         Reconstruction r;
         r.stats.stages = stars.base.stats.stages;
-        record_selection(stars, select(points, stars, mu), r);
+        record_selection(stars, select(points, stars, mu, options.keep_uncovered), r);
         return r;
     });
 }

@@ -212,6 +212,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.threads = args.threads;
     options.tile_points = args.tile_points;
     options.mu = args.mu;
+    options.keep_uncovered = args.keep_uncovered;
     options.theta = args.theta;
     options.drop_chains = args.drop_chains;
     options.jump_ratio = args.jump_ratio;
@@ -254,6 +255,7 @@ int run_simplify(const std::vector<std::string_view>& argv) {
     options.threads = args.threads;
     options.tile_points = args.tile_points;
     options.mu = args.mu;
+    options.keep_uncovered = args.keep_uncovered;
     const Reconstruction simplified = simplify(points, options);
     io::write_simplified(args.output, points, simplified);
     if (!args.quiet) std::cerr << cli::noise_text(simplified.stats) << "peel: wrote " << cli::output_name(args.output) << "\n";

@@ -129,6 +129,15 @@ OptionSpec<A> mu_option() {
 }
 
 template <class A>
+OptionSpec<A> keep_uncovered_option() {
+    return {"--keep-uncovered", "", "",
+            "with --mu: keep the points within mu of no centre beside the centres, as the paper's text does "
+            "(default: the centres alone, as the authors' code; the leftovers break noisy curves into fragments)",
+            [](A& a, std::string_view) { a.keep_uncovered = true; },
+            [](const A& a) { return a.keep_uncovered ? "true" : "false"; }};
+}
+
+template <class A>
 OptionSpec<A> quiet_option(std::string_view help) {
     return {"--quiet", "-q", "", help, [](A& a, std::string_view) { a.quiet = true; },
             [](const A& a) { return a.quiet ? "true" : "false"; }};
@@ -172,6 +181,7 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
         threads_option<A>(),
         tile_points_option<A>(),
         mu_option<A>(),
+        keep_uncovered_option<A>(),
         {"--theta", "", "Y|auto",
          "restore self-intersections: a curve end joins its nearest Delaunay neighbour closer than Y times its "
          "edge; auto: chosen from facing curve ends",
@@ -220,6 +230,7 @@ const std::vector<OptionSpec<SimplifyArgs>>& simplify_options() {
         {"--output", "-o", "OUTPUT", "output file: \"x y id role\" lines (role: centre or kept)",
          [](A& a, std::string_view v) { a.output = v; }, [](const A& a) { return a.output; }},
         mu_option<A>(),
+        keep_uncovered_option<A>(),
         tiles_option<A>(),
         threads_option<A>(),
         tile_points_option<A>(),

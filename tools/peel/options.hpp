@@ -31,6 +31,7 @@ struct ReconstructArgs {
     unsigned threads = Options{}.threads;
     std::size_t tile_points = Options{}.tile_points;
     StageParameter mu;
+    bool keep_uncovered = Options{}.keep_uncovered;
     StageParameter theta;
     bool drop_chains = Options{}.drop_chains;
     double jump_ratio = Options{}.jump_ratio;
@@ -51,6 +52,7 @@ struct SimplifyArgs {
     unsigned threads = Options{}.threads;
     std::size_t tile_points = Options{}.tile_points;
     StageParameter mu;
+    bool keep_uncovered = Options{}.keep_uncovered;
     bool quiet = false;
 };
 

@@ -52,6 +52,8 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"mu", number(s.mu)},
             {"centres", std::to_string(s.centres)},
             {"simplified_away", std::to_string(s.simplified_away)},
+            {"uncovered_kept", std::to_string(s.uncovered)},
+            {"mu_choice", quoted(s.mu_choice)},
             {"retained_flower_vertices", std::to_string(s.retained_flower_vertices)},
             {"theta", number(s.theta)},
             {"curve_ends", std::to_string(s.curve_ends)},
@@ -164,6 +166,8 @@ std::string noise_text(const Stats& stats) {
     if (stats.mu > 0.0)
         out << "; mu " << stats.mu << ": " << stats.centres << " centres, " << stats.simplified_away
             << " points simplified away";
+    if (stats.uncovered > 0) out << ", " << stats.uncovered << " uncovered kept";
+    if (!stats.mu_choice.empty()) out << "; mu auto: " << stats.mu_choice;
     out << "\n";
     if (stats.theta > 0.0 || stats.curve_ends > 0)
         out << "peel: crossings: theta " << stats.theta << ", " << stats.curve_ends << " curve ends, "

@@ -30,6 +30,8 @@ struct Options {
     unsigned threads = 0;         // 0: all cores
     std::size_t tile_points = 8192;  // target points per tile of the tiled path
     StageParameter mu;            // noise simplification with the μ-disc (DESIGN 2.7)
+    bool keep_uncovered = false;  // μ: keep the vertices within μ of no centre beside the centres (the
+                                  // paper's text); by default the simplified set is the centres alone
     StageParameter theta;         // self-intersection restoration with ϑ (DESIGN 2.6)
     bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper), take
                                   // the vertices left isolated out as outliers and reconstruct the rest again
@@ -72,8 +74,11 @@ struct Stats {
     double mu = 0.0;                  // the μ distance used; 0: no simplification
     double median_spacing = 0.0;      // median nearest-neighbour distance (when μ needed it)
     std::size_t centres = 0;          // selected flower centres
-    std::size_t simplified_away = 0;  // vertices within μ of a centre, dropped before Steps 1-2
+    std::size_t simplified_away = 0;  // vertices other than the centres (and, with keep_uncovered, the
+                                      // vertices within μ of no centre), dropped before Steps 1-2
+    std::size_t uncovered = 0;        // with keep_uncovered: the vertices within μ of no centre, kept
     std::size_t retained_flower_vertices = 0;  // flower vertices of the simplified set
+    std::string mu_choice;            // --mu auto: the μ chosen and why, with every try's fragments
     double theta = 0.0;               // the ϑ used; 0: no restoration
     std::size_t curve_ends = 0;       // vertices of degree 1 after Step 2 (when ϑ ran)
     std::size_t crossing_edges = 0;   // edges added by ϑ
