@@ -219,8 +219,11 @@ TEST_CASE("mu and theta: tiled == global at every tile size and thread count", "
         {{Mode::spacing_multiple, 6.0}, {Mode::value, 1.6}},
         {{Mode::automatic, 0.0}, {Mode::automatic, 0.0}},
         {{}, {Mode::automatic, 0.0}},
+        {{Mode::automatic, 0.0}, {}},
     };
+    // The band of half-width 3 makes --mu auto take the centres (the others: the plain output or a fixed μ).
     const std::vector<generate::Scene> scenes = {scene("circles", 6000, 2.0, 0.1, 2), scene("figure8", 6000, 0.0, 0.0, 3),
+                                                 scene("circles", 6000, 3.0, 0.0, 6),
                                                  scene("figure8", 6000, 1.5, 0.2, 4), scene("lattice", 4000, 0.0, 0.1, 5)};
     for (const auto& s : scenes) {
         for (const auto& [mu, theta] : settings) {
