@@ -52,6 +52,13 @@ if(Python3_Interpreter_FOUND)
            COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/bench/quality.py --smoke --peel $<TARGET_FILE:peel>)
   set_tests_properties(quality_smoke PROPERTIES TIMEOUT 120)
 endif()
+# Outputs read by a client users open them in (tools/setup.sh installs it; skipped where absent).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME client_open3d_reads_ply
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clients/ply_open3d.py $<TARGET_FILE:peel>
+                   ${CMAKE_CURRENT_BINARY_DIR}/tmp/open3d)
+  set_tests_properties(client_open3d_reads_ply PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
 peel_add_test(test_determinism test_determinism.cpp test_support.cpp)
 add_dependencies(test_determinism peel)
 peel_add_test(test_faults test_faults.cpp test_support.cpp)

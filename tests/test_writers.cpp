@@ -624,7 +624,8 @@ TEST_CASE(".obj lists every point as 'v x y 0', then every edge as 'l i j', 1-ba
     }
 }
 
-TEST_CASE(".ply is binary little endian: the points as doubles, the edges as int pairs", "[writers][ply]") {
+// Regression: Open3D read a .ply without z as every point at (0, 0, 0).
+TEST_CASE(".ply is binary little endian: the points as doubles x, y, z = 0, the edges as int pairs", "[writers][ply]") {
     const Sample s;
     const std::string path = tmp_path("sample.ply");
     io::write_result(path, Format::ply, s.points, s.result);
@@ -633,12 +634,18 @@ TEST_CASE(".ply is binary little endian: the points as doubles, the edges as int
         "ply\nformat binary_little_endian 1.0\n"
         "comment peel: input points (vertex) and output edges (0-based vertex ids)" +
         std::string(18 + 18 + 2, ' ') +  // what the counts leave of 20 digits each, and "int" of "uint"
-        "\nelement vertex 16\nproperty double x\nproperty double y\n"
+        "\nelement vertex 16\nproperty double x\nproperty double y\nproperty double z\n"
         "element edge 13\nproperty int vertex1\nproperty int vertex2\nend_header\n";
     REQUIRE(bytes.substr(0, header.size()) == header);
-    REQUIRE(bytes.size() == header.size() + 16 * 16 + 13 * 8);
+    REQUIRE(bytes.size() == header.size() + 24 * 16 + 13 * 8);
     CHECK(io::read_ply_points(path) == s.points);  // the edge element is skipped
-    const char* edges = bytes.data() + header.size() + 16 * 16;
+    for (std::size_t k = 0; k < s.points.size(); ++k) {
+        double xyz[3];
+        std::memcpy(xyz, bytes.data() + header.size() + 24 * k, 24);
+        CHECK(Point{xyz[0], xyz[1]} == s.points[k]);
+        CHECK(xyz[2] == 0.0);
+    }
+    const char* edges = bytes.data() + header.size() + 24 * 16;
     for (std::size_t k = 0; k < s.result.edges.size(); ++k) {
         std::int32_t ab[2];
         std::memcpy(ab, edges + 8 * k, 8);
@@ -657,7 +664,7 @@ TEST_CASE(".ply headers have one length whatever the counts and the id width", "
         CHECK(header.size() == length);
         // Valid PLY: only the comment line carries the padding, every other line single-spaced.
         const std::vector<std::string> lines = lines_of(header);
-        REQUIRE(lines.size() == 10);
+        REQUIRE(lines.size() == 11);
         for (std::size_t k = 0; k < lines.size(); ++k) {
             if (k == 2) continue;
             CHECK(lines[k].find("  ") == std::string::npos);
@@ -665,8 +672,9 @@ TEST_CASE(".ply headers have one length whatever the counts and the id width", "
         }
         CHECK(lines[2].rfind("comment peel: ", 0) == 0);
         CHECK(lines[3] == "element vertex " + std::to_string(vertices));
-        CHECK(lines[6] == "element edge " + std::to_string(edges));
-        CHECK(lines[7] == std::string(wide ? "property uint vertex1" : "property int vertex1"));
+        CHECK(lines[6] == "property double z");
+        CHECK(lines[7] == "element edge " + std::to_string(edges));
+        CHECK(lines[8] == std::string(wide ? "property uint vertex1" : "property int vertex1"));
     }
     CHECK_FALSE(io::detail::ply_wide_ids(0x7fffffff));
     CHECK(io::detail::ply_wide_ids(std::uint64_t{1} << 31));
@@ -680,7 +688,7 @@ TEST_CASE(".ply of no edges, and of no points, has the header of the same length
     io::write_result(path, Format::ply, s.points, Reconstruction{});
     const std::string no_edges = slurp(path);
     CHECK(ply_header_of(no_edges).size() == length);
-    CHECK(no_edges.size() == length + 16 * 16);
+    CHECK(no_edges.size() == length + 24 * 16);
     CHECK(io::read_ply_points(path) == s.points);
     io::write_result(path, Format::ply, {}, Reconstruction{});
     CHECK(slurp(path).size() == length);
@@ -727,7 +735,7 @@ TEST_CASE("a streamed .ply reads back through the PLY reader, over several buffe
     const std::string header = ply_header_of(bytes);
     CHECK(header.find("\nelement vertex 200000\n") != std::string::npos);
     CHECK(header.find("\nelement edge 199999\n") != std::string::npos);
-    REQUIRE(bytes.size() == header.size() + 16 * points.size() + 8 * edges.size());
+    REQUIRE(bytes.size() == header.size() + 24 * points.size() + 8 * edges.size());
     std::uint32_t last[2];
     std::memcpy(last, bytes.data() + bytes.size() - 8, 8);
     CHECK(last[0] == 199998u);

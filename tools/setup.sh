@@ -3,7 +3,8 @@
 set -euo pipefail
 
 packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libtbb-dev libflann-dev liblz4-dev
-          catch2 libfast-float-dev python3)
+          catch2 libfast-float-dev python3
+          python3-open3d)  # the tests read peel's .ply with Open3D, a reader that is not ours
 
 missing=()
 for p in "${packages[@]}"; do

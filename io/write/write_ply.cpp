@@ -1,5 +1,6 @@
 // The .ply format: binary little endian, a vertex element (every input point,
-// x and y as double) and an edge element (vertex1, vertex2: 0-based ids).
+// x, y and z = 0 as double: 3-D tools such as Open3D, CloudCompare and MeshLab
+// take x, y, z for granted) and an edge element (vertex1, vertex2: 0-based ids).
 #include <algorithm>
 #include <bit>
 #include <cstdint>
@@ -37,16 +38,19 @@ std::string ply_header(std::uint64_t vertices, std::uint64_t edges, bool wide_id
     const std::size_t pad = 2 * kCountDigits - v.size() - e.size() + 2 * (4 - id.size());
     return "ply\nformat binary_little_endian 1.0\n"
            "comment peel: input points (vertex) and output edges (0-based vertex ids)" + std::string(pad, ' ') +
-           "\nelement vertex " + v + "\nproperty double x\nproperty double y\n"
+           "\nelement vertex " + v + "\nproperty double x\nproperty double y\nproperty double z\n"
            "element edge " + e + "\nproperty " + id + " vertex1\nproperty " + id + " vertex2\nend_header\n";
 }
 
-// x, y as little-endian doubles: 16 bytes per point.
+// x, y and z = 0 as little-endian doubles: 24 bytes per point, formatted a block at a time.
 void write_ply_vertices(AtomicFile& out, std::span<const Point> points) {
-    char record[16];
-    for (const Point& p : points) {
-        put_le(put_le(record, p.x), p.y);
-        out.write(std::string_view(record, 16));
+    constexpr std::size_t kRecord = 24, kBlock = 4096;
+    char block[kRecord * kBlock];
+    for (std::size_t begin = 0; begin < points.size(); begin += kBlock) {
+        const std::size_t n = std::min(kBlock, points.size() - begin);
+        char* at = block;
+        for (std::size_t i = 0; i < n; ++i) at = put_le(put_le(put_le(at, points[begin + i].x), points[begin + i].y), 0.0);
+        out.write(std::string_view(block, n * kRecord));
     }
 }
 
@@ -59,7 +63,7 @@ void write_ply_edges(AtomicFile& out, std::span<const Edge> edges) {
     }
 }
 
-// Header, then one 16-byte record per point and one 8-byte record per edge.
+// Header, then one 24-byte record per point and one 8-byte record per edge.
 void write_ply(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
     AtomicFile out(path);
     out.write(ply_header(points.size(), result.edges.size(), ply_wide_ids(points.size())));
