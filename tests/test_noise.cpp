@@ -294,6 +294,24 @@ TEST_CASE("mu auto: where the plain output has no fragments it is the output, by
     }
 }
 
+// Regression: 3 collinear points reported "noise detected" (every vertex of a path is a flower).
+TEST_CASE("noise verdict: collinear points and fewer than 4 points never read as noise", "[noise]") {
+    for (std::size_t n : {2, 3, 10, 1000}) {
+        std::vector<Point> line;
+        for (std::size_t i = 0; i < n; ++i) line.push_back({1.5 * double(i), -0.5 * double(i)});
+        line.push_back(line.front());  // a duplicate changes nothing
+        for (unsigned tiles : {0u, 1u}) {
+            const Reconstruction r = reconstruct(line, with({Mode::automatic, 0.0}, {}, tiles));
+            INFO(n << " points, tiles " << tiles);
+            CHECK(r.stats.flower_vertices > 0);
+            CHECK_FALSE(r.stats.noise_detected);
+            CHECK(r.stats.mu == 0.0);
+        }
+    }
+    const std::vector<Point> triangle{{0, 0}, {1, 0}, {0.5, 0.8}};
+    CHECK_FALSE(reconstruct(triangle, with({}, {})).stats.noise_detected);
+}
+
 TEST_CASE("mu and theta: bad parameters are refused", "[noise]") {
     const auto s = scene("circles", 500, 0.0, 0.0);
     REQUIRE_THROWS_AS(reconstruct(s.points, with({Mode::value, -1.0}, {})), std::invalid_argument);

@@ -499,7 +499,10 @@ void finish_curves(std::span<const Point> points, std::span<const PointId> skipp
     count_curves(r);
 }
 
+// Fewer than 4 vertices, or all of them on a line (the triangulation a path:
+// as many edges as vertices less one), have no fan to read noise from.
 bool noise_verdict(const Stats& stats) {
+    if (stats.vertices < 4 || stats.delaunay_edges + 1 <= stats.vertices) return false;
     return stats.dense_vertices > 0 &&
            double(stats.dense_flower_vertices) >= kNoiseFlowerFraction * double(stats.dense_vertices);
 }
