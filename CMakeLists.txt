@@ -56,6 +56,7 @@ add_library(peel_engine STATIC
   engine/peel/edge_sort.cpp
   engine/noise/point_index.cpp
   engine/noise/centres.cpp
+  engine/noise/refine.cpp
   engine/crossings/restore.cpp
   engine/curves/assemble.cpp
   engine/curves/chains.cpp

@@ -223,6 +223,22 @@ TEST_CASE("simplify writes the retained points with ids and roles", "[cli][noise
     CHECK(run_peel("reconstruct " + shell_quoted(out) + " -o " + shell_quoted(again) + " -q").exit_code == 0);
 }
 
+TEST_CASE("mu: the curve formats hold the refined curve, the edge formats the coarse edges; --no-refine", "[cli][noise]") {
+    const std::string prefix = temp_path("cli_refine");
+    REQUIRE(run_peel("generate circles --points 4000 --noise 3 --seed 2 -q -o " + shell_quoted(prefix)).exit_code == 0);
+    const std::string input = shell_quoted(prefix + ".xy");
+    const std::string refined = reconstruct_bytes(input, temp_path("cli_refine.csv"), "--mu auto");
+    const std::string coarse = reconstruct_bytes(input, temp_path("cli_refine.csv"), "--mu auto --no-refine");
+    CHECK(refined != coarse);
+    // Refined vertices are numbered after the 4000 input points; the coarse ones are input ids.
+    CHECK(refined.find(",4000,") != std::string::npos);
+    CHECK(coarse.find(",4000,") == std::string::npos);
+    CHECK(reconstruct_bytes(input, temp_path("cli_refine.edges"), "--mu auto") ==
+          reconstruct_bytes(input, temp_path("cli_refine.edges"), "--mu auto --no-refine"));
+    const auto r = run_peel("reconstruct " + input + " -o " + shell_quoted(temp_path("cli_refine.geojson")) + " --mu auto");
+    CHECK(r.output.find("curves refined onto the band's middle") != std::string::npos);
+}
+
 TEST_CASE("mu and theta: bad values are usage errors", "[cli][errors][noise]") {
     const std::string input = small_scene("cli_bad_mu");
     const std::string out = temp_path("cli_bad_mu.edges");

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/noise/centres.hpp"
+#include "engine/noise/refine.hpp"
 #include "engine/noise/point_index.hpp"
 #include "peel/delaunay.hpp"
 #include "peel/edge_order.hpp"
@@ -268,7 +269,7 @@ TEST_CASE("mu auto: a noisy band comes back as its closed curves, close to them"
         verify_reconstruction(s.points, r);
         REQUIRE(r.stats.noise_detected);
         REQUIRE(r.stats.mu > 0.0);
-        CHECK(r.stats.mu_choice.find("fewest fragments") != std::string::npos);
+        CHECK(r.stats.mu_choice.find("x (plain ") != std::string::npos);
         CHECK(r.stats.closed_curves == s.closed_curves);
         CHECK(r.stats.open_curves + r.stats.isolated_points == 0);
         // The simplified set is the centres; every sample lies near one of them: the output follows the band.
@@ -280,6 +281,52 @@ TEST_CASE("mu auto: a noisy band comes back as its closed curves, close to them"
         for (const Point& p : s.points) far += !index.any_within(p, reach * reach);
         CHECK(far <= s.points.size() / 50);
     }
+}
+
+// The mean distance from the vertices of curves to the nearest of the clean samples.
+double mean_distance_to(const std::vector<Point>& clean, std::span<const Point> vertices) {
+    double total = 0.0;
+    for (const Point& v : vertices) {
+        double best = INFINITY;
+        for (const Point& c : clean) best = std::min(best, squared_length(v, c));
+        total += std::sqrt(best);
+    }
+    return total / double(vertices.size());
+}
+
+TEST_CASE("mu: the refined curves are the curves, denser and on the middle of the band", "[noise][refine]") {
+    const auto s = scene("circles", 8000, 3.0, 0.0, 2);
+    const auto clean = scene("circles", 8000, 0.0, 0.0, 2);  // the same samples, not displaced
+    const Reconstruction r = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
+    REQUIRE(r.stats.mu > 0.0);
+    REQUIRE(!r.refined.empty());
+    CHECK(r.stats.refined_vertices == r.refined.points.size());
+    REQUIRE(r.refined.curves.size() == r.curves.size());
+    std::vector<Point> coarse;
+    for (std::size_t c = 0; c < r.curves.size(); ++c) {
+        const CurveInfo &was = r.curves.info[c], &now = r.refined.curves.info[c];
+        CHECK(now.kind == was.kind);
+        CHECK(now.depth == was.depth);
+        CHECK(now.parent == was.parent);
+        CHECK(now.count == (was.kind == CurveKind::closed ? was.count : was.count - 1) * kRefineSubdivision +
+                               (was.kind == CurveKind::closed ? 0 : 1));
+        for (PointId id : r.curves.vertices(c)) coarse.push_back(s.points[id]);
+        // Each coarse vertex starts its stretch and moves less than μ.
+        for (std::size_t i = 0; i < was.count; ++i)
+            CHECK(squared_length(s.points[r.curves.vertices(c)[i]],
+                                 r.refined.points[r.refined.curves.vertices(c)[i * kRefineSubdivision]]) <=
+                  r.stats.mu * r.stats.mu);
+    }
+    const double before = mean_distance_to(clean.points, coarse);
+    const double after = mean_distance_to(clean.points, r.refined.points);
+    INFO("mean distance to the clean samples: coarse " << before << ", refined " << after);
+    CHECK(after < 0.7 * before);
+    Options off = with({Mode::automatic, 0.0}, {}, 0);
+    off.refine = false;
+    const Reconstruction coarse_only = reconstruct(s.points, off);
+    CHECK(coarse_only.refined.empty());
+    CHECK(coarse_only.edges == r.edges);
+    CHECK(reconstruct(s.points, with({}, {}, 0)).refined.empty());  // no μ, nothing to refine
 }
 
 // Regression: a band the plain run already gets right (F1 1.0) lost curves under --mu auto.

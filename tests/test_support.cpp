@@ -169,7 +169,11 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
            s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices &&
            s.dropped_curves == t.dropped_curves && s.dropped_edges == t.dropped_edges && a.outliers == b.outliers &&
            s.jump_edges == t.jump_edges &&
-           s.outliers == t.outliers && s.outlier_rounds == t.outlier_rounds;
+           s.outliers == t.outliers && s.outlier_rounds == t.outlier_rounds && s.uncovered == t.uncovered &&
+           s.mu_choice == t.mu_choice && s.refined_vertices == t.refined_vertices &&
+           a.refined.points == b.refined.points && a.refined.curves.ids == b.refined.curves.ids &&
+           std::equal(a.refined.curves.info.begin(), a.refined.curves.info.end(), b.refined.curves.info.begin(),
+                      b.refined.curves.info.end(), same_info);
 }
 
 std::vector<Point> scene(const char* kind, std::size_t n, std::uint64_t seed, double noise, double outliers) {

@@ -8,6 +8,7 @@
 #include <iterator>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <stdexcept>
@@ -18,6 +19,7 @@
 #include "engine/curves/assemble.hpp"
 #include "engine/curves/chains.hpp"
 #include "engine/noise/centres.hpp"
+#include "engine/noise/refine.hpp"
 #include "engine/pipeline/arena.hpp"
 #include "engine/pipeline/stages.hpp"
 #include "engine/points/dedup.hpp"
@@ -34,8 +36,7 @@ constexpr double kNoiseFlowerFraction = 0.025;
 
 // `--mu auto` weighs the plain output against the centres at these multiples
 // of the median spacing, smallest first, by their fragments (open curves and
-// isolated points): the fewest wins, the plain output and then the smaller μ
-// on ties, and the search stops at none.
+// isolated points); see choose_mu.
 constexpr double kAutoMuMultiples[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
 
 // A μ is only a candidate of `--mu auto` when its centres cover the input: at
@@ -44,6 +45,10 @@ constexpr double kAutoMuMultiples[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
 // would drop it; inside a noise band every point is that close to a centre.
 constexpr double kCoverReach = 4.0;
 constexpr double kMaxFarFraction = 0.02;
+
+// `--mu auto` goes on to a larger μ only while it cuts the fragments by at
+// least this share: past that a larger μ merges curves more than it mends them.
+constexpr double kMinFragmentCut = 0.25;
 
 // Fills the curve counts of the stats from the assembled curves.
 void count_curves(Reconstruction& r) {
@@ -376,19 +381,23 @@ std::string shortest(double v) {
 }
 
 // `--mu auto`: the plain output, then the centres at each multiple of the
-// spacing that covers the input, until one has no fragments; the fewest
-// fragments wins (ties: the earlier try). Says why in stats.mu_choice.
+// spacing that covers the input, smallest first, while each try cuts the
+// fragments by at least kMinFragmentCut of the last one's; the last try kept
+// wins when it has fewer fragments than the plain output. (The fewest
+// fragments outright would favour the largest μ, which merges nearby curves
+// and rubs out small ones.) Says why in stats.mu_choice.
 std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, const Options& options,
                                                const Stars& stars) {
     const Stats& input = stars.base.stats;
     Selection plain{0.0, {}, {}, stars.vertices, 0};
     std::pair<Selection, Reconstruction> best{plain, reconstruct_selection(points, options, stars, plain, 0.0)};
     const std::size_t plain_fragments = fragments(best.second.stats);
-    std::string why = "plain: " + std::to_string(plain_fragments) + " fragments";
     if (!input.noise_detected || input.median_spacing <= 0.0 || plain_fragments == 0) {
-        best.second.stats.mu_choice = input.noise_detected ? why : "no noise detected";
+        best.second.stats.mu_choice = input.noise_detected ? "plain: 0 fragments" : "no noise detected";
         return best;
     }
+    std::optional<std::pair<Selection, Reconstruction>> kept;
+    double kept_multiple = 0.0;
     std::string tried;
     for (double multiple : kAutoMuMultiples) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -401,12 +410,17 @@ std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, co
             continue;
         }
         Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
-        tried += std::to_string(fragments(r.stats)) + " fragments";
-        if (fragments(r.stats) < fragments(best.second.stats)) {
-            best = {std::move(s), std::move(r)};
-            why = shortest(multiple) + "x, fewest fragments";
-        }
-        if (fragments(best.second.stats) == 0) break;
+        const std::size_t now = fragments(r.stats);
+        tried += std::to_string(now) + " fragments";
+        if (kept && double(now) > (1.0 - kMinFragmentCut) * double(fragments(kept->second.stats))) break;
+        kept.emplace(std::move(s), std::move(r));
+        kept_multiple = multiple;
+        if (now == 0) break;
+    }
+    std::string why = "plain";
+    if (kept && fragments(kept->second.stats) < plain_fragments) {
+        best = std::move(*kept);
+        why = shortest(kept_multiple) + "x";
     }
     best.second.stats.mu_choice = why + " (plain " + std::to_string(plain_fragments) + " fragments" + tried + ")";
     return best;
@@ -437,6 +451,15 @@ Reconstruction run_plain(std::span<const Point> points, const Options& options) 
     Reconstruction r = run_path(points, options, full_plan(options), unused);
     if (options.drop_chains) remove_outliers(points, options, ids_except(points.size(), r.duplicates), r);
     return r;
+}
+
+// Moves the curves of a run that simplified noise onto the band's middle.
+void refine_stage(std::span<const Point> points, Reconstruction& r) {
+    if (!(r.stats.mu > 0.0) || r.curves.size() == 0) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    r.refined = refine_curves(points, ids_except(points.size(), r.duplicates), r.curves, r.stats.mu);
+    r.stats.refined_vertices = r.refined.points.size();
+    r.stats.stages.push_back({"refine", seconds_since(t0)});
 }
 
 // Rejects inputs and parameters the engine cannot take.
@@ -517,6 +540,7 @@ Reconstruction reconstruct(std::span<const Point> points, const Options& options
             run.edges_ready = [&](std::span<const Edge> edges) { options.edges_ready(edges), handed = true; };
         Reconstruction r = run.mu.on() ? simplify_and_reconstruct(points, run, read_stars_and_spacing(points, run)).second
                                        : run_plain(points, run);
+        if (options.refine) refine_stage(points, r);
         if (options.edges_ready && !handed) options.edges_ready(r.edges);
         return r;
     });

@@ -75,9 +75,35 @@ std::string_view format_name(Format f) {
 }
 
 // Checks the ids, then hands over to the format's writer.
+// The curves of a result as the curve formats show them: the refined ones
+// where a μ run refined them, their vertices numbered after the input points.
+struct ShownCurves {
+    std::vector<Point> points;
+    Reconstruction result;
+};
+ShownCurves with_refined_curves(std::span<const Point> points, const Reconstruction& result) {
+    ShownCurves shown;
+    shown.points.reserve(points.size() + result.refined.points.size());
+    shown.points.assign(points.begin(), points.end());
+    shown.points.insert(shown.points.end(), result.refined.points.begin(), result.refined.points.end());
+    shown.result.curves = result.refined.curves;
+    for (PointId& id : shown.result.curves.ids) id += static_cast<PointId>(points.size());
+    shown.result.isolated = result.isolated;
+    shown.result.duplicates = result.duplicates;
+    shown.result.stats = result.stats;
+    return shown;
+}
+
 void write_result(const std::string& path, Format f, std::span<const Point> points,
                   const Reconstruction& result) {
     check_ids(path, points.size(), result);
+    // The edge formats (.edges, .obj, .ply) name input ids, so they keep the coarse edges.
+    const bool curve_format = f == Format::geojson || f == Format::geojsonl || f == Format::wkt ||
+                              f == Format::csv || f == Format::svg;
+    if (!result.refined.empty() && curve_format) {
+        const ShownCurves shown = with_refined_curves(points, result);
+        return write_result(path, f, shown.points, shown.result);
+    }
     switch (f) {
         case Format::edges: return detail::write_edges_format(path, result);
         case Format::geojson: return detail::write_geojson(path, points, result);

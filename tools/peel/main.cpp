@@ -213,6 +213,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.tile_points = args.tile_points;
     options.mu = args.mu;
     options.keep_uncovered = args.keep_uncovered;
+    options.refine = args.refine;
     options.theta = args.theta;
     options.drop_chains = args.drop_chains;
     options.jump_ratio = args.jump_ratio;

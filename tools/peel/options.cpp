@@ -182,6 +182,10 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
         tile_points_option<A>(),
         mu_option<A>(),
         keep_uncovered_option<A>(),
+        {"--no-refine", "", "", "with --mu: write the polygon through the centres, not the curve moved onto the "
+         "middle of the noisy band (the curve formats show the refined curve by default; .edges, .obj and .ply "
+         "always hold the coarse edges between input ids)",
+         [](A& a, std::string_view) { a.refine = false; }, [](const A& a) { return a.refine ? "true" : "false"; }},
         {"--theta", "", "Y|auto",
          "restore self-intersections: a curve end joins its nearest Delaunay neighbour closer than Y times its "
          "edge; auto: chosen from facing curve ends",

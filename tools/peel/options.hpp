@@ -32,6 +32,7 @@ struct ReconstructArgs {
     std::size_t tile_points = Options{}.tile_points;
     StageParameter mu;
     bool keep_uncovered = Options{}.keep_uncovered;
+    bool refine = Options{}.refine;
     StageParameter theta;
     bool drop_chains = Options{}.drop_chains;
     double jump_ratio = Options{}.jump_ratio;

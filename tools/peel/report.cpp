@@ -54,6 +54,7 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"simplified_away", std::to_string(s.simplified_away)},
             {"uncovered_kept", std::to_string(s.uncovered)},
             {"mu_choice", quoted(s.mu_choice)},
+            {"refined_vertices", std::to_string(s.refined_vertices)},
             {"retained_flower_vertices", std::to_string(s.retained_flower_vertices)},
             {"theta", number(s.theta)},
             {"curve_ends", std::to_string(s.curve_ends)},
@@ -168,6 +169,7 @@ std::string noise_text(const Stats& stats) {
             << " points simplified away";
     if (stats.uncovered > 0) out << ", " << stats.uncovered << " uncovered kept";
     if (!stats.mu_choice.empty()) out << "; mu auto: " << stats.mu_choice;
+    if (stats.refined_vertices > 0) out << "; curves refined onto the band's middle (" << stats.refined_vertices << " vertices)";
     out << "\n";
     if (stats.theta > 0.0 || stats.curve_ends > 0)
         out << "peel: crossings: theta " << stats.theta << ", " << stats.curve_ends << " curve ends, "

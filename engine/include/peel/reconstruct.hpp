@@ -32,6 +32,8 @@ struct Options {
     StageParameter mu;            // noise simplification with the μ-disc (DESIGN 2.7)
     bool keep_uncovered = false;  // μ: keep the vertices within μ of no centre beside the centres (the
                                   // paper's text); by default the simplified set is the centres alone
+    bool refine = true;           // μ: also give the curves moved onto the middle of the noisy band
+                                  // (Reconstruction::refined; beyond the paper)
     StageParameter theta;         // self-intersection restoration with ϑ (DESIGN 2.6)
     bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper), take
                                   // the vertices left isolated out as outliers and reconstruct the rest again
@@ -79,6 +81,7 @@ struct Stats {
     std::size_t uncovered = 0;        // with keep_uncovered: the vertices within μ of no centre, kept
     std::size_t retained_flower_vertices = 0;  // flower vertices of the simplified set
     std::string mu_choice;            // --mu auto: the μ chosen and why, with every try's fragments
+    std::size_t refined_vertices = 0; // vertices of the refined curves (0: not refined)
     double theta = 0.0;               // the ϑ used; 0: no restoration
     std::size_t curve_ends = 0;       // vertices of degree 1 after Step 2 (when ϑ ran)
     std::size_t crossing_edges = 0;   // edges added by ϑ
@@ -92,6 +95,15 @@ struct Stats {
     std::vector<StageTime> stages;
 };
 
+// The curves of a μ run moved onto the middle of the noisy band: each coarse
+// edge resampled into several vertices, each moved along the curve's normal to
+// the mean of the input points within μ (beyond the paper; DESIGN 2.7).
+struct RefinedCurves {
+    std::vector<Point> points;  // the refined vertices, curve after curve
+    Curves curves;              // the curves of the reconstruction, same kinds, depths and parents; ids into points
+    bool empty() const { return curves.info.empty(); }
+};
+
 // Everything a reconstruction produces.
 struct Reconstruction {
     std::vector<Edge> edges;          // final edges, a < b, sorted
@@ -102,6 +114,7 @@ struct Reconstruction {
     std::vector<PointId> removed;     // μ: vertices simplified away, ascending
     std::vector<PointId> outliers;    // --drop-chains: vertices left out of the final Steps 1-2, ascending;
                                       // they have no edge and are among the isolated points
+    RefinedCurves refined;            // μ with Options::refine: the curves on the band's middle; else empty
     Stats stats;
 };
 

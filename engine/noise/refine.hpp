@@ -1,0 +1,27 @@
+// The refined curve (beyond the paper): the polygon through the μ centres is
+// coarse, its vertices anywhere across the noisy band. Each curve is
+// resampled kRefineSubdivision times denser and every vertex moved, along the
+// curve's normal, to the mean of the input points within μ of it: the middle
+// of the band. Same curves, same kinds, nesting and order; new coordinates.
+#pragma once
+
+#include <cstddef>
+#include <span>
+
+#include "peel/curves.hpp"
+#include "peel/reconstruct.hpp"
+#include "peel/types.hpp"
+
+namespace peel {
+
+// Vertices each coarse edge becomes.
+constexpr std::size_t kRefineSubdivision = 4;
+
+// The curves moved onto the band's middle. vertices: the input ids the mean
+// is taken over (duplicates left out), ascending. Deterministic: every vertex
+// is a function of the coarse curve and those points alone, so every path,
+// tile size and thread count gives the same bytes.
+RefinedCurves refine_curves(std::span<const Point> points, std::span<const PointId> vertices, const Curves& coarse,
+                            double mu);
+
+}  // namespace peel
