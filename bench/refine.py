@@ -6,7 +6,8 @@ generate --noise`; the same seed with --noise 0 gives the clean samples at the s
 truth polyline is the clean curve), at two densities, peel runs `--mu auto` twice: with the
 refined curve (the default) and with `--no-refine` (the polygon through the centres), and once
 plain. Each output's curves are read from its .csv (the refined vertices there), and scored:
-closed curves recovered (truth rings, at most one output ring each), fragments (open curves and
+closed curves recovered (a truth ring followed by exactly one output ring: every sampled vertex of
+it nearest that ring, within the band and 2 spacings, its length 0.5-2x the ring's), fragments (open curves and
 isolated points), and the two-sided Hausdorff and the mean distance to the clean curve, in mean
 sample spacings (noise.py's distance code). Writes bench/results/refine.{csv,md,svg}.
 
@@ -56,16 +57,60 @@ def segments(curves):
     return segs
 
 
+def nearest_segment(grid, px, py, reach):
+    """Index of the grid's segment nearest to (px, py) within reach, or None."""
+    cand = grid.candidates(px - reach, py - reach, px + reach, py + reach)
+    best, best_j = reach * reach, None
+    for j in cand:
+        qx, qy, ex, ey, inv = grid.segs[j]
+        u = min(1.0, max(0.0, ((px - qx) * ex + (py - qy) * ey) * inv))
+        wx, wy = qx + u * ex - px, qy + u * ey - py
+        d = wx * wx + wy * wy
+        if d <= best:
+            best, best_j = d, j
+    return best_j
+
+
+def curve_length(pts, closed):
+    n = len(pts)
+    return sum(((pts[(i + 1) % n][0] - pts[i][0]) ** 2 + (pts[(i + 1) % n][1] - pts[i][1]) ** 2) ** 0.5
+               for i in range(n if closed else n - 1))
+
+
+def recovered_rings(truth_curves, out_curves, spacing, band):
+    """Truth rings followed by exactly one output closed curve: every sampled vertex of the curve
+    nearest that ring (within band + 2 spacings) and a length within 0.5-2x the ring's."""
+    rings = [pts for kind, pts in truth_curves if kind in ("outer", "hole")]
+    segs, ring_of = [], []
+    for r, pts in enumerate(rings):
+        for i in range(len(pts)):
+            segs.append((*pts[i], *pts[(i + 1) % len(pts)]))
+            ring_of.append(r)
+    grid = SegmentGrid(segs, spacing)
+    reach = (band + 2) * spacing
+    followers = [0] * len(rings)
+    for kind, pts in out_curves:
+        if kind not in ("outer", "hole"):
+            continue
+        owners = {nearest_segment(grid, *pts[k * len(pts) // 8], reach) for k in range(8)}
+        if None in owners or len({ring_of[j] for j in owners}) != 1:
+            continue
+        r = ring_of[owners.pop()]
+        if 0.5 <= curve_length(pts, True) / curve_length(rings[r], True) <= 2.0:
+            followers[r] += 1
+    return sum(1 for f in followers if f == 1), len(rings)
+
+
 def score(job):
     """Topology and distances of one output against the clean curve."""
-    clean_xy, truth, out_csv, spacing, rings = job
+    clean_xy, truth, clean_csv, out_csv, spacing, band = job
     ref = read_xy(clean_xy)
     ref_segs = [(*ref[a], *ref[b]) for a, b in read_edges(truth)]
     curves = curves_of(out_csv)
-    closed = sum(1 for kind, _ in curves if kind in ("outer", "hole"))
+    recovered, rings = recovered_rings(curves_of(clean_csv), curves, spacing, band)
     fragments = sum(1 for kind, _ in curves if kind in ("open", "isolated"))
     segs = segments(curves)
-    row = {"closed": closed, "rings_recovered": min(closed, rings), "fragments": fragments}
+    row = {"truth_rings": rings, "rings_recovered": recovered, "fragments": fragments}
     if not segs:
         return {**row, "hausdorff": float("inf"), "mean": float("inf")}
     step, reach = spacing / 4, 2 * spacing
@@ -101,7 +146,6 @@ def main():
                     ref, truth = read_xy(clean + ".xy"), read_edges(clean + ".edges")
                     spacing = mean_edge_length(ref, truth)
                     run([args.peel, "reconstruct", clean + ".xy", "-o", clean + ".csv", "-q"])  # exact on clean input
-                    rings = sum(1 for kind, _ in curves_of(clean + ".csv") if kind in ("outer", "hole"))
                     for band in cfg["bands"]:
                         noisy = f"{tmp}/{scene}-{n}-{seed}-{band}"
                         run([args.peel, "generate", scene, "--points", str(n), "--seed", str(seed), "--noise",
@@ -111,8 +155,9 @@ def main():
                             t = time.perf_counter()
                             run([args.peel, "reconstruct", noisy + ".xy", "-o", out, "-q", *options])
                             rows.append({"scene": scene, "points": n, "seed": seed, "band": band, "run": name,
-                                         "truth_rings": rings, "seconds": round(time.perf_counter() - t, 3)})
-                            jobs.append(pool.submit(score, (clean + ".xy", clean + ".edges", out, spacing, rings)))
+                                         "seconds": round(time.perf_counter() - t, 3)})
+                            jobs.append(pool.submit(score, (clean + ".xy", clean + ".edges", clean + ".csv", out,
+                                                            spacing, band)))
         for row, job in zip(rows, jobs):
             row.update({k: (round(v, 4) if isinstance(v, float) else v) for k, v in job.result().items()})
     write_outputs(rows, results, cfg, time.perf_counter() - t0)
@@ -124,8 +169,8 @@ def write_outputs(rows, results, cfg, seconds):
         w.writeheader()
         w.writerows(rows)
     lines = [f"`python3 bench/refine.py{'' if cfg is FULL else ' --quick'}` ({seconds:.0f} s). Per band half-width "
-             "(in sample spacings) and run, over every scene, density and seed: truth rings recovered as closed "
-             "curves, fragments (open curves and isolated points), median two-sided Hausdorff and median mean "
+             "(in sample spacings) and run, over every scene, density and seed: truth rings recovered (each followed "
+             "by exactly one output ring, within the band and 2 spacings, of 0.5-2x its length), fragments (open curves and isolated points), median two-sided Hausdorff and median mean "
              "distance to the clean curve (in mean sample spacings).", "",
              "| band | run | rings recovered | fragments | median Hausdorff | median mean distance |",
              "|---|---|---|---|---|---|"]

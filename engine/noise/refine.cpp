@@ -14,17 +14,39 @@
 namespace peel {
 namespace {
 
-// The curve's vertices resampled: kRefineSubdivision points per coarse edge
-// (a closed curve's closing edge included), starting at each coarse vertex.
-std::vector<Point> resampled(std::span<const Point> points, std::span<const PointId> ids, bool closed) {
+// Where no input point lies within μ, the mean is taken over 2 μ, then up to this many μ.
+constexpr double kMaxReach = 4.0;
+
+// Passes of the pull: the second starts from the first's curve, with its normals.
+constexpr int kPasses = 2;
+
+// Vertices a coarse edge from a to b becomes: kRefineSubdivision, or more on
+// an edge longer than kRefineSubdivision μ / 4, so that no refined edge is longer than μ / 4.
+std::size_t pieces(const Point& a, const Point& b, double mu) {
+    const double steps = std::ceil(std::hypot(b.x - a.x, b.y - a.y) * double(kRefineSubdivision) / mu);
+    return std::isfinite(steps) && steps > double(kRefineSubdivision) ? static_cast<std::size_t>(steps)
+                                                                      : kRefineSubdivision;
+}
+
+// The number of refined vertices of a coarse curve.
+std::size_t resampled_count(std::span<const Point> points, std::span<const PointId> ids, bool closed, double mu) {
+    const std::size_t n = ids.size(), edges = closed ? n : n - 1;
+    std::size_t count = closed ? 0 : 1;
+    for (std::size_t i = 0; i < edges; ++i) count += pieces(points[ids[i]], points[ids[(i + 1) % n]], mu);
+    return count;
+}
+
+// The curve's vertices resampled: pieces() points per coarse edge (a closed
+// curve's closing edge included), starting at each coarse vertex.
+std::vector<Point> resampled(std::span<const Point> points, std::span<const PointId> ids, bool closed, double mu) {
     std::vector<Point> out;
     const std::size_t n = ids.size(), edges = closed ? n : n - 1;
-    out.reserve(edges * kRefineSubdivision + 1);
     for (std::size_t i = 0; i < edges; ++i) {
         const Point& a = points[ids[i]];
         const Point& b = points[ids[(i + 1) % n]];
-        for (std::size_t k = 0; k < kRefineSubdivision; ++k) {
-            const double t = double(k) / double(kRefineSubdivision);
+        const std::size_t m = pieces(a, b, mu);
+        for (std::size_t k = 0; k < m; ++k) {
+            const double t = double(k) / double(m);
             out.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
         }
     }
@@ -43,12 +65,13 @@ Point normal_at(std::span<const Point> curve, std::size_t i, bool closed) {
     return {-ty / length, tx / length};
 }
 
-// q moved along normal to the mean of the indexed points within mu of it,
-// summed in index order; q itself when none is.
+// q moved along normal to the mean of the indexed points within mu of it
+// (within 2 mu, 4 mu where none is: a long coarse chord lies off the band),
+// summed in index order; q itself when none is within 4 mu.
 Point pulled(const PointIndex& index, std::span<const Point> indexed, const Point& q, const Point& normal, double mu,
              std::vector<std::uint32_t>& near) {
     near.clear();
-    index.within(q, mu * mu, near);
+    for (double reach = mu; near.empty() && reach <= kMaxReach * mu; reach *= 2) index.within(q, reach * reach, near);
     if (near.empty()) return q;
     std::sort(near.begin(), near.end());
     double offset = 0.0;
@@ -67,11 +90,10 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
     RefinedCurves refined;
     refined.curves.info = coarse.info;
     std::size_t total = 0;
-    for (CurveInfo& info : refined.curves.info) {
-        const bool closed = info.kind == CurveKind::closed;
-        const std::size_t edges = closed ? info.count : info.count - 1;
+    for (std::size_t c = 0; c < coarse.size(); ++c) {
+        CurveInfo& info = refined.curves.info[c];
         info.first = total;
-        info.count = edges * kRefineSubdivision + (closed ? 0 : 1);
+        info.count = info.count < 2 ? 1 : resampled_count(points, coarse.vertices(c), info.kind == CurveKind::closed, mu);
         total += info.count;
     }
     refined.points.resize(total);
@@ -84,11 +106,14 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
             refined.points[refined.curves.info[c].first] = points[coarse.vertices(c).front()];
             return;
         }
-        const std::vector<Point> curve = resampled(points, coarse.vertices(c), closed);
-        Point* out = refined.points.data() + refined.curves.info[c].first;
+        std::vector<Point> curve = resampled(points, coarse.vertices(c), closed, mu), moved(curve.size());
         std::vector<std::uint32_t>& near = scratch.local();
-        for (std::size_t i = 0; i < curve.size(); ++i)
-            out[i] = pulled(index, indexed, curve[i], normal_at(curve, i, closed), mu, near);
+        for (int pass = 0; pass < kPasses; ++pass) {
+            for (std::size_t i = 0; i < curve.size(); ++i)
+                moved[i] = pulled(index, indexed, curve[i], normal_at(curve, i, closed), mu, near);
+            curve.swap(moved);
+        }
+        std::copy(curve.begin(), curve.end(), refined.points.begin() + std::ptrdiff_t(refined.curves.info[c].first));
     });
     return refined;
 }

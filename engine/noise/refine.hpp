@@ -1,8 +1,9 @@
 // The refined curve (beyond the paper): the polygon through the μ centres is
 // coarse, its vertices anywhere across the noisy band. Each curve is
-// resampled kRefineSubdivision times denser and every vertex moved, along the
-// curve's normal, to the mean of the input points within μ of it: the middle
-// of the band. Same curves, same kinds, nesting and order; new coordinates.
+// resampled at least kRefineSubdivision times denser (no refined edge longer
+// than μ / 4) and every vertex moved, twice, along the curve's normal to the
+// mean of the input points within μ of it: the middle of the band. Same
+// curves, same kinds, nesting and order; new coordinates.
 #pragma once
 
 #include <cstddef>
@@ -14,7 +15,7 @@
 
 namespace peel {
 
-// Vertices each coarse edge becomes.
+// Vertices each coarse edge becomes at least.
 constexpr std::size_t kRefineSubdivision = 4;
 
 // The curves moved onto the band's middle. vertices: the input ids the mean
