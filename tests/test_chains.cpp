@@ -4,6 +4,7 @@
 #include <iterator>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include <catch2/catch.hpp>
 
@@ -29,6 +30,11 @@ double precision(const std::vector<Edge>& output, const std::vector<Edge>& truth
     return output.empty() ? 1.0 : double(common.size()) / double(output.size());
 }
 
+// Fraction of the truth edges found.
+double recall(const std::vector<Edge>& output, const std::vector<Edge>& truth) {
+    return precision(truth, output);
+}
+
 }  // namespace
 
 TEST_CASE("chains: clean generated curves lose nothing", "[chains]") {
@@ -42,16 +48,38 @@ TEST_CASE("chains: clean generated curves lose nothing", "[chains]") {
     }
 }
 
-TEST_CASE("chains: pieces joined at restored crossings are one component and stay", "[chains][crossings]") {
+// With the filter, ϑ auto comes after it, among the curves it kept: the crossings are restored.
+TEST_CASE("chains: theta auto after the filter restores the crossings of clean figure-eights", "[chains][crossings]") {
     const auto s = generate::generate_scene({"figure8", 20000, 2, 0.0, 0.0});
     Options o = filtered(0);
     o.theta = {StageParameter::Mode::automatic, 0.0};
-    Options plain = o;
-    plain.drop_chains = false;
     const Reconstruction r = reconstruct(s.points, o);
     testing::verify_reconstruction(s.points, r);
-    CHECK(r.stats.dropped_curves == 0);
-    CHECK(r.edges == reconstruct(s.points, plain).edges);
+    CHECK(r.stats.junctions >= 40);
+    CHECK(r.stats.loose_ends <= 2);
+    CHECK(precision(r.edges, s.truth) >= 0.99);
+    CHECK(recall(r.edges, s.truth) >= 0.99);
+    Options global = o;
+    global.tiles = 1;
+    REQUIRE(testing::same_result(r, reconstruct(s.points, global)));
+}
+
+// Regression: --theta auto with --drop-chains turned the 54 polygons of `mixed` at 40 % outliers
+// into 0 closed curves (ϑ joined outliers' chains to the curves before the filter could drop them),
+// and left every point of `nested` at 60 % isolated.
+TEST_CASE("chains: theta auto with the filter is no worse than the filter alone", "[chains][crossings]") {
+    for (const auto& [kind, seed, outliers] : {std::tuple{"mixed", 3, 0.4}, std::tuple{"nested", 6, 0.6}}) {
+        INFO(kind);
+        const auto s = generate::generate_scene({kind, 20000, std::uint64_t(seed), 0.0, outliers});
+        const Reconstruction alone = reconstruct(s.points, filtered(0));
+        Options both = filtered(0);
+        both.theta = {StageParameter::Mode::automatic, 0.0};
+        const Reconstruction r = reconstruct(s.points, both);
+        testing::verify_reconstruction(s.points, r);
+        CHECK(r.stats.closed_curves >= alone.stats.closed_curves);
+        CHECK(precision(r.edges, s.truth) >= precision(alone.edges, s.truth) - 0.005);
+        CHECK(recall(r.edges, s.truth) >= recall(alone.edges, s.truth) - 0.005);
+    }
 }
 
 // The ids of the vertices on truth curves, sorted.
@@ -61,11 +89,6 @@ std::vector<PointId> truth_vertices(const std::vector<Edge>& truth) {
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     return ids;
-}
-
-// Fraction of the truth edges found.
-double recall(const std::vector<Edge>& output, const std::vector<Edge>& truth) {
-    return precision(truth, output);
 }
 
 TEST_CASE("chains: outlier chains go, the curves stay, and every path agrees", "[chains][tiled]") {

@@ -2,9 +2,12 @@
 #include "engine/crossings/restore.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
+#include "engine/curves/chains.hpp"
 #include "engine/noise/point_index.hpp"
 #include "engine/peel/degree_constraint.hpp"
 #include "peel/edge_order.hpp"
@@ -38,7 +41,67 @@ double theta_needed(std::span<const Point> points, const CurveEnd& end) {
     return theta;
 }
 
+// The pieces of a graph of degree at most 2 (paths and cycles): every
+// vertex's piece, and whether the chain filter keeps the piece.
+struct Pieces {
+    std::vector<std::uint32_t> of;  // piece of every vertex
+    std::vector<std::uint8_t> real;  // by piece
+};
+
+// Walks each piece once: paths from an end first, then the cycles left.
+Pieces pieces_of(std::span<const Point> points, std::span<const Edge> edges) {
+    constexpr PointId none = ShortestTwo::kNone;
+    const std::size_t n = points.size();
+    std::vector<std::array<PointId, 2>> adjacent(n, {none, none});
+    for (const Edge& e : edges) {
+        adjacent[e.a][adjacent[e.a][0] == none ? 0 : 1] = e.b;
+        adjacent[e.b][adjacent[e.b][0] == none ? 0 : 1] = e.a;
+    }
+    constexpr std::uint32_t unseen = 0xffffffffu;
+    Pieces pieces{std::vector<std::uint32_t>(n, unseen), {}};
+    std::vector<PointId> walked;
+    const auto walk = [&](PointId start, bool closed) {
+        walked.clear();
+        const auto id = static_cast<std::uint32_t>(pieces.real.size());
+        for (PointId at = start, from = none; at != none && pieces.of[at] == unseen;) {
+            pieces.of[at] = id;
+            walked.push_back(at);
+            const PointId next = adjacent[at][0] != from ? adjacent[at][0] : adjacent[at][1];
+            from = at, at = next;
+        }
+        pieces.real.push_back(!spurious_path(points, walked, closed));
+    };
+    for (PointId p = 0; p < n; ++p)
+        if (pieces.of[p] == unseen && (adjacent[p][0] == none || adjacent[p][1] == none)) walk(p, false);
+    for (PointId p = 0; p < n; ++p)
+        if (pieces.of[p] == unseen) walk(p, true);
+    return pieces;
+}
+
 }  // namespace
+
+std::vector<CurveEnd> ends_of_real_curves(std::span<const Point> points, std::span<const Edge> edges,
+                                          std::span<const CurveEnd> ends) {
+    const Pieces pieces = pieces_of(points, edges);
+    const auto proposes_to_real = [&](const CurveEnd& end) {
+        return end.proposal != ShortestTwo::kNone && pieces.real[pieces.of[end.proposal]];
+    };
+    // A short piece bridges when both of its ends propose to real pieces, or
+    // when two ends of real pieces propose to it (a tiny cycle at a crossing).
+    std::vector<std::uint32_t> ends_to_real(pieces.real.size(), 0), real_ends_in(pieces.real.size(), 0);
+    for (const CurveEnd& end : ends) {
+        ends_to_real[pieces.of[end.at]] += proposes_to_real(end);
+        if (end.proposal != ShortestTwo::kNone && pieces.real[pieces.of[end.at]]) ++real_ends_in[pieces.of[end.proposal]];
+    }
+    const auto usable = [&](PointId v) {
+        const std::uint32_t piece = pieces.of[v];
+        return pieces.real[piece] || ends_to_real[piece] == 2 || real_ends_in[piece] >= 2;
+    };
+    std::vector<CurveEnd> kept;
+    for (const CurveEnd& end : ends)
+        if (end.proposal != ShortestTwo::kNone && usable(end.at) && usable(end.proposal)) kept.push_back(end);
+    return kept;
+}
 
 std::vector<CurveEnd> curve_ends(std::size_t point_count, std::span<const Edge> edges, const StarSummary& summary) {
     const std::vector<std::uint8_t> degree = capped_degrees(point_count, edges);

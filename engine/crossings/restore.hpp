@@ -27,6 +27,16 @@ bool proposal_accepted(std::span<const Point> points, const CurveEnd& end, doubl
 std::vector<Edge> restore_crossings(std::span<const Point> points, std::span<const Edge> edges,
                                     std::span<const CurveEnd> ends, double theta, std::size_t& added);
 
+// The ends `--theta auto` may join: an end, and its proposal, must lie on a
+// real piece of the final graph (one the chain filter keeps: at least
+// kMinChainVertices vertices, a mean turn of at most kMaxMeanTurn) or on a
+// short piece that bridges real ones (both its ends propose to real pieces:
+// the stretch between two close crossings; or two ends of real pieces propose
+// to it: a tiny cycle where curves cross). Outliers make short
+// zig-zag chains that face each other everywhere; a crossing joins real curves.
+std::vector<CurveEnd> ends_of_real_curves(std::span<const Point> points, std::span<const Edge> edges,
+                                          std::span<const CurveEnd> ends);
+
 // A ϑ chosen from the data: the smallest value (at most 3) that accepts the
 // proposal of every curve end that runs into a gap: one that faces another end
 // facing it back, or whose proposal lies straight ahead, both within 3 edge

@@ -37,16 +37,25 @@ struct Bend {
     std::int64_t sum = 0;
 };
 
-// Measures curve c.
-Bend bend_of(const Curves& curves, std::size_t c, std::span<const Point> points) {
-    const auto ids = curves.vertices(c);
+// Measures the path (closed: the cycle) through ids.
+Bend bend_of(std::span<const PointId> ids, bool closed, std::span<const Point> points) {
     const std::size_t n = ids.size();
-    const bool closed = curves.info[c].kind == CurveKind::closed;
     Bend b;
     b.edges = closed ? n : n - 1;
     for (std::size_t i = closed ? 0 : 1; i < (closed ? n : n - 1); ++i, ++b.turns)
         b.sum += std::llround(turn(points[ids[(i + n - 1) % n]], points[ids[i]], points[ids[(i + 1) % n]]) * kScale);
     return b;
+}
+
+// Measures curve c.
+Bend bend_of(const Curves& curves, std::size_t c, std::span<const Point> points) {
+    return bend_of(curves.vertices(c), curves.info[c].kind == CurveKind::closed, points);
+}
+
+// True when a curve (or a component of curves) of this bend is dropped.
+bool spurious(const Bend& t) {
+    return t.edges + 1 < kMinChainVertices ||
+           static_cast<double>(t.sum) > kMaxMeanTurn * kScale * static_cast<double>(t.turns);
 }
 
 // Component of every curve: curves that share an end (a junction made by ϑ) are one.
@@ -137,11 +146,13 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
     }
     std::vector<char> drop(curves.size(), 0);
     for (std::size_t c = 0; c < curves.size(); ++c) {
-        const Bend& t = total[component[c]];
-        drop[c] = t.edges + 1 < kMinChainVertices ||
-                  static_cast<double>(t.sum) > kMaxMeanTurn * kScale * static_cast<double>(t.turns);
+        drop[c] = spurious(total[component[c]]);
     }
     return drop;
+}
+
+bool spurious_path(std::span<const Point> points, std::span<const PointId> ids, bool closed) {
+    return ids.size() < 2 || spurious(bend_of(ids, closed, points));
 }
 
 std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curves, const std::vector<char>& drop) {

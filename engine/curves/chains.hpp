@@ -26,6 +26,9 @@ constexpr double kMaxMeanTurn = 0.5;
 // fixed point, so the verdict does not depend on a curve's start, direction or order.
 std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> points);
 
+// True when a path through ids (closed: a cycle) is what spurious_curves drops.
+bool spurious_path(std::span<const Point> points, std::span<const PointId> ids, bool closed);
+
 // The edges minus those walked by the flagged curves (edges sorted; result sorted).
 std::vector<Edge> edges_without(std::span<const Edge> edges, const Curves& curves, const std::vector<char>& drop);
 

@@ -333,9 +333,48 @@ void record_selection(const Stars& stars, const Selection& s, Reconstruction& r)
 }
 
 // Steps 1-2, ϑ and curves on the retained vertices, renamed to input ids; outliers taken out when asked.
+// True when the chain filter and `--theta auto` run together: ϑ then comes
+// after the filter and the outlier rounds, among the curves they kept (before
+// them, outliers' chains joined to curves at made-up crossings survive the filter).
+bool theta_after_filter(const Options& options) {
+    return options.drop_chains && options.theta.mode == StageParameter::Mode::automatic;
+}
+
+// The options of the passes before ϑ: without ϑ when it comes after the filter.
+Options before_theta(const Options& options) {
+    Options first = options;
+    if (theta_after_filter(options)) first.theta = {};
+    return first;
+}
+
+// After the filter: the vertices on r's curves reconstructed once more, with
+// ϑ and without the filter; every other vertex of ids (r's vertices,
+// ascending) stays isolated and, left out of the last Steps 1-2, is an outlier.
+void restore_among_curves(std::span<const Point> points, const Options& options, std::span<const PointId> ids,
+                          Reconstruction& r) {
+    if (!theta_after_filter(options) || r.curves.ids.empty()) return;
+    std::vector<PointId> on_curves(r.curves.ids.begin(), r.curves.ids.end());
+    std::sort(on_curves.begin(), on_curves.end());
+    on_curves.erase(std::unique(on_curves.begin(), on_curves.end()), on_curves.end());
+    Options last = options;
+    last.drop_chains = false;
+    Reconstruction joined = reconstruct_ids(points, last, on_curves);
+    const std::size_t dropped_curves = r.stats.dropped_curves, dropped_edges = r.stats.dropped_edges;
+    std::vector<PointId> isolated = ids_union(r.isolated, joined.isolated);
+    adopt_pass(r, std::move(joined));
+    // Every vertex the last pass left out is one the final Steps 1-2 did not see: an outlier.
+    r.outliers = ids_minus(ids, on_curves);
+    r.isolated = std::move(isolated);
+    r.stats.isolated_points = r.isolated.size();
+    r.stats.outliers = r.outliers.size();
+    r.stats.dropped_curves = dropped_curves, r.stats.dropped_edges = dropped_edges;
+}
+
 Reconstruction reconstruct_retained(std::span<const Point> points, const Options& options, const Selection& s) {
-    Reconstruction r = reconstruct_ids(points, options, s.retained);
-    remove_outliers(points, options, s.retained, r);
+    const Options first = before_theta(options);
+    Reconstruction r = reconstruct_ids(points, first, s.retained);
+    remove_outliers(points, first, s.retained, r);
+    restore_among_curves(points, options, s.retained, r);
     return r;
 }
 
@@ -448,8 +487,11 @@ Stars read_stars_and_spacing(std::span<const Point> points, const Options& optio
 // The pipeline without μ; with the flower count of the input.
 Reconstruction run_plain(std::span<const Point> points, const Options& options) {
     StarSummary unused;
-    Reconstruction r = run_path(points, options, full_plan(options), unused);
-    if (options.drop_chains) remove_outliers(points, options, ids_except(points.size(), r.duplicates), r);
+    const Options first = before_theta(options);
+    Reconstruction r = run_path(points, first, full_plan(first), unused);
+    const std::vector<PointId> vertices = ids_except(points.size(), r.duplicates);
+    if (options.drop_chains) remove_outliers(points, first, vertices, r);
+    restore_among_curves(points, options, vertices, r);
     return r;
 }
 
@@ -483,10 +525,12 @@ void check_request(std::span<const Point> points, const Options& options) {
 void restore_stage(std::span<const Point> points, const StageParameter& theta, const StarSummary& summary,
                    Reconstruction& r, StageClock& clock) {
     if (!theta.on()) return;
-    const std::vector<CurveEnd> ends = curve_ends(points.size(), r.edges, summary);
-    const double used = theta.mode == StageParameter::Mode::automatic ? automatic_theta(points, ends) : theta.value;
-    r.stats.theta = used;
+    std::vector<CurveEnd> ends = curve_ends(points.size(), r.edges, summary);
     r.stats.curve_ends = ends.size();
+    const bool automatic = theta.mode == StageParameter::Mode::automatic;
+    if (automatic) ends = ends_of_real_curves(points, r.edges, ends);
+    const double used = automatic ? automatic_theta(points, ends) : theta.value;
+    r.stats.theta = used;
     if (used > 0.0) r.edges = restore_crossings(points, r.edges, ends, used, r.stats.crossing_edges);
     const DegreeCounts degrees = count_degrees(points.size(), r.edges);
     r.stats.junctions = degrees.junctions, r.stats.loose_ends = degrees.ends;
