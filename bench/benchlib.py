@@ -1,5 +1,6 @@
 """Pieces the benchmarks share: a measured run and the README section they refresh."""
 
+import csv
 import os
 import pathlib
 import subprocess
@@ -35,3 +36,11 @@ def replace_readme_section(name, body):
 def machine_line(cmd):
     """The line that opens a measured table: the command and the machine."""
     return f"`{cmd}` on this machine ({os.cpu_count()} cores), Release build:"
+
+
+def write_rows_csv(path, rows):
+    """Writes a list of dicts as CSV, the first row's keys as the header."""
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)

@@ -11,7 +11,6 @@ usage: python3 bench/noise_speed.py [--points N] [--repeat R] [--results DIR] [-
 """
 
 import argparse
-import csv
 import pathlib
 import statistics
 import subprocess
@@ -21,6 +20,7 @@ import time
 
 sys.dont_write_bytecode = True
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
+from benchlib import write_rows_csv  # noqa: E402
 from svgplot import bar_plot_svg  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -55,10 +55,7 @@ def main():
                 seconds = statistics.median(times[mode])
                 rows.append({"input": name, "points": args.points, "mode": mode, "seconds": round(seconds, 3),
                              "ratio_to_plain": round(seconds / plain, 2)})
-    with open(results / "noise_speed.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(results / "noise_speed.csv", rows)
     lines = [f"`python3 bench/noise_speed.py --points {args.points} --repeat {args.repeat}`: median wall seconds "
              "of `peel reconstruct` to .geojson (read and write included), and the ratio to the plain run on the "
              "same input, all threads of this machine.", "", "| input | mode | seconds | × plain |", "|---|---|---|---|"]

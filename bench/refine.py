@@ -26,6 +26,7 @@ from concurrent.futures import ProcessPoolExecutor
 sys.dont_write_bytecode = True
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
 from noise import SegmentGrid, mean_edge_length, one_sided, read_edges, read_xy  # noqa: E402
+from benchlib import write_rows_csv  # noqa: E402
 from svgplot import line_plot_svg  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -164,10 +165,7 @@ def main():
 
 
 def write_outputs(rows, results, cfg, seconds):
-    with open(results / "refine.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(results / "refine.csv", rows)
     lines = [f"`python3 bench/refine.py{'' if cfg is FULL else ' --quick'}` ({seconds:.0f} s). Per band half-width "
              "(in sample spacings) and run, over every scene, density and seed: truth rings recovered (each followed "
              "by exactly one output ring, within the band and 2 spacings, of 0.5-2x its length), fragments (open curves and isolated points), median two-sided Hausdorff and median mean "
