@@ -61,7 +61,7 @@ void run_global(std::span<const Point> points, const PathPlan& plan, Reconstruct
 
     r.edges = apply_degree_constraint(points, peeled.graph);
     clock.lap("step2");
-    restore_stage(points, plan.theta, summary, r, clock);
+    restore_stage(points, plan, summary, r, clock);
     finish_curves(points, r.duplicates, plan, r, clock);
 }
 

@@ -129,13 +129,17 @@ void rename_to(Reconstruction& r, std::span<const PointId> ids) {
 // probe was cheaper but took out curve samples on dense outliers.
 constexpr std::size_t kOutlierRounds = 2;
 
-// Steps 1-2, ϑ and curves on the vertices with the given ids (ascending), renamed to input ids.
-Reconstruction reconstruct_ids(std::span<const Point> points, const Options& options, std::span<const PointId> ids) {
+// Steps 1-2, ϑ and curves on the vertices with the given ids (ascending), renamed to input ids;
+// centres: they are μ centres (see PathPlan::theta_real_pieces).
+Reconstruction reconstruct_ids(std::span<const Point> points, const Options& options, std::span<const PointId> ids,
+                               bool centres = false) {
     Options inner = options;
     inner.mu = {}, inner.edges_ready = {};
     const std::vector<Point> subset = gather(points, ids);
     StarSummary unused;
-    Reconstruction r = run_path(subset, inner, full_plan(inner), unused);
+    PathPlan plan = full_plan(inner);
+    plan.theta_real_pieces = !centres;
+    Reconstruction r = run_path(subset, inner, plan, unused);
     rename_to(r, ids);
     return r;
 }
@@ -351,14 +355,14 @@ Options before_theta(const Options& options) {
 // ϑ and without the filter; every other vertex of ids (r's vertices,
 // ascending) stays isolated and, left out of the last Steps 1-2, is an outlier.
 void restore_among_curves(std::span<const Point> points, const Options& options, std::span<const PointId> ids,
-                          Reconstruction& r) {
+                          Reconstruction& r, bool centres) {
     if (!theta_after_filter(options) || r.curves.ids.empty()) return;
     std::vector<PointId> on_curves(r.curves.ids.begin(), r.curves.ids.end());
     std::sort(on_curves.begin(), on_curves.end());
     on_curves.erase(std::unique(on_curves.begin(), on_curves.end()), on_curves.end());
     Options last = options;
     last.drop_chains = false;
-    Reconstruction joined = reconstruct_ids(points, last, on_curves);
+    Reconstruction joined = reconstruct_ids(points, last, on_curves, centres);
     const std::size_t dropped_curves = r.stats.dropped_curves, dropped_edges = r.stats.dropped_edges;
     std::vector<PointId> isolated = ids_union(r.isolated, joined.isolated);
     adopt_pass(r, std::move(joined));
@@ -372,9 +376,9 @@ void restore_among_curves(std::span<const Point> points, const Options& options,
 
 Reconstruction reconstruct_retained(std::span<const Point> points, const Options& options, const Selection& s) {
     const Options first = before_theta(options);
-    Reconstruction r = reconstruct_ids(points, first, s.retained);
+    Reconstruction r = reconstruct_ids(points, first, s.retained, s.mu > 0.0);
     remove_outliers(points, first, s.retained, r);
-    restore_among_curves(points, options, s.retained, r);
+    restore_among_curves(points, options, s.retained, r, s.mu > 0.0);
     return r;
 }
 
@@ -491,7 +495,7 @@ Reconstruction run_plain(std::span<const Point> points, const Options& options) 
     Reconstruction r = run_path(points, first, full_plan(first), unused);
     const std::vector<PointId> vertices = ids_except(points.size(), r.duplicates);
     if (options.drop_chains) remove_outliers(points, first, vertices, r);
-    restore_among_curves(points, options, vertices, r);
+    restore_among_curves(points, options, vertices, r, false);
     return r;
 }
 
@@ -522,13 +526,14 @@ void check_request(std::span<const Point> points, const Options& options) {
 
 }  // namespace
 
-void restore_stage(std::span<const Point> points, const StageParameter& theta, const StarSummary& summary,
+void restore_stage(std::span<const Point> points, const PathPlan& plan, const StarSummary& summary,
                    Reconstruction& r, StageClock& clock) {
+    const StageParameter& theta = plan.theta;
     if (!theta.on()) return;
     std::vector<CurveEnd> ends = curve_ends(points.size(), r.edges, summary);
     r.stats.curve_ends = ends.size();
     const bool automatic = theta.mode == StageParameter::Mode::automatic;
-    if (automatic) ends = ends_of_real_curves(points, r.edges, ends);
+    if (automatic && plan.theta_real_pieces) ends = ends_of_real_curves(points, r.edges, ends);
     const double used = automatic ? automatic_theta(points, ends) : theta.value;
     r.stats.theta = used;
     if (used > 0.0) r.edges = restore_crossings(points, r.edges, ends, used, r.stats.crossing_edges);

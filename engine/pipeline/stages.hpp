@@ -35,6 +35,9 @@ struct PathPlan {
     bool curves = true;     // false: stop after the stars (the μ stage's first pass)
     bool drop_chains = false;  // the spurious-chain filter (engine/curves/chains.hpp)
     double jump_ratio = 0.0;   // > 0: the jump filter (engine/curves/chains.hpp)
+    // ϑ auto joins only ends on real pieces (ends_of_real_curves); off on μ centres, which
+    // outliers no longer reach and whose pieces have few vertices between crossings.
+    bool theta_real_pieces = true;
     std::function<void(std::span<const Edge>)> edges_ready;  // if set: the tiled path hands it the final edges early
 };
 
@@ -46,8 +49,8 @@ void run_global(std::span<const Point> points, const PathPlan& plan, Reconstruct
 void run_tiled(std::span<const Point> points, const Options& options, const PathPlan& plan, Reconstruction& r,
                StageClock& clock, StarSummary& summary);
 
-// Runs the ϑ stage on r.edges (vertices indexed like points and summary).
-void restore_stage(std::span<const Point> points, const StageParameter& theta, const StarSummary& summary,
+// Runs the ϑ stage on r.edges (vertices indexed like points and summary), as plan says.
+void restore_stage(std::span<const Point> points, const PathPlan& plan, const StarSummary& summary,
                    Reconstruction& r, StageClock& clock);
 
 // Drops the jumps from r.edges and assembles the curves, drops spurious chains

@@ -137,7 +137,7 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     std::vector<CellBox>().swap(bins.box);
     clock.lap("join");
     if (plan.curves) {
-        restore_stage(bins.xy, plan.theta, by_position, r, clock);
+        restore_stage(bins.xy, plan, by_position, r, clock);
         if (plan.edges_ready && !plan.drop_chains && tbb::this_task_arena::max_concurrency() > 1) {
             curves_beside_edges(bins, plan, r, clock);
         } else {
