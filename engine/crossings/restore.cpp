@@ -50,29 +50,24 @@ struct Pieces {
 
 // Walks each piece once: paths from an end first, then the cycles left.
 Pieces pieces_of(std::span<const Point> points, std::span<const Edge> edges) {
-    constexpr PointId none = ShortestTwo::kNone;
     const std::size_t n = points.size();
-    std::vector<std::array<PointId, 2>> adjacent(n, {none, none});
-    for (const Edge& e : edges) {
-        adjacent[e.a][adjacent[e.a][0] == none ? 0 : 1] = e.b;
-        adjacent[e.b][adjacent[e.b][0] == none ? 0 : 1] = e.a;
-    }
+    const NeighbourTable table = neighbour_table(n, edges);
     constexpr std::uint32_t unseen = 0xffffffffu;
     Pieces pieces{std::vector<std::uint32_t>(n, unseen), {}};
     std::vector<PointId> walked;
     const auto walk = [&](PointId start, bool closed) {
         walked.clear();
         const auto id = static_cast<std::uint32_t>(pieces.real.size());
-        for (PointId at = start, from = none; at != none && pieces.of[at] == unseen;) {
+        for (PointId at = start, from = kNoVertex; at != kNoVertex && pieces.of[at] == unseen;) {
             pieces.of[at] = id;
             walked.push_back(at);
-            const PointId next = adjacent[at][0] != from ? adjacent[at][0] : adjacent[at][1];
-            from = at, at = next;
+            const std::array<PointId, 2>& next = table[at].ids;
+            from = std::exchange(at, next[0] != from ? next[0] : next[1]);
         }
         pieces.real.push_back(!spurious_path(points, walked, closed));
     };
     for (PointId p = 0; p < n; ++p)
-        if (pieces.of[p] == unseen && (adjacent[p][0] == none || adjacent[p][1] == none)) walk(p, false);
+        if (pieces.of[p] == unseen && table[p].degree < 2) walk(p, false);
     for (PointId p = 0; p < n; ++p)
         if (pieces.of[p] == unseen) walk(p, true);
     return pieces;

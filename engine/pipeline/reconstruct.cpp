@@ -292,14 +292,6 @@ struct Selection {
     std::size_t uncovered = 0;      // uncovered vertices kept
 };
 
-// The vertices not in keep (both ascending).
-std::vector<PointId> vertices_except(std::span<const PointId> vertices, std::span<const PointId> keep) {
-    std::vector<PointId> rest;
-    rest.reserve(vertices.size() - keep.size());
-    std::set_difference(vertices.begin(), vertices.end(), keep.begin(), keep.end(), std::back_inserter(rest));
-    return rest;
-}
-
 // Runs the greedy selection and splits the vertices (DESIGN 2.7): the
 // centres are the simplified set; keep_uncovered adds the vertices that no
 // centre's disc covers, as the paper's text does.
@@ -312,7 +304,7 @@ Selection select(std::span<const Point> points, const Stars& stars, double mu, b
     s.centres = select_centres(points, candidates, mu);
     if (!keep_uncovered) {
         s.retained = s.centres;
-        s.removed = vertices_except(stars.vertices, s.centres);
+        s.removed = ids_minus(stars.vertices, s.centres);
         return s;
     }
     const std::vector<std::uint8_t> covered = covered_by_centres(points, stars.vertices, s.centres, mu);
@@ -336,7 +328,6 @@ void record_selection(const Stars& stars, const Selection& s, Reconstruction& r)
     st.uncovered = s.uncovered;
 }
 
-// Steps 1-2, ϑ and curves on the retained vertices, renamed to input ids; outliers taken out when asked.
 // True when the chain filter and `--theta auto` run together: ϑ then comes
 // after the filter and the outlier rounds, among the curves they kept (before
 // them, outliers' chains joined to curves at made-up crossings survive the filter).
@@ -374,6 +365,7 @@ void restore_among_curves(std::span<const Point> points, const Options& options,
     r.stats.dropped_curves = dropped_curves, r.stats.dropped_edges = dropped_edges;
 }
 
+// Steps 1-2, ϑ and curves on the retained vertices, renamed to input ids; outliers taken out when asked.
 Reconstruction reconstruct_retained(std::span<const Point> points, const Options& options, const Selection& s) {
     const Options first = before_theta(options);
     Reconstruction r = reconstruct_ids(points, first, s.retained, s.mu > 0.0);

@@ -181,18 +181,22 @@ bool syncable(int fd) {
     return ::fstat(fd, &info) == 0 && (S_ISREG(info.st_mode) || S_ISBLK(info.st_mode));
 }
 
+// The identity of a stat's file when the stat succeeded (status 0) on a regular file.
+std::optional<FileId> regular_id(int status, const struct stat& info) {
+    if (status != 0 || !S_ISREG(info.st_mode)) return std::nullopt;
+    return FileId{static_cast<std::uint64_t>(info.st_dev), static_cast<std::uint64_t>(info.st_ino)};
+}
+
 // The identity of the regular file behind fd, if it is one.
 std::optional<FileId> regular_id(int fd) {
     struct stat info {};
-    if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) return std::nullopt;
-    return FileId{static_cast<std::uint64_t>(info.st_dev), static_cast<std::uint64_t>(info.st_ino)};
+    return regular_id(::fstat(fd, &info), info);
 }
 
 // The identity of the regular file at path (links followed), if it is one.
 std::optional<FileId> regular_id(const std::string& path) {
     struct stat info {};
-    if (::stat(path.c_str(), &info) != 0 || !S_ISREG(info.st_mode)) return std::nullopt;
-    return FileId{static_cast<std::uint64_t>(info.st_dev), static_cast<std::uint64_t>(info.st_ino)};
+    return regular_id(::stat(path.c_str(), &info), info);
 }
 
 // Gives a fresh temporary the mode (and, as root, the owner) of the file it
@@ -406,21 +410,21 @@ void AtomicFile::commit() {
     remove_stale_temporaries(target_);
 }
 
-// Copies a spool through, then syncs and closes the direct output (each checked).
+// Flushes (sync() fsyncs a written-through file or block device), or copies
+// the spool through and syncs the output then; closes it (each checked). On a
+// failure the destructor still closes what is open.
 void AtomicFile::commit_direct() {
     sync();
-    if (spooled_) {
-        if (const int error = detail::copy_bytes(::fileno(file_), direct_fd_, size_)) throw_write_failed(path_, error);
-        if (std::fclose(std::exchange(file_, nullptr)) != 0) throw_write_failed(path_, errno);
-    }
-    const int fd = spooled_ ? std::exchange(direct_fd_, -1) : direct_fd_;
-    if (syncable(fd) && ::fsync(fd) != 0 && errno != EINVAL) throw_write_failed(path_, errno);
-    committed_ = true;
     if (!spooled_) {
+        committed_ = true;
         if (std::fclose(std::exchange(file_, nullptr)) != 0) throw_write_failed(path_, errno);
-    } else if (::close(fd) != 0) {
-        throw_write_failed(path_, errno);
+        return;
     }
+    if (const int error = detail::copy_bytes(::fileno(file_), direct_fd_, size_)) throw_write_failed(path_, error);
+    if (std::fclose(std::exchange(file_, nullptr)) != 0) throw_write_failed(path_, errno);
+    if (syncable(direct_fd_) && ::fsync(direct_fd_) != 0 && errno != EINVAL) throw_write_failed(path_, errno);
+    committed_ = true;
+    if (::close(std::exchange(direct_fd_, -1)) != 0) throw_write_failed(path_, errno);
 }
 
 }  // namespace peel::io

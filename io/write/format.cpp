@@ -74,7 +74,6 @@ std::string_view format_name(Format f) {
     return "unknown";
 }
 
-// Checks the ids, then hands over to the format's writer.
 // The curves of a result as the curve formats show them: the refined ones
 // where a μ run refined them, their vertices numbered after the input points.
 struct ShownCurves {
@@ -94,6 +93,7 @@ ShownCurves with_refined_curves(std::span<const Point> points, const Reconstruct
     return shown;
 }
 
+// Checks the ids, then hands over to the format's writer.
 void write_result(const std::string& path, Format f, std::span<const Point> points,
                   const Reconstruction& result) {
     check_ids(path, points.size(), result);
