@@ -237,6 +237,10 @@ TEST_CASE("mu: the curve formats hold the refined curve, the edge formats the co
           reconstruct_bytes(input, temp_path("cli_refine.edges"), "--mu auto --no-refine"));
     const auto r = run_peel("reconstruct " + input + " -o " + shell_quoted(temp_path("cli_refine.geojson")) + " --mu auto");
     CHECK(r.output.find("curves refined onto the band's middle") != std::string::npos);
+    // Regression: the picture counted (and dotted) the refined vertices as input points.
+    const std::string svg = reconstruct_bytes(input, temp_path("cli_refine.svg"), "--mu auto");
+    CHECK(svg.find(">4000 input points<") != std::string::npos);
+    CHECK(svg == reconstruct_bytes(input, temp_path("cli_refine.svg"), "--mu auto --tiles 1"));
 }
 
 TEST_CASE("mu and theta: bad values are usage errors", "[cli][errors][noise]") {

@@ -102,6 +102,8 @@ void write_result(const std::string& path, Format f, std::span<const Point> poin
                               f == Format::csv || f == Format::svg;
     if (!result.refined.empty() && curve_format) {
         const ShownCurves shown = with_refined_curves(points, result);
+        // The picture's dots and its count are the input's, not the refined vertices.
+        if (f == Format::svg) return detail::write_svg(path, shown.points, shown.result, points.size());
         return write_result(path, f, shown.points, shown.result);
     }
     switch (f) {

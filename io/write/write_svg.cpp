@@ -294,12 +294,14 @@ void write_header(AtomicFile& out, const PixelMap& map, const Counts& n) {
 }  // namespace
 
 // Draws the points and curves: dots below, curves by layer, crosses, legend on top.
-void write_svg(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
-    const PixelMap map(box_of(points));
-    const Counts n = count_shapes(points, result);
+void write_svg(const std::string& path, std::span<const Point> points, const Reconstruction& result,
+               std::size_t input_points) {
+    const std::span<const Point> input = points.first(std::min(input_points, points.size()));
+    const PixelMap map(box_of(input));
+    const Counts n = count_shapes(input, result);
     AtomicFile out(path);
     write_header(out, map, n);
-    write_dots(out, map, points, n);
+    write_dots(out, map, input, n);
     write_layer(out, map, points, result.curves, Layer::outer, kOuterColor);
     write_layer(out, map, points, result.curves, Layer::hole, kHoleColor);
     write_layer(out, map, points, result.curves, Layer::open, kOpenColor);

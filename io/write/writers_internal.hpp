@@ -144,7 +144,10 @@ void write_edges_format(const std::string& path, const Reconstruction& result);
 void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 void write_wkt(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 void write_csv(const std::string& path, std::span<const Point> points, const Reconstruction& result);
-void write_svg(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+// The first input_points of points are the input, drawn as dots (all of them
+// unless told); the others are vertices of refined curves, drawn only in those.
+void write_svg(const std::string& path, std::span<const Point> points, const Reconstruction& result,
+               std::size_t input_points = static_cast<std::size_t>(-1));
 void write_geojsonl(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 void write_obj(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 void write_ply(const std::string& path, std::span<const Point> points, const Reconstruction& result);
