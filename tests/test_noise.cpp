@@ -2,6 +2,7 @@
 // force, tiled == global, and what they restore on generated scenes.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 
@@ -13,6 +14,7 @@
 #include "peel/delaunay.hpp"
 #include "peel/edge_order.hpp"
 #include "peel/generate/scenes.hpp"
+#include "peel/io/text_reader.hpp"
 #include "peel/reconstruct.hpp"
 #include "test_support.hpp"
 
@@ -337,6 +339,64 @@ TEST_CASE("mu auto: where the plain output has no fragments it is the output, by
         CHECK(automatic.stats.mu == 0.0);
         CHECK(automatic.edges == plain.edges);
         CHECK(automatic.curves.ids == plain.curves.ids);
+    }
+}
+
+// Regression: a filled integer-lattice block (5 % of "generate lattice") read as noise: all its
+// vertices are flowers, and --mu auto then wrote other edges than the plain run (F1 0.9989 -> 0.9856).
+TEST_CASE("noise verdict: clean scenes, integer lattices included, read clean and --mu auto is plain", "[noise]") {
+    for (const auto kind : generate::scene_kinds()) {
+        for (std::uint64_t seed : {1, 2}) {
+            for (std::size_t n : {3000, 50000}) {
+                INFO(kind << " seed " << seed << " n " << n);
+                const auto s = scene(std::string(kind), n, 0.0, 0.0, seed);
+                const Reconstruction plain = reconstruct(s.points, with({}, {}, 0));
+                CHECK_FALSE(plain.stats.noise_detected);
+                CHECK(plain.stats.dense_same_side_vertices < plain.stats.dense_vertices / 50);
+                const Reconstruction automatic = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
+                CHECK(automatic.stats.mu == 0.0);
+                CHECK(automatic.edges == plain.edges);
+            }
+        }
+    }
+}
+
+// Regression: 19 of the paper's 47 Reconstruct inputs read as noise (small drawings, where ends and
+// corners are a large share) and --mu auto changed 11 of them; its noise figures 20-21 must still read noisy.
+TEST_CASE("noise verdict: the paper's Reconstruct inputs read clean, its Noise_Removal inputs noisy", "[noise][public]") {
+    const std::filesystem::path root = std::filesystem::path(PEEL_SHARED_DIR) / "benchmark-data/peeling_the_longest";
+    if (!std::filesystem::exists(root)) {
+        WARN("no benchmark-data beside the project: skipped");
+        return;
+    }
+    std::size_t files = 0;
+    for (const char* folder : {"Reconstruct/Input_Files", "Noise_Removal/Input_Files"}) {
+        const bool noisy = std::string(folder).starts_with("Noise");
+        for (const auto& entry : std::filesystem::directory_iterator(root / folder)) {
+            if (entry.path().extension() != ".txt") continue;
+            INFO(entry.path().string());
+            const std::vector<Point> points = io::read_text_points(entry.path().string());
+            const Reconstruction plain = reconstruct(points, with({}, {}, 0));
+            CHECK(plain.stats.noise_detected == noisy);
+            if (!noisy) CHECK(reconstruct(points, with({Mode::automatic, 0.0}, {}, 0)).edges == plain.edges);
+            ++files;
+        }
+    }
+    CHECK(files == 52);
+}
+
+// The verdict reads the same on every path: the same-side count is a star fact like the flowers.
+TEST_CASE("noise verdict: the same-side count is equal on the global and tiled paths", "[noise][tiled]") {
+    for (double noise : {0.0, 1.0, 2.0}) {
+        const auto s = scene("mixed", 20000, noise, 0.2, 4);
+        const Reconstruction global = reconstruct(s.points, with({}, {}, 0));
+        for (unsigned tiles : {1u, 4u, 16u}) {
+            INFO("noise " << noise << " tiles " << tiles);
+            const Reconstruction tiled = reconstruct(s.points, with({}, {}, tiles, 1024));
+            CHECK(tiled.stats.dense_same_side_vertices == global.stats.dense_same_side_vertices);
+            CHECK(tiled.stats.noise_detected == global.stats.noise_detected);
+        }
+        CHECK(global.stats.noise_detected == (noise >= 1.0));
     }
 }
 

@@ -14,6 +14,8 @@
 #include <random>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 
 #include "peel/delaunay.hpp"
@@ -135,6 +137,7 @@ void verify_stats(std::span<const Point> points, const Reconstruction& r) {
     REQUIRE((s.outlier_rounds == 0) == r.outliers.empty());
     REQUIRE(s.flower_vertices <= s.vertices);
     REQUIRE(s.dense_flower_vertices <= s.dense_vertices);
+    REQUIRE(s.dense_same_side_vertices <= s.dense_vertices);
     REQUIRE(s.isolated_points == r.isolated.size());
     REQUIRE(s.closed_curves + s.open_curves == r.curves.size());
 }
@@ -163,7 +166,8 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
            s.closed_curves == t.closed_curves && s.open_curves == t.open_curves && s.holes == t.holes &&
            s.isolated_points == t.isolated_points && a.centres == b.centres && a.removed == b.removed &&
            s.flower_vertices == t.flower_vertices && s.dense_vertices == t.dense_vertices &&
-           s.dense_flower_vertices == t.dense_flower_vertices && s.noise_detected == t.noise_detected &&
+           s.dense_flower_vertices == t.dense_flower_vertices &&
+           s.dense_same_side_vertices == t.dense_same_side_vertices && s.noise_detected == t.noise_detected &&
            s.mu == t.mu && s.median_spacing == t.median_spacing && s.theta == t.theta &&
            s.curve_ends == t.curve_ends && s.crossing_edges == t.crossing_edges && s.junctions == t.junctions &&
            s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices &&
@@ -208,9 +212,25 @@ std::vector<std::pair<Point, Point>> edge_geometry(std::span<const Point> points
     return geometry;
 }
 
+namespace {
+
+// This process's scratch folder, removed when the process ends.
+struct ScratchFolder {
+    std::string path = std::string(PEEL_TEST_TMP) + "/" + std::to_string(::getpid());
+    ScratchFolder() { std::filesystem::create_directories(path); }
+    ~ScratchFolder() {
+        std::error_code ignored;
+        std::filesystem::remove_all(path, ignored);
+    }
+};
+
+}  // namespace
+
+// Each test process gets its own folder: CTest runs the cases of one binary in parallel, and two
+// cases that wrote the same scratch name raced (one removed the file the other was about to read).
 std::string temp_path(const std::string& name) {
-    std::filesystem::create_directories(PEEL_TEST_TMP);
-    return std::string(PEEL_TEST_TMP) + "/" + name;
+    static const ScratchFolder folder;
+    return folder.path + "/" + name;
 }
 
 ProcessResult run_peel(const std::string& arguments) {

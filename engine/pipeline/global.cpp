@@ -46,6 +46,7 @@ void run_global(std::span<const Point> points, const PathPlan& plan, Reconstruct
     r.stats.flower_vertices = peeled.flower_vertices;
     const FlowerCensus flowers = census(peeled.spacing);
     r.stats.dense_vertices = flowers.dense, r.stats.dense_flower_vertices = flowers.dense_flowers;
+    r.stats.dense_same_side_vertices = flowers.dense_same_side;
     clock.lap("triangulate+step1");
 
     if (peeled.vertex_count != points.size()) {

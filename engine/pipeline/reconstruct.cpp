@@ -33,6 +33,8 @@ namespace {
 // Noise is detected when at least this fraction of the dense vertices has a
 // valid flower (bench/noise.py measures the fraction on clean and noisy scenes).
 constexpr double kNoiseFlowerFraction = 0.025;
+constexpr double kNoiseSameSideFraction = 0.10;
+constexpr std::size_t kNoiseMinDenseVertices = 200;
 
 // `--mu auto` weighs the plain output against the centres at these multiples
 // of the median spacing, smallest first, by their fragments (open curves and
@@ -323,6 +325,7 @@ void record_selection(const Stars& stars, const Selection& s, Reconstruction& r)
     st.points = in.points, st.duplicates = in.duplicates, st.vertices = in.vertices;
     st.flower_vertices = in.flower_vertices, st.noise_detected = in.noise_detected;
     st.dense_vertices = in.dense_vertices, st.dense_flower_vertices = in.dense_flower_vertices;
+    st.dense_same_side_vertices = in.dense_same_side_vertices;
     st.median_spacing = in.median_spacing;
     st.mu = s.mu, st.centres = s.centres.size(), st.simplified_away = s.removed.size();
     st.uncovered = s.uncovered;
@@ -564,11 +567,15 @@ void finish_curves(std::span<const Point> points, std::span<const PointId> skipp
 }
 
 // Fewer than 4 vertices, or all of them on a line (the triangulation a path:
-// as many edges as vertices less one), have no fan to read noise from.
+// as many edges as vertices less one), have no fan to read noise from; under
+// 200 dense vertices, a drawing's ends and corners read like noise (the 16
+// ends among the 112 dense vertices of the paper's clean Figure 14e).
 bool noise_verdict(const Stats& stats) {
     if (stats.vertices < 4 || stats.delaunay_edges + 1 <= stats.vertices) return false;
-    return stats.dense_vertices > 0 &&
-           double(stats.dense_flower_vertices) >= kNoiseFlowerFraction * double(stats.dense_vertices);
+    const double dense = double(stats.dense_vertices);
+    return stats.dense_vertices >= kNoiseMinDenseVertices &&
+           double(stats.dense_flower_vertices) >= kNoiseFlowerFraction * dense &&
+           double(stats.dense_same_side_vertices) >= kNoiseSameSideFraction * dense;
 }
 
 Reconstruction reconstruct(std::span<const Point> points, const Options& options) {

@@ -161,6 +161,7 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     r.stats.flower_vertices = totals.flowers;
     const FlowerCensus flowers = census(spacing);
     r.stats.dense_vertices = flowers.dense, r.stats.dense_flower_vertices = flowers.dense_flowers;
+    r.stats.dense_same_side_vertices = flowers.dense_same_side;
 }
 
 }  // namespace peel

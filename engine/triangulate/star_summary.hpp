@@ -35,12 +35,13 @@ struct StarSummary {
     }
 };
 
-// Shortest-edge lengths of all vertices and of the flower vertices, counted in
-// bins of 1/16 octave of the squared length (the sign-free top 15 bits of the
-// double). Bins are exact counts, so every path gets the same histogram.
+// Shortest-edge lengths of all vertices, of the flower vertices and of the
+// same-side vertices (their two nearest neighbours less than 90 degrees apart),
+// counted in bins of 1/16 octave of the squared length (the sign-free top 15
+// bits of the double). Bins are exact counts, so every path gets the same histogram.
 struct SpacingHistogram {
     static constexpr std::size_t kBins = std::size_t{1} << 15;
-    std::vector<std::uint32_t> all, flowers;
+    std::vector<std::uint32_t> all, flowers, same_side;
 
     // The bin of a squared length.
     static std::size_t bin(double length2) { return std::size_t(std::bit_cast<std::uint64_t>(length2) >> 48) & (kBins - 1); }
@@ -48,24 +49,29 @@ struct SpacingHistogram {
     static double lower_edge(std::size_t b) { return std::bit_cast<double>(std::uint64_t(b) << 48); }
 
     // Counts one vertex by its shortest squared edge length.
-    void add(double shortest2, bool flower) {
-        if (all.empty()) all.assign(kBins, 0), flowers.assign(kBins, 0);
-        ++all[bin(shortest2)];
-        flowers[bin(shortest2)] += flower;
+    void add(double shortest2, bool flower, bool same) {
+        if (all.empty()) all.assign(kBins, 0), flowers.assign(kBins, 0), same_side.assign(kBins, 0);
+        const std::size_t b = bin(shortest2);
+        ++all[b];
+        flowers[b] += flower;
+        same_side[b] += same;
     }
     // Adds another histogram's counts.
     void merge(const SpacingHistogram& other) {
         if (other.all.empty()) return;
-        if (all.empty()) all.assign(kBins, 0), flowers.assign(kBins, 0);
-        for (std::size_t b = 0; b < kBins; ++b) all[b] += other.all[b], flowers[b] += other.flowers[b];
+        if (all.empty()) all.assign(kBins, 0), flowers.assign(kBins, 0), same_side.assign(kBins, 0);
+        for (std::size_t b = 0; b < kBins; ++b)
+            all[b] += other.all[b], flowers[b] += other.flowers[b], same_side[b] += other.same_side[b];
     }
 };
 
 // What the noise verdict reads from a histogram: vertices whose shortest edge is
-// at most 1.5 times the (binned) median spacing are "dense", and among them the flowers.
+// at most 1.5 times the (binned) median spacing are "dense", and among them the
+// flowers and the same-side vertices.
 struct FlowerCensus {
     std::size_t dense = 0;
     std::size_t dense_flowers = 0;
+    std::size_t dense_same_side = 0;
 };
 
 // Counts the dense vertices and dense flowers of a histogram.
@@ -78,7 +84,8 @@ inline FlowerCensus census(const SpacingHistogram& h) {
     for (std::size_t seen = 0; median < SpacingHistogram::kBins; ++median)
         if ((seen += h.all[median]) * 2 >= total) break;
     const std::size_t last = SpacingHistogram::bin(2.25 * SpacingHistogram::lower_edge(median));
-    for (std::size_t b = 0; b <= last && b < SpacingHistogram::kBins; ++b) c.dense += h.all[b], c.dense_flowers += h.flowers[b];
+    for (std::size_t b = 0; b <= last && b < SpacingHistogram::kBins; ++b)
+        c.dense += h.all[b], c.dense_flowers += h.flowers[b], c.dense_same_side += h.same_side[b];
     return c;
 }
 
@@ -126,9 +133,7 @@ private:
 // Accumulates one vertex's star, one finite neighbour at a time.
 class StarScan {
 public:
-    // with_nearest: also find the two shortest neighbours (for a summary that stores them).
-    StarScan(std::span<const Point> points, PointId v, bool with_nearest = true)
-        : points_(points), v_(v), with_nearest_(with_nearest), nearest_(points, v) {}
+    StarScan(std::span<const Point> points, PointId v) : points_(points), v_(v), nearest_(points, v) {}
 
     // Notes that the star is open: v is on the convex hull.
     void add_infinite() { on_hull_ = true; }
@@ -140,20 +145,30 @@ public:
     void add(PointId q, double length2) {
         min2_ = std::min(min2_, length2), max2_ = std::max(max2_, length2);  // no branches on random lengths
         ++count_;
-        if (with_nearest_) nearest_.offer(q, length2);
+        nearest_.offer(q, length2);
     }
 
     // The flower test: longest / shortest incident edge < 2, in squared lengths.
     bool flower() const { return count_ > 0 && max2_ < 4.0 * min2_; }
 
-    // Stores the facts the summary asks for under index `at` (the nearest two
-    // only when scanned with them) and counts the vertex in the histogram;
-    // returns the flower flag.
+    // True when the two nearest neighbours lie less than 90 degrees apart, seen
+    // from v: on a clean curve they lie on either side of v (but at an end, a
+    // sharp corner or a near contact); in a noisy band, often on one side.
+    bool same_side() const {
+        if (nearest_.second() == ShortestTwo::kNone) return false;
+        const Point& v = points_[v_];
+        const Point& a = points_[nearest_.first()];
+        const Point& b = points_[nearest_.second()];
+        return (a.x - v.x) * (b.x - v.x) + (a.y - v.y) * (b.y - v.y) > 0.0;
+    }
+
+    // Stores the facts the summary asks for under index `at` and counts the
+    // vertex in the histogram; returns the flower flag.
     bool store(StarSummary& summary, PointId at, SpacingHistogram& histogram) const {
         const bool is_flower = flower();
         // Hull vertices have an open fan of triangles: their flowers say nothing
         // about noise, so the verdict's histogram leaves them out.
-        if (count_ > 0 && !on_hull_) histogram.add(min2_, is_flower);
+        if (count_ > 0 && !on_hull_) histogram.add(min2_, is_flower, same_side());
         if (!summary.flower.empty()) summary.flower[at] = is_flower;
         if (!summary.nearest.empty()) summary.nearest[at] = nearest_.first(), summary.second[at] = nearest_.second();
         return is_flower;
@@ -164,7 +179,6 @@ private:
     PointId v_;
     std::size_t count_ = 0;
     bool on_hull_ = false;
-    bool with_nearest_;
     double min2_ = INFINITY, max2_ = -INFINITY;  // over the finite neighbours so far
     NearestTwo nearest_;
 };

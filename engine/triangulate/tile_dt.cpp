@@ -402,16 +402,16 @@ private:
     // longest edge of one of the two finite faces beside it. Each spoke key is
     // computed once and also feeds the star facts stored in the summary.
     void peel_and_store(Vertex v, ShortestTwo& shortest, StarSummary& summary) {
-        counts_.flowers += peel_star(v, shortest, !summary.nearest.empty()).store(summary, dt_.info(v), scratch_.spacing);
+        counts_.flowers += peel_star(v, shortest).store(summary, dt_.info(v), scratch_.spacing);
     }
 
     // Peels v's star: sets its two shortest G-neighbours, counts the edges whose
-    // smaller end it is, returns its scan (with its nearest two when asked).
-    StarScan peel_star(Vertex v, ShortestTwo& shortest, bool with_nearest) {
+    // smaller end it is, returns its scan.
+    StarScan peel_star(Vertex v, ShortestTwo& shortest) {
         gather_spokes(v);
         mark_longest_spokes();
         const PointId at = dt_.info(v);
-        StarScan scan(points_, at, with_nearest);
+        StarScan scan(points_, at);
         NearestTwo kept(points_, at);
         for (const Spoke& s : spokes_) {
             if (s.to == kInfiniteSpoke) {

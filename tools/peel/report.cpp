@@ -47,6 +47,7 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"flower_fraction", number(fraction)},
             {"dense_vertices", std::to_string(s.dense_vertices)},
             {"dense_flower_vertices", std::to_string(s.dense_flower_vertices)},
+            {"dense_same_side_vertices", std::to_string(s.dense_same_side_vertices)},
             {"noise_detected", s.noise_detected ? "true" : "false"},
             {"median_spacing", number(s.median_spacing)},
             {"mu", number(s.mu)},
@@ -160,10 +161,12 @@ std::string report_json(const ReconstructArgs& args, const Stats& stats) {
 std::string noise_text(const Stats& stats) {
     std::ostringstream out;
     out.precision(3);
-    const double percent =
-        stats.dense_vertices ? 100.0 * double(stats.dense_flower_vertices) / double(stats.dense_vertices) : 0.0;
-    out << "peel: noise: " << stats.flower_vertices << " flower vertices (" << percent << " % of the dense ones), "
-        << (stats.noise_detected ? "noise detected" : "no noise detected");
+    const auto percent_of_dense = [&](std::size_t n) {
+        return stats.dense_vertices ? 100.0 * double(n) / double(stats.dense_vertices) : 0.0;
+    };
+    out << "peel: noise: " << stats.flower_vertices << " flower vertices (" << percent_of_dense(stats.dense_flower_vertices)
+        << " % of the dense ones), " << percent_of_dense(stats.dense_same_side_vertices)
+        << " % with their nearest two on one side, " << (stats.noise_detected ? "noise detected" : "no noise detected");
     if (stats.mu > 0.0)
         out << "; mu " << stats.mu << ": " << stats.centres << " centres, " << stats.simplified_away
             << " points simplified away";

@@ -72,6 +72,7 @@ struct Stats {
     std::size_t flower_vertices = 0;  // input vertices with a valid flower (before any simplification)
     std::size_t dense_vertices = 0;         // vertices whose shortest edge is <= 1.5 x the median spacing
     std::size_t dense_flower_vertices = 0;  // of those, the flower vertices
+    std::size_t dense_same_side_vertices = 0;  // of those, the ones whose two nearest neighbours lie < 90° apart
     bool noise_detected = false;      // the flower verdict (see noise_verdict)
     double mu = 0.0;                  // the μ distance used; 0: no simplification
     double median_spacing = 0.0;      // median nearest-neighbour distance (when μ needed it)
@@ -126,10 +127,13 @@ Reconstruction reconstruct(std::span<const Point> points, const Options& options
 // (r.centres, r.removed, r.duplicates and the noise stats; no edges or curves).
 Reconstruction simplify(std::span<const Point> points, const Options& options);
 
-// The flower verdict: noise is detected when at least 2.5 % of the dense
-// vertices (shortest edge at most 1.5 times the median spacing, from a
-// histogram in 1/16-octave bins) have a valid flower. Sparse outliers have
-// flowers too, but they are not dense.
+// The noise verdict, on the dense vertices (shortest edge at most 1.5 times
+// the median spacing, from a histogram in 1/16-octave bins; sparse outliers
+// are not dense): noise is detected when there are at least 200 of them, at
+// least 2.5 % have a valid flower, and at least 10 % see their two nearest
+// neighbours less than 90 degrees apart (a band, not a line: on a clean curve
+// that happens only at ends, sharp corners and near contacts; a filled
+// lattice block is all flowers but its nearest two are at 90 or 180 degrees).
 bool noise_verdict(const Stats& stats);
 
 }  // namespace peel
