@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
+#include <optional>
+#include <unordered_set>
 #include <utility>
 
 #include <tbb/parallel_for.h>
@@ -36,6 +39,45 @@ std::vector<Point> in_priority_order(std::span<const Point> points, std::span<co
     for (std::size_t i = 0; i < order.size(); ++i) ordered[i] = points[order[i]];
     return ordered;
 }
+
+// The cells of a grid of side just under r / sqrt(2) that hold a centre: two
+// points in one cell are closer than r (the 0.1 % margin keeps that true through
+// the rounding of the cell arithmetic), so a vertex in such a cell is covered
+// without a tree query. Vertices elsewhere still get the exact query.
+class CentreCells {
+public:
+    CentreCells(std::span<const Point> centres, double r) : side_(0.999 * r / std::sqrt(2.0)) {
+        if (!(side_ > 0.0) || !std::isfinite(side_)) return;
+        cells_.reserve(centres.size());
+        for (const Point& c : centres)
+            if (const auto key = cell_of(c)) cells_.insert(*key);
+    }
+
+    // True when p's cell holds a centre (so one lies within r of p).
+    bool shares_cell(const Point& p) const {
+        if (cells_.empty()) return false;
+        const auto key = cell_of(p);
+        return key && cells_.count(*key) > 0;
+    }
+
+private:
+    // The cell of p as one 64-bit key; none where the cell index leaves 32 bits.
+    std::optional<std::uint64_t> cell_of(const Point& p) const {
+        const double cx = std::floor(p.x / side_), cy = std::floor(p.y / side_);
+        constexpr double kLimit = 2147483647.0;
+        if (!(std::abs(cx) < kLimit && std::abs(cy) < kLimit)) return std::nullopt;
+        const auto half = [](double c) { return std::uint64_t(std::uint32_t(std::int32_t(c))); };
+        return (half(cx) << 32) | half(cy);
+    }
+
+    // Cell keys are two packed indices: mixed, or nearby cells crowd few buckets.
+    struct MixedKey {
+        std::size_t operator()(std::uint64_t key) const { return std::size_t(mix(key)); }
+    };
+
+    double side_;
+    std::unordered_set<std::uint64_t, MixedKey> cells_;
+};
 
 }  // namespace
 
@@ -73,12 +115,13 @@ std::vector<std::uint8_t> covered_by_centres(std::span<const Point> points, std:
                                              std::span<const PointId> centres, double mu) {
     std::vector<Point> centre_points(centres.size());
     for (std::size_t i = 0; i < centres.size(); ++i) centre_points[i] = points[centres[i]];
+    const CentreCells cells(centre_points, mu);
     const PointIndex index(std::move(centre_points));
     std::vector<std::uint8_t> covered(points.size(), 0);
     const double mu2 = mu * mu;
     tbb::parallel_for(std::size_t{0}, vertices.size(), [&](std::size_t i) {
         const PointId p = vertices[i];
-        covered[p] = index.any_within(points[p], mu2);
+        covered[p] = cells.shares_cell(points[p]) || index.any_within(points[p], mu2);
     });
     for (PointId c : centres) covered[c] = 0;
     return covered;

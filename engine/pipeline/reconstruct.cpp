@@ -266,6 +266,20 @@ void remove_outliers(std::span<const Point> points, const Options& options, std:
     r.outliers = std::move(outliers);
 }
 
+// True when the chain filter and `--theta auto` run together: ϑ then comes
+// after the filter and the outlier rounds, among the curves they kept (before
+// them, outliers' chains joined to curves at made-up crossings survive the filter).
+bool theta_after_filter(const Options& options) {
+    return options.drop_chains && options.theta.mode == StageParameter::Mode::automatic;
+}
+
+// The options of the passes before ϑ: without ϑ when it comes after the filter.
+Options before_theta(const Options& options) {
+    Options first = options;
+    if (theta_after_filter(options)) first.theta = {};
+    return first;
+}
+
 // The first pass of the μ stage: the input's stars, without Steps 1-2.
 struct Stars {
     Reconstruction base;   // duplicates, vertex and flower counts, stage times
@@ -273,12 +287,17 @@ struct Stars {
     std::vector<PointId> vertices;
 };
 
-// Triangulates the input for its flowers (and spacing when μ needs it).
+// Triangulates the input for its flowers (and spacing when μ needs it); under
+// `--mu auto` the same pass also runs the plain pipeline's first pass, which
+// is choose_mu's first try (see plain_try), so the input is triangulated once.
 Stars read_stars(std::span<const Point> points, const Options& options) {
-    PathPlan plan;
+    const bool automatic = options.mu.mode == StageParameter::Mode::automatic;
+    Options first = before_theta(options);
+    first.mu = {}, first.edges_ready = {};
+    PathPlan plan = automatic ? full_plan(first) : PathPlan{};
     plan.needs.flowers = true;
     plan.needs.nearest = options.mu.mode != StageParameter::Mode::value;
-    plan.curves = false;
+    plan.curves = automatic;
     Stars stars;
     stars.base = run_path(points, options, plan, stars.summary);
     stars.vertices = ids_except(points.size(), stars.base.duplicates);
@@ -329,20 +348,6 @@ void record_selection(const Stars& stars, const Selection& s, Reconstruction& r)
     st.median_spacing = in.median_spacing;
     st.mu = s.mu, st.centres = s.centres.size(), st.simplified_away = s.removed.size();
     st.uncovered = s.uncovered;
-}
-
-// True when the chain filter and `--theta auto` run together: ϑ then comes
-// after the filter and the outlier rounds, among the curves they kept (before
-// them, outliers' chains joined to curves at made-up crossings survive the filter).
-bool theta_after_filter(const Options& options) {
-    return options.drop_chains && options.theta.mode == StageParameter::Mode::automatic;
-}
-
-// The options of the passes before ϑ: without ϑ when it comes after the filter.
-Options before_theta(const Options& options) {
-    Options first = options;
-    if (theta_after_filter(options)) first.theta = {};
-    return first;
 }
 
 // After the filter: the vertices on r's curves reconstructed once more, with
@@ -401,6 +406,18 @@ Reconstruction reconstruct_selection(std::span<const Point> points, const Option
     return r;
 }
 
+// choose_mu's plain try: what run_plain gives, from the stars pass's own
+// Steps 1-2 (read_stars ran the plain plan under --mu auto).
+Reconstruction plain_try(std::span<const Point> points, const Options& options, const Stars& stars,
+                         const Selection& plain) {
+    Reconstruction r = stars.base;
+    remove_outliers(points, before_theta(options), stars.vertices, r);
+    restore_among_curves(points, options, stars.vertices, r, false);
+    r.stats.retained_flower_vertices = r.stats.flower_vertices;
+    record_selection(stars, plain, r);
+    return r;
+}
+
 // The pieces a reconstruction breaks into: open curves and isolated points.
 std::size_t fragments(const Stats& s) { return s.open_curves + s.isolated_points; }
 
@@ -428,7 +445,7 @@ std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, co
                                                const Stars& stars) {
     const Stats& input = stars.base.stats;
     Selection plain{0.0, {}, {}, stars.vertices, 0};
-    std::pair<Selection, Reconstruction> best{plain, reconstruct_selection(points, options, stars, plain, 0.0)};
+    std::pair<Selection, Reconstruction> best{plain, plain_try(points, options, stars, plain)};
     const std::size_t plain_fragments = fragments(best.second.stats);
     if (!input.noise_detected || input.median_spacing <= 0.0 || plain_fragments == 0) {
         best.second.stats.mu_choice = input.noise_detected ? "plain: 0 fragments" : "no noise detected";
