@@ -6,8 +6,9 @@ project(peel VERSION 0.1.0 LANGUAGES CXX
 option(PEEL_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(PEEL_BUILD_BENCH "Build the benchmark drivers in bench/" ON)
 option(PEEL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(PEEL_WITH_GDAL "Write GIS formats (GeoPackage, Shapefile, FlatGeobuf, any OGR driver) through GDAL when it is found" ON)
 option(PEEL_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; instruments the whole build)" OFF)
-foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS PEEL_BUILD_FUZZERS)
+foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS PEEL_WITH_GDAL PEEL_BUILD_FUZZERS)
   message(STATUS "${opt}: ${${opt}}")
 endforeach()
 
@@ -106,6 +107,23 @@ add_library(peel_io STATIC
   io/write/write_ply.cpp
   io/write/write_streamed.cpp)
 add_library(peel::io ALIAS peel_io)
+# GIS outputs (.gpkg, .shp, .fgb, ogr:DRIVER) and --crs through GDAL, in one translation unit.
+if(PEEL_WITH_GDAL)
+  find_package(GDAL CONFIG QUIET)
+  if(NOT GDAL_FOUND)
+    find_package(GDAL QUIET)
+  endif()
+endif()
+if(PEEL_WITH_GDAL AND GDAL_FOUND)
+  target_sources(peel_io PRIVATE io/gis/ogr_output.cpp)
+  target_link_libraries(peel_io PRIVATE GDAL::GDAL)
+  set(PEEL_GDAL_LINKED TRUE)
+  message(STATUS "peel: GIS outputs through GDAL ${GDAL_VERSION}")
+else()
+  set(PEEL_GDAL_LINKED FALSE)
+  target_sources(peel_io PRIVATE io/gis/ogr_missing.cpp)
+  message(STATUS "peel: GIS outputs left out (no GDAL; install libgdal-dev): .gpkg, .shp, .fgb, ogr:DRIVER, --crs")
+endif()
 set_target_properties(peel_io PROPERTIES EXPORT_NAME io OUTPUT_NAME peel_io)
 target_include_directories(peel_io
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io/include> $<INSTALL_INTERFACE:include>

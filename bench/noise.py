@@ -51,6 +51,7 @@ from svgplot import bar_plot_svg, line_plot, line_plot_svg, write_grid  # noqa: 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "bench" / "results"
 FLOWER_THRESHOLD = 0.025        # kNoiseFlowerFraction in engine/pipeline/reconstruct.cpp
+SAME_SIDE_THRESHOLD = 0.10      # kNoiseSameSideFraction in engine/pipeline/reconstruct.cpp
 THETAS = [1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2, 2.4, 2.6, 2.8, 3.0]  # 2.8, 3.0: past the paper's 1-2
 MUS = ["none", "auto", "2x", "4x", "8x", "16x", "24x"]
 
@@ -129,9 +130,10 @@ def noise_facts(report):
     nc = report["noise_and_crossings"]
     dense = nc["dense_vertices"]
     frac = nc["dense_flower_vertices"] / dense if dense else 0.0
+    same = nc["dense_same_side_vertices"] / dense if dense else 0.0
     ms = nc["median_spacing"]
     mu = nc["mu"]
-    return {"flower_fraction": frac, "noise_detected": bool(nc["noise_detected"]),
+    return {"flower_fraction": frac, "same_side_fraction": same, "noise_detected": bool(nc["noise_detected"]),
             "median_spacing": ms, "mu": mu, "mu_over_median": mu / ms if ms else 0.0,
             "simplified_away": nc["simplified_away"], "centres": nc["centres"]}
 
@@ -623,13 +625,17 @@ def write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel, results=
     for name, r, _ in vlist:
         md.append(f"| {name} | {100 * r['flower_fraction']:.3f} % | {'yes' if r['noise_detected'] else 'no'} | "
                   f"{r['mu_over_median']:.1f} | {r['simplified_away']:,} |")
-    groups = {}
+    groups, same_groups = {}, {}
     for name, r, g in vlist:
         groups.setdefault(g, []).append(r["flower_fraction"])
+        same_groups.setdefault(g, []).append(r["same_side_fraction"])
     gname = ["clean scenes", "outlier scenes", "noise bands", "noise levels"]
     wrong = [name for name, r, g in vlist if r["noise_detected"] != (g >= 2)]
-    readme += ["", f"Noise verdict (flower fraction, threshold {100 * FLOWER_THRESHOLD:g} %): " +
+    readme += ["", f"Noise verdict (at least {100 * FLOWER_THRESHOLD:g} % flowers and {100 * SAME_SIDE_THRESHOLD:g} % "
+               "same-side vertices among at least 200 dense ones). Flower fraction: " +
                "; ".join(f"{gname[g]} {100 * min(v):.2f}–{100 * max(v):.2f} %" for g, v in sorted(groups.items())) +
+               ". Same-side fraction: " +
+               "; ".join(f"{gname[g]} {100 * min(v):.2f}–{100 * max(v):.2f} %" for g, v in sorted(same_groups.items())) +
                (f". Verdict differs from the kind of input (noisy = band or level) for: {', '.join(wrong)}."
                 if wrong else ". Every input judged by its kind.")]
     bar_svg = bar_plot_svg("flower fraction of the input (dense flower vertices / dense vertices)",
@@ -638,6 +644,13 @@ def write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel, results=
                            threshold=100 * FLOWER_THRESHOLD, threshold_label=f"verdict {100 * FLOWER_THRESHOLD:g} %")
     with open(results / "noise_verdict.svg", "w") as f:
         f.write(bar_svg + "\n")
+    same_svg = bar_plot_svg("same-side fraction of the input (dense vertices whose nearest two lie < 90° apart)",
+                            "same-side fraction, %  (blue clean, orange outliers, green noise band, red noise level)",
+                            [(name, 100 * r["same_side_fraction"], g) for name, r, g in vlist],
+                            threshold=100 * SAME_SIDE_THRESHOLD,
+                            threshold_label=f"verdict {100 * SAME_SIDE_THRESHOLD:g} %")
+    with open(results / "noise_verdict_same_side.svg", "w") as f:
+        f.write(same_svg + "\n")
 
     intro = (f"`{cmd}` on this machine ({os.cpu_count()} cores), Release build, {peel.runs} peel runs, "
              f"{runtime:.0f} s in all.")

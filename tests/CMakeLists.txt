@@ -58,6 +58,10 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clients/ply_open3d.py $<TARGET_FILE:peel>
                    ${CMAKE_CURRENT_BINARY_DIR}/tmp/open3d)
   set_tests_properties(client_open3d_reads_ply PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  add_test(NAME client_gdal_reads_gis_outputs
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clients/gis_ogr.py $<TARGET_FILE:peel>
+                   ${CMAKE_CURRENT_BINARY_DIR}/tmp/gis)
+  set_tests_properties(client_gdal_reads_gis_outputs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 peel_add_test(test_determinism test_determinism.cpp test_support.cpp)
 add_dependencies(test_determinism peel)

@@ -3,6 +3,7 @@
 // outputs that would destroy an input refused.
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -10,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include "binary_fixtures.hpp"
+#include "peel/io/gis.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -224,4 +226,94 @@ TEST_CASE("a text input with no point line is an error naming the file and its f
               std::string::npos);
         CHECK_FALSE(fs::exists(out));
     }
+}
+
+namespace {
+
+// The "Feature Count" lines ogrinfo prints for every layer of a GIS file, or "" when it cannot open it.
+std::string ogr_feature_counts(const std::string& path) {
+    const std::string counts = temp_path("outputs_gis.counts");
+    run_shell("ogrinfo -so -al " + shell_quoted(path) + " 2>/dev/null | grep 'Feature Count' > " + shell_quoted(counts));
+    return read_file(counts);
+}
+
+// True when this peel writes GIS formats and ogrinfo is there to read them.
+bool gis_testable() {
+    if (!peel::io::gdal_available()) {
+        WARN("peel built without GDAL: GIS outputs not tested");
+        return false;
+    }
+    if (run_shell("ogrinfo --version > /dev/null 2>&1") != 0) {
+        WARN("no ogrinfo: GIS outputs not tested");
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+// Regression guard for the GIS outputs: GDAL writes a scratch copy, which AtomicFile puts in place.
+TEST_CASE("GIS outputs: a symlink's target is written, a FIFO gets the whole file, a failure leaves nothing", "[cli][outputs][gis]") {
+    if (!gis_testable()) return;
+    const std::string input = scene("outputs_gis");
+    const std::string reference = temp_path("outputs_gis_reference.gpkg");
+    REQUIRE(run_peel("reconstruct " + shell_quoted(input) + " -q -o " + shell_quoted(reference)).exit_code == 0);
+    const std::string counts = ogr_feature_counts(reference);
+    REQUIRE(std::count(counts.begin(), counts.end(), '\n') == 3);  // polygons, open curves, isolated points
+
+    const std::string target = temp_path("outputs_gis_target.gpkg"), link = temp_path("outputs_gis_link.gpkg");
+    write_file(target, "old\n");
+    fs::remove(link);
+    fs::create_symlink(target, link);
+    for (const char* options : {"", "--stream"}) {
+        REQUIRE(run_peel("reconstruct " + shell_quoted(input) + " -q -o " + shell_quoted(link) + " " + options).exit_code == 0);
+        CHECK(fs::is_symlink(link));
+        CHECK(ogr_feature_counts(target) == counts);
+    }
+
+    const std::string fifo = temp_path("outputs_gis.fifo"), got = temp_path("outputs_gis_fifo.gpkg");
+    fs::remove(fifo), fs::remove(got);
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    REQUIRE(run_shell("sh -c 'cat " + fifo + " > " + got + " & " + PEEL_BINARY + " reconstruct " + input + " -q -o " +
+                      fifo + " --format gpkg; rc=$?; wait; exit $rc'") == 0);
+    CHECK(fs::is_fifo(fifo));
+    CHECK(ogr_feature_counts(got) == counts);
+
+    const std::string bad = temp_path("outputs_gis_bad.xy"), out = temp_path("outputs_gis_bad.gpkg");
+    const std::string scratch = temp_path("outputs_gis_scratch");
+    write_file(bad, read_file(input) + "1 oops\n");
+    fs::remove(out), fs::remove_all(scratch), fs::create_directories(scratch);
+    for (const char* format : {"gpkg", "shp", "fgb"}) {
+        const auto r = run_peel("reconstruct " + shell_quoted(bad) + " -q --tmp " + shell_quoted(scratch) + " -o " +
+                                shell_quoted(out) + " --format " + format);
+        CHECK(r.exit_code == 1);
+        CHECK_FALSE(fs::exists(out));
+    }
+    CHECK(fs::is_empty(scratch));
+}
+
+TEST_CASE("GIS outputs: a bad --crs, an unknown driver and a Shapefile to standard output are usage errors", "[cli][outputs][gis][errors]") {
+    if (!gis_testable()) return;
+    const std::string input = scene("outputs_gis_errors");
+    const std::string out = temp_path("outputs_gis_errors.gpkg");
+    fs::remove(out);
+    const auto crs = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --crs EPSG:99999999");
+    CHECK(crs.exit_code == 2);
+    CHECK(crs.output.find("--crs: GDAL cannot read \"EPSG:99999999\"") != std::string::npos);
+    const auto driver = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(out) + " --format ogr:Nope");
+    CHECK(driver.exit_code == 2);
+    CHECK(driver.output.find("GDAL has no driver \"Nope\"") != std::string::npos);
+    const auto shapefile = run_peel("reconstruct " + shell_quoted(input) + " -o - --format shp");
+    CHECK(shapefile.exit_code == 2);
+    CHECK(shapefile.output.find("a Shapefile is several files") != std::string::npos);
+    const std::string geojson = temp_path("outputs_gis_errors.geojson");
+    const auto unnamed = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(geojson) +
+                                  " --crs '+proj=merc +ellps=GRS80'");
+    CHECK(unnamed.exit_code == 2);
+    CHECK(unnamed.output.find("GeoJSON names a CRS by authority and code") != std::string::npos);
+    CHECK_FALSE(fs::exists(out));
+    const std::string csv = temp_path("outputs_gis_errors.csv");
+    const auto warned = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(csv) + " --crs EPSG:4326");
+    CHECK(warned.exit_code == 0);
+    CHECK(warned.output.find("warning: .csv carries no CRS") != std::string::npos);
 }

@@ -11,6 +11,7 @@
 
 #include "peel/io/error.hpp"
 #include "peel/io/writers.hpp"
+#include "gis/ogr_output.hpp"
 #include "write/writers_internal.hpp"
 
 namespace peel::io {
@@ -18,7 +19,7 @@ namespace peel::io {
 namespace {
 
 // Every accepted format name with the format it selects; the first of each is canonical.
-constexpr std::array<std::pair<std::string_view, Format>, 9> kNames{{
+constexpr std::array<std::pair<std::string_view, Format>, 14> kNames{{
     {"edges", Format::edges},
     {"geojson", Format::geojson},
     {"json", Format::geojson},
@@ -28,7 +29,14 @@ constexpr std::array<std::pair<std::string_view, Format>, 9> kNames{{
     {"geojsonl", Format::geojsonl},
     {"obj", Format::obj},
     {"ply", Format::ply},
+    {"gpkg", Format::gpkg},
+    {"shp", Format::shp},
+    {"fgb", Format::fgb},
+    {"flatgeobuf", Format::fgb},
+    {"ogr", Format::ogr},
 }};
+
+constexpr std::string_view kOgrPrefix = "ogr:";
 
 // s in lower case (format names and extensions match case-insensitively).
 std::string lower(std::string_view s) {
@@ -53,6 +61,8 @@ void check_ids(const std::string& path, std::size_t point_count, const Reconstru
 // Looks s up among the format names.
 std::optional<Format> parse_format(std::string_view s) {
     const std::string name = lower(s);
+    if (name.starts_with(kOgrPrefix)) return name.size() > kOgrPrefix.size() ? std::optional(Format::ogr) : std::nullopt;
+    if (name == "ogr") return std::nullopt;  // needs its driver
     for (const auto& [text, format] : kNames)
         if (name == text) return format;
     return std::nullopt;
@@ -65,6 +75,17 @@ std::optional<Format> format_from_path(std::string_view path) {
     const std::size_t dot = name.find_last_of('.');
     if (dot == std::string_view::npos || dot == 0) return std::nullopt;
     return parse_format(name.substr(dot + 1));
+}
+
+std::string ogr_driver(Format f, std::string_view format_name) {
+    switch (f) {
+        case Format::gpkg: return "GPKG";
+        case Format::shp: return "ESRI Shapefile";
+        case Format::fgb: return "FlatGeobuf";
+        case Format::ogr:
+            return lower(format_name).starts_with(kOgrPrefix) ? std::string(format_name.substr(kOgrPrefix.size())) : "";
+        default: return "";
+    }
 }
 
 // The first name listed for f.
@@ -93,28 +114,48 @@ ShownCurves with_refined_curves(std::span<const Point> points, const Reconstruct
     return shown;
 }
 
+namespace {
+
+// The shapes in curve order, then the isolated points, as GIS layers.
+void write_gis(const std::string& path, std::span<const Point> points, const Reconstruction& result,
+               const WriteOptions& options) {
+    if (options.ogr_driver.empty()) throw IoError(path, 0, "no OGR driver named for it (--format ogr:DRIVER)");
+    detail::OgrOutput out(path, options.ogr_driver, options.crs, options.spool_dir);
+    const std::vector<Polygon> shapes = detail::shapes_in_curve_order(result.curves);
+    const auto open = [&](const Polygon& shape) { return result.curves.info[shape.outer].kind == CurveKind::open; };
+    for (int pass = 0; pass < (out.layered() ? 2 : 1); ++pass)
+        for (const Polygon& shape : shapes)
+            if (!out.layered() || open(shape) == (pass == 1)) out.add_shape(shape, points, result.curves);
+    if (!result.isolated.empty()) out.add_isolated(result.isolated.size(), detail::batches_of(result.isolated, points));
+    out.commit();
+}
+
+}  // namespace
+
 // Checks the ids, then hands over to the format's writer.
 void write_result(const std::string& path, Format f, std::span<const Point> points,
-                  const Reconstruction& result) {
+                  const Reconstruction& result, const WriteOptions& options) {
     check_ids(path, points.size(), result);
     // The edge formats (.edges, .obj, .ply) name input ids, so they keep the coarse edges.
     const bool curve_format = f == Format::geojson || f == Format::geojsonl || f == Format::wkt ||
-                              f == Format::csv || f == Format::svg;
+                              f == Format::csv || f == Format::svg || is_gis_format(f);
     if (!result.refined.empty() && curve_format) {
         const ShownCurves shown = with_refined_curves(points, result);
         // The picture's dots and its count are the input's, not the refined vertices.
         if (f == Format::svg) return detail::write_svg(path, shown.points, shown.result, points.size());
-        return write_result(path, f, shown.points, shown.result);
+        return write_result(path, f, shown.points, shown.result, options);
     }
+    if (is_gis_format(f)) return write_gis(path, points, result, options);
     switch (f) {
         case Format::edges: return detail::write_edges_format(path, result);
-        case Format::geojson: return detail::write_geojson(path, points, result);
+        case Format::geojson: return detail::write_geojson(path, points, result, detail::geojson_head(path, options.crs));
         case Format::wkt: return detail::write_wkt(path, points, result);
         case Format::csv: return detail::write_csv(path, points, result);
         case Format::svg: return detail::write_svg(path, points, result);
         case Format::geojsonl: return detail::write_geojsonl(path, points, result);
         case Format::obj: return detail::write_obj(path, points, result);
         case Format::ply: return detail::write_ply(path, points, result);
+        default: break;
     }
     throw IoError(path, 0, "unknown output format");
 }

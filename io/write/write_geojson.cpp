@@ -2,6 +2,8 @@
 #include <cmath>
 #include <optional>
 
+#include "peel/io/error.hpp"
+#include "peel/io/gis.hpp"
 #include "write/writers_internal.hpp"
 
 namespace peel::io::detail {
@@ -10,15 +12,6 @@ namespace {
 
 // A GeoJSON position list: "[[x,y],[x,y],...]".
 constexpr CoordStyle kPositions{"[", "[", ",", "]", ",", "]"};
-
-// What the properties object of one feature says.
-struct Properties {
-    std::string_view kind;
-    std::size_t points = 0;
-    double length = 0.0;
-    double area = 0.0;
-    std::optional<std::size_t> holes;  // polygons only
-};
 
 // Writes a JSON number, or null when it is not finite (JSON has no inf or nan).
 template <class Out>
@@ -49,8 +42,11 @@ void begin_feature(Out& out, const Properties& p, std::string_view geometry_type
     out.write("\",\"coordinates\":");
 }
 
-// Vertex count, perimeter and area (outer minus holes) of a polygon.
-Properties polygon_properties(const Polygon& shape, std::span<const Point> points, const Curves& curves) {
+}  // namespace
+
+Properties shape_properties(const Polygon& shape, std::span<const Point> points, const Curves& curves) {
+    if (curves.info[shape.outer].kind == CurveKind::open)
+        return {"open", curves.info[shape.outer].count, curve_length(curves, shape.outer, points), 0.0, std::nullopt};
     Properties p{"polygon", curves.info[shape.outer].count, curve_length(curves, shape.outer, points),
                  std::abs(signed_area2(curves, shape.outer, points)), shape.holes.size()};
     for (std::size_t hole : shape.holes) {
@@ -62,19 +58,16 @@ Properties polygon_properties(const Polygon& shape, std::span<const Point> point
     return p;
 }
 
-}  // namespace
-
 // Writes one Polygon feature (rings closed) or one LineString feature.
 void write_geojson_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves) {
+    const Properties p = shape_properties(shape, points, curves);
     if (curves.info[shape.outer].kind == CurveKind::open) {
-        const Properties p{"open", curves.info[shape.outer].count, curve_length(curves, shape.outer, points), 0.0,
-                           std::nullopt};
         begin_feature(out, p, "LineString");
         write_coords(out, curves.vertices(shape.outer), points, kPositions, false);
         out.write("}}");
         return;
     }
-    begin_feature(out, polygon_properties(shape, points, curves), "Polygon");
+    begin_feature(out, p, "Polygon");
     out.write("[");
     write_coords(out, curves.vertices(shape.outer), points, kPositions, true);
     for (std::size_t hole : shape.holes) {
@@ -111,11 +104,29 @@ std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> point
 }
 
 // Features in curve order, one per line, then the MultiPoint of the isolated points.
-void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
+void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result,
+                   std::string_view head) {
     AtomicFile out(path);
-    out.write(kGeojsonHead);
+    out.write(head);
     out.write(geojson_tail(write_geojson_features(out, points, result, kGeojsonSeparators)));
     out.commit();
+}
+
+// RFC 7946 dropped "crs" (coordinates are WGS 84), so it is written only when
+// asked for, in the 2008 form GDAL and QGIS read: a named CRS by its URN.
+std::string geojson_head(const std::string& path, const std::string& crs) {
+    if (crs.empty()) return std::string(kGeojsonHead);
+    CrsInfo info;
+    try {
+        info = read_crs(crs);
+    } catch (const std::invalid_argument& e) {
+        throw IoError(path, 0, e.what());
+    }
+    if (info.urn.empty())
+        throw IoError(path, 0, "--crs: GeoJSON names a CRS by authority and code, and \"" + crs +
+                                   "\" has none; write .gpkg or .fgb, which carry any CRS");
+    return "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":{\"name\":\"" + info.urn +
+           "\"}},\"features\":[";
 }
 
 }  // namespace peel::io::detail

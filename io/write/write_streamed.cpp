@@ -4,6 +4,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "gis/ogr_output.hpp"
+#include "peel/io/error.hpp"
 #include "peel/io/writers.hpp"
 #include "write/writers_internal.hpp"
 
@@ -25,6 +27,12 @@ public:
         vertices_ += s.points.size();
     }
     bool full() const { return vertices_ >= kBatchVertices; }
+    // Calls visit with each shape in order.
+    template <class Visit>
+    void each(Visit visit) const {
+        for (const Shape& s : shapes_) visit(s);
+    }
+    void clear() { shapes_.clear(), vertices_ = 0; }
     // Writes the shapes through format(shape, text) and empties the batch.
     template <class Format>
     void write(AtomicFile& out, Format format) {
@@ -123,15 +131,34 @@ void write_wkt_streamed(AtomicFile& out, const StreamedCurves& curves) {
     if (curves.isolated() > 0) detail::write_wkt_multipoint(out, isolated_batches(curves));
 }
 
+// The shapes, one at a time, then the isolated points, as GIS layers.
+void write_gis_streamed(const std::string& path, const StreamedCurves& curves, const WriteOptions& options) {
+    if (options.ogr_driver.empty()) throw IoError(path, 0, "no OGR driver named for it (--format ogr:DRIVER)");
+    detail::OgrOutput out(path, options.ogr_driver, options.crs, options.spool_dir);
+    ShapeBatch one;
+    for (int pass = 0; pass < (out.layered() ? 2 : 1); ++pass)
+        curves.for_each_shape([&](const StreamedCurves::Curve& outer, std::span<const StreamedCurves::Curve> holes) {
+            if (out.layered() && (outer.kind == CurveKind::open) != (pass == 1)) return;
+            one.add(0, outer, holes);
+            one.each([&](const ShapeBatch::Shape& s) { out.add_shape(s.polygon, s.points, s.curves); });
+            one.clear();
+        });
+    if (curves.isolated() > 0) out.add_isolated(curves.isolated(), isolated_batches(curves));
+    out.commit();
+}
+
 }  // namespace
 
-void write_streamed_curves(const std::string& path, Format f, const StreamedCurves& curves) {
+void write_streamed_curves(const std::string& path, Format f, const StreamedCurves& curves,
+                           const WriteOptions& options) {
+    if (is_gis_format(f)) return write_gis_streamed(path, curves, options);
+    const std::string head = f == Format::geojson ? detail::geojson_head(path, options.crs) : std::string();
     AtomicFile out(path);
     switch (f) {
         case Format::csv: write_csv_streamed(out, curves); break;
         case Format::geojsonl: write_features_streamed(out, curves, detail::kGeojsonlSeparators); break;
         case Format::geojson:
-            out.write(detail::kGeojsonHead);
+            out.write(head);
             out.write(detail::geojson_tail(write_features_streamed(out, curves, detail::kGeojsonSeparators)));
             break;
         case Format::wkt: write_wkt_streamed(out, curves); break;

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <span>
 #include <string>
@@ -103,6 +104,18 @@ constexpr std::string_view kCsvHeader = "curve,kind,order,point,x,y\n";
 void write_csv_row(TextBuffer& out, std::size_t curve, std::string_view kind, std::size_t order, PointId id,
                    const Point& xy);
 
+// What the properties of one feature say (GeoJSON, GIS layers).
+struct Properties {
+    std::string_view kind;  // polygon, open or isolated
+    std::size_t points = 0;
+    double length = 0.0;
+    double area = 0.0;                 // outer minus holes
+    std::optional<std::size_t> holes;  // polygons only
+};
+
+// The properties of a polygon with its holes, or of an open curve.
+Properties shape_properties(const Polygon& shape, std::span<const Point> points, const Curves& curves);
+
 // Writes one GeoJSON Polygon feature (rings closed) or LineString feature (open outer curve).
 void write_geojson_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves);
 
@@ -141,7 +154,13 @@ std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> point
 
 // The format writers that write_result dispatches to; each writes path atomically.
 void write_edges_format(const std::string& path, const Reconstruction& result);
-void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+void write_geojson(const std::string& path, std::span<const Point> points, const Reconstruction& result,
+                   std::string_view head = kGeojsonHead);
+
+// The GeoJSON text before the first feature, with a "crs" member naming crs
+// (a CRS GDAL reads) when it is not empty. Throws IoError naming path when the
+// CRS has no authority code to name it by.
+std::string geojson_head(const std::string& path, const std::string& crs);
 void write_wkt(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 void write_csv(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 // The first input_points of points are the input, drawn as dots (all of them

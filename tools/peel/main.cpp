@@ -16,6 +16,7 @@
 #include "peel/generate/scenes.hpp"
 #include "peel/io/atomic_file.hpp"
 #include "peel/io/error.hpp"
+#include "peel/io/gis.hpp"
 #include "peel/io/point_stream.hpp"
 #include "peel/io/read_points.hpp"
 #include "peel/io/writers.hpp"
@@ -59,11 +60,46 @@ io::Format output_format(const cli::ReconstructArgs& args) {
     if (!args.format.empty()) {
         if (auto f = io::parse_format(args.format)) return *f;
         throw cli::UsageError("--format: unknown format \"" + args.format +
-                               "\" (edges, geojson, geojsonl, wkt, csv, svg, obj, ply)");
+                               "\" (edges, geojson, geojsonl, wkt, csv, svg, obj, ply, gpkg, shp, fgb, ogr:DRIVER)");
     }
     if (auto f = io::format_from_path(args.output)) return *f;
     if (args.output == "-") throw cli::UsageError("-o - writes to standard output; name its format with --format");
     throw cli::UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");
+}
+
+// Checks --crs: GDAL reads it, and a GeoJSON output can name it (by authority
+// and code); formats that carry no CRS get a warning.
+void check_crs(const cli::ReconstructArgs& args, io::Format format) {
+    io::CrsInfo crs;
+    try {
+        crs = io::read_crs(args.crs);
+    } catch (const std::invalid_argument& e) {
+        throw cli::UsageError(e.what());
+    }
+    if (format == io::Format::geojson && crs.urn.empty())
+        throw cli::UsageError("--crs: GeoJSON names a CRS by authority and code, and \"" + crs.name +
+                              "\" has none; write .gpkg or .fgb, which carry any CRS");
+    if (!io::is_gis_format(format) && format != io::Format::geojson && !args.quiet)
+        std::cerr << "peel: warning: ." << io::format_name(format) << " carries no CRS; --crs is not written\n";
+}
+
+// What the writers need besides the path, checked before anything is read:
+// the GIS formats need GDAL and an OGR driver that writes, --crs a CRS GDAL reads.
+io::WriteOptions write_options(const cli::ReconstructArgs& args, io::Format format) {
+    io::WriteOptions options;
+    options.ogr_driver = io::ogr_driver(format, args.format);
+    options.crs = args.crs;
+    options.spool_dir = args.tmp;
+    if (io::is_gis_format(format) && !io::gdal_available())
+        throw cli::UsageError("." + std::string(io::format_name(format)) + " is written through GDAL, and this peel "
+                              "was built without it (install libgdal-dev, rerun tools/build.sh)");
+    if (io::is_gis_format(format) && !io::ogr_driver_writes(options.ogr_driver))
+        throw cli::UsageError("--format: GDAL has no driver \"" + options.ogr_driver + "\" that writes vector data "
+                              "(ogrinfo --formats lists them)");
+    if (format == io::Format::shp && (args.output == "-" || args.output.starts_with("/dev/")))
+        throw cli::UsageError("a Shapefile is several files; -o must name a .shp file in a folder");
+    if (!args.crs.empty()) check_crs(args, format);
+    return options;
 }
 
 // Refuses outputs that are one of the inputs (same device and inode, links
@@ -158,7 +194,8 @@ int finish_streaming(const cli::ReconstructArgs& args, const StreamStats& stats,
 // `peel reconstruct` on the streaming path: the points (.obj, .ply) as the first pass
 // reads them, the edges as the merge of the blocks' runs yields them; or the
 // curve formats from the curves once they are all assembled and nested.
-int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::ProgressLine& progress) {
+int run_streaming(const cli::ReconstructArgs& args, io::Format format, const io::WriteOptions& writing,
+                  cli::ProgressLine& progress) {
     const io::PointStream input(args.inputs);
     StreamOptions options;
     options.threads = args.threads;
@@ -170,7 +207,7 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::Prog
     if (io::streams_curves(format)) {
         const StreamStats stats = reconstruct_streaming_curves(
             [&](const std::function<void(std::span<const Point>)>& visit) { input.scan(visit); }, options,
-            [&](const StreamedCurves& curves) { io::write_streamed_curves(args.output, format, curves); });
+            [&](const StreamedCurves& curves) { io::write_streamed_curves(args.output, format, curves, writing); });
         return finish_streaming(args, stats, progress);
     }
     io::StreamWriter output(args.output, format, args.tmp);
@@ -192,6 +229,7 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, cli::Prog
 int run_reconstruct(const std::vector<std::string_view>& argv) {
     cli::ReconstructArgs args = cli::parse_reconstruct(argv);
     const io::Format format = output_format(args);
+    const io::WriteOptions writing = write_options(args, format);
     std::vector<std::string> outputs{args.output};
     if (!args.report.empty()) outputs.push_back(args.report);
     check_outputs(args.inputs, outputs);
@@ -200,7 +238,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     const bool show_progress = args.progress || (!args.quiet && ::isatty(STDERR_FILENO));
     cli::ProgressLine progress(show_progress ? stderr : nullptr);
     progress.update(0.0);
-    if (use_streaming(args, format)) return run_streaming(args, format, progress);
+    if (use_streaming(args, format)) return run_streaming(args, format, writing, progress);
 
     auto t0 = std::chrono::steady_clock::now();
     const std::vector<Point> points =
@@ -237,7 +275,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
 
     t0 = std::chrono::steady_clock::now();
     if (early) early->commit();
-    else io::write_result(args.output, format, points, result);
+    else io::write_result(args.output, format, points, result, writing);
     result.stats.stages.push_back(StageTime{"write", write_seconds + seconds_since(t0)});
     progress.finish();
 

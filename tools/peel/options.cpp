@@ -175,8 +175,13 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
     static const std::vector<OptionSpec<A>> table = {
         {"--output", "-o", "OUTPUT", "output file; its extension picks the format",
          [](A& a, std::string_view v) { a.output = v; }, [](const A& a) { return a.output; }},
-        {"--format", "", "F", "output format: edges, geojson, geojsonl, wkt, csv, svg, obj, ply (overrides the extension)",
+        {"--format", "", "F", "output format: edges, geojson, geojsonl, wkt, csv, svg, obj, ply; through GDAL: "
+         "gpkg, shp, fgb, or ogr:DRIVER for any OGR vector driver (overrides the extension)",
          [](A& a, std::string_view v) { a.format = v; }, [](const A& a) { return a.format; }},
+        {"--crs", "", "CRS", "coordinate reference system of the points, as GDAL reads it (EPSG:25832, WKT, "
+         "PROJJSON); written into .gpkg, .shp, .fgb and OGR outputs, and into .geojson only when given "
+         "(RFC 7946 assumes WGS 84)",
+         [](A& a, std::string_view v) { a.crs = v; }, [](const A& a) { return a.crs; }},
         tiles_option<A>(),
         threads_option<A>(),
         tile_points_option<A>(),

@@ -27,6 +27,7 @@ struct ReconstructArgs {
     std::vector<std::string> inputs;  // read in this order; ids continue across files
     std::string output;
     std::string format;
+    std::string crs;  // --crs: written where the format carries one
     unsigned tiles = Options{}.tiles;  // the engine's defaults, declared once in peel::Options
     unsigned threads = Options{}.threads;
     std::size_t tile_points = Options{}.tile_points;

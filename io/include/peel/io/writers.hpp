@@ -13,11 +13,26 @@
 
 namespace peel::io {
 
-// Output formats of `peel reconstruct`.
-enum class Format { edges, geojson, wkt, csv, svg, geojsonl, obj, ply };
+// Output formats of `peel reconstruct`; gpkg, shp, fgb and ogr (any OGR driver,
+// named in WriteOptions) are written through GDAL.
+enum class Format { edges, geojson, wkt, csv, svg, geojsonl, obj, ply, gpkg, shp, fgb, ogr };
 
-// The format named by s ("edges", "geojson", "ply", ...), if any.
+// The format named by s ("edges", "geojson", "ply", "gpkg", "ogr:DRIVER", ...), if any.
 std::optional<Format> parse_format(std::string_view s);
+
+// The OGR driver a format is written with: "GPKG", "ESRI Shapefile", "FlatGeobuf",
+// or DRIVER of a format named "ogr:DRIVER"; empty for the formats peel writes itself.
+std::string ogr_driver(Format f, std::string_view format_name = {});
+
+// True for the formats written through GDAL.
+inline bool is_gis_format(Format f) { return f == Format::gpkg || f == Format::shp || f == Format::fgb || f == Format::ogr; }
+
+// What a writer needs besides the path and the format.
+struct WriteOptions {
+    std::string ogr_driver;  // the OGR driver of a GIS format (see ogr_driver)
+    std::string crs;         // a CRS GDAL reads (--crs): written where the format carries one (GIS layers, GeoJSON)
+    std::string spool_dir;   // scratch copies (--tmp); TMPDIR, else /tmp, when empty
+};
 
 // The format implied by a path's extension, if any.
 std::optional<Format> format_from_path(std::string_view path);
@@ -27,7 +42,7 @@ std::string_view format_name(Format f);
 
 // Writes result in format f to path atomically. Throws IoError.
 void write_result(const std::string& path, Format f, std::span<const Point> points,
-                  const Reconstruction& result);
+                  const Reconstruction& result, const WriteOptions& options = {});
 
 // Writes a plain edge list ("i j" per line) atomically; used for ground truth too.
 void write_edge_list(const std::string& path, std::span<const Edge> edges);
@@ -68,12 +83,14 @@ private:
 
 // True for the curve formats a streaming run writes from its curves (all but .svg, which draws every input point).
 inline bool streams_curves(Format f) {
-    return f == Format::csv || f == Format::geojsonl || f == Format::geojson || f == Format::wkt;
+    return f == Format::csv || f == Format::geojsonl || f == Format::geojson || f == Format::wkt || is_gis_format(f);
 }
 
-// Writes a streaming run's curves as .csv, .geojsonl, .geojson or .wkt atomically: the bytes
-// write_result writes for the same points in memory. Throws IoError.
-void write_streamed_curves(const std::string& path, Format f, const StreamedCurves& curves);
+// Writes a streaming run's curves as .csv, .geojsonl, .geojson, .wkt or a GIS format
+// atomically: what write_result writes for the same points in memory (the same bytes
+// for peel's own formats, the same features for GIS ones, a transaction per 10^5). Throws IoError.
+void write_streamed_curves(const std::string& path, Format f, const StreamedCurves& curves,
+                           const WriteOptions& options = {});
 
 // Writes points as "x y" lines atomically.
 void write_points(const std::string& path, std::span<const Point> points);

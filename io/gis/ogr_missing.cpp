@@ -1,0 +1,40 @@
+// The GIS outputs in a build without GDAL: every use says what is missing.
+#include <stdexcept>
+
+#include "gis/ogr_output.hpp"
+#include "peel/io/error.hpp"
+#include "peel/io/gis.hpp"
+
+namespace peel::io {
+namespace {
+
+constexpr const char* kWithout = "peel was built without GDAL (install libgdal-dev, rerun tools/build.sh)";
+
+}  // namespace
+
+bool gdal_available() { return false; }
+
+CrsInfo read_crs(const std::string&) { throw std::invalid_argument(std::string("--crs: ") + kWithout); }
+
+bool ogr_driver_writes(const std::string&) { return false; }
+
+namespace detail {
+
+struct OgrOutput::Impl {};
+
+OgrOutput::OgrOutput(std::string path, std::string driver, const std::string&, const std::string&) {
+    throw IoError(path, 0, "the " + driver + " output needs GDAL: " + kWithout);
+}
+
+OgrOutput::~OgrOutput() = default;
+
+bool OgrOutput::layered() const { return false; }
+
+void OgrOutput::add_shape(const Polygon&, std::span<const Point>, const Curves&) {}
+
+void OgrOutput::add_isolated(std::size_t, const PointBatches&) {}
+
+void OgrOutput::commit() {}
+
+}  // namespace detail
+}  // namespace peel::io

@@ -1,0 +1,46 @@
+// GIS outputs through GDAL/OGR: GeoPackage, Shapefile, FlatGeobuf and any
+// OGR vector driver by name, with the GeoJSON's features and properties.
+// GDAL stays in io/gis/ogr_output.cpp (io/gis/ogr_missing.cpp when peel is
+// built without it).
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "peel/curves.hpp"
+#include "peel/types.hpp"
+#include "write/writers_internal.hpp"
+
+namespace peel::io::detail {
+
+// An OGR dataset written feature by feature into a scratch copy, then copied
+// onto its path (or, for a Shapefile, its component files) through AtomicFile,
+// so symlinks, FIFOs and devices are honoured and a failed run leaves nothing.
+class OgrOutput {
+public:
+    // driver: an OGR driver name ("GPKG"); crs: a CRS GDAL reads, or empty; the
+    // scratch copy goes to spool_dir (TMPDIR, else /tmp, when empty). Throws IoError.
+    OgrOutput(std::string path, std::string driver, const std::string& crs, const std::string& spool_dir);
+    ~OgrOutput();
+    OgrOutput(const OgrOutput&) = delete;
+    OgrOutput& operator=(const OgrOutput&) = delete;
+
+    // True when polygons, open curves and isolated points go to layers of their
+    // own; callers then add every polygon before the first open curve (KML, GML
+    // and others write one layer after another).
+    bool layered() const;
+    // Adds a polygon with its holes, or an open curve (an outer curve of kind open).
+    void add_shape(const Polygon& shape, std::span<const Point> points, const Curves& curves);
+    // Adds the MultiPoint feature of the isolated points, given in batches.
+    void add_isolated(std::size_t count, const PointBatches& batches);
+    // Completes the dataset and puts it in place. Throws IoError.
+    void commit();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace peel::io::detail

@@ -1,0 +1,24 @@
+// What peel's GIS support (GDAL/OGR) can do in this build, and coordinate
+// reference systems as GDAL reads them.
+#pragma once
+
+#include <string>
+
+namespace peel::io {
+
+// True when peel was built with GDAL (the .gpkg, .shp, .fgb and ogr:DRIVER outputs, --crs).
+bool gdal_available();
+
+// A CRS read by GDAL's SetFromUserInput ("EPSG:25832", WKT, PROJJSON, ...).
+struct CrsInfo {
+    std::string name;  // e.g. "ETRS89 / UTM zone 32N"
+    std::string urn;   // "urn:ogc:def:crs:EPSG::25832"; empty when it has no authority code
+};
+
+// Reads a CRS; throws std::invalid_argument with GDAL's reason when it cannot.
+CrsInfo read_crs(const std::string& user_input);
+
+// True when an OGR driver of that name exists and can create vector datasets.
+bool ogr_driver_writes(const std::string& driver);
+
+}  // namespace peel::io

@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""peel's GIS outputs read back by GDAL's own ogr2ogr and ogrinfo: every layer of
+.gpkg, .shp, .fgb and an ogr:DRIVER output (SQLite) holds the features of peel's
+.geojson (same geometry, same properties), on the in-memory and the streaming
+path and with refined curves; the --crs is in every layer, and in the GeoJSON
+only when asked. Exit 77 (CTest: skipped) where peel or the machine has no GDAL.
+
+usage: /usr/bin/python3 tests/clients/gis_ogr.py PEEL_BINARY SCRATCH_DIR
+"""
+import json
+import math
+import pathlib
+import shutil
+import subprocess
+import sys
+
+CRS = "EPSG:25832"
+LAYERS = {"polygon": "polygons", "open": "open_curves", "isolated": "isolated_points"}
+
+
+def run(*args):
+    return subprocess.run([str(a) for a in args], check=True, capture_output=True, text=True).stdout
+
+
+def ogr_features(path, layer):
+    """The features of one layer as GDAL reads them, through ogr2ogr's GeoJSON (17 significant digits)."""
+    text = run("ogr2ogr", "-f", "GeoJSON", "-lco", "RFC7946=NO", "-lco", "SIGNIFICANT_FIGURES=17", "/vsistdout/", path, layer)
+    return json.loads(text)["features"]
+
+
+def rings_of(geometry):
+    """Every ring or line of a geometry as a canonical tuple: a ring starts at its least vertex,
+    in either direction (Shapefile stores outer rings clockwise), a line in its first direction."""
+    kind, coords = geometry["type"], geometry["coordinates"]
+    if kind == "MultiPoint":
+        return [tuple(sorted(tuple(p) for p in coords))]
+    if kind == "LineString":
+        line = [tuple(p) for p in coords]
+        return [tuple(min(line, line[::-1]))]
+    canonical = []
+    for ring in coords:
+        ring = [tuple(p) for p in ring[:-1]]
+        candidates = []
+        for r in (ring, ring[::-1]):
+            k = r.index(min(r))
+            candidates.append(tuple(r[k:] + r[:k]))
+        canonical.append(min(candidates))
+    return [canonical[0]] + sorted(canonical[1:])
+
+
+def key_of(feature):
+    return (feature["properties"]["kind"], tuple(rings_of(feature["geometry"])))
+
+
+def close(a, b, exact):
+    if a is None or b is None:
+        return a == b
+    return a == b if exact else math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9)
+
+
+def check_same(path, expected, exact, driver_layers):
+    """The features of every layer of path equal expected (peel's GeoJSON features)."""
+    got = []
+    for layer in driver_layers:
+        got += ogr_features(path, layer)
+    assert len(got) == len(expected), f"{path}: {len(got)} features, the GeoJSON has {len(expected)}"
+    by_key = {key_of(f): f for f in expected}
+    for f in got:
+        k = key_of(f)
+        assert k in by_key, f"{path}: a {f['properties']['kind']} feature the GeoJSON does not have"
+        want = by_key[k]["properties"]
+        have = f["properties"]
+        for name in ("points", "holes"):
+            assert have.get(name) == want.get(name), f"{path}: {name} {have.get(name)} != {want.get(name)}"
+        for name in ("length", "area"):
+            assert close(have[name], want[name], exact), f"{path}: {name} {have[name]} != {want[name]}"
+
+
+def check_crs(path, layer):
+    info = run("ogrinfo", "-so", path, layer)
+    assert 'ID["EPSG",25832]' in info, f"{path}: layer {layer} does not carry {CRS}"
+
+
+def main():
+    peel, scratch = sys.argv[1], pathlib.Path(sys.argv[2])
+    if not shutil.which("ogr2ogr"):
+        print("skipped: no ogr2ogr (tools/setup.sh installs gdal-bin)")
+        sys.exit(77)
+    scratch.mkdir(parents=True, exist_ok=True)
+    prefix = scratch / "gis_scene"
+    run(peel, "generate", "mixed", "--points", "6000", "--seed", "3", "--outliers", "0.1", "-q", "-o", prefix)
+    probe = subprocess.run([peel, "reconstruct", f"{prefix}.xy", "-q", "-o", scratch / "probe.gpkg"],
+                           capture_output=True, text=True)
+    if probe.returncode != 0 and "without GDAL" in probe.stderr:
+        print("skipped: peel was built without GDAL")
+        sys.exit(77)
+    noisy = scratch / "gis_noisy"
+    run(peel, "generate", "circles", "--points", "6000", "--seed", "2", "--noise", "2", "-q", "-o", noisy)
+    cases = [(prefix, []), (prefix, ["--stream"]), (noisy, ["--mu", "auto"])]
+    for scene, options in cases:
+        reference = scratch / "gis_reference.geojson"
+        run(peel, "reconstruct", f"{scene}.xy", "-q", "-o", reference, *options)
+        expected = json.loads(reference.read_text())["features"]
+        assert "crs" not in json.loads(reference.read_text()), "a GeoJSON without --crs names a CRS"
+        kinds = {f["properties"]["kind"] for f in expected}
+        assert kinds >= {"polygon"}, kinds
+        for name, fmt, exact in (("gpkg", [], True), ("fgb", [], True), ("shp", [], False),
+                                 ("sqlite", ["--format", "ogr:SQLite"], True)):
+            out = scratch / f"gis_out.{name}"
+            run(peel, "reconstruct", f"{scene}.xy", "-q", "-o", out, "--crs", CRS, *fmt, *options)
+            if name == "fgb":
+                layers = ["curves"]
+            elif name == "shp":
+                layers = ["gis_out", "gis_out_open", "gis_out_isolated"]
+            else:
+                layers = list(LAYERS.values())
+            paths = [scratch / f"{layer}.shp" for layer in layers] if name == "shp" else [out] * len(layers)
+            got = []
+            for path, layer in zip(paths, layers):
+                check_crs(path, layer)
+                got.append((path, layer))
+            if name == "shp":
+                all_features = []
+                for path, layer in got:
+                    all_features += ogr_features(path, layer)
+                assert len(all_features) == len(expected), (name, len(all_features), len(expected))
+                for path, layer in got:
+                    kind = {"gis_out": "polygon", "gis_out_open": "open", "gis_out_isolated": "isolated"}[layer]
+                    check_same(path, [f for f in expected if f["properties"]["kind"] == kind], exact, [layer])
+            else:
+                check_same(out, expected, exact, layers)
+        print(f"{scene.name} {' '.join(options) or '(in memory)'}: {len(expected)} features in every format")
+    with_crs = scratch / "gis_crs.geojson"
+    run(peel, "reconstruct", f"{prefix}.xy", "-q", "-o", with_crs, "--crs", CRS)
+    named = json.loads(with_crs.read_text())["crs"]["properties"]["name"]
+    assert named == "urn:ogc:def:crs:EPSG::25832", named
+    info = run("ogrinfo", "-so", "-al", with_crs)
+    assert '    ID["EPSG",25832]]' in info.split("Layer SRS WKT:")[1], "GDAL reads another CRS from the GeoJSON"
+    print("ok")
+
+
+if __name__ == "__main__":
+    main()
