@@ -14,7 +14,9 @@ std::size_t las_record_length(unsigned format) {
 std::string las_file(const LasSpec& spec) {
     const std::size_t header_size = spec.minor >= 4 ? 375 : spec.minor == 3 ? 235 : 227;
     const std::size_t stride = las_record_length(spec.format) + spec.extra_bytes;
-    const std::size_t vlr_bytes = spec.laszip_vlr ? 54 + 34 : 0;
+    std::size_t vlr_bytes = spec.laszip_vlr ? 54 + 34 : 0;
+    if (!spec.evlr)
+        for (const auto& [record, body] : spec.projection) vlr_bytes += 54 + body.size();
     const std::size_t offset = header_size + vlr_bytes + spec.padding;
     std::string h(header_size, '\0');
     h.replace(0, 4, "LASF");
@@ -27,7 +29,7 @@ std::string las_file(const LasSpec& spec) {
     };
     at(94, static_cast<std::uint16_t>(header_size));
     at(96, static_cast<std::uint32_t>(offset));
-    at(100, static_cast<std::uint32_t>(spec.laszip_vlr ? 1 : 0));
+    at(100, static_cast<std::uint32_t>((spec.laszip_vlr ? 1 : 0) + (spec.evlr ? 0 : spec.projection.size())));
     h[104] = static_cast<char>(spec.format);
     at(105, static_cast<std::uint16_t>(stride));
     const auto n = static_cast<std::uint32_t>(spec.xs.size());
@@ -48,6 +50,18 @@ std::string las_file(const LasSpec& spec) {
         vlr.replace(18, 4, fields);
         out += vlr + std::string(34, 'z');
     }
+    const auto projection_record = [](std::uint16_t record, const std::string& body, bool extended) {
+        std::string r(extended ? 60 : 54, '\0');
+        r.replace(2, 15, "LASF_Projection");
+        std::string fields;
+        put(fields, record);
+        if (extended) put(fields, static_cast<std::uint64_t>(body.size()));
+        else put(fields, static_cast<std::uint16_t>(body.size()));
+        r.replace(18, fields.size(), fields);
+        return r + body;
+    };
+    if (!spec.evlr)
+        for (const auto& [record, body] : spec.projection) out += projection_record(record, body, false);
     out += std::string(spec.padding, '\x5a');
     for (std::size_t i = 0; i < spec.xs.size(); ++i) {
         std::string record;
@@ -56,6 +70,13 @@ std::string las_file(const LasSpec& spec) {
         put(record, static_cast<std::int32_t>(i));  // z
         for (std::size_t k = record.size(); k < stride; ++k) record.push_back(static_cast<char>(0xA0 + k % 50));
         out += record;
+    }
+    if (spec.evlr && spec.minor >= 4 && !spec.projection.empty()) {
+        std::string fields;
+        put(fields, static_cast<std::uint64_t>(out.size()));
+        put(fields, static_cast<std::uint32_t>(spec.projection.size()));
+        out.replace(235, fields.size(), fields);
+        for (const auto& [record, body] : spec.projection) out += projection_record(record, body, true);
     }
     return out;
 }

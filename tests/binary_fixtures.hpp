@@ -28,6 +28,9 @@ struct LasSpec {
     bool wide_count = false;       // 1.4: the 64-bit count only (legacy count 0)
     std::size_t padding = 0;       // bytes between the header (and VLRs) and the points
     bool laszip_vlr = false;       // a LASzip VLR ahead of the points
+    // LASF_Projection VLRs (record id, body) after the LASzip one; with evlr, LAS 1.4 EVLRs after the points.
+    std::vector<std::pair<std::uint16_t, std::string>> projection;
+    bool evlr = false;
     double scale[2] = {0.01, 0.001};
     double offset[2] = {1000.5, -20.25};
     std::vector<std::int32_t> xs, ys;

@@ -732,3 +732,45 @@ TEST_CASE("the point stream finds a header after pieces of nothing but comments"
         CHECK(streamed_points({path}, piece) == expected);
     }
 }
+
+namespace {
+
+// A GeoTIFF key directory with one key, stored in the directory itself.
+std::string geokeys(std::uint16_t key, std::uint16_t value) {
+    std::string out;
+    for (std::uint16_t word : {std::uint16_t{1}, std::uint16_t{1}, std::uint16_t{0}, std::uint16_t{1}, key,
+                               std::uint16_t{0}, std::uint16_t{1}, value}) {
+        out.push_back(static_cast<char>(word & 0xff));
+        out.push_back(static_cast<char>(word >> 8));
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("inputs_crs reads a LAS WKT record (VLR or EVLR), GeoTIFF EPSG keys and a PLY comment", "[readers][crs]") {
+    const std::string wkt = "PROJCS[\"ETRS89 / UTM zone 32N\",AUTHORITY[\"EPSG\",\"25832\"]]";
+    peel::testing::LasSpec spec;
+    spec.xs = {0, 4, 4}, spec.ys = {0, 0, 3};
+    CHECK(peel::io::inputs_crs({write_temp("crs_none.las", peel::testing::las_file(spec))}).empty());
+    spec.laszip_vlr = false;
+    spec.projection = {{34735, geokeys(3072, 25832)}, {2112, wkt + std::string(1, '\0')}};
+    const std::string both = write_temp("crs_both.las", peel::testing::las_file(spec));
+    CHECK(peel::io::inputs_crs({both}) == wkt);  // the WKT record wins
+    CHECK(peel::io::read_points({both}) == peel::testing::las_points(spec));
+    spec.projection = {{34735, geokeys(2048, 4258)}};
+    CHECK(peel::io::inputs_crs({write_temp("crs_geographic.las", peel::testing::las_file(spec))}) == "EPSG:4258");
+    spec.projection = {{34735, geokeys(3072, 32767)}};  // user-defined: no code to name
+    CHECK(peel::io::inputs_crs({write_temp("crs_user.las", peel::testing::las_file(spec))}).empty());
+    spec.minor = 4, spec.evlr = true, spec.projection = {{2112, wkt}};
+    const std::string extended = write_temp("crs_evlr.las", peel::testing::las_file(spec));
+    CHECK(peel::io::inputs_crs({extended}) == wkt);
+    CHECK(peel::io::read_points({extended}) == peel::testing::las_points(spec));
+
+    const std::string ply = write_temp("crs.ply", "ply\nformat ascii 1.0\ncomment crs EPSG:25832\nelement vertex 1\n"
+                                                  "property double x\nproperty double y\nend_header\n1 2\n");
+    CHECK(peel::io::inputs_crs({ply}) == "EPSG:25832");
+    CHECK(peel::io::inputs_crs({write_temp("crs_text.xy", "3 4\n"), ply}) == "EPSG:25832");
+    REQUIRE_THROWS_AS(peel::io::inputs_crs({ply, both}), IoError);
+    REQUIRE_THROWS_WITH(peel::io::inputs_crs({ply, both}), Catch::Contains("names another CRS than"));
+}

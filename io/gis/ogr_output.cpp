@@ -107,7 +107,14 @@ CrsInfo read_crs(const std::string& user_input) {
     if (authority && code) {
         const std::string a = authority, c = code;
         info.urn = a == "OGC" && c == "CRS84" ? "urn:ogc:def:crs:OGC:1.3:CRS84" : "urn:ogc:def:crs:" + a + "::" + c;
+        info.text = a + ":" + c;
+        return info;
     }
+    const char* const options[] = {"FORMAT=WKT2_2019", "MULTILINE=NO", nullptr};
+    char* wkt = nullptr;
+    if (srs.exportToWkt(&wkt, options) == OGRERR_NONE && wkt) info.text = wkt;
+    CPLFree(wkt);
+    if (info.text.empty()) throw std::invalid_argument("--crs: GDAL cannot write \"" + user_input + "\" as WKT");
     return info;
 }
 

@@ -5,9 +5,11 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <string_view>
 
 #include "peel/io/error.hpp"
 #include "peel/io/read_points.hpp"
+#include "read/binary.hpp"
 #include "read/file_data.hpp"
 #include "read/las_layout.hpp"
 #include "read/npy_layout.hpp"
@@ -194,7 +196,95 @@ std::optional<std::uint64_t> header_count(const std::string& path) {
     return std::nullopt;
 }
 
+// The text of a NUL-terminated string field (or all of it).
+std::string c_string(std::string_view bytes) { return std::string(bytes.substr(0, bytes.find('\0'))); }
+
+// The CRS one LAS record names: the WKT of 2112, "EPSG:N" from the GeoTIFF keys of 34735; "" for others.
+std::string las_record_crs(std::string_view user, std::uint16_t record, std::string_view body) {
+    if (c_string(user) != "LASF_Projection") return "";
+    if (record == 2112) return c_string(body);
+    if (record != 34735 || body.size() < 8) return "";
+    const auto word = [&](std::size_t k) { return detail::load_le<std::uint16_t>(body.data() + 2 * k); };
+    const std::size_t keys = std::min<std::size_t>(word(3), body.size() / 8 - 1);
+    std::uint16_t projected = 0, geographic = 0;
+    for (std::size_t k = 1; k <= keys; ++k) {
+        const std::uint16_t id = word(4 * k), location = word(4 * k + 1), value = word(4 * k + 3);
+        if (location != 0 || value == 0 || value == 32767) continue;  // stored elsewhere, or user-defined
+        if (id == 3072) projected = value;
+        if (id == 2048) geographic = value;
+    }
+    const std::uint16_t code = projected ? projected : geographic;
+    return code ? "EPSG:" + std::to_string(code) : "";
+}
+
+// The CRS a LAS file's VLRs (and LAS 1.4 EVLRs) name; the WKT record wins over the GeoTIFF keys.
+std::string las_crs(const std::string& path) {
+    const detail::FileHandle file(path);
+    const std::string head = head_of(file, kLasHeadBytes);
+    detail::las_layout(head, path);  // the header checks
+    std::string wkt, keys;
+    const auto take = [&](std::string_view user, std::uint16_t record, std::string_view body) {
+        std::string& into = record == 2112 ? wkt : keys;
+        if (into.empty()) into = las_record_crs(user, record, body);
+    };
+    const auto header_size = detail::load_le<std::uint16_t>(head.data() + 94);
+    const auto vlrs = detail::load_le<std::uint32_t>(head.data() + 100);
+    std::size_t at = header_size;
+    for (std::uint32_t k = 0; k < vlrs && at + 54 <= head.size(); ++k) {
+        const std::size_t length = detail::load_le<std::uint16_t>(head.data() + at + 20);
+        if (at + 54 + length > head.size()) break;
+        take(std::string_view(head).substr(at + 2, 16), detail::load_le<std::uint16_t>(head.data() + at + 18),
+             std::string_view(head).substr(at + 54, length));
+        at += 54 + length;
+    }
+    if (head.size() >= 247 && static_cast<unsigned char>(head[25]) >= 4) {
+        std::uint64_t evlr = detail::load_le<std::uint64_t>(head.data() + 235);
+        const auto count = detail::load_le<std::uint32_t>(head.data() + 243);
+        for (std::uint32_t k = 0; k < count && evlr > 0; ++k) {
+            char fields[60];
+            if (file.read_at(evlr, fields, sizeof fields) < sizeof fields) break;
+            const std::uint64_t length = detail::load_le<std::uint64_t>(fields + 20);
+            const auto record = detail::load_le<std::uint16_t>(fields + 18);
+            if (length <= (std::uint64_t{1} << 20) && (record == 2112 || record == 34735)) {
+                std::string body(static_cast<std::size_t>(length), '\0');
+                body.resize(file.read_at(evlr + 60, body.data(), body.size()));
+                take(std::string_view(fields + 2, 16), record, body);
+            }
+            evlr += 60 + length;
+        }
+    }
+    return wkt.empty() ? keys : wkt;
+}
+
+// The text of a PLY header's "comment crs TEXT" line, "" when it has none.
+std::string ply_crs(const std::string& path) {
+    const std::string head = head_of(detail::FileHandle(path), kPlyHeadBytes);
+    const std::size_t end = head.find("\nend_header");
+    for (std::size_t at = 0; at < std::min(end, head.size());) {
+        const std::size_t next = std::min(head.find('\n', at), head.size());
+        std::string_view line = std::string_view(head).substr(at, next - at);
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        if (line.starts_with("comment crs ")) return std::string(line.substr(12));
+        at = next + 1;
+    }
+    return "";
+}
+
 }  // namespace
+
+std::string inputs_crs(const std::vector<std::string>& paths) {
+    std::string crs, named_by;
+    for (const std::string& path : paths) {
+        const InputFormat format = format_of(path);
+        const std::string here = format == InputFormat::las ? las_crs(path) : format == InputFormat::ply ? ply_crs(path) : "";
+        if (here.empty()) continue;
+        if (!crs.empty() && here != crs)
+            throw IoError(path, 0, "names another CRS than " + named_by + " (" + here + " and " + crs +
+                                       "); give the one to write with --crs");
+        crs = here, named_by = path;
+    }
+    return crs;
+}
 
 PointStream::PointStream(std::vector<std::string> paths, std::size_t piece_bytes)
     : paths_(std::move(paths)), piece_bytes_(std::max<std::size_t>(piece_bytes, 64)) {}

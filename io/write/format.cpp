@@ -154,7 +154,7 @@ void write_result(const std::string& path, Format f, std::span<const Point> poin
         case Format::svg: return detail::write_svg(path, points, result);
         case Format::geojsonl: return detail::write_geojsonl(path, points, result);
         case Format::obj: return detail::write_obj(path, points, result);
-        case Format::ply: return detail::write_ply(path, points, result);
+        case Format::ply: return detail::write_ply(path, points, result, options.crs);
         default: break;
     }
     throw IoError(path, 0, "unknown output format");

@@ -64,9 +64,9 @@ namespace peel::io {
 
 // A .ply starts with a placeholder header of the final header's length.
 // It alone rewrites bytes: a direct output (a pipe) gets it through a spool in spool_dir.
-StreamWriter::StreamWriter(std::string path, Format format, const std::string& spool_dir)
-    : file_(std::move(path), format == Format::ply, spool_dir), format_(format) {
-    if (format_ == Format::ply) file_.write(detail::ply_header(0, 0, false));
+StreamWriter::StreamWriter(std::string path, Format format, const std::string& spool_dir, std::string crs)
+    : file_(std::move(path), format == Format::ply, spool_dir), format_(format), crs_(std::move(crs)) {
+    if (format_ == Format::ply) file_.write(detail::ply_header(0, 0, false, crs_));
 }
 
 // The points go before every edge: a point after an edge is a caller's bug.
@@ -89,7 +89,8 @@ void StreamWriter::write_edges(std::span<const Edge> edges) {
 // A .ply gets its real header over the placeholder: the id width follows from the
 // point count (the records are the same bytes as int or uint, so only the header says it).
 void StreamWriter::commit() {
-    if (format_ == Format::ply) file_.overwrite(0, detail::ply_header(points_, edges_, detail::ply_wide_ids(points_)));
+    if (format_ == Format::ply)
+        file_.overwrite(0, detail::ply_header(points_, edges_, detail::ply_wide_ids(points_), crs_));
     file_.commit();
 }
 

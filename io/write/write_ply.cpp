@@ -29,7 +29,7 @@ char* put_le(char* at, T value) {
 bool ply_wide_ids(std::uint64_t vertices) { return vertices > std::uint64_t{0x7fffffff}; }
 
 // The header, of one length whatever the counts and the id width.
-std::string ply_header(std::uint64_t vertices, std::uint64_t edges, bool wide_ids) {
+std::string ply_header(std::uint64_t vertices, std::uint64_t edges, bool wide_ids, const std::string& crs) {
     const std::string v = std::to_string(vertices), e = std::to_string(edges);
     const std::string id = wide_ids ? "uint" : "int";
     // The comment line ends in the spaces the counts (short of 20 digits each) and "int"
@@ -38,7 +38,7 @@ std::string ply_header(std::uint64_t vertices, std::uint64_t edges, bool wide_id
     const std::size_t pad = 2 * kCountDigits - v.size() - e.size() + 2 * (4 - id.size());
     return "ply\nformat binary_little_endian 1.0\n"
            "comment peel: input points (vertex) and output edges (0-based vertex ids)" + std::string(pad, ' ') +
-           "\nelement vertex " + v + "\nproperty double x\nproperty double y\nproperty double z\n"
+           (crs.empty() ? "" : "\ncomment crs " + crs) + "\nelement vertex " + v + "\nproperty double x\nproperty double y\nproperty double z\n"
            "element edge " + e + "\nproperty " + id + " vertex1\nproperty " + id + " vertex2\nend_header\n";
 }
 
@@ -64,9 +64,10 @@ void write_ply_edges(AtomicFile& out, std::span<const Edge> edges) {
 }
 
 // Header, then one 24-byte record per point and one 8-byte record per edge.
-void write_ply(const std::string& path, std::span<const Point> points, const Reconstruction& result) {
+void write_ply(const std::string& path, std::span<const Point> points, const Reconstruction& result,
+               const std::string& crs) {
     AtomicFile out(path);
-    out.write(ply_header(points.size(), result.edges.size(), ply_wide_ids(points.size())));
+    out.write(ply_header(points.size(), result.edges.size(), ply_wide_ids(points.size()), crs));
     write_ply_vertices(out, points);
     write_ply_edges(out, result.edges);
     out.commit();

@@ -82,7 +82,8 @@ void write_edge_lines(AtomicFile& out, std::span<const Edge> edges);
 bool ply_wide_ids(std::uint64_t vertices);
 
 // The .ply header; of one length whatever the counts and the id width.
-std::string ply_header(std::uint64_t vertices, std::uint64_t edges, bool wide_ids);
+// crs: a one-line CRS text for a "comment crs" line (none when empty).
+std::string ply_header(std::uint64_t vertices, std::uint64_t edges, bool wide_ids, const std::string& crs = {});
 
 // Writes one 16-byte record (x, y) per point (.ply).
 void write_ply_vertices(AtomicFile& out, std::span<const Point> points);
@@ -169,6 +170,7 @@ void write_svg(const std::string& path, std::span<const Point> points, const Rec
                std::size_t input_points = static_cast<std::size_t>(-1));
 void write_geojsonl(const std::string& path, std::span<const Point> points, const Reconstruction& result);
 void write_obj(const std::string& path, std::span<const Point> points, const Reconstruction& result);
-void write_ply(const std::string& path, std::span<const Point> points, const Reconstruction& result);
+void write_ply(const std::string& path, std::span<const Point> points, const Reconstruction& result,
+               const std::string& crs = {});
 
 }  // namespace peel::io::detail

@@ -3,7 +3,8 @@
 .gpkg, .shp, .fgb and an ogr:DRIVER output (SQLite) holds the features of peel's
 .geojson (same geometry, same properties), on the in-memory and the streaming
 path and with refined curves; the --crs is in every layer, and in the GeoJSON
-only when asked. Exit 77 (CTest: skipped) where peel or the machine has no GDAL.
+only when asked; a .ply written with --crs names it, and outputs made from it
+carry it. Exit 77 (CTest: skipped) where peel or the machine has no GDAL.
 
 usage: /usr/bin/python3 tests/clients/gis_ogr.py PEEL_BINARY SCRATCH_DIR
 """
@@ -136,6 +137,13 @@ def main():
     assert named == "urn:ogc:def:crs:EPSG::25832", named
     info = run("ogrinfo", "-so", "-al", with_crs)
     assert '    ID["EPSG",25832]]' in info.split("Layer SRS WKT:")[1], "GDAL reads another CRS from the GeoJSON"
+    # The CRS travels with the points: a .ply written with --crs names it, and outputs made from it carry it.
+    ply, carried = scratch / "gis_crs.ply", scratch / "gis_carried.gpkg"
+    run(peel, "reconstruct", f"{prefix}.xy", "-q", "-o", ply, "--crs", CRS)
+    assert b"\ncomment crs EPSG:25832\n" in ply.read_bytes()[:1024], "the .ply does not name its CRS"
+    for options in ([], ["--stream"]):
+        run(peel, "reconstruct", ply, "-q", "-o", carried, *options)
+        check_crs(carried, "polygons")
     print("ok")
 
 

@@ -67,9 +67,12 @@ io::Format output_format(const cli::ReconstructArgs& args) {
     throw cli::UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");
 }
 
+// True for the formats that carry a CRS given by the inputs (GeoJSON only takes one given by --crs).
+bool carries_crs(io::Format format) { return io::is_gis_format(format) || format == io::Format::ply; }
+
 // Checks --crs: GDAL reads it, and a GeoJSON output can name it (by authority
-// and code); formats that carry no CRS get a warning.
-void check_crs(const cli::ReconstructArgs& args, io::Format format) {
+// and code); formats that carry no CRS get a warning. Returns its one-line text.
+std::string check_crs(const cli::ReconstructArgs& args, io::Format format) {
     io::CrsInfo crs;
     try {
         crs = io::read_crs(args.crs);
@@ -79,8 +82,22 @@ void check_crs(const cli::ReconstructArgs& args, io::Format format) {
     if (format == io::Format::geojson && crs.urn.empty())
         throw cli::UsageError("--crs: GeoJSON names a CRS by authority and code, and \"" + crs.name +
                               "\" has none; write .gpkg or .fgb, which carry any CRS");
-    if (!io::is_gis_format(format) && format != io::Format::geojson && !args.quiet)
+    if (!carries_crs(format) && format != io::Format::geojson && !args.quiet)
         std::cerr << "peel: warning: ." << io::format_name(format) << " carries no CRS; --crs is not written\n";
+    return crs.text;
+}
+
+// Without --crs, the CRS the inputs name (LAS records, a PLY comment) goes to
+// the outputs that carry one; GDAL must read it.
+void carry_input_crs(const cli::ReconstructArgs& args, io::Format format, io::WriteOptions& writing) {
+    if (!args.crs.empty() || !carries_crs(format) || !io::gdal_available()) return;
+    const std::string named = io::inputs_crs(args.inputs);
+    if (named.empty()) return;
+    try {
+        writing.crs = io::read_crs(named).text;
+    } catch (const std::invalid_argument& e) {
+        throw cli::UsageError("the inputs name a CRS GDAL cannot read (" + named + "); give one with --crs");
+    }
 }
 
 // What the writers need besides the path, checked before anything is read:
@@ -88,7 +105,6 @@ void check_crs(const cli::ReconstructArgs& args, io::Format format) {
 io::WriteOptions write_options(const cli::ReconstructArgs& args, io::Format format) {
     io::WriteOptions options;
     options.ogr_driver = io::ogr_driver(format, args.format);
-    options.crs = args.crs;
     options.spool_dir = args.tmp;
     if (io::is_gis_format(format) && !io::gdal_available())
         throw cli::UsageError("." + std::string(io::format_name(format)) + " is written through GDAL, and this peel "
@@ -98,7 +114,7 @@ io::WriteOptions write_options(const cli::ReconstructArgs& args, io::Format form
                               "(ogrinfo --formats lists them)");
     if (format == io::Format::shp && (args.output == "-" || args.output.starts_with("/dev/")))
         throw cli::UsageError("a Shapefile is several files; -o must name a .shp file in a folder");
-    if (!args.crs.empty()) check_crs(args, format);
+    if (!args.crs.empty()) options.crs = check_crs(args, format);
     return options;
 }
 
@@ -210,7 +226,7 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, const io:
             [&](const StreamedCurves& curves) { io::write_streamed_curves(args.output, format, curves, writing); });
         return finish_streaming(args, stats, progress);
     }
-    io::StreamWriter output(args.output, format, args.tmp);
+    io::StreamWriter output(args.output, format, args.tmp, writing.crs);
     bool first_pass = true;
     const auto scan = [&](const std::function<void(std::span<const Point>)>& visit) {
         input.scan([&](std::span<const Point> chunk) {
@@ -229,11 +245,12 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, const io:
 int run_reconstruct(const std::vector<std::string_view>& argv) {
     cli::ReconstructArgs args = cli::parse_reconstruct(argv);
     const io::Format format = output_format(args);
-    const io::WriteOptions writing = write_options(args, format);
+    io::WriteOptions writing = write_options(args, format);
     std::vector<std::string> outputs{args.output};
     if (!args.report.empty()) outputs.push_back(args.report);
     check_outputs(args.inputs, outputs);
     args.inputs = take_standard_input(std::move(args.inputs), args.tmp);
+    carry_input_crs(args, format, writing);
 
     const bool show_progress = args.progress || (!args.quiet && ::isatty(STDERR_FILENO));
     cli::ProgressLine progress(show_progress ? stderr : nullptr);
@@ -263,7 +280,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     if (io::StreamWriter::supports(format))
         options.edges_ready = [&](std::span<const Edge> edges) {
             const auto start = std::chrono::steady_clock::now();
-            early.emplace(args.output, format, args.tmp);
+            early.emplace(args.output, format, args.tmp, writing.crs);
             early->write_points(points);
             early->write_edges(edges);
             early->sync();  // beside the curves, not after them

@@ -13,6 +13,7 @@ bool gdal_available();
 struct CrsInfo {
     std::string name;  // e.g. "ETRS89 / UTM zone 32N"
     std::string urn;   // "urn:ogc:def:crs:EPSG::25832"; empty when it has no authority code
+    std::string text;  // one line GDAL reads back as this CRS: "EPSG:25832", else its WKT2 on one line
 };
 
 // Reads a CRS; throws std::invalid_argument with GDAL's reason when it cannot.

@@ -32,4 +32,11 @@ private:
     std::size_t piece_bytes_;
 };
 
+// The coordinate reference system the inputs name, "" when none does: a LAS
+// file's OGC WKT record (LASF_Projection 2112, as a VLR or a LAS 1.4 EVLR) or
+// the EPSG code of its GeoTIFF keys (34735: ProjectedCSTypeGeoKey, else
+// GeographicTypeGeoKey), or a PLY "comment crs TEXT" line (what peel writes
+// with --crs). Throws IoError when two inputs name different ones.
+std::string inputs_crs(const std::vector<std::string>& paths);
+
 }  // namespace peel::io

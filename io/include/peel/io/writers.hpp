@@ -62,8 +62,9 @@ public:
     // True for the formats this writer can stream.
     static bool supports(Format f) { return f == Format::edges || f == Format::obj || f == Format::ply; }
 
-    // Throws IoError when the output cannot be created; spool_dir: see AtomicFile.
-    StreamWriter(std::string path, Format format, const std::string& spool_dir = {});
+    // Throws IoError when the output cannot be created; spool_dir: see AtomicFile;
+    // crs: the .ply header's "comment crs" line (one line; none when empty).
+    StreamWriter(std::string path, Format format, const std::string& spool_dir = {}, std::string crs = {});
     // Appends points in id order, all before the first edge (.obj, .ply; ignored for .edges).
     void write_points(std::span<const Point> points);
     // Appends edges. Throws IoError.
@@ -76,6 +77,7 @@ public:
 private:
     AtomicFile file_;
     Format format_;
+    std::string crs_;
     std::uint64_t points_ = 0;  // written so far
     std::uint64_t edges_ = 0;
     bool edges_begun_ = false;
