@@ -1,4 +1,4 @@
-"""Pieces the benchmarks share: a measured run and the README section they refresh."""
+"""Pieces the benchmarks share: a measured run and the docs sections they refresh."""
 
 import csv
 import os
@@ -21,16 +21,19 @@ def run_measured(cmd):
     return wall, usage.ru_maxrss / 1024.0
 
 
-def replace_readme_section(name, body):
-    """Puts body between the README's <!-- bench:name --> and <!-- /bench:name --> markers."""
-    readme = ROOT / "README.md"
-    text = readme.read_text()
+def replace_doc_section(name, body):
+    """Puts body between the <!-- bench:name --> and <!-- /bench:name --> markers of the page
+    (README.md or docs/*.md) that holds them."""
     begin, end = f"<!-- bench:{name} -->", f"<!-- /bench:{name} -->"
-    if begin not in text:
+    for page in [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]:
+        text = page.read_text()
+        if begin not in text:
+            continue
+        head, rest = text.split(begin, 1)
+        _, tail = rest.split(end, 1)
+        page.write_text(head + begin + "\n" + body + "\n\n" + end + tail)
         return
-    head, rest = text.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    readme.write_text(head + begin + "\n" + body + "\n\n" + end + tail)
+    sys.exit(f"no page holds the <!-- bench:{name} --> markers")
 
 
 def machine_line(cmd):

@@ -23,8 +23,8 @@ no such option). Distances: points along every segment at spacing/4 (trapezoid w
 mean), nearest segment through a uniform grid.
 
 Writes bench/results/noise.{csv,md}, noise_crossings.svg, noise_error.svg, noise_verdict.svg and
-refreshes the README section between the bench:noise markers. --quick (a minute or two) writes into
-a temporary folder instead and leaves the README alone. The full run: 5-7 minutes on 2 busy cores.
+refreshes the docs section between the bench:noise markers. --quick (a minute or two) writes into
+a temporary folder instead and leaves docs/noise.md alone. The full run: about 23 minutes on 2 busy cores.
 
 usage: python3 bench/noise.py [--quick] [--results DIR] [--jobs N] [--peel PATH]
                               [--save-raw FILE.json] [--replot FILE.json]
@@ -45,7 +45,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 sys.dont_write_bytecode = True  # no bench/__pycache__ (the pool's workers import this file too)
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from benchlib import replace_readme_section  # noqa: E402
+from benchlib import replace_doc_section  # noqa: E402
 from svgplot import bar_plot_svg, line_plot, line_plot_svg, write_grid  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -661,7 +661,7 @@ def write_outputs(crows, nrows, vrows, checks, cfg, cmd, runtime, peel, results=
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true",
-                    help="fewer, smaller scenes; results into a temporary folder (or --results), README.md alone")
+                    help="fewer, smaller scenes; results into a temporary folder (or --results), docs/noise.md alone")
     ap.add_argument("--results", help="folder for the CSV, tables and plots (default: bench/results)")
     ap.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), help="processes for the distances")
     ap.add_argument("--peel", default=str(ROOT / "build" / "bin" / "peel"))
@@ -680,7 +680,7 @@ def main():
                              raw["runtime"], peel, results)
         print(body)
         if raw["cmd"] == "python3 bench/noise.py" and results == RESULTS:
-            replace_readme_section("noise", body)
+            replace_doc_section("noise", body)
         return
     t0 = time.perf_counter()
 
@@ -703,7 +703,7 @@ def main():
     print(body)
     print(f"results in {results}")
     if not args.quick and results == RESULTS:
-        replace_readme_section("noise", body)
+        replace_doc_section("noise", body)
 
 
 if __name__ == "__main__":

@@ -5,7 +5,8 @@ A 10^6-point noise band (`circles --noise 2`) and a 10^6-point outlier scene (`m
 0.2`), each run plain, with `--mu auto` (refined, the default), with `--mu auto --no-refine`, with
 `--drop-chains`, and with `--theta auto --drop-chains`; --repeat runs each, interleaved, and the
 median wall time is kept. Ratios are to the plain run on the same input, measured in the same
-run. Writes bench/results/noise_speed.{csv,md,svg}.
+run. Writes bench/results/noise_speed.{csv,md,svg} and, into the default results folder, the
+table between the bench:noise_speed markers of docs/noise.md.
 
 usage: python3 bench/noise_speed.py [--points N] [--repeat R] [--results DIR] [--peel PATH]
 """
@@ -20,7 +21,7 @@ import time
 
 sys.dont_write_bytecode = True
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from benchlib import write_rows_csv  # noqa: E402
+from benchlib import replace_doc_section, write_rows_csv  # noqa: E402
 from svgplot import bar_plot_svg  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -61,6 +62,8 @@ def main():
              "same input, all threads of this machine.", "", "| input | mode | seconds | × plain |", "|---|---|---|---|"]
     lines += [f"| {r['input']} | {r['mode']} | {r['seconds']:.2f} | {r['ratio_to_plain']:.2f} |" for r in rows]
     (results / "noise_speed.md").write_text("\n".join(lines) + "\n")
+    if results == ROOT / "bench" / "results":
+        replace_doc_section("noise_speed", "\n".join(lines))
     bars = [(f"{r['input']}: {r['mode']}", r["ratio_to_plain"], g) for g, (name, _) in enumerate(INPUTS)
             for r in rows if r["input"] == name]
     (results / "noise_speed.svg").write_text(bar_plot_svg("Noise and outlier modes: time / plain", "× plain", bars,

@@ -7,7 +7,7 @@ cubic Bezier curves of ../shared/benchmark-data/sampling2d/data/*.svg, sampled h
 densities and noise levels. Every input runs through peel, OTR and the alpha shape, and every
 result is scored with `peel evaluate --json`. The authors' figure inputs (no truth) only get
 pictures. Writes bench/results/quality.{csv,md}, picture sheets bench/results/quality-*.svg and
-refreshes the README section between the bench:quality markers.
+refreshes the docs section between the bench:quality markers.
 
 usage: python3 bench/quality.py [--quick] [--peel PATH] [--peers PATH] [--peel-args EXP=ARGS ...]
        python3 bench/quality.py --smoke [--peel PATH]     (the CTest check of peel evaluate)
@@ -30,7 +30,7 @@ import time
 
 sys.dont_write_bytecode = True  # no bench/__pycache__
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from benchlib import replace_readme_section  # noqa: E402
+from benchlib import replace_doc_section  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "bench" / "results"
@@ -663,7 +663,7 @@ def main():
     print(summary)
     print(f"{len(rows)} results in {time.perf_counter() - t0:.0f} s")
     if not ARGS.quick:
-        replace_readme_section("quality", f"{legend}\n\n{summary}")
+        replace_doc_section("quality", f"{legend}\n\n{summary}")
 
 
 ARGS = None

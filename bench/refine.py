@@ -9,7 +9,8 @@ plain. Each output's curves are read from its .csv (the refined vertices there),
 closed curves recovered (a truth ring followed by exactly one output ring: every sampled vertex of
 it nearest that ring, within the band and 2 spacings, its length 0.5-2x the ring's), fragments (open curves and
 isolated points), and the two-sided Hausdorff and the mean distance to the clean curve, in mean
-sample spacings (noise.py's distance code). Writes bench/results/refine.{csv,md,svg}.
+sample spacings (noise.py's distance code). Writes bench/results/refine.{csv,md,svg} and, into the
+default results folder, the table between the bench:refine markers of docs/noise.md.
 
 usage: python3 bench/refine.py [--quick] [--results DIR] [--peel PATH] [--jobs N]
 """
@@ -26,7 +27,7 @@ from concurrent.futures import ProcessPoolExecutor
 sys.dont_write_bytecode = True
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
 from noise import SegmentGrid, mean_edge_length, one_sided, read_edges, read_xy  # noqa: E402
-from benchlib import write_rows_csv  # noqa: E402
+from benchlib import replace_doc_section, write_rows_csv  # noqa: E402
 from svgplot import line_plot_svg  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -183,6 +184,8 @@ def write_outputs(rows, results, cfg, seconds):
                          f"{med('hausdorff'):.2f} | {med('mean'):.3f} |")
             series.setdefault(name, []).append((band, med("hausdorff")))
     (results / "refine.md").write_text("\n".join(lines) + "\n")
+    if results == RESULTS:
+        replace_doc_section("refine", "\n".join(lines))
     (results / "refine.svg").write_text(line_plot_svg(
         "Noise bands: median Hausdorff to the clean curve", "band half-width (spacings)",
         "Hausdorff (spacings)", list(series.items()), ymax=12))

@@ -4,7 +4,7 @@
 Sweeps the point count (global path on 1 thread, tiled path on 1..N threads, doubling),
 then the tile size at the largest count. Every tiled run's output is compared byte for
 byte with the global run of the same input. Writes bench/results/scaling.{csv,svg,md}
-and refreshes the README section between the bench:scaling markers.
+and refreshes the docs section between the bench:scaling markers.
 
 usage: python3 bench/scaling.py [--max-points N] [--threads 1:N:*2] [--repeat R] [--peel PATH]
 """
@@ -21,7 +21,7 @@ import tempfile
 
 sys.dont_write_bytecode = True  # no bench/__pycache__
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from benchlib import machine_line, replace_readme_section, run_measured  # noqa: E402
+from benchlib import machine_line, replace_doc_section, run_measured  # noqa: E402
 from svgplot import line_plot  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -161,7 +161,7 @@ def main():
     print(table)
     cmd = f"python3 bench/scaling.py --max-points {args.max_points} --threads {args.threads} --repeat {args.repeat}"
     line = machine_line(cmd).rstrip(":") + f", each row the best of {args.repeat} runs:"
-    replace_readme_section("scaling", line + "\n\n" + table)
+    replace_doc_section("scaling", line + "\n\n" + table)
 
 
 if __name__ == "__main__":

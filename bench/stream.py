@@ -5,7 +5,7 @@ For each point count and output format, runs the in-memory path (default options
 streaming path (--stream --memory MB) side by side on the same NPY file, compares the
 outputs byte for byte, and records wall time, peak RSS, spill bytes and the window counts.
 .edges streams the merged edges; .csv the curves assembled and nested out of core. Writes
-bench/results/stream.{csv,svg,md} and refreshes the README section between the
+bench/results/stream.{csv,svg,md} and refreshes the docs section between the
 bench:stream markers.
 
 usage: python3 bench/stream.py [--sizes 10000000,100000000] [--formats edges,csv] [--memory 1024]
@@ -24,7 +24,7 @@ import tempfile
 
 sys.dont_write_bytecode = True  # no bench/__pycache__
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from benchlib import machine_line, replace_readme_section, run_measured  # noqa: E402
+from benchlib import machine_line, replace_doc_section, run_measured  # noqa: E402
 from svgplot import line_plot  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -142,7 +142,7 @@ def main():
     print(table)
     if not args.no_readme:
         cmd = f"python3 bench/stream.py --sizes {args.sizes} --formats {args.formats} --memory {args.memory}"
-        replace_readme_section("stream", machine_line(cmd) + "\n\n" + table)
+        replace_doc_section("stream", machine_line(cmd) + "\n\n" + table)
 
 
 if __name__ == "__main__":
