@@ -1,14 +1,16 @@
 cmake_minimum_required(VERSION 3.22)
 project(peel VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Curve reconstruction from planar point clouds (Peeling the Longest)")
+include(GNUInstallDirs)
 
 # ---- options (all prefixed PEEL_, echoed below) ------------------------------
 option(PEEL_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(PEEL_BUILD_BENCH "Build the benchmark drivers in bench/" ON)
 option(PEEL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(PEEL_WITH_GDAL "Write GIS formats (GeoPackage, Shapefile, FlatGeobuf, any OGR driver) through GDAL when it is found" ON)
+option(PEEL_WITH_PYTHON "Build the Python module peel (pybind11, NumPy) into build/python when they are found" ON)
 option(PEEL_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; instruments the whole build)" OFF)
-foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS PEEL_WITH_GDAL PEEL_BUILD_FUZZERS)
+foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS PEEL_WITH_GDAL PEEL_WITH_PYTHON PEEL_BUILD_FUZZERS)
   message(STATUS "${opt}: ${${opt}}")
 endforeach()
 
@@ -39,6 +41,19 @@ find_package(FastFloat REQUIRED)
 find_package(flann REQUIRED)
 # FLANN's headers call LZ4 (index serialisation) but its CMake targets do not say so.
 find_library(PEEL_LZ4_LIBRARY lz4 REQUIRED)
+# The Python module is Debian's python3 (where python3-numpy lives), whatever python3 is first on PATH.
+set(PEEL_PYTHON_FOUND FALSE)
+if(PEEL_WITH_PYTHON AND NOT PEEL_BUILD_FUZZERS)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+    set(PEEL_PYTHON_FOUND TRUE)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries go into the module
+  endif()
+endif()
 
 # ---- warnings live on a private interface target -----------------------------
 add_library(peel_warnings INTERFACE)
@@ -148,9 +163,27 @@ target_include_directories(peel_evaluate
 target_link_libraries(peel_evaluate PUBLIC peel::engine PRIVATE $<BUILD_INTERFACE:peel_warnings>)
 
 # ---- the peel command line program ------------------------------------------------
-add_executable(peel tools/peel/main.cpp tools/peel/options.cpp tools/peel/evaluate.cpp tools/peel/report.cpp
+# ---- the command line's options and report, shared with the Python module --------
+add_library(peel_cli STATIC tools/peel/options.cpp tools/peel/report.cpp)
+target_include_directories(peel_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools/peel)
+target_link_libraries(peel_cli PUBLIC peel::engine PRIVATE peel_warnings)
+
+add_executable(peel tools/peel/main.cpp tools/peel/evaluate.cpp
   tools/peel/huge_pages.cpp tools/peel/progress.cpp)
-target_link_libraries(peel PRIVATE peel::engine peel::io peel::generate peel::evaluate peel_warnings)
+target_link_libraries(peel PRIVATE peel_cli peel::engine peel::io peel::generate peel::evaluate peel_warnings)
+
+# ---- the Python module `peel` (python/module.cpp) -----------------------------------
+if(PEEL_PYTHON_FOUND)
+  pybind11_add_module(peel_python MODULE python/module.cpp)
+  set_target_properties(peel_python PROPERTIES OUTPUT_NAME peel LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_link_libraries(peel_python PRIVATE peel_cli peel::engine peel::io peel::generate peel::evaluate peel_warnings)
+  set(PEEL_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+      "where cmake --install puts the Python module, under the install prefix")
+  install(TARGETS peel_python LIBRARY DESTINATION ${PEEL_PYTHON_INSTALL_DIR})
+  message(STATUS "peel: Python module for ${Python3_EXECUTABLE} (NumPy ${Python3_NumPy_VERSION}) in build/python")
+else()
+  message(STATUS "peel: Python module left out (needs python3-dev, pybind11-dev and python3-numpy)")
+endif()
 target_compile_definitions(peel PRIVATE PEEL_VERSION="${PROJECT_VERSION}")
 
 # ---- tests and benchmarks ---------------------------------------------------------

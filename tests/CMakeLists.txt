@@ -70,3 +70,11 @@ add_dependencies(test_faults peel)
 peel_add_test(test_stream test_stream.cpp test_support.cpp)
 # test_stream checks the hull filter of the streaming path's second pass, an engine-internal header.
 target_include_directories(test_stream PRIVATE ${CMAKE_SOURCE_DIR})
+
+# The Python module against the CLI (pytest; tools/setup.sh installs python3-pytest).
+if(PEEL_PYTHON_FOUND)
+  add_test(NAME python_module_equals_the_cli
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_module_equals_the_cli PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PEEL_BINARY=$<TARGET_FILE:peel>;PYTHONDONTWRITEBYTECODE=1")
+endif()

@@ -262,16 +262,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
         io::read_points(args.inputs, [&](double done) { progress.update(done * kReadEnd); });
     const double read_seconds = seconds_since(t0);
 
-    Options options;
-    options.tiles = args.tiles;
-    options.threads = args.threads;
-    options.tile_points = args.tile_points;
-    options.mu = args.mu;
-    options.keep_uncovered = args.keep_uncovered;
-    options.refine = args.refine;
-    options.theta = args.theta;
-    options.drop_chains = args.drop_chains;
-    options.jump_ratio = args.jump_ratio;
+    Options options = cli::engine_options(args);
     options.progress = [&](double done) { progress.update(kReadEnd + done * (kTilesEnd - kReadEnd)); };
     // Edge formats are written as soon as the edges are final (on the tiled
     // path while the curves are assembled) and appear once the run succeeded.

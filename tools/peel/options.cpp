@@ -170,6 +170,20 @@ std::string show_stage_parameter(const StageParameter& p) {
     return show_double(p.value);
 }
 
+Options engine_options(const ReconstructArgs& args) {
+    Options options;
+    options.tiles = args.tiles;
+    options.threads = args.threads;
+    options.tile_points = args.tile_points;
+    options.mu = args.mu;
+    options.keep_uncovered = args.keep_uncovered;
+    options.refine = args.refine;
+    options.theta = args.theta;
+    options.drop_chains = args.drop_chains;
+    options.jump_ratio = args.jump_ratio;
+    return options;
+}
+
 const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
     using A = ReconstructArgs;
     static const std::vector<OptionSpec<A>> table = {

@@ -106,6 +106,9 @@ StageParameter parse_stage_parameter(std::string_view name, std::string_view tex
 
 // Shows a μ or ϑ value the way parse_stage_parameter reads it ("off" when off).
 std::string show_stage_parameter(const StageParameter& p);
+
+// The engine options the reconstruct arguments ask for (the CLI and the Python module).
+Options engine_options(const ReconstructArgs& args);
 EvaluateArgs parse_evaluate(const std::vector<std::string_view>& argv);
 
 // Help text of a subcommand, built from its table.

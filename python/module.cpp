@@ -1,0 +1,347 @@
+// The Python module `peel`: reconstruct NumPy point arrays with the CLI's
+// options, readers and writers. The keyword arguments are the CLI's
+// `peel reconstruct` options (tools/peel/options.cpp), so names, defaults,
+// parsing and messages are declared once.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "options.hpp"
+#include "peel/evaluate/metrics.hpp"
+#include "peel/generate/scenes.hpp"
+#include "peel/io/error.hpp"
+#include "peel/io/read_points.hpp"
+#include "peel/io/writers.hpp"
+#include "peel/reconstruct.hpp"
+#include "report.hpp"
+
+namespace py = pybind11;
+
+namespace peel::python {
+namespace {
+
+// The CLI options a Python call has no use for (files, the terminal, the streaming path).
+constexpr std::string_view kNotForPython[] = {"--output", "--format", "--crs", "--report", "--quiet", "--progress",
+                                              "--stream", "--memory", "--tmp", "--block-points"};
+
+// The points of a NumPy array: the array's own memory for a C-contiguous float64
+// (N, 2) array, else a float64 copy of its first two columns.
+struct InputPoints {
+    py::array array;              // what the caller gave (kept alive)
+    std::vector<Point> copy;      // when it could not be read in place
+    std::span<const Point> view;  // the points either way
+    bool shared = false;
+};
+
+InputPoints input_points(const py::object& object) {
+    InputPoints in;
+    in.array = py::array::ensure(object);
+    if (!in.array) throw py::value_error("points: expected an (N, 2) or (N, 3) array of numbers");
+    if (in.array.ndim() != 2 || (in.array.shape(1) != 2 && in.array.shape(1) != 3))
+        throw py::value_error("points: expected shape (N, 2) or (N, 3), got " +
+                              std::string(py::str(in.array.attr("shape"))));
+    const auto c_double = py::array::c_style | py::array::forcecast;
+    if (in.array.dtype().is(py::dtype::of<double>()) && in.array.shape(1) == 2 &&
+        (in.array.flags() & py::array::c_style)) {
+        in.view = {static_cast<const Point*>(in.array.data()), static_cast<std::size_t>(in.array.shape(0))};
+        in.shared = true;
+        return in;
+    }
+    if (in.array.dtype().kind() != 'f' && in.array.dtype().kind() != 'i' && in.array.dtype().kind() != 'u')
+        throw py::value_error("points: expected a float or integer array, got dtype " +
+                              std::string(py::str(in.array.dtype())));
+    const py::array_t<double, c_double> doubles(in.array);
+    const auto rows = static_cast<std::size_t>(doubles.shape(0)), cols = static_cast<std::size_t>(doubles.shape(1));
+    in.copy.resize(rows);
+    const double* data = doubles.data();
+    for (std::size_t i = 0; i < rows; ++i) in.copy[i] = {data[i * cols], data[i * cols + 1]};
+    in.view = in.copy;
+    return in;
+}
+
+// The reconstruct arguments the keywords ask for, through the CLI's option table.
+cli::ReconstructArgs reconstruct_args(const py::kwargs& kwargs) {
+    cli::ReconstructArgs args;
+    for (const auto& [key, value] : kwargs) {
+        std::string name = "--" + py::cast<std::string>(key);
+        for (char& c : name) c = c == '_' ? '-' : c;
+        if (name == "--refine") {  // the CLI spells it --no-refine
+            args.refine = py::cast<bool>(value);
+            continue;
+        }
+        const auto& table = cli::reconstruct_options();
+        const auto spec = std::find_if(table.begin(), table.end(), [&](const auto& s) { return s.name == name; });
+        const bool refused = std::find(std::begin(kNotForPython), std::end(kNotForPython), name) != std::end(kNotForPython);
+        if (spec == table.end() || refused || name == "--no-refine")
+            throw py::type_error("reconstruct() got an unexpected keyword argument '" + py::cast<std::string>(key) + "'");
+        if (value.is_none()) continue;
+        if (spec->value_name.empty()) {
+            if (py::cast<bool>(value)) spec->set(args, "");
+            continue;
+        }
+        spec->set(args, py::cast<std::string>(py::str(value)));
+    }
+    return args;
+}
+
+// An (n, 2) int64 array of edges.
+py::array_t<std::int64_t> edge_array(std::span<const Edge> edges) {
+    py::array_t<std::int64_t> out({static_cast<py::ssize_t>(edges.size()), py::ssize_t{2}});
+    auto view = out.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < edges.size(); ++i) view(i, 0) = edges[i].a, view(i, 1) = edges[i].b;
+    return out;
+}
+
+// An int64 array of ids.
+py::array_t<std::int64_t> id_array(std::span<const PointId> ids) {
+    py::array_t<std::int64_t> out(static_cast<py::ssize_t>(ids.size()));
+    auto view = out.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < ids.size(); ++i) view(i) = ids[i];
+    return out;
+}
+
+// A scratch file name in TMPDIR (else /tmp), removed with the object.
+class ScratchPath {
+public:
+    explicit ScratchPath(const std::string& extension) {
+        const char* dir = std::getenv("TMPDIR");
+        std::string pattern = std::string(dir && *dir ? dir : "/tmp") + "/peel-python-XXXXXX";
+        std::vector<char> name(pattern.begin(), pattern.end());
+        name.push_back('\0');
+        const int fd = ::mkstemp(name.data());
+        if (fd < 0) throw py::error_already_set();
+        ::close(fd);
+        base_ = name.data();
+        path_ = base_ + extension;
+    }
+    ~ScratchPath() {
+        std::error_code ignored;
+        std::filesystem::remove(base_, ignored);
+        std::filesystem::remove(path_, ignored);
+    }
+    const std::string& path() const { return path_; }
+
+private:
+    std::string base_, path_;
+};
+
+// The whole content of a file.
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+// A reconstruction with the points it was made from.
+class Result {
+public:
+    Result(InputPoints points, cli::ReconstructArgs args, Reconstruction r)
+        : points_(std::move(points)), args_(std::move(args)), r_(std::move(r)) {}
+
+    py::array_t<std::int64_t> edges() const { return edge_array(r_.edges); }
+    py::array_t<std::int64_t> isolated() const { return id_array(r_.isolated); }
+    py::object points() const {
+        if (points_.shared) return points_.array;
+        py::array_t<double> out({static_cast<py::ssize_t>(points_.copy.size()), py::ssize_t{2}});
+        std::copy_n(reinterpret_cast<const double*>(points_.copy.data()), 2 * points_.copy.size(), out.mutable_data());
+        return out;
+    }
+
+    // Every curve: kind, ids, depth and parent (closed curves; None for open ones and the outermost).
+    py::list curves() const {
+        py::list out;
+        for (std::size_t c = 0; c < r_.curves.size(); ++c) {
+            const CurveInfo& info = r_.curves.info[c];
+            py::dict curve;
+            curve["kind"] = info.kind == CurveKind::closed ? "closed" : "open";
+            curve["ids"] = id_array(r_.curves.vertices(c));
+            curve["depth"] = info.kind == CurveKind::closed ? py::object(py::int_(info.depth)) : py::object(py::none());
+            curve["parent"] = info.parent >= 0 ? py::object(py::int_(info.parent)) : py::object(py::none());
+            out.append(curve);
+        }
+        return out;
+    }
+
+    // The report's counts and seconds, as `peel reconstruct --report` writes them.
+    py::dict stats() const {
+        const py::module_ json = py::module_::import("json");
+        const py::dict report = json.attr("loads")(cli::report_json(args_, r_.stats));
+        py::dict out;
+        for (const char* key : {"counts", "noise_and_crossings", "seconds"}) out[key] = report[key];
+        return out;
+    }
+
+    // Writes the result as the CLI does; the format from the extension or `format`.
+    void write(const std::string& path, const std::string& format, const std::string& crs) const {
+        io::WriteOptions options;
+        io::Format f;
+        if (!format.empty()) {
+            const auto parsed = io::parse_format(format);
+            if (!parsed) throw py::value_error("format: unknown format \"" + format + "\"");
+            f = *parsed;
+        } else if (const auto from_path = io::format_from_path(path)) {
+            f = *from_path;
+        } else {
+            throw py::value_error("cannot tell the format of \"" + path + "\" from its extension; give format=");
+        }
+        options.ogr_driver = io::ogr_driver(f, format);
+        options.crs = crs;
+        py::gil_scoped_release released;
+        io::write_result(path, f, points_.view, r_, options);
+    }
+
+    // The GeoJSON text `peel reconstruct -o out.geojson` writes.
+    std::string to_geojson() const {
+        const ScratchPath scratch(".geojson");
+        write(scratch.path(), "geojson", "");
+        return slurp(scratch.path());
+    }
+
+    py::object geo_interface() const { return py::module_::import("json").attr("loads")(to_geojson()); }
+
+    std::string repr() const {
+        return "<peel.Result: " + std::to_string(r_.stats.output_edges) + " edges, " +
+               std::to_string(r_.stats.closed_curves) + " closed and " + std::to_string(r_.stats.open_curves) +
+               " open curves, " + std::to_string(r_.stats.isolated_points) + " isolated points>";
+    }
+
+private:
+    InputPoints points_;
+    cli::ReconstructArgs args_;
+    Reconstruction r_;
+};
+
+// Reconstructs the points with the CLI's options, the GIL released; Ctrl-C stops it between tiles.
+std::unique_ptr<Result> reconstruct(const py::object& points, const py::kwargs& kwargs) {
+    cli::ReconstructArgs args = reconstruct_args(kwargs);
+    args.inputs = {"<array>"};  // what the report names as its input
+    InputPoints in = input_points(points);
+    Options options = cli::engine_options(args);
+    options.progress = [](double) {
+        py::gil_scoped_acquire held;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    };
+    Reconstruction r;
+    {
+        py::gil_scoped_release released;
+        r = peel::reconstruct(in.view, options);
+    }
+    return std::make_unique<Result>(std::move(in), std::move(args), std::move(r));
+}
+
+// The points of files through the CLI's readers (text, PLY, LAS, NPY), as an (N, 2) float64 array.
+py::array_t<double> read_points(const py::object& paths) {
+    std::vector<std::string> files;
+    if (py::isinstance<py::str>(paths) || py::hasattr(paths, "__fspath__"))
+        files.push_back(py::cast<std::string>(py::module_::import("os").attr("fspath")(paths)));
+    else
+        for (const py::handle& p : paths) files.push_back(py::cast<std::string>(py::module_::import("os").attr("fspath")(p)));
+    std::vector<Point> points;
+    {
+        py::gil_scoped_release released;
+        points = io::read_points(files);
+    }
+    py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
+    std::copy_n(reinterpret_cast<const double*>(points.data()), 2 * points.size(), out.mutable_data());
+    return out;
+}
+
+// A generated scene: (points, truth edges), as `peel generate` writes them.
+py::tuple generate(const std::string& scene, std::size_t points, std::uint64_t seed, double noise, double outliers) {
+    generate::Scene s;
+    {
+        py::gil_scoped_release released;
+        s = generate::generate_scene({scene, points, seed, noise, outliers});
+    }
+    py::array_t<double> xy({static_cast<py::ssize_t>(s.points.size()), py::ssize_t{2}});
+    std::copy_n(reinterpret_cast<const double*>(s.points.data()), 2 * s.points.size(), xy.mutable_data());
+    return py::make_tuple(xy, edge_array(s.truth));
+}
+
+// Edges from an (M, 2) integer array.
+std::vector<Edge> edges_of(const py::object& object, const char* what) {
+    const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> a(py::array::ensure(object));
+    if (a.ndim() != 2 || a.shape(1) != 2) throw py::value_error(std::string(what) + ": expected an (M, 2) array of ids");
+    std::vector<Edge> edges(static_cast<std::size_t>(a.shape(0)));
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+        const std::int64_t x = a.data()[2 * i], y = a.data()[2 * i + 1];
+        if (x < 0 || y < 0 || x > 0xffffffffLL || y > 0xffffffffLL) throw py::value_error(std::string(what) + ": negative or too large id");
+        edges[i] = make_edge(static_cast<PointId>(x), static_cast<PointId>(y));
+    }
+    return edges;
+}
+
+// `peel evaluate --json` as a dict.
+py::dict evaluate(const py::object& points, const py::object& truth, const py::object& result) {
+    const InputPoints in = input_points(points);
+    const std::vector<Edge> t = edges_of(truth, "truth"), e = edges_of(result, "result");
+    for (const auto* list : {&t, &e})
+        for (const Edge& edge : *list)
+            if (edge.b >= in.view.size()) throw py::value_error("an edge refers to a point id beyond the points");
+    evaluate::Evaluation ev;
+    {
+        py::gil_scoped_release released;
+        ev = evaluate::score(in.view, t, e);
+    }
+    const auto topology = [](const evaluate::Topology& x) {
+        py::dict d;
+        d["components"] = x.components, d["closed"] = x.closed, d["open"] = x.open, d["holes"] = x.holes;
+        d["junctions"] = x.junctions, d["crossings"] = x.crossings;
+        return d;
+    };
+    py::dict edges, distance, topo, out;
+    edges["truth"] = ev.edges.truth, edges["result"] = ev.edges.result, edges["matched"] = ev.edges.matched;
+    edges["precision"] = ev.edges.precision, edges["recall"] = ev.edges.recall, edges["f1"] = ev.edges.f1;
+    distance["hausdorff"] = ev.distance.hausdorff, distance["rms"] = ev.distance.rms;
+    distance["spacing"] = ev.distance.spacing, distance["median_truth_edge"] = ev.distance.median_truth_edge;
+    topo["truth"] = topology(ev.truth), topo["result"] = topology(ev.result);
+    out["edges"] = edges, out["distance"] = distance, out["topology"] = topo;
+    return out;
+}
+
+}  // namespace
+}  // namespace peel::python
+
+PYBIND11_MODULE(peel, m) {
+    using namespace peel::python;
+    m.doc() = "Curve reconstruction from planar point clouds (Peeling the Longest): the peel engine over NumPy.";
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const peel::io::IoError& e) {
+            PyErr_SetString(PyExc_OSError, e.what());
+        } catch (const peel::cli::UsageError& e) {
+            PyErr_SetString(PyExc_ValueError, e.what());
+        }
+    });
+    py::class_<Result>(m, "Result", "A reconstruction: edges, curves, isolated points and the run's report.")
+        .def_property_readonly("edges", &Result::edges, "(M, 2) int64: the output edges, as the CLI's .edges")
+        .def_property_readonly("curves", &Result::curves, "list of dicts: kind, ids, depth, parent")
+        .def_property_readonly("isolated", &Result::isolated, "int64 ids of the isolated points")
+        .def_property_readonly("points", &Result::points, "the input points (the caller's array when read in place)")
+        .def_property_readonly("stats", &Result::stats, "the report's counts, noise_and_crossings and seconds")
+        .def_property_readonly("__geo_interface__", &Result::geo_interface, "the GeoJSON FeatureCollection as a dict")
+        .def("to_geojson", &Result::to_geojson, "the GeoJSON text the CLI writes")
+        .def("write", &Result::write, py::arg("path"), py::arg("format") = "", py::arg("crs") = "",
+             "writes the result as the CLI does (format from the extension or format=)")
+        .def("__repr__", &Result::repr);
+    m.def("reconstruct", &reconstruct, py::arg("points"),
+          "reconstruct(points, *, mu=None, theta=None, drop_chains=False, jump_ratio=None, keep_uncovered=False, "
+          "refine=True, tiles=0, threads=0, tile_points=8192): the options of `peel reconstruct`");
+    m.def("read_points", &read_points, py::arg("paths"), "the points of one file or a list of files, (N, 2) float64");
+    m.def("generate", &generate, py::arg("scene"), py::arg("points") = 10000, py::arg("seed") = 1,
+          py::arg("noise") = 0.0, py::arg("outliers") = 0.0, "(points, truth edges) of a generated scene");
+    m.def("evaluate", &evaluate, py::arg("points"), py::arg("truth"), py::arg("result"),
+          "`peel evaluate --json` as a dict");
+}
