@@ -168,7 +168,7 @@ add_library(peel_cli STATIC tools/peel/options.cpp tools/peel/report.cpp)
 target_include_directories(peel_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools/peel)
 target_link_libraries(peel_cli PUBLIC peel::engine PRIVATE peel_warnings)
 
-add_executable(peel tools/peel/main.cpp tools/peel/evaluate.cpp
+add_executable(peel tools/peel/main.cpp tools/peel/outputs.cpp tools/peel/batch.cpp tools/peel/evaluate.cpp
   tools/peel/huge_pages.cpp tools/peel/progress.cpp)
 target_link_libraries(peel PRIVATE peel_cli peel::engine peel::io peel::generate peel::evaluate peel_warnings)
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -50,6 +51,20 @@ std::string file_bytes(const std::string& inputs, const std::string& format) {
     INFO(r.output);
     REQUIRE(r.exit_code == 0);
     return read_file(out);
+}
+
+// The reconstruct options among batch options (the ones about jobs dropped).
+std::string options_for_reconstruct(const std::string& batch_options) {
+    std::string kept;
+    std::istringstream words(batch_options);
+    for (std::string w; words >> w;) {
+        if (w == "--jobs") {
+            words >> w;
+            continue;
+        }
+        kept += " " + w;
+    }
+    return kept;
 }
 
 }  // namespace
@@ -316,4 +331,60 @@ TEST_CASE("GIS outputs: a bad --crs, an unknown driver and a Shapefile to standa
     const auto warned = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(csv) + " --crs EPSG:4326");
     CHECK(warned.exit_code == 0);
     CHECK(warned.output.find("warning: .csv carries no CRS") != std::string::npos);
+}
+
+// `peel batch` writes what `peel reconstruct` writes for each input, goes on past a bad one, and resumes.
+TEST_CASE("batch: every output is reconstruct's, a bad input fails alone, --skip-existing resumes", "[cli][batch]") {
+    const std::string dir = temp_path("batch"), out = dir + "/out", report = dir + "/report.json";
+    fs::remove_all(dir), fs::create_directories(dir + "/in");
+    std::string inputs;
+    for (int seed = 1; seed <= 5; ++seed) {
+        const std::string prefix = dir + "/in/scene" + std::to_string(seed);
+        REQUIRE(run_peel("generate mixed --points 4000 --outliers 0.1 -q --seed " + std::to_string(seed) + " -o " +
+                         shell_quoted(prefix)).exit_code == 0);
+        inputs += " " + shell_quoted(prefix + ".xy");
+    }
+    write_file(dir + "/in/broken.xy", "1 2\n3 x\n");
+    for (const char* options : {"", "--mu auto --jobs 2", "--drop-chains --jobs 1 --threads 2"}) {
+        INFO(options);
+        fs::remove_all(out);
+        const auto r = run_peel("batch" + inputs + " " + shell_quoted(dir + "/in/broken.xy") + " --out-dir " +
+                                shell_quoted(out) + " --format geojson --report " + shell_quoted(report) + " " + options);
+        CHECK(r.exit_code == 1);
+        CHECK(r.output.find("broken.xy:2: expected a number") != std::string::npos);
+        CHECK(r.output.find("6 inputs, 5 written, 0 skipped, 1 failed") != std::string::npos);
+        CHECK_FALSE(fs::exists(out + "/broken.geojson"));
+        for (int seed = 1; seed <= 5; ++seed) {
+            const std::string input = dir + "/in/scene" + std::to_string(seed) + ".xy";
+            CHECK(read_file(out + "/scene" + std::to_string(seed) + ".geojson") ==
+                  file_bytes(shell_quoted(input) + " " + options_for_reconstruct(options), "geojson"));
+        }
+        const std::string json = read_file(report);
+        CHECK(json.find("\"failed\": 1") != std::string::npos);
+        CHECK(json.find("\"status\": \"failed\", \"message\": ") != std::string::npos);
+    }
+    const std::string before = read_file(out + "/scene1.geojson");
+    write_file(out + "/scene2.geojson", "kept\n");
+    const auto resumed = run_peel("batch" + inputs + " --out-dir " + shell_quoted(out) + " --format geojson --skip-existing");
+    CHECK(resumed.exit_code == 0);
+    CHECK(resumed.output.find("5 inputs, 0 written, 5 skipped, 0 failed") != std::string::npos);
+    CHECK(read_file(out + "/scene2.geojson") == "kept\n");
+    CHECK(read_file(out + "/scene1.geojson") == before);
+}
+
+TEST_CASE("batch: two inputs of one name, standard input and a missing --format are usage errors", "[cli][batch][errors]") {
+    const std::string dir = temp_path("batch_errors");
+    fs::remove_all(dir), fs::create_directories(dir + "/a"), fs::create_directories(dir + "/b");
+    write_file(dir + "/a/x.xy", "0 0\n1 0\n0 1\n");
+    write_file(dir + "/b/x.xy", "0 0\n1 0\n0 1\n");
+    const auto clash = run_peel("batch " + shell_quoted(dir + "/a/x.xy") + " " + shell_quoted(dir + "/b/x.xy") +
+                                " --out-dir " + shell_quoted(dir + "/out") + " --format edges");
+    CHECK(clash.exit_code == 2);
+    CHECK(clash.output.find("would both write x.edges") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir + "/out"));
+    CHECK(run_peel("batch - --out-dir " + shell_quoted(dir + "/out") + " --format edges").exit_code == 2);
+    CHECK(run_peel("batch " + shell_quoted(dir + "/a/x.xy") + " --out-dir " + shell_quoted(dir + "/out")).exit_code == 2);
+    CHECK(run_peel("batch " + shell_quoted(dir + "/a/x.xy") + " --format edges").exit_code == 2);
+    CHECK(run_peel("batch " + shell_quoted(dir + "/a/x.xy") + " --out-dir " + shell_quoted(dir + "/out") +
+                   " --format edges -o y.edges").exit_code == 2);
 }

@@ -595,6 +595,13 @@ bool noise_verdict(const Stats& stats) {
            double(stats.dense_same_side_vertices) >= kNoiseSameSideFraction * dense;
 }
 
+void with_threads(unsigned threads, const std::function<void()>& work) {
+    run_in_arena(threads, [&] {
+        work();
+        return 0;
+    });
+}
+
 Reconstruction reconstruct(std::span<const Point> points, const Options& options) {
     check_request(points, options);
     return run_in_arena(options.threads, [&] {

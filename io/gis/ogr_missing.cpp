@@ -18,6 +18,8 @@ CrsInfo read_crs(const std::string&) { throw std::invalid_argument(std::string("
 
 bool ogr_driver_writes(const std::string&) { return false; }
 
+std::string ogr_extension(const std::string&) { return "out"; }
+
 namespace detail {
 
 struct OgrOutput::Impl {};

@@ -120,6 +120,12 @@ CrsInfo read_crs(const std::string& user_input) {
 
 bool ogr_driver_writes(const std::string& driver) { return vector_writer(driver) != nullptr; }
 
+std::string ogr_extension(const std::string& driver) {
+    GDALDriver* writer = vector_writer(driver);
+    const char* extension = writer ? writer->GetMetadataItem(GDAL_DMD_EXTENSION) : nullptr;
+    return extension && *extension ? extension : "out";
+}
+
 namespace detail {
 
 struct OgrOutput::Impl {

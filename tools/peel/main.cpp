@@ -11,8 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "batch.hpp"
 #include "evaluate.hpp"
 #include "options.hpp"
+#include "outputs.hpp"
 #include "peel/generate/scenes.hpp"
 #include "peel/io/atomic_file.hpp"
 #include "peel/io/error.hpp"
@@ -42,6 +44,8 @@ constexpr const char* kMainHelp =
     "usage: peel COMMAND [options]\n\n"
     "commands:\n"
     "  reconstruct INPUT... -o OUTPUT  reconstruct curves from point files\n"
+    "  batch INPUT... --out-dir DIR --format F\n"
+    "                                  reconstruct each input on its own, several at once\n"
     "  simplify INPUT -o OUTPUT        keep the points the noise stage (--mu) retains\n"
     "  generate SCENE -o PREFIX        write a synthetic scene with ground truth\n"
     "  evaluate --points P --truth T RESULT\n"
@@ -65,57 +69,6 @@ io::Format output_format(const cli::ReconstructArgs& args) {
     if (auto f = io::format_from_path(args.output)) return *f;
     if (args.output == "-") throw cli::UsageError("-o - writes to standard output; name its format with --format");
     throw cli::UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");
-}
-
-// True for the formats that carry a CRS given by the inputs (GeoJSON only takes one given by --crs).
-bool carries_crs(io::Format format) { return io::is_gis_format(format) || format == io::Format::ply; }
-
-// Checks --crs: GDAL reads it, and a GeoJSON output can name it (by authority
-// and code); formats that carry no CRS get a warning. Returns its one-line text.
-std::string check_crs(const cli::ReconstructArgs& args, io::Format format) {
-    io::CrsInfo crs;
-    try {
-        crs = io::read_crs(args.crs);
-    } catch (const std::invalid_argument& e) {
-        throw cli::UsageError(e.what());
-    }
-    if (format == io::Format::geojson && crs.urn.empty())
-        throw cli::UsageError("--crs: GeoJSON names a CRS by authority and code, and \"" + crs.name +
-                              "\" has none; write .gpkg or .fgb, which carry any CRS");
-    if (!carries_crs(format) && format != io::Format::geojson && !args.quiet)
-        std::cerr << "peel: warning: ." << io::format_name(format) << " carries no CRS; --crs is not written\n";
-    return crs.text;
-}
-
-// Without --crs, the CRS the inputs name (LAS records, a PLY comment) goes to
-// the outputs that carry one; GDAL must read it.
-void carry_input_crs(const cli::ReconstructArgs& args, io::Format format, io::WriteOptions& writing) {
-    if (!args.crs.empty() || !carries_crs(format) || !io::gdal_available()) return;
-    const std::string named = io::inputs_crs(args.inputs);
-    if (named.empty()) return;
-    try {
-        writing.crs = io::read_crs(named).text;
-    } catch (const std::invalid_argument& e) {
-        throw cli::UsageError("the inputs name a CRS GDAL cannot read (" + named + "); give one with --crs");
-    }
-}
-
-// What the writers need besides the path, checked before anything is read:
-// the GIS formats need GDAL and an OGR driver that writes, --crs a CRS GDAL reads.
-io::WriteOptions write_options(const cli::ReconstructArgs& args, io::Format format) {
-    io::WriteOptions options;
-    options.ogr_driver = io::ogr_driver(format, args.format);
-    options.spool_dir = args.tmp;
-    if (io::is_gis_format(format) && !io::gdal_available())
-        throw cli::UsageError("." + std::string(io::format_name(format)) + " is written through GDAL, and this peel "
-                              "was built without it (install libgdal-dev, rerun tools/build.sh)");
-    if (io::is_gis_format(format) && !io::ogr_driver_writes(options.ogr_driver))
-        throw cli::UsageError("--format: GDAL has no driver \"" + options.ogr_driver + "\" that writes vector data "
-                              "(ogrinfo --formats lists them)");
-    if (format == io::Format::shp && (args.output == "-" || args.output.starts_with("/dev/")))
-        throw cli::UsageError("a Shapefile is several files; -o must name a .shp file in a folder");
-    if (!args.crs.empty()) options.crs = check_crs(args, format);
-    return options;
 }
 
 // Refuses outputs that are one of the inputs (same device and inode, links
@@ -245,12 +198,12 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, const io:
 int run_reconstruct(const std::vector<std::string_view>& argv) {
     cli::ReconstructArgs args = cli::parse_reconstruct(argv);
     const io::Format format = output_format(args);
-    io::WriteOptions writing = write_options(args, format);
+    io::WriteOptions writing = cli::write_options(args, format);
     std::vector<std::string> outputs{args.output};
     if (!args.report.empty()) outputs.push_back(args.report);
     check_outputs(args.inputs, outputs);
     args.inputs = take_standard_input(std::move(args.inputs), args.tmp);
-    carry_input_crs(args, format, writing);
+    cli::carry_input_crs(args, format, writing);
 
     const bool show_progress = args.progress || (!args.quiet && ::isatty(STDERR_FILENO));
     cli::ProgressLine progress(show_progress ? stderr : nullptr);
@@ -336,6 +289,7 @@ int run_help(const std::vector<std::string_view>& argv) {
     if (argv.empty()) std::cout << kMainHelp;
     else if (argv[0] == "reconstruct") std::cout << cli::reconstruct_help();
     else if (argv[0] == "simplify") std::cout << cli::simplify_help();
+    else if (argv[0] == "batch") std::cout << cli::batch_help();
     else if (argv[0] == "evaluate") std::cout << cli::evaluate_help();
     else if (argv[0] == "generate") {
         std::cout << cli::generate_help() << "\nscenes:";
@@ -362,6 +316,7 @@ int run(const std::vector<std::string_view>& args) {
     if (wants_help(rest)) return run_help({command});
     if (command == "reconstruct") return run_reconstruct(rest);
     if (command == "simplify") return run_simplify(rest);
+    if (command == "batch") return cli::run_batch(rest);
     if (command == "generate") return run_generate(rest);
     if (command == "evaluate") return cli::run_evaluate(rest);
     throw cli::UsageError("unknown command \"" + std::string(command) + "\" (try: peel help)");

@@ -1,6 +1,7 @@
 // The option tables and the one generic parser behind them.
 #include "options.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -300,6 +301,58 @@ const std::vector<OptionSpec<EvaluateArgs>>& evaluate_options() {
          [](A& a, std::string_view) { a.json = true; }, [](const A& a) { return a.json ? "true" : "false"; }},
     };
     return table;
+}
+
+const std::vector<OptionSpec<BatchArgs>>& batch_options() {
+    using B = BatchArgs;
+    static const std::vector<OptionSpec<B>> table = [] {
+        std::vector<OptionSpec<B>> t = {
+            {"--out-dir", "", "DIR", "folder of the outputs, DIR/<input name without extension>.<format> (made if missing)",
+             [](B& b, std::string_view v) { b.out_dir = v; }, [](const B& b) { return b.out_dir; }},
+            {"--jobs", "-j", "N", "inputs reconstructed at once (0: as many as the cores, each on cores / N threads)",
+             [](B& b, std::string_view v) { b.jobs = parse_unsigned<unsigned>("--jobs", v); },
+             [](const B& b) { return std::to_string(b.jobs); }},
+            {"--skip-existing", "", "", "leave inputs whose output exists alone (resumes a batch)",
+             [](B& b, std::string_view) { b.skip_existing = true; },
+             [](const B& b) { return b.skip_existing ? "true" : "false"; }},
+            {"--report", "", "FILE", "write a JSON report: every input's status, message, counts and seconds",
+             [](B& b, std::string_view v) { b.report = v; }, [](const B& b) { return b.report; }},
+            {"--quiet", "-q", "", "no summary on stderr (failures are still named)",
+             [](B& b, std::string_view) { b.quiet = true; }, [](const B& b) { return b.quiet ? "true" : "false"; }},
+            {"--progress", "", "", "show the batch's progress line (default: only when stderr is a terminal)",
+             [](B& b, std::string_view) { b.progress = true; },
+             [](const B& b) { return b.progress ? "true" : "false"; }},
+        };
+        // One input's reconstruct options, declared once in reconstruct_options().
+        constexpr std::string_view kBatchOwn[] = {"--output", "--report", "--quiet", "--progress", "--stream",
+                                                  "--memory", "--block-points"};
+        for (const OptionSpec<ReconstructArgs>& s : reconstruct_options()) {
+            if (std::find(std::begin(kBatchOwn), std::end(kBatchOwn), s.name) != std::end(kBatchOwn)) continue;
+            t.push_back({s.name, s.short_name, s.value_name, s.help,
+                         [set = s.set](B& b, std::string_view v) { set(b.job, v); },
+                         [show = s.show](const B& b) { return show(b.job); }});
+        }
+        return t;
+    }();
+    return table;
+}
+
+BatchArgs parse_batch(const std::vector<std::string_view>& argv) {
+    BatchArgs args;
+    const auto positional = parse_options(batch_options(), argv, args);
+    if (positional.empty()) throw UsageError("batch needs at least one INPUT file");
+    args.job.inputs.assign(positional.begin(), positional.end());
+    if (args.out_dir.empty()) throw UsageError("batch needs --out-dir DIR");
+    if (args.job.format.empty()) throw UsageError("batch needs --format F (the outputs are named after the inputs)");
+    return args;
+}
+
+std::string batch_help() {
+    return "usage: peel batch INPUT... --out-dir DIR --format F [--jobs N] [--skip-existing] [reconstruct options]\n\n"
+           "Reconstructs each INPUT on its own, as `peel reconstruct INPUT -o DIR/<name>.<F>` would, several at\n"
+           "once, sharing the cores between the inputs and the engine's threads. A failing input is named and the\n"
+           "others go on; the exit code is 1 when any failed.\n\noptions:\n" +
+           options_help(batch_options());
 }
 
 ReconstructArgs parse_reconstruct(const std::vector<std::string_view>& argv) {

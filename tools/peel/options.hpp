@@ -46,6 +46,17 @@ struct ReconstructArgs {
     std::size_t block_points = StreamOptions{}.block_points;
 };
 
+// Arguments of `peel batch`: each input reconstructed on its own with `job`'s options.
+struct BatchArgs {
+    ReconstructArgs job;  // the reconstruct options every input runs with (its inputs and output unused)
+    std::string out_dir;
+    unsigned jobs = 0;    // inputs at once; 0: as many as the cores allow
+    bool skip_existing = false;
+    std::string report;
+    bool quiet = false;
+    bool progress = false;
+};
+
 // Arguments of `peel simplify`.
 struct SimplifyArgs {
     std::string input;
@@ -95,6 +106,8 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options();
 const std::vector<OptionSpec<GenerateArgs>>& generate_options();
 const std::vector<OptionSpec<SimplifyArgs>>& simplify_options();
 const std::vector<OptionSpec<EvaluateArgs>>& evaluate_options();
+// Batch's own options, then every reconstruct option that applies to one input.
+const std::vector<OptionSpec<BatchArgs>>& batch_options();
 
 // Parses the arguments after the subcommand name. Throws UsageError.
 ReconstructArgs parse_reconstruct(const std::vector<std::string_view>& argv);
@@ -110,6 +123,8 @@ std::string show_stage_parameter(const StageParameter& p);
 // The engine options the reconstruct arguments ask for (the CLI and the Python module).
 Options engine_options(const ReconstructArgs& args);
 EvaluateArgs parse_evaluate(const std::vector<std::string_view>& argv);
+BatchArgs parse_batch(const std::vector<std::string_view>& argv);
+std::string batch_help();
 
 // Help text of a subcommand, built from its table.
 std::string reconstruct_help();

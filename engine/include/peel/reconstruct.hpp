@@ -123,6 +123,11 @@ struct Reconstruction {
 // options.mu is on, Steps 1-2, ϑ restoration when options.theta is on, curves.
 Reconstruction reconstruct(std::span<const Point> points, const Options& options = {});
 
+// Runs work with at most `threads` worker threads (0: all cores) for the
+// engine's and the readers' parallel loops inside it: concurrent jobs that
+// each take their share of the cores do not oversubscribe them.
+void with_threads(unsigned threads, const std::function<void()>& work);
+
 // The μ stage alone: the flower test, the centres and the retained set
 // (r.centres, r.removed, r.duplicates and the noise stats; no edges or curves).
 Reconstruction simplify(std::span<const Point> points, const Options& options);

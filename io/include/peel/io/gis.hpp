@@ -22,4 +22,7 @@ CrsInfo read_crs(const std::string& user_input);
 // True when an OGR driver of that name exists and can create vector datasets.
 bool ogr_driver_writes(const std::string& driver);
 
+// The file extension GDAL gives a driver's datasets ("gpkg"), else "out".
+std::string ogr_extension(const std::string& driver);
+
 }  // namespace peel::io

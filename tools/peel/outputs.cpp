@@ -1,0 +1,56 @@
+// The writers' options and the CRS checks of `reconstruct` and `batch`.
+#include "outputs.hpp"
+
+#include <iostream>
+#include <stdexcept>
+
+#include "peel/io/gis.hpp"
+#include "peel/io/point_stream.hpp"
+
+namespace peel::cli {
+
+bool carries_crs(io::Format format) { return io::is_gis_format(format) || format == io::Format::ply; }
+
+std::string check_crs(const ReconstructArgs& args, io::Format format) {
+    io::CrsInfo crs;
+    try {
+        crs = io::read_crs(args.crs);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+    }
+    if (format == io::Format::geojson && crs.urn.empty())
+        throw UsageError("--crs: GeoJSON names a CRS by authority and code, and \"" + crs.name +
+                         "\" has none; write .gpkg or .fgb, which carry any CRS");
+    if (!carries_crs(format) && format != io::Format::geojson && !args.quiet)
+        std::cerr << "peel: warning: ." << io::format_name(format) << " carries no CRS; --crs is not written\n";
+    return crs.text;
+}
+
+void carry_input_crs(const ReconstructArgs& args, io::Format format, io::WriteOptions& writing) {
+    if (!args.crs.empty() || !carries_crs(format) || !io::gdal_available()) return;
+    const std::string named = io::inputs_crs(args.inputs);
+    if (named.empty()) return;
+    try {
+        writing.crs = io::read_crs(named).text;
+    } catch (const std::invalid_argument& e) {
+        throw UsageError("the inputs name a CRS GDAL cannot read (" + named + "); give one with --crs");
+    }
+}
+
+io::WriteOptions write_options(const ReconstructArgs& args, io::Format format) {
+    io::WriteOptions options;
+    options.ogr_driver = io::ogr_driver(format, args.format);
+    options.spool_dir = args.tmp;
+    if (io::is_gis_format(format) && !io::gdal_available())
+        throw UsageError("." + std::string(io::format_name(format)) + " is written through GDAL, and this peel "
+                         "was built without it (install libgdal-dev, rerun tools/build.sh)");
+    if (io::is_gis_format(format) && !io::ogr_driver_writes(options.ogr_driver))
+        throw UsageError("--format: GDAL has no driver \"" + options.ogr_driver + "\" that writes vector data "
+                         "(ogrinfo --formats lists them)");
+    if (format == io::Format::shp && (args.output == "-" || args.output.starts_with("/dev/")))
+        throw UsageError("a Shapefile is several files; -o must name a .shp file in a folder");
+    if (!args.crs.empty()) options.crs = check_crs(args, format);
+    return options;
+}
+
+}  // namespace peel::cli

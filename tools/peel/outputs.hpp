@@ -1,0 +1,28 @@
+// What the writers need besides the output path, shared by `reconstruct` and
+// `batch`: the GIS formats' driver, the CRS (--crs, or the inputs'), checks
+// that fail before anything is read.
+#pragma once
+
+#include <string>
+
+#include "options.hpp"
+#include "peel/io/writers.hpp"
+
+namespace peel::cli {
+
+// True for the formats that carry a CRS given by the inputs (GeoJSON only takes one given by --crs).
+bool carries_crs(io::Format format);
+
+// Checks --crs: GDAL reads it, and a GeoJSON output can name it (by authority
+// and code); formats that carry no CRS get a warning. Returns its one-line text.
+std::string check_crs(const ReconstructArgs& args, io::Format format);
+
+// Without --crs, the CRS the inputs name (LAS records, a PLY comment) goes to
+// the outputs that carry one; GDAL must read it. Throws UsageError.
+void carry_input_crs(const ReconstructArgs& args, io::Format format, io::WriteOptions& writing);
+
+// The writers' options, checked before anything is read: the GIS formats need
+// GDAL and an OGR driver that writes, --crs a CRS GDAL reads. Throws UsageError.
+io::WriteOptions write_options(const ReconstructArgs& args, io::Format format);
+
+}  // namespace peel::cli
