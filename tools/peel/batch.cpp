@@ -21,6 +21,7 @@
 #include "peel/io/writers.hpp"
 #include "peel/reconstruct.hpp"
 #include "progress.hpp"
+#include "report.hpp"
 
 namespace peel::cli {
 namespace {
@@ -101,20 +102,6 @@ void run_job(const BatchArgs& args, io::Format format, const io::WriteOptions& w
         job.status = "failed", job.message = e.what();
     }
     job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// A JSON string.
-std::string json_string(std::string_view s) {
-    std::string out = "\"";
-    for (const char c : s) {
-        if (c == '"' || c == '\\') out += '\\', out += c;
-        else if (static_cast<unsigned char>(c) < 0x20) {
-            char escape[8];
-            std::snprintf(escape, sizeof escape, "\\u%04x", c);
-            out += escape;
-        } else out += c;
-    }
-    return out + "\"";
 }
 
 // The batch report: totals, then every input's status, message, counts and seconds.

@@ -5,10 +5,7 @@
 #include <sstream>
 
 namespace peel::cli {
-namespace {
-
-// A JSON string literal.
-std::string quoted(std::string_view s) {
+std::string json_string(std::string_view s) {
     std::string out = "\"";
     for (char c : s) {
         if (c == '"' || c == '\\') out += '\\', out += c;
@@ -20,6 +17,9 @@ std::string quoted(std::string_view s) {
     }
     return out + "\"";
 }
+
+namespace {
+
 
 // The counts of a run as (name, value) pairs, in report order.
 std::vector<std::pair<const char*, std::size_t>> counts(const Stats& s) {
@@ -54,7 +54,7 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"centres", std::to_string(s.centres)},
             {"simplified_away", std::to_string(s.simplified_away)},
             {"uncovered_kept", std::to_string(s.uncovered)},
-            {"mu_choice", quoted(s.mu_choice)},
+            {"mu_choice", json_string(s.mu_choice)},
             {"refined_vertices", std::to_string(s.refined_vertices)},
             {"retained_flower_vertices", std::to_string(s.retained_flower_vertices)},
             {"theta", number(s.theta)},
@@ -87,26 +87,26 @@ std::vector<std::pair<const char*, std::size_t>> stream_counts(const StreamStats
 // The report's opening: command, inputs and options.
 void report_head(std::ostringstream& out, const ReconstructArgs& args, bool streaming) {
     out << "{\n  \"command\": \"reconstruct\",\n  \"path\": " << (streaming ? "\"streaming\"" : "\"in-memory\"")
-        << ",\n  \"input\": " << quoted(args.inputs.front()) << ",\n  \"inputs\": [";
-    for (std::size_t i = 0; i < args.inputs.size(); ++i) out << (i ? ", " : "") << quoted(args.inputs[i]);
+        << ",\n  \"input\": " << json_string(args.inputs.front()) << ",\n  \"inputs\": [";
+    for (std::size_t i = 0; i < args.inputs.size(); ++i) out << (i ? ", " : "") << json_string(args.inputs[i]);
     out << "],\n  \"options\": {";
     const auto& table = reconstruct_options();
     for (std::size_t i = 0; i < table.size(); ++i)
-        out << (i ? ", " : "") << quoted(table[i].name.substr(2)) << ": " << quoted(table[i].show(args));
+        out << (i ? ", " : "") << json_string(table[i].name.substr(2)) << ": " << json_string(table[i].show(args));
     out << "},\n  \"counts\": {";
 }
 
 // The counts object's members.
 void report_counts(std::ostringstream& out, const std::vector<std::pair<const char*, std::size_t>>& rows) {
     for (std::size_t i = 0; i < rows.size(); ++i)
-        out << (i ? ", " : "") << "\n    " << quoted(rows[i].first) << ": " << rows[i].second;
+        out << (i ? ", " : "") << "\n    " << json_string(rows[i].first) << ": " << rows[i].second;
 }
 
 // The seconds object and the closing brace.
 void report_seconds(std::ostringstream& out, const std::vector<StageTime>& stages, double total) {
     out << "\n  },\n  \"seconds\": {";
     for (std::size_t i = 0; i < stages.size(); ++i)
-        out << (i ? ", " : "") << "\n    " << quoted(stages[i].name) << ": " << stages[i].seconds;
+        out << (i ? ", " : "") << "\n    " << json_string(stages[i].name) << ": " << stages[i].seconds;
     out << (stages.empty() ? "" : ",") << "\n    \"total\": " << total << "\n  }\n}\n";
 }
 
@@ -153,7 +153,7 @@ std::string report_json(const ReconstructArgs& args, const Stats& stats) {
     out << "\n  },\n  \"noise_and_crossings\": {";
     const auto facts = stage_facts(stats);
     for (std::size_t i = 0; i < facts.size(); ++i)
-        out << (i ? ", " : "") << "\n    " << quoted(facts[i].first) << ": " << facts[i].second;
+        out << (i ? ", " : "") << "\n    " << json_string(facts[i].first) << ": " << facts[i].second;
     report_seconds(out, stats.stages, sum_of(stats.stages));
     return out.str();
 }

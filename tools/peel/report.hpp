@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "options.hpp"
 #include "peel/reconstruct.hpp"
@@ -10,6 +11,9 @@
 namespace peel::cli {
 
 // The report as JSON text: options, counts and time per stage.
+// A JSON string literal: s quoted, with quotes, backslashes and control characters escaped.
+std::string json_string(std::string_view s);
+
 std::string report_json(const ReconstructArgs& args, const Stats& stats);
 
 // The noise (and, when ϑ ran, crossing) lines of the summary.
