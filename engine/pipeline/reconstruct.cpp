@@ -406,13 +406,20 @@ Reconstruction reconstruct_selection(std::span<const Point> points, const Option
     return r;
 }
 
+// The plain pipeline's passes after its first: the outlier rounds (with the
+// chain filter), then ϑ among the curves they kept (see theta_after_filter).
+void finish_plain(std::span<const Point> points, const Options& options, std::span<const PointId> vertices,
+                  Reconstruction& r) {
+    remove_outliers(points, before_theta(options), {vertices.begin(), vertices.end()}, r);
+    restore_among_curves(points, options, vertices, r, false);
+}
+
 // choose_mu's plain try: what run_plain gives, from the stars pass's own
 // Steps 1-2 (read_stars ran the plain plan under --mu auto).
 Reconstruction plain_try(std::span<const Point> points, const Options& options, const Stars& stars,
                          const Selection& plain) {
     Reconstruction r = stars.base;
-    remove_outliers(points, before_theta(options), stars.vertices, r);
-    restore_among_curves(points, options, stars.vertices, r, false);
+    finish_plain(points, options, stars.vertices, r);
     r.stats.retained_flower_vertices = r.stats.flower_vertices;
     record_selection(stars, plain, r);
     return r;
@@ -505,9 +512,7 @@ Reconstruction run_plain(std::span<const Point> points, const Options& options) 
     StarSummary unused;
     const Options first = before_theta(options);
     Reconstruction r = run_path(points, first, full_plan(first), unused);
-    const std::vector<PointId> vertices = ids_except(points.size(), r.duplicates);
-    if (options.drop_chains) remove_outliers(points, first, vertices, r);
-    restore_among_curves(points, options, vertices, r, false);
+    finish_plain(points, options, ids_except(points.size(), r.duplicates), r);
     return r;
 }
 

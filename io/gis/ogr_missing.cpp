@@ -30,7 +30,7 @@ OgrOutput::OgrOutput(std::string path, std::string driver, const std::string&, c
 
 OgrOutput::~OgrOutput() = default;
 
-bool OgrOutput::layered() const { return false; }
+int OgrOutput::passes() const { return 1; }
 
 void OgrOutput::add_shape(const Polygon&, std::span<const Point>, const Curves&) {}
 

@@ -264,6 +264,7 @@ OgrOutput::OgrOutput(std::string path, std::string driver, const std::string& cr
     : impl_(std::make_unique<Impl>()) {
     impl_->path = std::move(path), impl_->driver_name = std::move(driver), impl_->spool_dir = spool_dir;
     impl_->shapefile = impl_->driver_name == "ESRI Shapefile";
+    if (impl_->driver_name.empty()) throw impl_->failure("no OGR driver named for it (--format ogr:DRIVER)");
     GDALDriver* writer = vector_writer(impl_->driver_name);
     if (!writer) throw impl_->failure("GDAL has no driver \"" + impl_->driver_name + "\" that writes vector data");
     if (impl_->shapefile && (impl_->path == "-" || impl_->path.starts_with("/dev/")))
@@ -274,7 +275,7 @@ OgrOutput::OgrOutput(std::string path, std::string driver, const std::string& cr
 
 OgrOutput::~OgrOutput() = default;
 
-bool OgrOutput::layered() const { return impl_->layered; }
+int OgrOutput::passes() const { return impl_->layered ? 2 : 1; }
 
 void OgrOutput::add_shape(const Polygon& shape, std::span<const Point> points, const Curves& curves) {
     const Properties p = shape_properties(shape, points, curves);
@@ -305,7 +306,6 @@ void OgrOutput::add_isolated(std::size_t count, const PointBatches& batches) {
 }
 
 void OgrOutput::commit() {
-    impl_->end_transaction();
     impl_->close();
     impl_->put_in_place();
 }

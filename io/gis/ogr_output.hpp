@@ -27,10 +27,13 @@ public:
     OgrOutput(const OgrOutput&) = delete;
     OgrOutput& operator=(const OgrOutput&) = delete;
 
-    // True when polygons, open curves and isolated points go to layers of their
-    // own; callers then add every polygon before the first open curve (KML, GML
-    // and others write one layer after another).
-    bool layered() const;
+    // How many passes over the shapes a writer makes: two where polygons, open
+    // curves and isolated points have layers of their own (every polygon goes
+    // before the first open curve: KML, GML and others write one layer after
+    // another), else one, in curve order.
+    int passes() const;
+    // True when a shape (an open curve or not) is added on pass `pass`.
+    bool adds(bool open, int pass) const { return passes() == 1 || open == (pass == 1); }
     // Adds a polygon with its holes, or an open curve (an outer curve of kind open).
     void add_shape(const Polygon& shape, std::span<const Point> points, const Curves& curves);
     // Adds the MultiPoint feature of the isolated points, given in batches.

@@ -119,13 +119,12 @@ namespace {
 // The shapes in curve order, then the isolated points, as GIS layers.
 void write_gis(const std::string& path, std::span<const Point> points, const Reconstruction& result,
                const WriteOptions& options) {
-    if (options.ogr_driver.empty()) throw IoError(path, 0, "no OGR driver named for it (--format ogr:DRIVER)");
     detail::OgrOutput out(path, options.ogr_driver, options.crs, options.spool_dir);
     const std::vector<Polygon> shapes = detail::shapes_in_curve_order(result.curves);
-    const auto open = [&](const Polygon& shape) { return result.curves.info[shape.outer].kind == CurveKind::open; };
-    for (int pass = 0; pass < (out.layered() ? 2 : 1); ++pass)
+    for (int pass = 0; pass < out.passes(); ++pass)
         for (const Polygon& shape : shapes)
-            if (!out.layered() || open(shape) == (pass == 1)) out.add_shape(shape, points, result.curves);
+            if (out.adds(result.curves.info[shape.outer].kind == CurveKind::open, pass))
+                out.add_shape(shape, points, result.curves);
     if (!result.isolated.empty()) out.add_isolated(result.isolated.size(), detail::batches_of(result.isolated, points));
     out.commit();
 }

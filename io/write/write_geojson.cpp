@@ -116,17 +116,26 @@ void write_geojson(const std::string& path, std::span<const Point> points, const
 // asked for, in the 2008 form GDAL and QGIS read: a named CRS by its URN.
 std::string geojson_head(const std::string& path, const std::string& crs) {
     if (crs.empty()) return std::string(kGeojsonHead);
-    CrsInfo info;
+    std::string urn;
     try {
-        info = read_crs(crs);
+        urn = geojson_crs_urn(crs);
     } catch (const std::invalid_argument& e) {
         throw IoError(path, 0, e.what());
     }
-    if (info.urn.empty())
-        throw IoError(path, 0, "--crs: GeoJSON names a CRS by authority and code, and \"" + crs +
-                                   "\" has none; write .gpkg or .fgb, which carry any CRS");
-    return "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":{\"name\":\"" + info.urn +
+    return "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":{\"name\":\"" + urn +
            "\"}},\"features\":[";
 }
 
 }  // namespace peel::io::detail
+
+namespace peel::io {
+
+std::string geojson_crs_urn(const std::string& crs) {
+    std::string urn = read_crs(crs).urn;
+    if (urn.empty())
+        throw std::invalid_argument("--crs: GeoJSON names a CRS by authority and code, and \"" + crs +
+                                    "\" has none; write .gpkg or .fgb, which carry any CRS");
+    return urn;
+}
+
+}  // namespace peel::io

@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "gis/ogr_output.hpp"
-#include "peel/io/error.hpp"
 #include "peel/io/writers.hpp"
 #include "write/writers_internal.hpp"
 
@@ -20,19 +19,9 @@ class ShapeBatch {
 public:
     // Adds a shape; the first of its curves numbered `index`.
     void add(std::size_t index, const StreamedCurves::Curve& outer, std::span<const StreamedCurves::Curve> holes) {
-        Shape& s = shapes_.emplace_back();
-        s.index = index;
-        add_curve(s, outer);
-        for (const StreamedCurves::Curve& hole : holes) s.polygon.holes.push_back(s.curves.size()), add_curve(s, hole);
-        vertices_ += s.points.size();
+        vertices_ += shapes_.emplace_back(shape_of(index, outer, holes)).points.size();
     }
     bool full() const { return vertices_ >= kBatchVertices; }
-    // Calls visit with each shape in order.
-    template <class Visit>
-    void each(Visit visit) const {
-        for (const Shape& s : shapes_) visit(s);
-    }
-    void clear() { shapes_.clear(), vertices_ = 0; }
     // Writes the shapes through format(shape, text) and empties the batch.
     template <class Format>
     void write(AtomicFile& out, Format format) {
@@ -48,6 +37,16 @@ public:
         std::vector<PointId> ids;  // input ids, by local index
         Polygon polygon{0, {}};
     };
+
+    // One shape on its own points, the first of its curves numbered `index`.
+    static Shape shape_of(std::size_t index, const StreamedCurves::Curve& outer,
+                          std::span<const StreamedCurves::Curve> holes) {
+        Shape s;
+        s.index = index;
+        add_curve(s, outer);
+        for (const StreamedCurves::Curve& hole : holes) s.polygon.holes.push_back(s.curves.size()), add_curve(s, hole);
+        return s;
+    }
 
 private:
     static void add_curve(Shape& s, const StreamedCurves::Curve& c) {
@@ -133,15 +132,12 @@ void write_wkt_streamed(AtomicFile& out, const StreamedCurves& curves) {
 
 // The shapes, one at a time, then the isolated points, as GIS layers.
 void write_gis_streamed(const std::string& path, const StreamedCurves& curves, const WriteOptions& options) {
-    if (options.ogr_driver.empty()) throw IoError(path, 0, "no OGR driver named for it (--format ogr:DRIVER)");
     detail::OgrOutput out(path, options.ogr_driver, options.crs, options.spool_dir);
-    ShapeBatch one;
-    for (int pass = 0; pass < (out.layered() ? 2 : 1); ++pass)
+    for (int pass = 0; pass < out.passes(); ++pass)
         curves.for_each_shape([&](const StreamedCurves::Curve& outer, std::span<const StreamedCurves::Curve> holes) {
-            if (out.layered() && (outer.kind == CurveKind::open) != (pass == 1)) return;
-            one.add(0, outer, holes);
-            one.each([&](const ShapeBatch::Shape& s) { out.add_shape(s.polygon, s.points, s.curves); });
-            one.clear();
+            if (!out.adds(outer.kind == CurveKind::open, pass)) return;
+            const ShapeBatch::Shape s = ShapeBatch::shape_of(0, outer, holes);
+            out.add_shape(s.polygon, s.points, s.curves);
         });
     if (curves.isolated() > 0) out.add_isolated(curves.isolated(), isolated_batches(curves));
     out.commit();

@@ -104,13 +104,17 @@ void run_job(const BatchArgs& args, io::Format format, const io::WriteOptions& w
     job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// How many inputs ended with this status.
+std::size_t count_status(const std::vector<JobResult>& results, std::string_view status) {
+    return static_cast<std::size_t>(
+        std::count_if(results.begin(), results.end(), [&](const JobResult& j) { return j.status == status; }));
+}
+
 // The batch report: totals, then every input's status, message, counts and seconds.
 std::string batch_report(const std::vector<JobResult>& results, const Sharing& sharing, double seconds) {
     std::ostringstream out;
     out.precision(6);
-    const auto count = [&](std::string_view status) {
-        return std::count_if(results.begin(), results.end(), [&](const JobResult& j) { return j.status == status; });
-    };
+    const auto count = [&](std::string_view status) { return count_status(results, status); };
     out << "{\n  \"command\": \"batch\",\n  \"inputs\": " << results.size() << ",\n  \"ok\": " << count("ok")
         << ",\n  \"skipped\": " << count("skipped") << ",\n  \"failed\": " << count("failed")
         << ",\n  \"jobs_at_once\": " << sharing.jobs << ",\n  \"threads_each\": " << sharing.threads
@@ -177,9 +181,7 @@ int run_batch(const std::vector<std::string_view>& argv) {
         report.write(batch_report(results, sharing, seconds));
         report.commit();
     }
-    const auto count = [&](std::string_view status) {
-        return std::count_if(results.begin(), results.end(), [&](const JobResult& j) { return j.status == status; });
-    };
+    const auto count = [&](std::string_view status) { return count_status(results, status); };
     const auto failed = count("failed");
     if (!args.quiet)
         std::cerr << "peel: batch: " << results.size() << " inputs, " << count("ok") << " written, " << count("skipped")

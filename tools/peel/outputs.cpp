@@ -15,12 +15,10 @@ std::string check_crs(const ReconstructArgs& args, io::Format format) {
     io::CrsInfo crs;
     try {
         crs = io::read_crs(args.crs);
+        if (format == io::Format::geojson) io::geojson_crs_urn(args.crs);
     } catch (const std::invalid_argument& e) {
         throw UsageError(e.what());
     }
-    if (format == io::Format::geojson && crs.urn.empty())
-        throw UsageError("--crs: GeoJSON names a CRS by authority and code, and \"" + crs.name +
-                         "\" has none; write .gpkg or .fgb, which carry any CRS");
     if (!carries_crs(format) && format != io::Format::geojson && !args.quiet)
         std::cerr << "peel: warning: ." << io::format_name(format) << " carries no CRS; --crs is not written\n";
     return crs.text;

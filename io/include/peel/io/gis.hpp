@@ -19,6 +19,10 @@ struct CrsInfo {
 // Reads a CRS; throws std::invalid_argument with GDAL's reason when it cannot.
 CrsInfo read_crs(const std::string& user_input);
 
+// The URN a GeoJSON "crs" member names a CRS by; throws std::invalid_argument
+// when GDAL cannot read it or it has no authority code to name it by.
+std::string geojson_crs_urn(const std::string& crs);
+
 // True when an OGR driver of that name exists and can create vector datasets.
 bool ogr_driver_writes(const std::string& driver);
 
