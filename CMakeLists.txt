@@ -8,9 +8,10 @@ option(PEEL_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(PEEL_BUILD_BENCH "Build the benchmark drivers in bench/" ON)
 option(PEEL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(PEEL_WITH_GDAL "Write GIS formats (GeoPackage, Shapefile, FlatGeobuf, any OGR driver) through GDAL when it is found" ON)
+option(PEEL_WITH_PNG "Write .png pictures through libpng when it is found" ON)
 option(PEEL_WITH_PYTHON "Build the Python module peel (pybind11, NumPy) into build/python when they are found" ON)
 option(PEEL_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; instruments the whole build)" OFF)
-foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS PEEL_WITH_GDAL PEEL_WITH_PYTHON PEEL_BUILD_FUZZERS)
+foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS PEEL_WITH_GDAL PEEL_WITH_PNG PEEL_WITH_PYTHON PEEL_BUILD_FUZZERS)
   message(STATUS "${opt}: ${${opt}}")
 endforeach()
 
@@ -76,6 +77,7 @@ add_library(peel_engine STATIC
   engine/crossings/restore.cpp
   engine/curves/assemble.cpp
   engine/curves/chains.cpp
+  engine/curves/faces.cpp
   engine/curves/nesting.cpp
   engine/curves/measure.cpp
   engine/geometry/orientation.cpp
@@ -116,6 +118,7 @@ add_library(peel_io STATIC
   io/write/write_wkt.cpp
   io/write/write_csv.cpp
   io/write/write_svg.cpp
+  io/write/raster.cpp
   io/write/write_simplified.cpp
   io/write/write_geojsonl.cpp
   io/write/write_obj.cpp
@@ -139,6 +142,20 @@ else()
   target_sources(peel_io PRIVATE io/gis/ogr_missing.cpp)
   message(STATUS "peel: GIS outputs left out (no GDAL; install libgdal-dev): .gpkg, .shp, .fgb, ogr:DRIVER, --crs")
 endif()
+# .png pictures through libpng; without it the format says so.
+if(PEEL_WITH_PNG)
+  find_package(PNG QUIET)
+endif()
+if(PEEL_WITH_PNG AND PNG_FOUND)
+  target_sources(peel_io PRIVATE io/write/write_png.cpp)
+  target_link_libraries(peel_io PRIVATE PNG::PNG)
+  set(PEEL_PNG_LINKED TRUE)
+  message(STATUS "peel: .png pictures through libpng ${PNG_VERSION_STRING}")
+else()
+  set(PEEL_PNG_LINKED FALSE)
+  target_sources(peel_io PRIVATE io/write/png_missing.cpp)
+  message(STATUS "peel: .png pictures left out (no libpng; install libpng-dev)")
+endif()
 set_target_properties(peel_io PROPERTIES EXPORT_NAME io OUTPUT_NAME peel_io)
 target_include_directories(peel_io
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/io/include> $<INSTALL_INTERFACE:include>
@@ -155,7 +172,8 @@ target_include_directories(peel_generate
 target_link_libraries(peel_generate PUBLIC peel::engine PRIVATE $<BUILD_INTERFACE:peel_warnings>)
 
 # ---- peel::evaluate : quality metrics against ground truth (no CGAL) -----------------
-add_library(peel_evaluate STATIC tools/evaluate/metrics.cpp tools/evaluate/topology.cpp tools/evaluate/segment_grid.cpp)
+add_library(peel_evaluate STATIC tools/evaluate/metrics.cpp tools/evaluate/topology.cpp tools/evaluate/rings.cpp
+            tools/evaluate/segment_grid.cpp)
 add_library(peel::evaluate ALIAS peel_evaluate)
 set_target_properties(peel_evaluate PROPERTIES EXPORT_NAME evaluate OUTPUT_NAME peel_evaluate)
 target_include_directories(peel_evaluate
@@ -166,7 +184,7 @@ target_link_libraries(peel_evaluate PUBLIC peel::engine PRIVATE $<BUILD_INTERFAC
 # ---- the command line's options and report, shared with the Python module --------
 add_library(peel_cli STATIC tools/peel/options.cpp tools/peel/report.cpp)
 target_include_directories(peel_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools/peel)
-target_link_libraries(peel_cli PUBLIC peel::engine PRIVATE peel_warnings)
+target_link_libraries(peel_cli PUBLIC peel::engine PRIVATE peel::io peel_warnings)  # io: --size's limits
 
 add_executable(peel tools/peel/main.cpp tools/peel/outputs.cpp tools/peel/batch.cpp tools/peel/evaluate.cpp
   tools/peel/huge_pages.cpp tools/peel/progress.cpp)

@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <unistd.h>
 #include <vector>
 
@@ -32,7 +33,8 @@ namespace {
 
 // The CLI options a Python call has no use for (files, the terminal, the streaming path).
 constexpr std::string_view kNotForPython[] = {"--output", "--format", "--crs", "--report", "--quiet", "--progress",
-                                              "--stream", "--memory", "--tmp", "--block-points"};
+                                              "--stream", "--memory", "--tmp", "--block-points",
+                                              "--size", "--svg-points"};  // writing: Result.write's
 
 // The points of a NumPy array: the array's own memory for a C-contiguous float64
 // (N, 2) array, else a float64 copy of its first two columns.
@@ -158,20 +160,42 @@ public:
         return out;
     }
 
-    // Every curve: kind, ids, depth and parent (closed curves; None for open ones and the outermost).
+    // Every curve: id, kind (closed, open or loop), ids, depth and parent (closed
+    // curves; None for open ones and the outermost), component.
     py::list curves() const {
         py::list out;
         for (std::size_t c = 0; c < r_.curves.size(); ++c) {
             const CurveInfo& info = r_.curves.info[c];
             py::dict curve;
-            curve["kind"] = info.kind == CurveKind::closed ? "closed" : "open";
+            curve["id"] = c;
+            curve["kind"] = info.kind == CurveKind::closed ? "closed" : is_loop(r_.curves, c) ? "loop" : "open";
             curve["ids"] = id_array(r_.curves.vertices(c));
             curve["depth"] = info.kind == CurveKind::closed ? py::object(py::int_(info.depth)) : py::object(py::none());
             curve["parent"] = info.parent >= 0 ? py::object(py::int_(info.parent)) : py::object(py::none());
+            curve["component"] = info.component;
             out.append(curve);
         }
         return out;
     }
+
+    // The faces through junctions (ϑ): id (as in the GeoJSON), shell, holes, component.
+    py::list faces() const {
+        py::list out;
+        for (std::size_t k = 0; k < r_.faces.size(); ++k) {
+            const Face& face = r_.faces[k];
+            py::dict entry;
+            entry["id"] = r_.curves.size() + r_.isolated.size() + k;
+            entry["shell"] = id_array(face.shell);
+            py::list holes;
+            for (const std::vector<PointId>& hole : face.holes) holes.append(id_array(hole));
+            entry["holes"] = holes;
+            entry["component"] = face.component;
+            out.append(entry);
+        }
+        return out;
+    }
+
+    py::array_t<std::int64_t> junctions() const { return id_array(r_.junctions); }
 
     // The report's counts and seconds, as `peel reconstruct --report` writes them.
     py::dict stats() const {
@@ -183,8 +207,14 @@ public:
     }
 
     // Writes the result as the CLI does; the format from the extension or `format`.
-    void write(const std::string& path, const std::string& format, const std::string& crs) const {
+    void write(const std::string& path, const std::string& format, const std::string& crs, const std::string& size,
+               const std::string& svg_points) const {
         io::WriteOptions options;
+        if (!size.empty()) std::tie(options.width, options.height) = io::parse_picture_size(size);
+        if (svg_points == "all") options.svg_points = io::SvgPoints::all;
+        else if (svg_points == "none") options.svg_points = io::SvgPoints::none;
+        else if (!svg_points.empty() && svg_points != "sample")
+            throw py::value_error("svg_points: all, sample or none, got \"" + svg_points + "\"");
         io::Format f;
         if (!format.empty()) {
             const auto parsed = io::parse_format(format);
@@ -204,7 +234,7 @@ public:
     // The GeoJSON text `peel reconstruct -o out.geojson` writes.
     std::string to_geojson() const {
         const ScratchPath scratch(".geojson");
-        write(scratch.path(), "geojson", "");
+        write(scratch.path(), "geojson", "", "", "");
         return slurp(scratch.path());
     }
 
@@ -327,14 +357,18 @@ PYBIND11_MODULE(peel, m) {
     });
     py::class_<Result>(m, "Result", "A reconstruction: edges, curves, isolated points and the run's report.")
         .def_property_readonly("edges", &Result::edges, "(M, 2) int64: the output edges, as the CLI's .edges")
-        .def_property_readonly("curves", &Result::curves, "list of dicts: kind, ids, depth, parent")
+        .def_property_readonly("curves", &Result::curves, "list of dicts: id, kind, ids, depth, parent, component")
+        .def_property_readonly("faces", &Result::faces, "list of dicts: id, shell, holes, component (faces through junctions)")
+        .def_property_readonly("junctions", &Result::junctions, "int64 ids of the vertices of degree 3 or more")
         .def_property_readonly("isolated", &Result::isolated, "int64 ids of the isolated points")
         .def_property_readonly("points", &Result::points, "the input points (the caller's array when read in place)")
         .def_property_readonly("stats", &Result::stats, "the report's counts, noise_and_crossings and seconds")
         .def_property_readonly("__geo_interface__", &Result::geo_interface, "the GeoJSON FeatureCollection as a dict")
         .def("to_geojson", &Result::to_geojson, "the GeoJSON text the CLI writes")
         .def("write", &Result::write, py::arg("path"), py::arg("format") = "", py::arg("crs") = "",
-             "writes the result as the CLI does (format from the extension or format=)")
+             py::arg("size") = "", py::arg("svg_points") = "",
+             "writes the result as the CLI does (format from the extension or format=; size=\"WxH\" for .png, "
+             "svg_points= all, sample or none for .svg and .png)")
         .def("__repr__", &Result::repr);
     m.def("reconstruct", &reconstruct, py::arg("points"),
           "reconstruct(points, *, mu=None, theta=None, drop_chains=False, jump_ratio=None, keep_uncovered=False, "

@@ -78,3 +78,18 @@ if(PEEL_PYTHON_FOUND)
   set_tests_properties(python_module_equals_the_cli PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PEEL_BINARY=$<TARGET_FILE:peel>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# The pictures: .png decoded by libpng's own reader, --size and --svg-points, paths that agree;
+# and the .png read back by GDAL's PNG driver (skipped where GDAL's Python bindings are absent).
+if(PEEL_PNG_LINKED)
+  peel_add_test(test_png test_png.cpp test_support.cpp)
+  target_include_directories(test_png PRIVATE ${CMAKE_SOURCE_DIR})  # the raster's header, io-internal
+  target_link_libraries(test_png PRIVATE PNG::PNG)
+  add_dependencies(test_png peel)
+  if(EXISTS /usr/bin/python3)
+    add_test(NAME client_gdal_reads_png
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clients/png_gdal.py $<TARGET_FILE:peel>
+                     ${CMAKE_CURRENT_BINARY_DIR}/tmp/png_gdal)
+    set_tests_properties(client_gdal_reads_png PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endif()
+endif()

@@ -243,3 +243,47 @@ TEST_CASE("holes are counted by depth among many closed curves", "[evaluate]") {
     CHECK(t.holes == 100);
     CHECK(t.components == 202);
 }
+
+TEST_CASE("with clean positions, the truth is measured there and edges still match by id", "[evaluate][noise]") {
+    // A square sampled at 40 points, then each point pushed 0.05 outwards or inwards.
+    std::vector<Point> clean, noisy;
+    std::vector<Edge> truth;
+    for (int side = 0; side < 4; ++side)
+        for (int k = 0; k < 10; ++k) {
+            const double t = k / 10.0;
+            const Point p = side == 0 ? Point{t, 0} : side == 1 ? Point{1, t} : side == 2 ? Point{1 - t, 1} : Point{0, 1 - t};
+            clean.push_back(p);
+        }
+    for (std::size_t i = 0; i < clean.size(); ++i) {
+        const double push = (i % 2 ? 0.05 : -0.05);
+        const Point c = clean[i];
+        const bool on_x = c.y == 0 || c.y == 1;
+        noisy.push_back(on_x ? Point{c.x, c.y + (c.y == 0 ? -push : push)} : Point{c.x + (c.x == 1 ? push : -push), c.y});
+        truth.push_back(Edge{PointId(i), PointId((i + 1) % clean.size())});
+    }
+    const Evaluation same = peel::evaluate::score(clean, clean, truth, clean, truth, truth);
+    const Evaluation plain = score(clean, truth, truth);
+    CHECK(same.distance.hausdorff == Approx(plain.distance.hausdorff).margin(1e-12));
+    CHECK(same.edges.f1 == 1.0);
+    const Evaluation moved = peel::evaluate::score(noisy, clean, truth, noisy, truth, truth);
+    CHECK(moved.edges.f1 == 1.0);  // the same ids
+    CHECK(moved.distance.hausdorff > 0.04);
+    CHECK(moved.distance.hausdorff < 0.08);  // about the push, corners aside
+    CHECK(moved.truth.closed == 1);
+    CHECK(moved.result.closed == 1);
+    REQUIRE(moved.rings);
+    CHECK(moved.rings->rings == 1);
+    CHECK(moved.rings->recovered == 1);
+    CHECK(moved.rings->fragments == 0);
+    CHECK(moved.rings->band == Approx(0.05));
+    // Two rings over the one: neither follows alone; an open piece is a fragment.
+    std::vector<Edge> doubled = truth, open(truth.begin(), truth.end() - 1);
+    std::vector<Point> twice = noisy;
+    for (const Point& p : noisy) twice.push_back({p.x + 0.01, p.y});
+    for (const Edge& e : truth) doubled.push_back(Edge{e.a + 40, e.b + 40});
+    const Evaluation two = peel::evaluate::score(noisy, clean, truth, twice, doubled, std::nullopt);
+    CHECK(two.rings->recovered == 0);
+    CHECK_FALSE(two.edges_scored);
+    CHECK(peel::evaluate::score(noisy, clean, truth, noisy, open, open).rings->fragments == 1);
+    CHECK_THROWS_AS(peel::evaluate::score(noisy, std::vector<Point>(3), truth, noisy, truth, truth), std::invalid_argument);
+}

@@ -435,3 +435,30 @@ TEST_CASE("invalid specs are rejected", "[generate]") {
     REQUIRE_THROWS_WITH(generate_scene(spec("mixed", 100, 1, -1.0)), Contains("noise"));
     REQUIRE_NOTHROW(generate_scene(spec("mixed", 100, 1, 0.0, 0.999)));
 }
+
+TEST_CASE("noisy scenes keep every point's noise-free position; clean ones do not", "[generate][noise]") {
+    for (const char* kind : {"circles", "mixed", "figure8"}) {
+        INFO(kind);
+        const Scene plain = generate_scene(SceneSpec{kind, 5000, 4, 0.0, 0.1});
+        CHECK(plain.clean.empty());
+        const Scene noisy = generate_scene(SceneSpec{kind, 5000, 4, 2.0, 0.1});
+        REQUIRE(noisy.clean.size() == noisy.points.size());
+        CHECK(noisy.truth == plain.truth);  // the same ids and curves: noise moves points only
+        // Truth edges on the clean positions are the clean samples' spacing; a point
+        // moved at most the band's half-width (2 spacings) across the curve.
+        std::vector<double> lengths;
+        for (const Edge& e : noisy.truth)
+            lengths.push_back(std::hypot(noisy.clean[e.a].x - noisy.clean[e.b].x, noisy.clean[e.a].y - noisy.clean[e.b].y));
+        std::nth_element(lengths.begin(), lengths.begin() + std::ptrdiff_t(lengths.size() / 2), lengths.end());
+        const double spacing = lengths[lengths.size() / 2];
+        std::size_t moved = 0, beyond = 0;
+        for (std::size_t i = 0; i < noisy.points.size(); ++i) {
+            const double d = std::hypot(noisy.points[i].x - noisy.clean[i].x, noisy.points[i].y - noisy.clean[i].y);
+            moved += d > 0;
+            beyond += d > 2.5 * spacing;
+        }
+        CHECK(moved > noisy.truth.size() / 2);
+        CHECK(beyond == 0);
+    }
+    CHECK(generate_scene(SceneSpec{"lattice", 5000, 4, 2.0, 0.1}).clean.empty());  // snapped: no clean twin
+}

@@ -442,3 +442,58 @@ TEST_CASE("mu and theta: degenerate inputs", "[noise][crossings]") {
     verify_reconstruction(same, r);
     REQUIRE(r.duplicates.size() == 49);
 }
+
+namespace {
+
+// A figure eight (x = 100 sin t, y = 100 sin t cos t), a ring inside its right
+// lobe and a ring around it all, each sampled about 0.4 apart.
+std::vector<Point> figure_eight_with_rings() {
+    std::vector<Point> points;
+    const double pi = std::acos(-1.0);
+    const auto ring = [&](double cx, double r, std::size_t n) {
+        for (std::size_t k = 0; k < n; ++k)
+            points.push_back({cx + r * std::cos(2 * pi * double(k) / double(n)), r * std::sin(2 * pi * double(k) / double(n))});
+    };
+    for (std::size_t k = 0; k < 1500; ++k) {
+        const double t = 2 * pi * (double(k) + 0.5) / 1500.0;
+        points.push_back({100 * std::sin(t), 100 * std::sin(t) * std::cos(t)});
+    }
+    ring(60, 10, 160);
+    ring(0, 150, 2400);
+    return points;
+}
+
+}  // namespace
+
+TEST_CASE("theta: a figure eight's lobes are faces, a ring inside a lobe its hole, on every path", "[crossings][faces]") {
+    const std::vector<Point> points = figure_eight_with_rings();
+    const Reconstruction global = reconstruct(points, with({}, {Mode::automatic, 0.0}, 1));
+    verify_reconstruction(points, global);
+    // The lobes, and the small square the four samples around the crossing make.
+    std::vector<const Face*> lobes;
+    for (const Face& f : global.faces) {
+        const double area = ring_area2(f.shell, points) / 2;
+        if (area > 1000) lobes.push_back(&f);
+        else CHECK(area < 1);
+    }
+    REQUIRE(lobes.size() == 2);
+    REQUIRE_FALSE(global.junctions.empty());
+    const auto left = [&](const Face* f) { return points[f->shell[0]].x < 0; };
+    const Face& right = left(lobes[0]) ? *lobes[1] : *lobes[0];
+    CHECK(left(lobes[0]) != left(lobes[1]));
+    REQUIRE(right.holes.size() == 1);
+    CHECK(right.holes[0].size() == 160);  // the small ring, clockwise (verify_reconstruction)
+    CHECK(global.stats.closed_curves == 2);  // the two rings stay polygons of their own
+    for (std::size_t tile_points : {300, 2000})
+        for (unsigned threads : {1u, 4u})
+            REQUIRE(same_result(global, reconstruct(points, with({}, {Mode::automatic, 0.0}, 0, tile_points, threads))));
+    const auto perm = testing::permutation(points.size(), 3);
+    const auto shuffled = testing::permuted(points, perm);
+    const Reconstruction moved = reconstruct(shuffled, with({}, {Mode::automatic, 0.0}, 0, 2000));
+    REQUIRE(moved.faces.size() == global.faces.size());
+    for (std::size_t k = 0; k < moved.faces.size(); ++k) {
+        REQUIRE(moved.faces[k].shell.size() == global.faces[k].shell.size());
+        for (std::size_t i = 0; i < moved.faces[k].shell.size(); ++i)
+            REQUIRE(shuffled[moved.faces[k].shell[i]] == points[global.faces[k].shell[i]]);
+    }
+}

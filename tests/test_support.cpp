@@ -12,6 +12,7 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include <unistd.h>
@@ -117,6 +118,56 @@ void verify_curves(std::span<const Point> points, const Reconstruction& r) {
     }
 }
 
+// Checks components (curves that share a vertex share the smallest index
+// among them), junctions, and the faces: oriented rings of output edges, each
+// shell through a junction, as many as Euler's formula leaves once the closed
+// curves' own faces are counted (bounded faces = E - V + components).
+void verify_faces(std::span<const Point> points, const Reconstruction& r) {
+    std::map<PointId, std::size_t> component_at;
+    std::set<std::size_t> components;
+    for (std::size_t c = 0; c < r.curves.size(); ++c) {
+        const std::size_t component = r.curves.info[c].component;
+        REQUIRE(component <= c);
+        REQUIRE(r.curves.info[component].component == component);
+        components.insert(component);
+        for (PointId v : r.curves.vertices(c)) {
+            const auto [at, fresh] = component_at.emplace(v, component);
+            REQUIRE(at->second == component);
+        }
+    }
+    const auto degree = degrees(points.size(), r.edges);
+    std::vector<PointId> junctions;
+    for (PointId v = 0; v < points.size(); ++v)
+        if (degree[v] >= 3) junctions.push_back(v);
+    REQUIRE(r.junctions == junctions);
+    if (junctions.empty()) {
+        REQUIRE(r.faces.empty());
+        return;
+    }
+    const std::set<Edge> edges(r.edges.begin(), r.edges.end());
+    const auto ring_on_edges = [&](const std::vector<PointId>& ring) {
+        for (std::size_t i = 0; i < ring.size(); ++i) {
+            const PointId a = ring[i], b = ring[(i + 1) % ring.size()];
+            if (!edges.count(Edge{std::min(a, b), std::max(a, b)})) return false;
+        }
+        return std::set<PointId>(ring.begin(), ring.end()).size() == ring.size();
+    };
+    for (const Face& face : r.faces) {
+        REQUIRE(ring_on_edges(face.shell));
+        REQUIRE(ring_area2(face.shell, points) > 0);
+        REQUIRE(std::any_of(face.shell.begin(), face.shell.end(), [&](PointId v) { return degree[v] >= 3; }));
+        REQUIRE(face.component == component_at.at(face.shell[0]));
+        for (const std::vector<PointId>& hole : face.holes) {
+            REQUIRE(ring_on_edges(hole));
+            REQUIRE(ring_area2(hole, points) < 0);
+        }
+    }
+    std::size_t vertices = 0;
+    for (PointId v = 0; v < points.size(); ++v) vertices += degree[v] > 0;
+    const std::size_t bounded = r.edges.size() + components.size() - vertices;
+    REQUIRE(r.faces.size() == bounded - r.stats.closed_curves);
+}
+
 // Checks the counts in the stats.
 void verify_stats(std::span<const Point> points, const Reconstruction& r) {
     const Stats& s = r.stats;
@@ -148,19 +199,25 @@ void verify_reconstruction(std::span<const Point> points, const Reconstruction& 
     verify_edges(points, r);
     verify_duplicates(points, r);
     verify_curves(points, r);
+    verify_faces(points, r);
     verify_stats(points, r);
 }
 
 bool same_result(const Reconstruction& a, const Reconstruction& b) {
     const auto same_info = [](const CurveInfo& l, const CurveInfo& r) {
         return l.kind == r.kind && l.first == r.first && l.count == r.count && l.depth == r.depth &&
-               l.parent == r.parent;
+               l.parent == r.parent && l.component == r.component;
+    };
+    const auto same_face = [](const Face& l, const Face& r) {
+        return l.shell == r.shell && l.holes == r.holes && l.component == r.component;
     };
     const Stats &s = a.stats, &t = b.stats;
     return a.edges == b.edges && a.curves.ids == b.curves.ids &&
            std::equal(a.curves.info.begin(), a.curves.info.end(), b.curves.info.begin(), b.curves.info.end(),
                       same_info) &&
-           a.isolated == b.isolated && a.duplicates == b.duplicates && s.points == t.points &&
+           a.isolated == b.isolated && a.duplicates == b.duplicates && a.junctions == b.junctions &&
+           std::equal(a.faces.begin(), a.faces.end(), b.faces.begin(), b.faces.end(), same_face) &&
+           s.points == t.points &&
            s.duplicates == t.duplicates && s.vertices == t.vertices && s.delaunay_edges == t.delaunay_edges &&
            s.step1_edges == t.step1_edges && s.output_edges == t.output_edges &&
            s.closed_curves == t.closed_curves && s.open_curves == t.open_curves && s.holes == t.holes &&
@@ -169,7 +226,7 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
            s.dense_flower_vertices == t.dense_flower_vertices &&
            s.dense_same_side_vertices == t.dense_same_side_vertices && s.noise_detected == t.noise_detected &&
            s.mu == t.mu && s.median_spacing == t.median_spacing && s.theta == t.theta &&
-           s.curve_ends == t.curve_ends && s.crossing_edges == t.crossing_edges && s.junctions == t.junctions &&
+           s.curve_ends == t.curve_ends && s.crossing_edges == t.crossing_edges && s.junctions == t.junctions && s.faces == t.faces &&
            s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices &&
            s.dropped_curves == t.dropped_curves && s.dropped_edges == t.dropped_edges && a.outliers == b.outliers &&
            s.jump_edges == t.jump_edges &&

@@ -79,7 +79,7 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 // Appends one curve (its ids and info) to curves.
 void add_curve(Curves& curves, CurveKind kind, std::vector<PointId> ids, int depth, int parent) {
-    curves.info.push_back(CurveInfo{kind, curves.ids.size(), ids.size(), depth, parent});
+    curves.info.push_back(CurveInfo{kind, curves.ids.size(), ids.size(), depth, parent, curves.info.size()});
     curves.ids.insert(curves.ids.end(), ids.begin(), ids.end());
 }
 
@@ -521,6 +521,13 @@ TEST_CASE(".geojson is a FeatureCollection of polygons, lines and isolated point
         CHECK(f["type"].text == "Feature");
         CHECK_FALSE(f["properties"].has("ids"));
     }
+    // Feature ids are the .csv curve ids: the outer curve's, and the first isolated point's.
+    const std::vector<double> ids{0, 1, 3, 4};
+    for (std::size_t k = 0; k < features.size(); ++k) {
+        CHECK(features[k]["id"].number == ids[k]);
+        if (k < 3) CHECK(features[k]["properties"]["component"].number == ids[k]);
+    }
+    CHECK_FALSE(features[3]["properties"].has("component"));
     CHECK(text.find("ids") == std::string::npos);
 
     SECTION("the open curve comes first, as a LineString") {
@@ -790,24 +797,25 @@ TEST_CASE(".csv rows parse back to the curves and exact coordinates", "[writers]
     io::write_result(path, Format::csv, s.points, s.result);
     const auto lines = lines_of(slurp(path));
     REQUIRE(lines.size() == 1 + 3 + 4 + 4 + 3 + 2);
-    CHECK(lines[0] == "curve,kind,order,point,x,y");
+    CHECK(lines[0] == "curve,kind,order,point,x,y,parent,component,junction");
     struct Row {
         std::size_t curve;
         std::string kind;
         std::size_t order;
         PointId id;
+        long parent;
     };
     const std::vector<Row> expected{
-        {0, "open", 0, 0},   {0, "open", 1, 1},   {0, "open", 2, 2},   {1, "outer", 0, 3},
-        {1, "outer", 1, 4},  {1, "outer", 2, 5},  {1, "outer", 3, 6},  {2, "hole", 0, 7},
-        {2, "hole", 1, 8},   {2, "hole", 2, 9},   {2, "hole", 3, 10},  {3, "outer", 0, 13},
-        {3, "outer", 1, 14}, {3, "outer", 2, 15}, {4, "isolated", 0, 11}, {5, "isolated", 0, 12}};
+        {0, "open", 0, 0, -1},   {0, "open", 1, 1, -1},   {0, "open", 2, 2, -1},   {1, "outer", 0, 3, -1},
+        {1, "outer", 1, 4, -1},  {1, "outer", 2, 5, -1},  {1, "outer", 3, 6, -1},  {2, "hole", 0, 7, 1},
+        {2, "hole", 1, 8, 1},    {2, "hole", 2, 9, 1},    {2, "hole", 3, 10, 1},   {3, "outer", 0, 13, -1},
+        {3, "outer", 1, 14, -1}, {3, "outer", 2, 15, -1}, {4, "isolated", 0, 11, -1}, {5, "isolated", 0, 12, -1}};
     for (std::size_t r = 0; r < expected.size(); ++r) {
         INFO("row " << r + 1 << ": " << lines[r + 1]);
         std::vector<std::string> cells;
         std::istringstream in(lines[r + 1]);
         for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-        REQUIRE(cells.size() == 6);
+        REQUIRE(cells.size() == 9);
         CHECK(std::stoul(cells[0]) == expected[r].curve);
         CHECK(cells[1] == expected[r].kind);
         CHECK(std::stoul(cells[2]) == expected[r].order);
@@ -815,14 +823,17 @@ TEST_CASE(".csv rows parse back to the curves and exact coordinates", "[writers]
         CHECK(id == expected[r].id);
         CHECK(std::strtod(cells[4].c_str(), nullptr) == s.points[id].x);
         CHECK(std::strtod(cells[5].c_str(), nullptr) == s.points[id].y);
+        CHECK(std::stol(cells[6]) == expected[r].parent);
+        CHECK(std::stoul(cells[7]) == expected[r].curve);  // each curve its own component here
+        CHECK(cells[8] == "0");
     }
-    CHECK(lines[2] == "0,open,1,1,6.000000000000001,1e-07");
+    CHECK(lines[2] == "0,open,1,1,6.000000000000001,1e-07,-1,0,0");
 }
 
 TEST_CASE(".csv of an empty result is the header only", "[writers][csv]") {
     const std::string path = tmp_path("empty.csv");
     io::write_result(path, Format::csv, {}, Reconstruction{});
-    CHECK(slurp(path) == "curve,kind,order,point,x,y\n");
+    CHECK(slurp(path) == "curve,kind,order,point,x,y,parent,component,junction\n");
 }
 
 // ---------------------------------------------------------------- .svg
@@ -903,8 +914,9 @@ TEST_CASE(".svg draws an evenly strided subset of very many points and says so",
     const std::string text = slurp(path);
     std::size_t dots = 0;
     for (std::size_t at = text.find("h0"); at != std::string::npos; at = text.find("h0", at + 2)) ++dots;
-    CHECK(dots == 125001 + 1);  // every 2nd point, plus the legend's dot swatch
-    CHECK(doc.texts.find("1 in 2") != std::string::npos);
+    // --svg-points sample (the default): at most 20000 dots, every 13th point, plus the legend's dot swatch.
+    CHECK(dots == 19231 + 1);
+    CHECK(doc.texts.find("1 in 13") != std::string::npos);
     CHECK(doc.texts.find("250001 input points") != std::string::npos);
 }
 

@@ -137,6 +137,37 @@ Curves sorted_curves(const Curves& curves, std::span<const Point> points) {
     return sorted;
 }
 
+// The root of curve c in a union-find forest, halving the path on the way.
+std::size_t find_root(std::vector<std::size_t>& root, std::size_t c) {
+    while (root[c] != c) {
+        root[c] = root[root[c]];
+        c = root[c];
+    }
+    return c;
+}
+
+// Sets each curve's component: open curves that share an end (a junction)
+// are one piece, named by the smallest curve index in it; a closed curve
+// is a piece of its own.
+void assign_components(Curves& curves) {
+    std::vector<std::pair<PointId, std::size_t>> ends;
+    for (std::size_t c = 0; c < curves.size(); ++c) {
+        if (curves.info[c].kind != CurveKind::open) continue;
+        const auto ids = curves.vertices(c);
+        ends.emplace_back(ids.front(), c);
+        ends.emplace_back(ids.back(), c);
+    }
+    std::sort(ends.begin(), ends.end());
+    std::vector<std::size_t> root(curves.size());
+    std::iota(root.begin(), root.end(), std::size_t{0});
+    for (std::size_t k = 1; k < ends.size(); ++k) {
+        if (ends[k].first != ends[k - 1].first) continue;
+        const std::size_t a = find_root(root, ends[k].second), b = find_root(root, ends[k - 1].second);
+        root[std::max(a, b)] = std::min(a, b);  // the smaller index stays the root
+    }
+    for (std::size_t c = 0; c < curves.size(); ++c) curves.info[c].component = find_root(root, c);
+}
+
 }  // namespace
 
 Assembled assemble_curves(std::span<const Point> points, std::span<const PointId> skipped,
@@ -162,6 +193,7 @@ Assembled assemble_curves(std::span<const Point> points, std::span<const PointId
     }
     canonical_start(result.curves, points);
     result.curves = sorted_curves(result.curves, points);
+    assign_components(result.curves);
     return result;
 }
 

@@ -18,6 +18,7 @@
 #include "engine/crossings/restore.hpp"
 #include "engine/curves/assemble.hpp"
 #include "engine/curves/chains.hpp"
+#include "engine/curves/faces.hpp"
 #include "engine/noise/centres.hpp"
 #include "engine/noise/refine.hpp"
 #include "engine/pipeline/arena.hpp"
@@ -600,6 +601,21 @@ bool noise_verdict(const Stats& stats) {
            double(stats.dense_same_side_vertices) >= kNoiseSameSideFraction * dense;
 }
 
+namespace {
+
+// The junctions and the faces through them, from the final curves (in input
+// ids, whichever path and passes made them).
+void faces_stage(std::span<const Point> points, Reconstruction& r) {
+    r.junctions = junctions_of(r.curves);
+    if (r.junctions.empty()) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    r.faces = junction_faces(points, r.curves);
+    r.stats.faces = r.faces.size();
+    r.stats.stages.push_back({"faces", seconds_since(t0)});
+}
+
+}  // namespace
+
 void with_threads(unsigned threads, const std::function<void()>& work) {
     run_in_arena(threads, [&] {
         work();
@@ -618,6 +634,7 @@ Reconstruction reconstruct(std::span<const Point> points, const Options& options
         Reconstruction r = run.mu.on() ? simplify_and_reconstruct(points, run, read_stars_and_spacing(points, run)).second
                                        : run_plain(points, run);
         if (options.refine) refine_stage(points, r);
+        faces_stage(points, r);
         if (options.edges_ready && !handed) options.edges_ready(r.edges);
         return r;
     });

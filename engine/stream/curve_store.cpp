@@ -133,26 +133,38 @@ void CurveStore::read(const Entry& e, std::vector<PointId>& ids, std::vector<Poi
     }
 }
 
+std::vector<std::uint32_t> CurveStore::rank_of_closed() const {
+    std::vector<std::uint32_t> rank(closed_count_);
+    for (std::uint32_t k = 0; k < order_.size(); ++k)
+        if (index_[order_[k]].closed != kNone) rank[index_[order_[k]].closed] = k;
+    return rank;
+}
+
+StreamedCurves::Curve CurveStore::curve(const Entry& e, std::size_t k, const std::vector<std::uint32_t>& rank,
+                                        std::span<const PointId> ids, std::span<const Point> xy) const {
+    if (e.closed == kNone) return Curve{CurveKind::open, -1, ids, xy, k, -1};
+    const std::uint32_t parent = parent_[e.closed];
+    return Curve{CurveKind::closed, depth(e.closed), ids, xy, k, parent == kNone ? -1 : int(rank[parent])};
+}
+
 void CurveStore::for_each_curve(const std::function<void(std::size_t, const Curve&)>& visit) const {
     std::vector<PointId> ids;
     std::vector<Point> xy;
+    const std::vector<std::uint32_t> rank = rank_of_closed();
     for (std::size_t k = 0; k < order_.size(); ++k) {
         visited(k);
         const Entry& e = index_[order_[k]];
         read(e, ids, xy);
-        const bool closed = e.closed != kNone;
-        visit(k, Curve{closed ? CurveKind::closed : CurveKind::open, closed ? depth(e.closed) : -1, ids, xy});
+        visit(k, curve(e, k, rank, ids, xy));
     }
 }
 
 void CurveStore::for_each_shape(const std::function<void(const Curve&, std::span<const Curve>)>& visit) const {
     // Holes by the curve-order rank of their outer boundary, then by their own.
-    std::vector<std::uint32_t> rank_of_closed(closed_count_);
-    for (std::uint32_t k = 0; k < order_.size(); ++k)
-        if (index_[order_[k]].closed != kNone) rank_of_closed[index_[order_[k]].closed] = k;
+    const std::vector<std::uint32_t> rank = rank_of_closed();
     std::vector<std::pair<std::uint32_t, std::uint32_t>> holes;
     for (std::uint32_t c = 0; c < closed_count_; ++c)
-        if (depth_[c] % 2 != 0) holes.emplace_back(rank_of_closed[parent_[c]], rank_of_closed[c]);
+        if (depth_[c] % 2 != 0) holes.emplace_back(rank[parent_[c]], rank[c]);
     std::sort(holes.begin(), holes.end());
     std::size_t next_hole = 0;
     std::vector<PointId> ids;
@@ -166,7 +178,7 @@ void CurveStore::for_each_shape(const std::function<void(const Curve&, std::span
         if (e.closed != kNone && depth(e.closed) % 2 != 0) continue;  // a hole: written with its outer boundary
         read(e, ids, xy);
         if (e.closed == kNone) {
-            visit(Curve{CurveKind::open, -1, ids, xy}, {});
+            visit(curve(e, k, rank, ids, xy), {});
             continue;
         }
         std::size_t count = 0;
@@ -177,10 +189,10 @@ void CurveStore::for_each_shape(const std::function<void(const Curve&, std::span
         }
         hole_curves.clear();
         for (std::size_t i = 0; i < count; ++i) {
-            const Entry& h = index_[order_[holes[next_hole - count + i].second]];
-            hole_curves.push_back(Curve{CurveKind::closed, depth(h.closed), hole_ids[i], hole_xy[i]});
+            const std::uint32_t h = holes[next_hole - count + i].second;
+            hole_curves.push_back(curve(index_[order_[h]], h, rank, hole_ids[i], hole_xy[i]));
         }
-        visit(Curve{CurveKind::closed, depth(e.closed), ids, xy}, hole_curves);
+        visit(curve(e, k, rank, ids, xy), hole_curves);
     }
 }
 

@@ -75,6 +75,11 @@ private:
     void visited(std::size_t k) const {
         if (progress_ && k % 4096 == 0) progress_(double(k) / double(order_.size()));
     }
+    // The curve-order rank of every closed curve.
+    std::vector<std::uint32_t> rank_of_closed() const;
+    // Curve e, k-th in curve order, on ids and xy; rank: rank_of_closed().
+    Curve curve(const Entry& e, std::size_t k, const std::vector<std::uint32_t>& rank, std::span<const PointId> ids,
+                std::span<const Point> xy) const;
     // Depth of closed curve k.
     int depth(std::uint32_t closed) const { return depth_[closed]; }
 

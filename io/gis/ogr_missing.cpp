@@ -32,9 +32,11 @@ OgrOutput::~OgrOutput() = default;
 
 int OgrOutput::passes() const { return 1; }
 
-void OgrOutput::add_shape(const Polygon&, std::span<const Point>, const Curves&) {}
+void OgrOutput::add_shape(const Polygon&, std::span<const Point>, const Curves&, std::size_t) {}
 
-void OgrOutput::add_isolated(std::size_t, const PointBatches&) {}
+void OgrOutput::add_face(const Face&, std::span<const Point>, std::size_t) {}
+
+void OgrOutput::add_points(std::string_view, std::size_t, std::size_t, const PointBatches&) {}
 
 void OgrOutput::commit() {}
 

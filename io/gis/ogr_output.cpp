@@ -128,6 +128,22 @@ std::string ogr_extension(const std::string& driver) {
 
 namespace detail {
 
+namespace {
+
+// A polygon of closed rings, the outer one first.
+OGRPolygon* polygon_of(std::span<const std::span<const PointId>> rings, std::span<const Point> points) {
+    auto* polygon = new OGRPolygon;
+    for (const std::span<const PointId> ids : rings) {
+        auto* ring = new OGRLinearRing;
+        for (PointId v : ids) ring->addPoint(points[v].x, points[v].y);
+        ring->closeRings();
+        polygon->addRingDirectly(ring);
+    }
+    return polygon;
+}
+
+}  // namespace
+
 struct OgrOutput::Impl {
     std::string path, driver_name, spool_dir;
     bool shapefile = false;
@@ -139,6 +155,7 @@ struct OgrOutput::Impl {
     std::optional<OGRSpatialReference> srs;
     std::array<OGRLayer*, 3> layers{};      // by Kind, created when their first feature comes (KML, GML
                                             // and others write one layer after another)
+    bool keeps_fids = false;  // the FID is the feature id (GeoPackage, SQLite); other drivers number features
     bool transactions = false;
     std::size_t pending = 0;  // features in the open transaction
 
@@ -159,6 +176,7 @@ struct OgrOutput::Impl {
         layered = shapefile || has_capability(driver, GDAL_DCAP_MULTIPLE_VECTOR_LAYERS);
         layer_base = shapefile ? stem_of(path) : "";
         transactions = dataset->TestCapability(ODsCTransactions);
+        keeps_fids = driver_name == "GPKG" || driver_name == "SQLite";
     }
 
     enum Kind { kPolygon, kOpen, kIsolated };
@@ -186,11 +204,13 @@ struct OgrOutput::Impl {
             if (quietly([&] { return layer->CreateField(&definition); }) != OGRERR_NONE)
                 throw failure("GDAL cannot add the field " + std::string(field_name) + ": " + gdal_reason());
         };
+        field("id", OFTInteger64);
         field("kind", OFTString);
         field("points", OFTInteger64);
         field("length", OFTReal);
         field("area", OFTReal);
         field("holes", OFTInteger64);
+        field("component", OFTInteger64);
         return layer;
     }
 
@@ -201,11 +221,14 @@ struct OgrOutput::Impl {
         if (transactions && pending == 0 && dataset->StartTransaction() != OGRERR_NONE)
             throw failure("GDAL cannot start a transaction: " + gdal_reason());
         OGRFeature feature(target->GetLayerDefn());
+        if (keeps_fids) feature.SetFID(static_cast<GIntBig>(p.id));
+        feature.SetField("id", static_cast<GIntBig>(p.id));
         feature.SetField("kind", std::string(p.kind).c_str());
         feature.SetField("points", static_cast<GIntBig>(p.points));
         feature.SetField("length", p.length);
         feature.SetField("area", p.area);
         if (p.holes) feature.SetField("holes", static_cast<GIntBig>(*p.holes));
+        if (p.component) feature.SetField("component", static_cast<GIntBig>(*p.component));
         feature.SetGeometryDirectly(owned.release());
         if (quietly([&] { return target->CreateFeature(&feature); }) != OGRERR_NONE)
             throw failure("GDAL cannot write a feature: " + gdal_reason());
@@ -277,32 +300,30 @@ OgrOutput::~OgrOutput() = default;
 
 int OgrOutput::passes() const { return impl_->layered ? 2 : 1; }
 
-void OgrOutput::add_shape(const Polygon& shape, std::span<const Point> points, const Curves& curves) {
-    const Properties p = shape_properties(shape, points, curves);
-    const auto ring_of = [&](std::size_t c, auto& ring) {
-        for (PointId id : curves.vertices(c)) ring.addPoint(points[id].x, points[id].y);
-    };
+void OgrOutput::add_shape(const Polygon& shape, std::span<const Point> points, const Curves& curves, std::size_t id) {
+    const Properties p = shape_properties(shape, points, curves, id);
     if (curves.info[shape.outer].kind == CurveKind::open) {
         auto* line = new OGRLineString;
-        ring_of(shape.outer, *line);
+        for (PointId v : curves.vertices(shape.outer)) line->addPoint(points[v].x, points[v].y);
         return impl_->write(Impl::kOpen, p, line);
     }
-    auto* polygon = new OGRPolygon;
-    for (std::size_t k = 0; k <= shape.holes.size(); ++k) {
-        auto* ring = new OGRLinearRing;
-        ring_of(k == 0 ? shape.outer : shape.holes[k - 1], *ring);
-        ring->closeRings();
-        polygon->addRingDirectly(ring);
-    }
-    impl_->write(Impl::kPolygon, p, polygon);
+    std::vector<std::span<const PointId>> rings{curves.vertices(shape.outer)};
+    for (std::size_t hole : shape.holes) rings.push_back(curves.vertices(hole));
+    impl_->write(Impl::kPolygon, p, polygon_of(rings, points));
 }
 
-void OgrOutput::add_isolated(std::size_t count, const PointBatches& batches) {
+void OgrOutput::add_face(const Face& face, std::span<const Point> points, std::size_t id) {
+    std::vector<std::span<const PointId>> rings{face.shell};
+    for (const std::vector<PointId>& hole : face.holes) rings.push_back(hole);
+    impl_->write(Impl::kPolygon, face_properties(face, points, id), polygon_of(rings, points));
+}
+
+void OgrOutput::add_points(std::string_view kind, std::size_t id, std::size_t count, const PointBatches& batches) {
     auto* multipoint = new OGRMultiPoint;
     batches([&](std::span<const Point> batch) {
         for (const Point& q : batch) multipoint->addGeometryDirectly(new OGRPoint(q.x, q.y));
     });
-    impl_->write(Impl::kIsolated, Properties{"isolated", count, 0.0, 0.0, std::nullopt}, multipoint);
+    impl_->write(Impl::kIsolated, Properties{kind, id, count, 0.0, 0.0, std::nullopt, std::nullopt}, multipoint);
 }
 
 void OgrOutput::commit() {

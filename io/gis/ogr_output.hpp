@@ -8,6 +8,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "peel/curves.hpp"
 #include "peel/types.hpp"
@@ -34,10 +35,12 @@ public:
     int passes() const;
     // True when a shape (an open curve or not) is added on pass `pass`.
     bool adds(bool open, int pass) const { return passes() == 1 || open == (pass == 1); }
-    // Adds a polygon with its holes, or an open curve (an outer curve of kind open).
-    void add_shape(const Polygon& shape, std::span<const Point> points, const Curves& curves);
-    // Adds the MultiPoint feature of the isolated points, given in batches.
-    void add_isolated(std::size_t count, const PointBatches& batches);
+    // Adds a polygon with its holes, or an open curve (an outer curve of kind open); id: its outer curve's.
+    void add_shape(const Polygon& shape, std::span<const Point> points, const Curves& curves, std::size_t id);
+    // Adds a face (a polygon of kind face).
+    void add_face(const Face& face, std::span<const Point> points, std::size_t id);
+    // Adds a MultiPoint feature of kind "isolated" or "junction" of count points, given in batches.
+    void add_points(std::string_view kind, std::size_t id, std::size_t count, const PointBatches& batches);
     // Completes the dataset and puts it in place. Throws IoError.
     void commit();
 

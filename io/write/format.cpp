@@ -12,6 +12,7 @@
 #include "peel/io/error.hpp"
 #include "peel/io/writers.hpp"
 #include "gis/ogr_output.hpp"
+#include "write/raster.hpp"
 #include "write/writers_internal.hpp"
 
 namespace peel::io {
@@ -19,7 +20,7 @@ namespace peel::io {
 namespace {
 
 // Every accepted format name with the format it selects; the first of each is canonical.
-constexpr std::array<std::pair<std::string_view, Format>, 14> kNames{{
+constexpr std::array<std::pair<std::string_view, Format>, 15> kNames{{
     {"edges", Format::edges},
     {"geojson", Format::geojson},
     {"json", Format::geojson},
@@ -34,6 +35,7 @@ constexpr std::array<std::pair<std::string_view, Format>, 14> kNames{{
     {"fgb", Format::fgb},
     {"flatgeobuf", Format::fgb},
     {"ogr", Format::ogr},
+    {"png", Format::png},
 }};
 
 constexpr std::string_view kOgrPrefix = "ogr:";
@@ -109,6 +111,8 @@ ShownCurves with_refined_curves(std::span<const Point> points, const Reconstruct
     shown.result.curves = result.refined.curves;
     for (PointId& id : shown.result.curves.ids) id += static_cast<PointId>(points.size());
     shown.result.isolated = result.isolated;
+    shown.result.junctions = result.junctions;  // input ids: the first points of shown.points
+    shown.result.faces = result.faces;
     shown.result.duplicates = result.duplicates;
     shown.result.stats = result.stats;
     return shown;
@@ -121,11 +125,19 @@ void write_gis(const std::string& path, std::span<const Point> points, const Rec
                const WriteOptions& options) {
     detail::OgrOutput out(path, options.ogr_driver, options.crs, options.spool_dir);
     const std::vector<Polygon> shapes = detail::shapes_in_curve_order(result.curves);
-    for (int pass = 0; pass < out.passes(); ++pass)
+    const detail::FeatureIds ids{result.curves.size(), result.isolated.size(), result.faces.size()};
+    for (int pass = 0; pass < out.passes(); ++pass) {
         for (const Polygon& shape : shapes)
             if (out.adds(result.curves.info[shape.outer].kind == CurveKind::open, pass))
-                out.add_shape(shape, points, result.curves);
-    if (!result.isolated.empty()) out.add_isolated(result.isolated.size(), detail::batches_of(result.isolated, points));
+                out.add_shape(shape, points, result.curves, shape.outer);
+        if (pass == 0)  // faces are polygons: with the polygons
+            for (std::size_t k = 0; k < result.faces.size(); ++k) out.add_face(result.faces[k], points, ids.face_id(k));
+    }
+    if (!result.isolated.empty())
+        out.add_points("isolated", ids.isolated_id(), result.isolated.size(), detail::batches_of(result.isolated, points));
+    if (!result.junctions.empty())
+        out.add_points("junction", ids.junctions_id(), result.junctions.size(),
+                       detail::batches_of(result.junctions, points));
     out.commit();
 }
 
@@ -137,11 +149,12 @@ void write_result(const std::string& path, Format f, std::span<const Point> poin
     check_ids(path, points.size(), result);
     // The edge formats (.edges, .obj, .ply) name input ids, so they keep the coarse edges.
     const bool curve_format = f == Format::geojson || f == Format::geojsonl || f == Format::wkt ||
-                              f == Format::csv || f == Format::svg || is_gis_format(f);
+                              f == Format::csv || f == Format::svg || f == Format::png || is_gis_format(f);
     if (!result.refined.empty() && curve_format) {
         const ShownCurves shown = with_refined_curves(points, result);
         // The picture's dots and its count are the input's, not the refined vertices.
-        if (f == Format::svg) return detail::write_svg(path, shown.points, shown.result, points.size());
+        if (f == Format::svg) return detail::write_svg_picture(path, shown.points, shown.result, points.size(), options);
+        if (f == Format::png) return detail::write_png(path, shown.points, shown.result, points.size(), options);
         return write_result(path, f, shown.points, shown.result, options);
     }
     if (is_gis_format(f)) return write_gis(path, points, result, options);
@@ -150,7 +163,8 @@ void write_result(const std::string& path, Format f, std::span<const Point> poin
         case Format::geojson: return detail::write_geojson(path, points, result, detail::geojson_head(path, options.crs));
         case Format::wkt: return detail::write_wkt(path, points, result);
         case Format::csv: return detail::write_csv(path, points, result);
-        case Format::svg: return detail::write_svg(path, points, result);
+        case Format::svg: return detail::write_svg_picture(path, points, result, points.size(), options);
+        case Format::png: return detail::write_png(path, points, result, points.size(), options);
         case Format::geojsonl: return detail::write_geojsonl(path, points, result);
         case Format::obj: return detail::write_obj(path, points, result);
         case Format::ply: return detail::write_ply(path, points, result, options.crs);
@@ -296,9 +310,9 @@ bool is_hole(const Curves& curves, std::size_t c) {
     return info.kind == CurveKind::closed && info.depth % 2 != 0;
 }
 
-std::string_view csv_kind(CurveKind kind, int depth) {
-    if (kind == CurveKind::open) return "open";
-    return depth % 2 != 0 ? "hole" : "outer";
+std::string_view csv_kind(const Curves& curves, std::size_t c) {
+    if (curves.info[c].kind == CurveKind::open) return is_loop(curves, c) ? "loop" : "open";
+    return curves.info[c].depth % 2 != 0 ? "hole" : "outer";
 }
 
 std::size_t shape_vertices(const Polygon& shape, const Curves& curves) {

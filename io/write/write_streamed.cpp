@@ -17,9 +17,9 @@ constexpr std::size_t kBatchVertices = std::size_t{1} << 20;  // vertices gather
 // a small Curves over its own points, its outer boundary first.
 class ShapeBatch {
 public:
-    // Adds a shape; the first of its curves numbered `index`.
-    void add(std::size_t index, const StreamedCurves::Curve& outer, std::span<const StreamedCurves::Curve> holes) {
-        vertices_ += shapes_.emplace_back(shape_of(index, outer, holes)).points.size();
+    // Adds a shape, the number-th written.
+    void add(std::size_t number, const StreamedCurves::Curve& outer, std::span<const StreamedCurves::Curve> holes) {
+        vertices_ += shapes_.emplace_back(shape_of(number, outer, holes)).points.size();
     }
     bool full() const { return vertices_ >= kBatchVertices; }
     // Writes the shapes through format(shape, text) and empties the batch.
@@ -31,18 +31,20 @@ public:
     }
 
     struct Shape {
-        std::size_t index = 0;
+        std::size_t number = 0;  // its place among the shapes written
+        std::size_t id = 0;      // its outer curve's id
         Curves curves;
         std::vector<Point> points;
         std::vector<PointId> ids;  // input ids, by local index
         Polygon polygon{0, {}};
     };
 
-    // One shape on its own points, the first of its curves numbered `index`.
-    static Shape shape_of(std::size_t index, const StreamedCurves::Curve& outer,
+    // One shape on its own points, the number-th written.
+    static Shape shape_of(std::size_t number, const StreamedCurves::Curve& outer,
                           std::span<const StreamedCurves::Curve> holes) {
         Shape s;
-        s.index = index;
+        s.number = number;
+        s.id = outer.index;
         add_curve(s, outer);
         for (const StreamedCurves::Curve& hole : holes) s.polygon.holes.push_back(s.curves.size()), add_curve(s, hole);
         return s;
@@ -51,7 +53,7 @@ public:
 private:
     static void add_curve(Shape& s, const StreamedCurves::Curve& c) {
         const std::size_t first = s.points.size();
-        s.curves.info.push_back(CurveInfo{c.kind, first, c.ids.size(), c.depth, -1});
+        s.curves.info.push_back(CurveInfo{c.kind, first, c.ids.size(), c.depth, c.parent, c.index});
         s.points.insert(s.points.end(), c.xy.begin(), c.xy.end());
         s.ids.insert(s.ids.end(), c.ids.begin(), c.ids.end());
         s.curves.ids.resize(s.points.size());
@@ -65,23 +67,23 @@ private:
 // Rows of one curve (a shape of one curve in the batch).
 void format_csv_curve(const ShapeBatch::Shape& s, detail::TextBuffer& text) {
     const CurveInfo& info = s.curves.info[0];
-    for (std::size_t i = 0; i < s.ids.size(); ++i)
-        detail::write_csv_row(text, s.index, detail::csv_kind(info.kind, info.depth), i, s.ids[i], s.points[i]);
+    const detail::CsvCurve row{s.id, detail::csv_kind(s.curves, 0), info.parent, info.component};
+    for (std::size_t i = 0; i < s.ids.size(); ++i) detail::write_csv_row(text, row, i, s.ids[i], s.points[i]);
 }
 
 // Rows of every curve vertex, then of every isolated point.
 void write_csv_streamed(AtomicFile& out, const StreamedCurves& curves) {
     out.write(detail::kCsvHeader);
     ShapeBatch batch;
-    curves.for_each_curve([&](std::size_t index, const StreamedCurves::Curve& c) {
-        batch.add(index, c, {});
+    curves.for_each_curve([&](std::size_t number, const StreamedCurves::Curve& c) {
+        batch.add(number, c, {});
         if (batch.full()) batch.write(out, format_csv_curve);
     });
     batch.write(out, format_csv_curve);
     std::size_t index = curves.size();
     curves.for_each_isolated([&](std::span<const PointId> ids, std::span<const Point> xy) {
         detail::write_formatted(out, ids.size(), [](std::size_t) { return 1; }, [&](std::size_t i, detail::TextBuffer& text) {
-            detail::write_csv_row(text, index + i, "isolated", 0, ids[i], xy[i]);
+            detail::write_csv_row(text, detail::CsvCurve{index + i, "isolated", -1, index + i}, 0, ids[i], xy[i]);
         });
         index += ids.size();
     });
@@ -111,13 +113,14 @@ detail::PointBatches isolated_batches(const StreamedCurves& curves) {
 // The GeoJSON features between their separators, then the isolated MultiPoint; returns how many.
 std::size_t write_features_streamed(AtomicFile& out, const StreamedCurves& curves, const detail::FeatureSeparators& sep) {
     std::size_t written = write_shapes(out, curves, [&](const ShapeBatch::Shape& s, detail::TextBuffer& text) {
-        text.write(s.index == 0 ? sep.first_before : sep.before);
-        detail::write_geojson_shape(text, s.polygon, s.points, s.curves);
+        text.write(s.number == 0 ? sep.first_before : sep.before);
+        detail::write_geojson_shape(text, s.polygon, s.points, s.curves, s.id);
         text.write(sep.after);
     });
     if (curves.isolated() == 0) return written;
     out.write(written++ == 0 ? sep.first_before : sep.before);
-    detail::write_geojson_multipoint(out, curves.isolated(), isolated_batches(curves));
+    const detail::Properties p{"isolated", curves.size(), curves.isolated(), 0.0, 0.0, std::nullopt, std::nullopt};
+    detail::write_geojson_multipoint(out, p, isolated_batches(curves));
     out.write(sep.after);
     return written;
 }
@@ -137,9 +140,9 @@ void write_gis_streamed(const std::string& path, const StreamedCurves& curves, c
         curves.for_each_shape([&](const StreamedCurves::Curve& outer, std::span<const StreamedCurves::Curve> holes) {
             if (!out.adds(outer.kind == CurveKind::open, pass)) return;
             const ShapeBatch::Shape s = ShapeBatch::shape_of(0, outer, holes);
-            out.add_shape(s.polygon, s.points, s.curves);
+            out.add_shape(s.polygon, s.points, s.curves, s.id);
         });
-    if (curves.isolated() > 0) out.add_isolated(curves.isolated(), isolated_batches(curves));
+    if (curves.isolated() > 0) out.add_points("isolated", curves.size(), curves.isolated(), isolated_batches(curves));
     out.commit();
 }
 

@@ -7,6 +7,7 @@
 #include <tuple>
 #include <utility>
 
+#include "write/raster.hpp"
 #include "write/writers_internal.hpp"
 
 namespace peel::io::detail {
@@ -18,7 +19,6 @@ constexpr double kMargin = 24.0;           // blank border around the plot
 constexpr double kMaxPlotHeight = 1400.0;  // tall inputs are scaled down to this
 constexpr double kMinPlotHeight = 160.0;   // flat inputs still get this much room
 constexpr double kLegendHeight = 36.0;     // strip below the plot
-constexpr std::size_t kMaxDots = 200000;   // more input points are drawn strided
 constexpr std::size_t kMarksPerPath = 4000;
 
 constexpr std::string_view kDotColor = "#8c8c8c";
@@ -91,6 +91,12 @@ public:
     double x(double v) const { return left_ + ux_(v) * content_w_; }
     double y(double v) const { return top_ + (1.0 - uy_(v)) * content_h_; }
     double height() const { return plot_h_ + 2.0 * kMargin + kLegendHeight; }
+    // Data units a pixel (0 when everything is at one place).
+    double units_per_pixel() const {
+        if (content_w_ > 0.0) return ux_.extent() / content_w_ * ux_.factor();
+        if (content_h_ > 0.0) return uy_.extent() / content_h_ * uy_.factor();
+        return 0.0;
+    }
     // Top edge of the legend strip.
     double legend_top() const { return plot_h_ + 1.5 * kMargin; }
 
@@ -104,8 +110,10 @@ struct Counts {
     std::size_t layer[3] = {0, 0, 0};  // outer, hole, open
     std::size_t isolated = 0;
     std::size_t points = 0;
-    std::size_t stride = 1;  // every stride-th input point is drawn
+    std::size_t stride = 1;  // every stride-th input point is drawn (none when 0)
     std::size_t drawn = 0;
+    bool crosses = true;              // isolated points as crosses, else as small dots
+    std::size_t isolated_stride = 1;  // every isolated_stride-th isolated point is drawn
 };
 
 // The layer curve c is drawn in.
@@ -114,14 +122,19 @@ Layer layer_of(const Curves& curves, std::size_t c) {
     return is_hole(curves, c) ? Layer::hole : Layer::outer;
 }
 
-// Counts curves per layer, isolated points and the dots drawn.
-Counts count_shapes(std::span<const Point> points, const Reconstruction& result) {
+// ceil(n / most), at least 1.
+std::size_t stride_for(std::size_t n, std::size_t most) { return std::max<std::size_t>(1, (n + most - 1) / most); }
+
+// Counts curves per layer, isolated points, and what --svg-points draws of the points.
+Counts count_shapes(std::span<const Point> points, const Reconstruction& result, SvgPoints mode) {
     Counts n;
     for (std::size_t c = 0; c < result.curves.size(); ++c) ++n.layer[static_cast<int>(layer_of(result.curves, c))];
     n.isolated = result.isolated.size();
     n.points = points.size();
-    n.stride = std::max<std::size_t>(1, (n.points + kMaxDots - 1) / kMaxDots);
-    n.drawn = (n.points + n.stride - 1) / n.stride;
+    n.stride = mode == SvgPoints::all ? 1 : mode == SvgPoints::none ? 0 : stride_for(n.points, kSvgSampleDots);
+    n.drawn = n.stride == 0 ? 0 : (n.points + n.stride - 1) / n.stride;
+    n.crosses = mode == SvgPoints::all || n.isolated <= kSvgMaxCrosses;
+    n.isolated_stride = n.crosses ? 1 : stride_for(n.isolated, kSvgSampleDots);
     return n;
 }
 
@@ -144,27 +157,34 @@ void write_attr(AtomicFile& out, std::string_view name, double v) {
     out.write("\"");
 }
 
-// Writes one curve as a <polygon> (closed) or <polyline> (open) element.
+// Writes one curve as a <polygon> (closed) or <polyline> (open) element. A
+// vertex within step pixels (in x and in y) of the last one written is left
+// out, but the curve's last vertex: dense curves (10^5 points and more) shrink
+// to what the picture can show.
 void write_curve(AtomicFile& out, const PixelMap& map, std::span<const Point> points,
-                 std::span<const PointId> ids, bool closed) {
+                 std::span<const PointId> ids, bool closed, double step) {
     out.write(closed ? "<polygon points=\"" : "<polyline points=\"");
+    double last_x = 0.0, last_y = 0.0;
     for (std::size_t i = 0; i < ids.size(); ++i) {
+        const double x = map.x(points[ids[i]].x), y = map.y(points[ids[i]].y);
+        if (i > 0 && i + 1 < ids.size() && std::abs(x - last_x) < step && std::abs(y - last_y) < step) continue;
         if (i > 0) out.write(" ");
-        write_px(out, map.x(points[ids[i]].x));
+        write_px(out, x);
         out.write(",");
-        write_px(out, map.y(points[ids[i]].y));
+        write_px(out, y);
+        last_x = x, last_y = y;
     }
     out.write("\"/>\n");
 }
 
 // Writes every curve of one layer inside a <g> carrying the layer's stroke.
 void write_layer(AtomicFile& out, const PixelMap& map, std::span<const Point> points, const Curves& curves,
-                 Layer layer, std::string_view color) {
+                 Layer layer, std::string_view color, double step) {
     out.write("<g fill=\"none\" stroke=\"");
     out.write(color);
     out.write("\" stroke-width=\"1.2\" stroke-linejoin=\"round\" stroke-linecap=\"round\">\n");
     for (std::size_t c = 0; c < curves.size(); ++c)
-        if (layer_of(curves, c) == layer) write_curve(out, map, points, curves.vertices(c), layer != Layer::open);
+        if (layer_of(curves, c) == layer) write_curve(out, map, points, curves.vertices(c), layer != Layer::open, step);
     out.write("</g>\n");
 }
 
@@ -185,6 +205,7 @@ void write_marks(AtomicFile& out, const PixelMap& map, std::span<const Point> po
 
 // Writes the input points as faint dots, every stride-th one when there are many.
 void write_dots(AtomicFile& out, const PixelMap& map, std::span<const Point> points, const Counts& n) {
+    if (n.stride == 0) return;
     std::vector<PointId> ids;
     ids.reserve(n.drawn);
     for (std::size_t i = 0; i < points.size(); i += n.stride) ids.push_back(static_cast<PointId>(i));
@@ -197,14 +218,48 @@ void write_dots(AtomicFile& out, const PixelMap& map, std::span<const Point> poi
     out.write("</g>\n");
 }
 
-// Writes the isolated points as red crosses.
+// Writes the isolated points as red crosses, or (many of them) as small red dots, every isolated_stride-th.
 void write_isolated(AtomicFile& out, const PixelMap& map, std::span<const Point> points,
-                    std::span<const PointId> isolated) {
+                    std::span<const PointId> isolated, const Counts& n) {
     out.write("<g fill=\"none\" stroke=\"");
     out.write(kIsolatedColor);
-    out.write("\" stroke-width=\"1.5\" stroke-linecap=\"round\">\n");
-    write_marks(out, map, points, isolated, 3.0, kCrossShape);
+    if (n.crosses) {
+        out.write("\" stroke-width=\"1.5\" stroke-linecap=\"round\">\n");
+        write_marks(out, map, points, isolated, 3.0, kCrossShape);
+    } else {
+        out.write("\" stroke-width=\"2.2\" stroke-linecap=\"round\">\n");
+        std::vector<PointId> ids;
+        for (std::size_t i = 0; i < isolated.size(); i += n.isolated_stride) ids.push_back(isolated[i]);
+        write_marks(out, map, points, ids, 0.0, kDotShape);
+    }
     out.write("</g>\n");
+}
+
+// Writes the scale bar at the top right, over the margin: a round length
+// (1, 2 or 5 times a power of ten) about a fifth of the plot's width, labelled.
+void write_scale_bar(AtomicFile& out, const PixelMap& map) {
+    const ScaleBar bar = scale_bar(map.units_per_pixel(), (kWidth - 2.0 * kMargin) / 5.0);
+    if (!(bar.pixels >= 1.0) || bar.pixels > kWidth - 2.0 * kMargin) return;
+    const double x1 = kWidth - kMargin, x0 = x1 - bar.pixels, y = kMargin * 0.5;
+    out.write("<g stroke=\"#333333\" stroke-width=\"1.5\" fill=\"none\">\n<line");
+    write_attr(out, "x1", x0);
+    write_attr(out, "y1", y);
+    write_attr(out, "x2", x1);
+    write_attr(out, "y2", y);
+    out.write("/>\n<path d=\"M");
+    write_px(out, x0);
+    out.write(" ");
+    write_px(out, y - 4.0);
+    out.write("v8M");
+    write_px(out, x1);
+    out.write(" ");
+    write_px(out, y - 4.0);
+    out.write("v8\"/>\n</g>\n<text");
+    write_attr(out, "x", x0 - 6.0);
+    write_attr(out, "y", y + 4.5);
+    out.write(" font-family=\"sans-serif\" font-size=\"13\" fill=\"#333333\" text-anchor=\"end\">");
+    out.write(bar.label);
+    out.write("</text>\n");
 }
 
 // "1 hole", "3 holes".
@@ -260,13 +315,19 @@ void write_legend(AtomicFile& out, const PixelMap& map, const Counts& n) {
     write_px(out, kWidth - kMargin);
     out.write("\" stroke=\"#dddddd\" stroke-width=\"1\"/>\n");
     const auto labels = labels_of(n);
-    const std::string note = n.stride == 1 ? "" : " (1 in " + std::to_string(n.stride) + " drawn)";
+    const auto note = [](std::size_t stride) {
+        return stride == 0 ? std::string(" (not drawn)")
+                           : stride == 1 ? std::string() : " (1 in " + std::to_string(stride) + " drawn)";
+    };
+    const LegendEntry isolated = n.crosses ? LegendEntry{labels[3], kIsolatedColor, 1.5, 8.0, -3.0, kCrossShape}
+                                           : LegendEntry{labels[3] + note(n.isolated_stride), kIsolatedColor, 2.2,
+                                                         11.0, 0.0, kDotShape};
     const LegendEntry entries[] = {
         {labels[0], kOuterColor, 2.0, 0.0, 0.0, "h22"},
         {labels[1], kHoleColor, 2.0, 0.0, 0.0, "h22"},
         {labels[2], kOpenColor, 2.0, 0.0, 0.0, "h22"},
-        {labels[3], kIsolatedColor, 1.5, 8.0, -3.0, kCrossShape},
-        {labels[4] + note, kDotColor, 3.0, 17.0, 0.0, kDotShape},
+        isolated,
+        {labels[4] + note(n.stride), kDotColor, 3.0, 17.0, 0.0, kDotShape},
     };
     double x = kMargin;
     for (const LegendEntry& e : entries) x = write_entry(out, e, x, top + kLegendHeight * 0.5);
@@ -288,27 +349,39 @@ void write_header(AtomicFile& out, const PixelMap& map, const Counts& n) {
     if (n.stride > 1)
         out.write("; dots show 1 in " + std::to_string(n.stride) + " input points (" + std::to_string(n.drawn) +
                   " of " + std::to_string(n.points) + ")");
+    if (n.stride == 0) out.write("; input points not drawn");
+    if (!n.crosses)
+        out.write("; isolated points as dots" +
+                  (n.isolated_stride > 1 ? ", 1 in " + std::to_string(n.isolated_stride) : std::string()));
     out.write("</title>\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n");
 }
 
 }  // namespace
 
-// Draws the points and curves: dots below, curves by layer, crosses, legend on top.
-void write_svg(const std::string& path, std::span<const Point> points, const Reconstruction& result,
-               std::size_t input_points) {
+// Draws the points and curves: dots below, curves by layer, isolated points, legend and scale bar on top.
+void write_svg_picture(const std::string& path, std::span<const Point> points, const Reconstruction& result,
+                       std::size_t input_points, const WriteOptions& options) {
     const std::span<const Point> input = points.first(std::min(input_points, points.size()));
     const PixelMap map(box_of(input));
-    const Counts n = count_shapes(input, result);
+    const Counts n = count_shapes(input, result, options.svg_points);
     AtomicFile out(path);
     write_header(out, map, n);
     write_dots(out, map, input, n);
-    write_layer(out, map, points, result.curves, Layer::outer, kOuterColor);
-    write_layer(out, map, points, result.curves, Layer::hole, kHoleColor);
-    write_layer(out, map, points, result.curves, Layer::open, kOpenColor);
-    write_isolated(out, map, points, result.isolated);
+    // Every vertex with --svg-points all; else those a quarter pixel from the last one drawn.
+    const double step = options.svg_points == SvgPoints::all ? 0.0 : 0.25;
+    write_layer(out, map, points, result.curves, Layer::outer, kOuterColor, step);
+    write_layer(out, map, points, result.curves, Layer::hole, kHoleColor, step);
+    write_layer(out, map, points, result.curves, Layer::open, kOpenColor, step);
+    write_isolated(out, map, points, result.isolated, n);
     write_legend(out, map, n);
+    write_scale_bar(out, map);
     out.write("</svg>\n");
     out.commit();
+}
+
+void write_svg(const std::string& path, std::span<const Point> points, const Reconstruction& result,
+               std::size_t input_points) {
+    write_svg_picture(path, points, result, input_points, WriteOptions{});
 }
 
 }  // namespace peel::io::detail

@@ -99,29 +99,59 @@ struct FeatureSeparators {
 };
 
 // The .csv header line.
-constexpr std::string_view kCsvHeader = "curve,kind,order,point,x,y\n";
+constexpr std::string_view kCsvHeader = "curve,kind,order,point,x,y,parent,component,junction\n";
 
-// Writes one .csv row: curve,kind,order,point,x,y.
-void write_csv_row(TextBuffer& out, std::size_t curve, std::string_view kind, std::size_t order, PointId id,
-                   const Point& xy);
+// The columns every .csv row of one curve repeats.
+struct CsvCurve {
+    std::size_t curve = 0;      // its id
+    std::string_view kind;      // outer, hole, open, loop or isolated
+    long long parent = -1;      // the id of the enclosing closed curve, or -1
+    std::size_t component = 0;  // the id of its connected piece of the edge graph
+};
+
+// Writes one .csv row: curve,kind,order,point,x,y,parent,component,junction.
+void write_csv_row(TextBuffer& out, const CsvCurve& curve, std::size_t order, PointId id, const Point& xy,
+                   bool junction = false);
 
 // What the properties of one feature say (GeoJSON, GIS layers).
 struct Properties {
-    std::string_view kind;  // polygon, open or isolated
+    std::string_view kind;  // polygon, open, loop, face, isolated or junction
+    std::size_t id = 0;     // the feature id (see feature ids in docs/formats.md)
     std::size_t points = 0;
     double length = 0.0;
-    double area = 0.0;                 // outer minus holes
-    std::optional<std::size_t> holes;  // polygons only
+    double area = 0.0;                      // outer minus holes
+    std::optional<std::size_t> holes;       // polygons and faces
+    std::optional<std::size_t> component;   // the curve features and faces
 };
 
-// The properties of a polygon with its holes, or of an open curve.
-Properties shape_properties(const Polygon& shape, std::span<const Point> points, const Curves& curves);
+// The feature ids after the curves' own: the isolated points' feature takes
+// the first isolated point's .csv id, the faces and the junctions come after.
+struct FeatureIds {
+    std::size_t curves = 0, isolated = 0, faces = 0;
+    std::size_t isolated_id() const { return curves; }
+    std::size_t face_id(std::size_t k) const { return curves + isolated + k; }
+    std::size_t junctions_id() const { return curves + isolated + faces; }
+};
+
+// The properties of a polygon with its holes, or of an open curve; id: its outer curve's.
+Properties shape_properties(const Polygon& shape, std::span<const Point> points, const Curves& curves,
+                            std::size_t id);
+
+// The properties of a face.
+Properties face_properties(const Face& face, std::span<const Point> points, std::size_t id);
 
 // Writes one GeoJSON Polygon feature (rings closed) or LineString feature (open outer curve).
-void write_geojson_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves);
+void write_geojson_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves,
+                         std::size_t id);
+
+// Writes one GeoJSON Polygon feature of kind face.
+void write_geojson_face(TextBuffer& out, const Face& face, std::span<const Point> points, std::size_t id);
 
 // Writes one WKT POLYGON (outer ring, then its holes) or LINESTRING line.
 void write_wkt_shape(TextBuffer& out, const Polygon& shape, std::span<const Point> points, const Curves& curves);
+
+// Writes one WKT POLYGON line of a face.
+void write_wkt_face(TextBuffer& out, const Face& face, std::span<const Point> points);
 
 // Writes the WKT MULTIPOINT line of the isolated points, given in batches.
 void write_wkt_multipoint(AtomicFile& out, const PointBatches& batches);
@@ -133,14 +163,15 @@ inline std::string_view geojson_tail(std::size_t features) { return features == 
 // GeoJSON Sequence: a feature a line.
 constexpr FeatureSeparators kGeojsonlSeparators{"", "", "\n"};
 
-// Writes the GeoJSON MultiPoint feature of `count` isolated points, given in batches.
-void write_geojson_multipoint(AtomicFile& out, std::size_t count, const PointBatches& batches);
+// Writes a GeoJSON MultiPoint feature (the isolated points or the junctions) of
+// p.points points, given in batches.
+void write_geojson_multipoint(AtomicFile& out, const Properties& p, const PointBatches& batches);
 
 // True when curve c is a closed curve at odd depth (a hole).
 bool is_hole(const Curves& curves, std::size_t c);
 
-// The .csv kind column of a curve of this kind and depth: open, outer or hole.
-std::string_view csv_kind(CurveKind kind, int depth);
+// The .csv kind of curve c: outer, hole, open or loop.
+std::string_view csv_kind(const Curves& curves, std::size_t c);
 
 // Vertices of a shape's curves together.
 std::size_t shape_vertices(const Polygon& shape, const Curves& curves);
@@ -149,7 +180,8 @@ std::size_t shape_vertices(const Polygon& shape, const Curves& curves);
 // and every open curve (as a Polygon whose outer is the curve, with no holes).
 std::vector<Polygon> shapes_in_curve_order(const Curves& curves);
 
-// Writes every feature (shapes in curve order, then the isolated MultiPoint); returns how many.
+// Writes every feature (shapes in curve order, the faces, the isolated MultiPoint,
+// the junctions' MultiPoint); returns how many.
 std::size_t write_geojson_features(AtomicFile& out, std::span<const Point> points, const Reconstruction& result,
                                    const FeatureSeparators& sep);
 

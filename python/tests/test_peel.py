@@ -79,6 +79,37 @@ def test_curves_isolated_and_stats(tmp_path):
     assert "total" in r.stats["seconds"] and "noise_detected" in r.stats["noise_and_crossings"]
 
 
+def test_ids_components_faces_and_junctions_match_the_geojson():
+    points, _ = peel.generate("figure8", 6000, 3)
+    r = peel.reconstruct(points, theta="auto")
+    assert [c["id"] for c in r.curves] == list(range(len(r.curves)))
+    assert {c["kind"] for c in r.curves} >= {"loop"}
+    features = json.loads(r.to_geojson())["features"]
+    by_id = {f["id"]: f for f in features}
+    for c in r.curves:
+        if c["kind"] == "loop":
+            assert by_id[c["id"]]["properties"]["kind"] == "loop"
+            assert by_id[c["id"]]["properties"]["component"] == c["component"]
+    assert r.faces and len(r.junctions) > 0
+    for face in r.faces:
+        f = by_id[face["id"]]
+        assert f["properties"]["kind"] == "face" and f["properties"]["holes"] == len(face["holes"])
+        assert [list(points[i]) for i in face["shell"]] == f["geometry"]["coordinates"][0][:-1]
+    junction = next(f for f in features if f["properties"]["kind"] == "junction")
+    assert junction["geometry"]["coordinates"] == [list(points[i]) for i in r.junctions]
+
+
+def test_pictures_take_the_cli_sizes(tmp_path):
+    points, _ = peel.generate("mixed", 3000, 2)
+    r = peel.reconstruct(points)
+    r.write(str(tmp_path / "py.png"), size="320x200")
+    assert (tmp_path / "py.png").read_bytes() == cli(tmp_path, points, "--size", "320x200", ext="png")
+    with pytest.raises(ValueError):
+        r.write(str(tmp_path / "bad.png"), size="0x0")
+    with pytest.raises(TypeError):
+        peel.reconstruct(points, size="320x200")
+
+
 def test_dtypes_and_shapes():
     points, _ = peel.generate("mixed", 3000, 4)
     r = peel.reconstruct(points)

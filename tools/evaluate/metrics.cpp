@@ -2,6 +2,8 @@
 #include "peel/evaluate/metrics.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -141,7 +143,41 @@ Evaluation score(std::span<const Point> points, std::span<const Edge> truth, std
     const std::vector<PointId> canonical = canonical_ids(points);
     const std::vector<Edge> t = normalized_edges(truth, canonical);
     const std::vector<Edge> r = normalized_edges(result, canonical);
-    return {score_edges(t, r), score_distance(points, t, r), topology(points, t), topology(points, r)};
+    return {score_edges(t, r), score_distance(points, t, r), topology(points, t), topology(points, r), std::nullopt, true};
+}
+
+Evaluation score(std::span<const Point> points, std::span<const Point> clean, std::span<const Edge> truth,
+                 std::span<const Point> result_points, std::span<const Edge> result,
+                 std::optional<std::span<const Edge>> id_result) {
+    if (clean.size() != points.size())
+        throw std::invalid_argument("the clean points are " + std::to_string(clean.size()) + ", the points " +
+                                    std::to_string(points.size()));
+    const std::vector<Edge> t = normalized_edges(truth, canonical_ids(clean));
+    const std::vector<Edge> r = normalized_edges(result, canonical_ids(result_points));
+    // Both point sets in one array: clean point i is point m + i, m the result points.
+    std::vector<Point> both(result_points.begin(), result_points.end());
+    both.insert(both.end(), clean.begin(), clean.end());
+    const auto m = static_cast<PointId>(result_points.size());
+    std::vector<Edge> on_clean(t.size());
+    std::transform(t.begin(), t.end(), on_clean.begin(), [m](const Edge& e) { return Edge{e.a + m, e.b + m}; });
+    Evaluation e;
+    if (id_result) {
+        const std::vector<PointId> canonical = canonical_ids(points);
+        e.edges = score_edges(normalized_edges(truth, canonical), normalized_edges(*id_result, canonical));
+    }
+    e.edges_scored = id_result.has_value();
+    e.distance = score_distance(both, on_clean, r);
+    e.truth = topology(clean, t);
+    e.result = topology(result_points, r);
+    RingScore rings;
+    for (const Edge& edge : t)
+        for (PointId v : {edge.a, edge.b})
+            rings.band = std::max(rings.band, std::hypot(points[v].x - clean[v].x, points[v].y - clean[v].y));
+    rings.reach = rings.band + 2.0 * median_edge_length(clean, t);
+    const RingScore followed = score_rings(both, on_clean, r, rings.reach);
+    rings.rings = followed.rings, rings.recovered = followed.recovered, rings.fragments = followed.fragments;
+    e.rings = rings;
+    return e;
 }
 
 }  // namespace peel::evaluate

@@ -169,23 +169,33 @@ std::size_t count_crossings(std::span<const Point> points, std::span<const Edge>
 
 }  // namespace
 
-Topology topology(std::span<const Point> points, std::span<const Edge> edges) {
-    Topology t;
-    const Graph g = build_graph(points.size(), edges);
+std::vector<Chain> chains(std::size_t point_count, std::span<const Edge> edges) {
+    const Graph g = build_graph(point_count, edges);
     std::vector<bool> used(edges.size(), false);
-    std::vector<std::vector<PointId>> closed;
+    std::vector<Chain> out;
     const auto record = [&](std::vector<PointId> chain) {
-        if (chain.front() != chain.back()) return void(++t.open);
-        chain.pop_back();
-        closed.push_back(std::move(chain));
+        const bool closed = chain.front() == chain.back();
+        if (closed) chain.pop_back();
+        out.push_back(Chain{std::move(chain), closed});
     };
-    for (PointId v = 0; v < points.size(); ++v) {
-        if (g.degree(v) >= 3) ++t.junctions;
+    for (PointId v = 0; v < point_count; ++v) {
         if (g.degree(v) == 2) continue;
         for (std::uint32_t e = next_edge(g, v, used); e != kNone; e = next_edge(g, v, used)) record(walk(g, v, e, used));
     }
     for (std::uint32_t e = 0; e < edges.size(); ++e)  // what is left are cycles of degree-2 vertices
         if (!used[e]) record(walk(g, edges[e].a, e, used));
+    return out;
+}
+
+Topology topology(std::span<const Point> points, std::span<const Edge> edges) {
+    Topology t;
+    const Graph g = build_graph(points.size(), edges);
+    for (PointId v = 0; v < points.size(); ++v) t.junctions += g.degree(v) >= 3;
+    std::vector<std::vector<PointId>> closed;
+    for (Chain& chain : chains(points.size(), edges)) {
+        if (chain.closed) closed.push_back(std::move(chain.ids));
+        else ++t.open;
+    }
     t.closed = closed.size();
     t.components = count_components(points.size(), edges);
     t.holes = count_holes(points, closed);

@@ -575,8 +575,9 @@ double fold(double at, double length, bool closed) {
 }
 
 // Samples shape `index` uniformly in arc length with jitter (and perpendicular noise) into out.
+// clean, if set, receives the noise-free positions.
 void sample_shape(const Shape& s, std::size_t index, std::uint64_t seed, double noise, Scratch& sc,
-                  Vec* out) {
+                  Vec* out, Vec* clean = nullptr) {
     trace(s, kTable, sc.verts, sc.cum);
     Rng jitter = shape_rng(seed, jitter_stream, index);
     Rng wobble = shape_rng(seed, noise_stream, index);
@@ -594,6 +595,7 @@ void sample_shape(const Shape& s, std::size_t index, std::uint64_t seed, double 
         const double run = cum[seg + 1] - cum[seg];
         const double frac = run > 0.0 ? std::min(1.0, (at - cum[seg]) / run) : 0.0;
         Vec p = local_point(s, (seg + frac) / kTable);
+        if (clean) clean[i] = place(s, p);
         if (noise > 0.0) {
             const Vec d = sc.verts[seg + 1] - sc.verts[seg];
             const double len = std::sqrt(norm2(d));
@@ -842,10 +844,14 @@ public:
         for (std::size_t i = n; i > 1; --i) std::swap(order_[i - 1], order_[shuffle.below(i)]);
     }
 
-    // Stores the next point; returns its (shuffled) id.
-    PointId put(Vec p) {
+    // Keeps the noise-free position of every point from now on.
+    void keep_clean() { scene_.clean.resize(scene_.points.size()); }
+
+    // Stores the next point (clean: its noise-free position, if not p itself); returns its (shuffled) id.
+    PointId put(Vec p, const Vec* clean = nullptr) {
         const PointId id = order_[next_++];
         scene_.points[id] = {p.x, p.y};
+        if (!scene_.clean.empty()) scene_.clean[id] = clean ? Point{clean->x, clean->y} : Point{p.x, p.y};
         return id;
     }
 
@@ -900,12 +906,12 @@ std::size_t snap_samples(Vec* pts, std::size_t count, double sigma, IntPointSet&
 }
 
 // Writes one curve's samples and its chain of truth edges.
-void commit_curve(const Shape& s, const Vec* pts, std::size_t count, Sink& sink) {
+void commit_curve(const Shape& s, const Vec* pts, std::size_t count, Sink& sink, const Vec* clean = nullptr) {
     if (count < min_samples(s)) return;  // collapsed by snapping
-    const PointId first = sink.put(pts[0]);
+    const PointId first = sink.put(pts[0], clean);
     PointId prev = first;
     for (std::size_t i = 1; i < count; ++i) {
-        const PointId id = sink.put(pts[i]);
+        const PointId id = sink.put(pts[i], clean ? clean + i : nullptr);
         sink.link(prev, id);
         prev = id;
     }
@@ -928,14 +934,17 @@ void write_curves(const Layout& lay, CurveSamples& cs, const SceneSpec& spec, In
                   Sink& sink) {
     const double noise = spec.noise * lay.spacing;
     Scratch sc;
-    std::vector<Vec> own;
+    std::vector<Vec> own, clean;
+    const bool keep_clean = noise > 0.0 && !taken;  // snapping moves (and drops) samples: no clean twin
+    if (keep_clean) sink.keep_clean();
     for (std::size_t k = 0; k < lay.shapes.size(); ++k) {
         std::size_t count = lay.shapes[k].samples;
         if (!cs.has(k)) own.resize(count);
+        if (keep_clean) clean.resize(count);
         Vec* pts = cs.has(k) ? cs.data(k) : own.data();
-        if (noise > 0.0 || !cs.has(k)) sample_shape(lay.shapes[k], k, spec.seed, noise, sc, pts);
+        if (noise > 0.0 || !cs.has(k)) sample_shape(lay.shapes[k], k, spec.seed, noise, sc, pts, keep_clean ? clean.data() : nullptr);
         if (taken) count = snap_samples(pts, count, lay.sigma, *taken);
-        commit_curve(lay.shapes[k], pts, count, sink);
+        commit_curve(lay.shapes[k], pts, count, sink, keep_clean ? clean.data() : nullptr);
     }
 }
 

@@ -64,7 +64,7 @@ io::Format output_format(const cli::ReconstructArgs& args) {
     if (!args.format.empty()) {
         if (auto f = io::parse_format(args.format)) return *f;
         throw cli::UsageError("--format: unknown format \"" + args.format +
-                               "\" (edges, geojson, geojsonl, wkt, csv, svg, obj, ply, gpkg, shp, fgb, ogr:DRIVER)");
+                               "\" (edges, geojson, geojsonl, wkt, csv, svg, png, obj, ply, gpkg, shp, fgb, ogr:DRIVER)");
     }
     if (auto f = io::format_from_path(args.output)) return *f;
     if (args.output == "-") throw cli::UsageError("-o - writes to standard output; name its format with --format");
@@ -123,7 +123,7 @@ std::size_t memory_budget_mb(const cli::ReconstructArgs& args) {
 
 // Why the streaming path cannot run these arguments; empty when it can.
 std::string streaming_blocker(const cli::ReconstructArgs& args, io::Format format) {
-    if (!io::StreamWriter::supports(format) && !io::streams_curves(format))
+    if (!io::StreamWriter::supports(format) && !io::streams_curves(format) && format != io::Format::png)
         return "the streaming path does not write ." + std::string(io::format_name(format)) +
                " (it draws every input point)";
     if (args.mu.on()) return "the streaming path has no --mu";
@@ -177,6 +177,20 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, const io:
         const StreamStats stats = reconstruct_streaming_curves(
             [&](const std::function<void(std::span<const Point>)>& visit) { input.scan(visit); }, options,
             [&](const StreamedCurves& curves) { io::write_streamed_curves(args.output, format, curves, writing); });
+        return finish_streaming(args, stats, progress);
+    }
+    if (format == io::Format::png) {  // bounds in the first pass, density in the second (see PngStreamWriter)
+        io::PngStreamWriter picture(args.output, writing);
+        const auto scan = [&](const std::function<void(std::span<const Point>)>& visit) {
+            input.scan([&](std::span<const Point> chunk) {
+                picture.add_points(chunk);
+                visit(chunk);
+            });
+            picture.end_pass();
+        };
+        const StreamStats stats =
+            reconstruct_streaming_curves(scan, options, [&](const StreamedCurves& curves) { picture.draw(curves); });
+        picture.commit();
         return finish_streaming(args, stats, progress);
     }
     io::StreamWriter output(args.output, format, args.tmp, writing.crs);
@@ -276,9 +290,15 @@ int run_generate(const std::vector<std::string_view>& argv) {
     if (args.npy) io::write_points_npy(points_path, scene.points);
     else io::write_points(points_path, scene.points);
     if (!args.no_truth) io::write_edge_list(args.prefix + ".edges", scene.truth);
+    // With noise, the truth edges join the noise-free positions: PREFIX.clean.xy (or .npy).
+    const bool clean = !args.no_truth && !scene.clean.empty();
+    const std::string clean_path = args.prefix + (args.npy ? ".clean.npy" : ".clean.xy");
+    if (clean && args.npy) io::write_points_npy(clean_path, scene.clean);
+    else if (clean) io::write_points(clean_path, scene.clean);
     if (!args.quiet) {
         std::cerr << "peel: wrote " << points_path << " (" << scene.points.size() << " points)";
         if (!args.no_truth) std::cerr << " and " << args.prefix << ".edges (" << scene.truth.size() << " truth edges)";
+        if (clean) std::cerr << ", the noise-free points in " << clean_path;
         std::cerr << "\n";
     }
     return kExitOk;

@@ -5,6 +5,10 @@
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "peel/io/writers.hpp"
 
 namespace peel::cli {
 namespace {
@@ -190,13 +194,34 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
     static const std::vector<OptionSpec<A>> table = {
         {"--output", "-o", "OUTPUT", "output file; its extension picks the format",
          [](A& a, std::string_view v) { a.output = v; }, [](const A& a) { return a.output; }},
-        {"--format", "", "F", "output format: edges, geojson, geojsonl, wkt, csv, svg, obj, ply; through GDAL: "
+        {"--format", "", "F", "output format: edges, geojson, geojsonl, wkt, csv, svg, png, obj, ply; through GDAL: "
          "gpkg, shp, fgb, or ogr:DRIVER for any OGR vector driver (overrides the extension)",
          [](A& a, std::string_view v) { a.format = v; }, [](const A& a) { return a.format; }},
         {"--crs", "", "CRS", "coordinate reference system of the points, as GDAL reads it (EPSG:25832, WKT, "
          "PROJJSON); written into .gpkg, .shp, .fgb and OGR outputs, and into .geojson only when given "
          "(RFC 7946 assumes WGS 84)",
          [](A& a, std::string_view v) { a.crs = v; }, [](const A& a) { return a.crs; }},
+        {"--size", "", "WxH|W", "size of a .png picture in pixels (16 to 32768 a side, 2^28 in all); W alone: "
+         "that wide, as tall as the data's aspect asks (a quarter to twice the width)",
+         [](A& a, std::string_view v) {
+             try {
+                 std::tie(a.width, a.height) = io::parse_picture_size(v);
+             } catch (const std::invalid_argument& e) {
+                 throw UsageError(e.what());
+             }
+         },
+         [](const A& a) {
+             const std::string w = std::to_string(a.width == 0 ? io::kPngDefaultWidth : a.width);
+             return a.height == 0 ? w : w + "x" + std::to_string(a.height);
+         }},
+        {"--svg-points", "", "all|sample|none", "input points an .svg draws: all; sample: at most 20000 (every "
+         "k-th), isolated points as crosses up to 500 of them, as small dots beyond; none: no input points",
+         [](A& a, std::string_view v) {
+             if (v != "all" && v != "sample" && v != "none")
+                 throw UsageError("--svg-points: expected all, sample or none, got \"" + std::string(v) + "\"");
+             a.svg_points = v;
+         },
+         [](const A& a) { return a.svg_points.empty() ? std::string("sample") : a.svg_points; }},
         tiles_option<A>(),
         threads_option<A>(),
         tile_points_option<A>(),
@@ -297,6 +322,9 @@ const std::vector<OptionSpec<EvaluateArgs>>& evaluate_options() {
          [](A& a, std::string_view v) { a.points = v; }, [](const A& a) { return a.points; }},
         {"--truth", "-t", "FILE", "the ground-truth edge list, \"i j\" per line (required)",
          [](A& a, std::string_view v) { a.truth = v; }, [](const A& a) { return a.truth; }},
+        {"--clean", "-c", "FILE", "the noise-free position of every point (peel generate --noise writes "
+                                  "PREFIX.clean.xy): the truth is measured there",
+         [](A& a, std::string_view v) { a.clean = v; }, [](const A& a) { return a.clean; }},
         {"--json", "", "", "print the metrics as JSON",
          [](A& a, std::string_view) { a.json = true; }, [](const A& a) { return a.json ? "true" : "false"; }},
     };
@@ -405,14 +433,16 @@ std::string reconstruct_help() {
     return "usage: peel reconstruct INPUT [INPUT ...] -o OUTPUT [options]\n\n"
            "Reconstructs curves from the points in the INPUT files (text: x y per line, .ply,\n"
            ".las, .npy; picked per file by its first bytes, then its extension) and writes\n"
-           "them to OUTPUT (.edges, .geojson, .geojsonl, .wkt, .csv, .svg, .obj or .ply).\n"
+           "them to OUTPUT (.edges, .geojson, .geojsonl, .wkt, .csv, .svg, .png, .obj or .ply).\n"
            "Several inputs are read in order; point ids continue from one file to the next.\n\n" +
            options_help(reconstruct_options());
 }
 
 std::string generate_help() {
     return "usage: peel generate SCENE -o PREFIX [options]\n\n"
-           "Writes a synthetic scene with ground truth: PREFIX.xy and PREFIX.edges.\n\n" +
+           "Writes a synthetic scene with ground truth: PREFIX.xy and PREFIX.edges; with --noise also\n"
+           "PREFIX.clean.xy, the noise-free position of every point (the truth edges join those:\n"
+           "peel evaluate --clean PREFIX.clean.xy scores distances against the clean curves).\n\n" +
            options_help(generate_options());
 }
 
@@ -422,7 +452,8 @@ std::string evaluate_help() {
            "into P): edge precision and recall (unordered pairs, repeats counted once,\n"
            "points with equal coordinates merged), two-sided Hausdorff and RMS distance\n"
            "between the curves, and closed/open curves, holes, junctions (degree >= 3)\n"
-           "and crossing edge pairs of both.\n\n" +
+           "and crossing edge pairs of both. With --clean, the truth's distances and\n"
+           "topology are taken on the noise-free points: the distance to the clean curves.\n\n" +
            options_help(evaluate_options());
 }
 

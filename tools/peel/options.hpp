@@ -44,6 +44,8 @@ struct ReconstructArgs {
     std::string tmp;        // spill folder of the streaming path
     std::size_t memory_mb = 0;  // memory budget; 0: 80 % of the physical memory
     std::size_t block_points = StreamOptions{}.block_points;
+    unsigned width = 0, height = 0;  // --size (.png); width 0: the default, height 0: from the data
+    std::string svg_points;          // --svg-points (.svg): all, sample or none; empty: the default (sample)
 };
 
 // Arguments of `peel batch`: each input reconstructed on its own with `job`'s options.
@@ -87,6 +89,7 @@ struct EvaluateArgs {
     std::string points;
     std::string truth;
     std::string result;
+    std::string clean;  // the noise-free positions of the points: the truth's geometry
     bool json = false;
 };
 

@@ -48,6 +48,16 @@ io::WriteOptions write_options(const ReconstructArgs& args, io::Format format) {
     if (format == io::Format::shp && (args.output == "-" || args.output.starts_with("/dev/")))
         throw UsageError("a Shapefile is several files; -o must name a .shp file in a folder");
     if (!args.crs.empty()) options.crs = check_crs(args, format);
+    if (format == io::Format::png && !io::png_available())
+        throw UsageError(".png is written through libpng, and this peel was built without it (install libpng-dev, "
+                         "rerun tools/build.sh)");
+    if (args.width != 0) options.width = args.width, options.height = args.height;
+    if (args.svg_points == "all") options.svg_points = io::SvgPoints::all;
+    if (args.svg_points == "none") options.svg_points = io::SvgPoints::none;
+    if (args.width != 0 && format != io::Format::png && !args.quiet)
+        std::cerr << "peel: warning: --size sizes .png pictures; ." << io::format_name(format) << " ignores it\n";
+    if (!args.svg_points.empty() && format != io::Format::svg && !args.quiet)
+        std::cerr << "peel: warning: --svg-points applies to .svg; ." << io::format_name(format) << " ignores it\n";
     return options;
 }
 

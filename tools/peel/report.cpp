@@ -61,6 +61,7 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"curve_ends", std::to_string(s.curve_ends)},
             {"crossing_edges", std::to_string(s.crossing_edges)},
             {"junctions", std::to_string(s.junctions)},
+            {"faces", std::to_string(s.faces)},
             {"loose_ends", std::to_string(s.loose_ends)}};
 }
 
@@ -177,7 +178,7 @@ std::string noise_text(const Stats& stats) {
     if (stats.theta > 0.0 || stats.curve_ends > 0)
         out << "peel: crossings: theta " << stats.theta << ", " << stats.curve_ends << " curve ends, "
             << stats.crossing_edges << " edges added, " << stats.junctions << " junctions, " << stats.loose_ends
-            << " loose ends\n";
+            << " loose ends, " << stats.faces << " faces through junctions\n";
     return out.str();
 }
 

@@ -87,6 +87,7 @@ struct Stats {
     std::size_t curve_ends = 0;       // vertices of degree 1 after Step 2 (when ϑ ran)
     std::size_t crossing_edges = 0;   // edges added by ϑ
     std::size_t junctions = 0;        // vertices of degree >= 3 (made by ϑ)
+    std::size_t faces = 0;            // faces through junctions (Reconstruction::faces)
     std::size_t loose_ends = 0;       // vertices of degree 1 left after ϑ
     std::size_t dropped_curves = 0;   // curves the spurious-chain filter removed
     std::size_t dropped_edges = 0;    // their edges
@@ -116,6 +117,8 @@ struct Reconstruction {
     std::vector<PointId> outliers;    // --drop-chains: vertices left out of the final Steps 1-2, ascending;
                                       // they have no edge and are among the isolated points
     RefinedCurves refined;            // μ with Options::refine: the curves on the band's middle; else empty
+    std::vector<PointId> junctions;   // ϑ: vertices of degree 3 or more, ascending
+    std::vector<Face> faces;          // ϑ: the faces whose outer ring runs through a junction (figure-eight lobes)
     Stats stats;
 };
 

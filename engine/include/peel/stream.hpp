@@ -65,6 +65,9 @@ public:
         int depth = -1;  // closed curves: curves around it; open: -1
         std::span<const PointId> ids;
         std::span<const Point> xy;
+        std::size_t index = 0;  // its place in the curve order (the curve id of the outputs)
+        int parent = -1;        // closed curves: the index of the enclosing closed curve, or -1
+        // Its component is its index: without ϑ, no two curves of a streaming run share a vertex.
     };
 
     virtual ~StreamedCurves() = default;

@@ -2,10 +2,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "peel/io/atomic_file.hpp"
 #include "peel/reconstruct.hpp"
@@ -14,8 +16,8 @@
 namespace peel::io {
 
 // Output formats of `peel reconstruct`; gpkg, shp, fgb and ogr (any OGR driver,
-// named in WriteOptions) are written through GDAL.
-enum class Format { edges, geojson, wkt, csv, svg, geojsonl, obj, ply, gpkg, shp, fgb, ogr };
+// named in WriteOptions) are written through GDAL, png through libpng.
+enum class Format { edges, geojson, wkt, csv, svg, geojsonl, obj, ply, gpkg, shp, fgb, ogr, png };
 
 // The format named by s ("edges", "geojson", "ply", "gpkg", "ogr:DRIVER", ...), if any.
 std::optional<Format> parse_format(std::string_view s);
@@ -27,12 +29,38 @@ std::string ogr_driver(Format f, std::string_view format_name = {});
 // True for the formats written through GDAL.
 inline bool is_gis_format(Format f) { return f == Format::gpkg || f == Format::shp || f == Format::fgb || f == Format::ogr; }
 
+// Which input points an .svg draws (--svg-points): every input point as a dot,
+// every isolated point as a cross and every curve vertex; at most
+// kSvgSampleDots dots (every k-th input id) with crosses for at most
+// kSvgMaxCrosses isolated points, small red dots (every k-th) for more, and the
+// curve vertices a quarter pixel apart; or no input points, the rest as in sample.
+enum class SvgPoints { all, sample, none };
+constexpr std::size_t kSvgSampleDots = 20000;
+constexpr std::size_t kSvgMaxCrosses = 500;
+
+// The .png size (--size): kPngDefaultWidth wide by default; a height of 0 is
+// taken from the data's aspect (between a quarter and twice the width).
+constexpr unsigned kPngDefaultWidth = 1024;
+constexpr unsigned kPngMinSide = 16, kPngMaxSide = 32768;
+constexpr std::uint64_t kPngMaxPixels = std::uint64_t{1} << 28;  // 16384 x 16384: 1.3 GiB of grids
+
 // What a writer needs besides the path and the format.
 struct WriteOptions {
     std::string ogr_driver;  // the OGR driver of a GIS format (see ogr_driver)
     std::string crs;         // a CRS GDAL reads (--crs): written where the format carries one (GIS layers, GeoJSON)
     std::string spool_dir;   // scratch copies (--tmp); TMPDIR, else /tmp, when empty
+    unsigned width = kPngDefaultWidth;  // .png pixels (--size WxH)
+    unsigned height = 0;                // 0: from the data's aspect
+    SvgPoints svg_points = SvgPoints::sample;
 };
+
+// True when this peel was built with libpng (the .png format).
+bool png_available();
+
+// Reads a --size value: "WxH" or "W" (the height then from the data), each side
+// kPngMinSide to kPngMaxSide pixels, at most kPngMaxPixels in all. Throws
+// std::invalid_argument with a message naming the value.
+std::pair<unsigned, unsigned> parse_picture_size(std::string_view text);
 
 // The format implied by a path's extension, if any.
 std::optional<Format> format_from_path(std::string_view path);
@@ -83,7 +111,8 @@ private:
     bool edges_begun_ = false;
 };
 
-// True for the curve formats a streaming run writes from its curves (all but .svg, which draws every input point).
+// True for the curve formats a streaming run writes from its curves alone (not .svg, which draws
+// every input point, nor .png, which counts them: PngStreamWriter).
 inline bool streams_curves(Format f) {
     return f == Format::csv || f == Format::geojsonl || f == Format::geojson || f == Format::wkt || is_gis_format(f);
 }
@@ -93,6 +122,33 @@ inline bool streams_curves(Format f) {
 // for peel's own formats, the same features for GIS ones, a transaction per 10^5). Throws IoError.
 void write_streamed_curves(const std::string& path, Format f, const StreamedCurves& curves,
                            const WriteOptions& options = {});
+
+// Draws a streaming run's .png in memory bounded by the picture (O(width x
+// height), never the points): the points' bounds in the run's first pass, their
+// density in its second, then the curves; the bytes write_result writes for the
+// same points and result. The file appears at commit(), and not at all when the
+// writer is destroyed first.
+class PngStreamWriter {
+public:
+    // Throws IoError when the output cannot be created or peel has no libpng; spool_dir: see AtomicFile.
+    PngStreamWriter(std::string path, const WriteOptions& options);
+    ~PngStreamWriter();
+    PngStreamWriter(const PngStreamWriter&) = delete;
+    PngStreamWriter& operator=(const PngStreamWriter&) = delete;
+    // Takes the points of one pass of the input, in id order, a chunk at a time:
+    // the first pass for the bounds, the second for the density; later ones are ignored.
+    void add_points(std::span<const Point> points);
+    // Ends a pass.
+    void end_pass();
+    // Draws the curves and the isolated points over the density.
+    void draw(const StreamedCurves& curves);
+    // Encodes the picture and renames it onto the path. Throws IoError.
+    void commit();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 // Writes points as "x y" lines atomically.
 void write_points(const std::string& path, std::span<const Point> points);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -50,13 +51,39 @@ struct Topology {
     std::size_t crossings = 0;   // pairs of edges that cross properly (no shared vertex)
 };
 
+// Closed curves of the truth followed by the result, against clean positions.
+struct RingScore {
+    std::size_t rings = 0;      // closed truth curves
+    std::size_t recovered = 0;  // followed by exactly one closed result curve
+    std::size_t fragments = 0;  // open result curves
+    double band = 0.0;          // the largest distance of a truth vertex from its clean position
+    double reach = 0.0;         // band + 2 truth spacings: how far a follower may stray
+};
+
 // Everything `peel evaluate` reports.
 struct Evaluation {
     EdgeScore edges;
     DistanceScore distance;
     Topology truth;
     Topology result;
+    std::optional<RingScore> rings;  // with clean positions
+    bool edges_scored = true;        // false when the result's vertices are not input points (refined curves)
 };
+
+// One curve of an edge graph: a chain between vertices of degree != 2, or a cycle (not repeating its first vertex).
+struct Chain {
+    std::vector<PointId> ids;
+    bool closed = false;
+};
+
+// The chains and cycles of an edge graph over point_count vertices.
+std::vector<Chain> chains(std::size_t point_count, std::span<const Edge> edges);
+
+// Rings of truth (on points) followed by result curves (on points): a closed
+// result curve follows the ring nearest to 8 of its vertices spread along it
+// when all 8 are within reach of that one ring and its length is 0.5-2x the ring's.
+RingScore score_rings(std::span<const Point> points, std::span<const Edge> truth, std::span<const Edge> result,
+                      double reach);
 
 // Maps every id to the smallest id with the same coordinates.
 std::vector<PointId> canonical_ids(std::span<const Point> points);
@@ -80,5 +107,14 @@ Topology topology(std::span<const Point> points, std::span<const Edge> edges);
 
 // All metrics; ids must be < points.size().
 Evaluation score(std::span<const Point> points, std::span<const Edge> truth, std::span<const Edge> result);
+
+// All metrics with the truth on other coordinates: truth edges join the
+// points' clean (noise-free) positions, result edges the result points (the
+// points themselves, or the vertices of a curve table, refined ones included);
+// edges match by id when id_result is given (the result as input id pairs),
+// distances, rings and the truth's topology are taken on clean.
+Evaluation score(std::span<const Point> points, std::span<const Point> clean, std::span<const Edge> truth,
+                 std::span<const Point> result_points, std::span<const Edge> result,
+                 std::optional<std::span<const Edge>> id_result);
 
 }  // namespace peel::evaluate

@@ -24,6 +24,8 @@ struct SceneSpec {
 struct Scene {
     std::vector<Point> points;  // shuffled: ids carry no curve order
     std::vector<Edge> truth;    // consecutive samples of each true curve, a < b, sorted
+    std::vector<Point> clean;   // with noise: the noise-free position of every point (an outlier's own),
+                                // so truth over clean is the true curves; empty without noise, and for lattice
     std::size_t closed_curves = 0;
     std::size_t open_curves = 0;
     std::size_t crossings = 0;  // self-intersections of the true curves (figure-eights)
