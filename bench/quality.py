@@ -41,7 +41,8 @@ CRAWL_INPUTS = DATA / "crawl_through_neighbors" / "Input_Files"
 NOISE_INPUTS = DATA / "peeling_the_longest" / "Noise_Removal" / "Input_Files"
 AUTHORS = [PEEL_INPUTS / f for f in ("Figure16.txt", "Figure10.txt", "Figure15.txt", "Figure14k.txt", "Figure17h.txt",
                                      "Figure18a.txt", "Figure18b.txt", "Figure18c.txt")] + \
-          [NOISE_INPUTS / "Figure21a.txt"] + [CRAWL_INPUTS / f for f in ("Fig1.txt", "Fig7.txt")]
+          [NOISE_INPUTS / f for f in ("Figure20a.txt", "Figure20b.txt", "Figure20c.txt", "Figure21a.txt",
+                                      "Figure21b.txt")] + [CRAWL_INPUTS / f for f in ("Fig1.txt", "Fig7.txt")]
 # The authors' inputs with outliers, by the paper's captions (figures 14k-l, 15, the last row of 17, 18).
 OUTLIER_INPUTS = {"Figure14k.txt", "Figure14l.txt", "Figure15.txt", "Figure17h.txt", "Figure18a.txt",
                   "Figure18b.txt", "Figure18c.txt"}
@@ -51,6 +52,11 @@ METHODS = ("peel", "otr", "alpha")
 AT_SCALE = "outliers at scale, peel --drop-chains"
 SCALE_POINTS = 100000
 OTR_KEEP = "0.5,0.35,0.25,0.15,0.1"
+# Noise bands scored against the clean curve (peel generate --noise writes the noise-free points): band
+# half-widths in sample spacings, densities, scenes. The targets of issue 19 cover bands 0.5-2.
+CLEAN_BANDS = (0.5, 1.0, 2.0, 3.0)
+CLEAN_POINTS = (2000, 6000)
+CLEAN_SCENES = ("circles", "mixed")
 
 
 # ---- running the tools -------------------------------------------------------------------
@@ -89,8 +95,9 @@ def resolve_peel_args(wanted, available):
     return args, note
 
 
-def evaluate(peel, xy, truth, result):
-    out, _ = run([peel, "evaluate", "--points", xy, "--truth", truth, result, "--json"])
+def evaluate(peel, xy, truth, result, clean=None):
+    extra = ["--clean", clean] if clean else []
+    out, _ = run([peel, "evaluate", "--points", xy, "--truth", truth, result, "--json"] + extra)
     return json.loads(out)
 
 
@@ -358,6 +365,60 @@ def sweep(tmp, available):
     return rows, pictures
 
 
+def clean_experiments(quick):
+    """(scene, points, band) of the noise bands scored against the clean curve."""
+    for scene in (CLEAN_SCENES[:1] if quick else CLEAN_SCENES):
+        for n in (CLEAN_POINTS[:1] if quick else CLEAN_POINTS):
+            for band in ((1.0,) if quick else CLEAN_BANDS):
+                yield scene, n, band
+
+
+def clean_row(scene, n, band, method, secs, params, e):
+    """One noise-band result against the clean curve; distances in units of the band's half-width h."""
+    h = e["rings"]["band"] or 1.0
+    t, r = e["topology"]["truth"], e["topology"]["result"]
+    return {"scene": scene, "points": n, "band": band, "method": method, "seconds": round(secs, 3), "params": params,
+            "rings": e["rings"]["rings"], "recovered": e["rings"]["recovered"], "fragments": e["rings"]["fragments"],
+            "hausdorff_h": None if e["distance"]["hausdorff"] is None else round(e["distance"]["hausdorff"] / h, 4),
+            "rms_h": None if e["distance"]["rms"] is None else round(e["distance"]["rms"] / h, 4),
+            "h": h, "truth_closed": t["closed"], "found_closed": r["closed"]}
+
+
+def clean_sweep(tmp, available):
+    """Noise bands: peel --mu auto (its refined curves, read from its .csv), OTR and the alpha shape (tuned against
+    the noisy truth), all scored by peel evaluate --clean against the noise-free curve."""
+    rows = []
+    args, _ = resolve_peel_args("--mu auto", available)
+    for k, (scene, n, band) in enumerate(clean_experiments(ARGS.quick)):
+        prefix = make_input(tmp, f"clean{k}", ("generate", scene, n, band, 0.0, 1))
+        results = run_methods(prefix, args, True)
+        _, secs = run([ARGS.peel, "reconstruct", prefix + ".xy", "-o", prefix + ".peel.csv", "-q"] + args)
+        results["peel"] = (prefix + ".peel.csv", secs, " ".join(args))
+        for method, (result, secs, params) in results.items():
+            e = evaluate(ARGS.peel, prefix + ".xy", prefix + ".edges", result, clean=prefix + ".clean.xy")
+            rows.append(clean_row(scene, n, band, method, secs, params, e))
+        print(f"{'clean noise band':>18} | {scene} n={n} band {band:<5} | " + " | ".join(
+            f"{r['method']} rings {r['recovered']}/{r['rings']} frag {r['fragments']} H/h {r['hausdorff_h']}"
+            for r in rows[-len(results):]), flush=True)
+    return rows
+
+
+def clean_table(rows):
+    """Per band and density: rings recovered, fragments per ring, median Hausdorff and RMS in h, per method."""
+    lines = ["| band ± (spacings) | points | inputs | rings recovered peel / OTR / α | fragments per ring "
+             "peel / OTR / α | median Hausdorff / h peel / OTR / α | median RMS / h peel / OTR / α |",
+             "|---:|---:|---:|---|---|---|---|"]
+    for band, n in dict.fromkeys((r["band"], r["points"]) for r in rows):
+        by = {m: [r for r in rows if (r["band"], r["points"], r["method"]) == (band, n, m)] for m in METHODS}
+        over = lambda how: " / ".join(how(by[m]) if by[m] else "—" for m in METHODS)  # noqa: E731
+        rings = over(lambda rs: f"{100 * sum(r['recovered'] for r in rs) / max(1, sum(r['rings'] for r in rs)):.0f} %")
+        frag = over(lambda rs: fmt(sum(r["fragments"] for r in rs) / max(1, sum(r["rings"] for r in rs)), 2))
+        hd = over(lambda rs: fmt(median(r["hausdorff_h"] for r in rs), 2))
+        rms = over(lambda rs: fmt(median(r["rms_h"] for r in rs), 3))
+        lines.append(f"| {band:g} | {n} | {len(by['peel'])} | {rings} | {frag} | {hd} | {rms} |")
+    return "\n".join(lines)
+
+
 PICTURE_LABELS = {"mixed n=1000", "mixed 40% outliers seed 1", "circles band 2.0", "figure8 n=1000", "Frog2 n=800",
                   "Croco n=1200 noise 0.5", "mixed n=600", "circles band 1.0", "figure8 n=2000", "Fishi n=300",
                   "f2 n=1200 noise 0.5"}
@@ -604,6 +665,24 @@ def write_outputs(rows, cmd):
     return legend, summary
 
 
+def write_clean_outputs(rows, cmd):
+    """bench/results/quality_noise.{csv,md}; returns the docs text (legend and table)."""
+    with open(RESULTS / "quality_noise.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    text = (f"`{cmd}`: closed curves in a noise band of half-width h (`peel generate --noise`, in sample spacings; "
+            "uniform across the band), scored by `peel evaluate --clean` against the noise-free curve. A ring is "
+            "recovered when exactly one closed output curve follows it (8 of its vertices nearest that ring, within "
+            "h + 2 spacings, its length 0.5-2x the ring's); fragments are open output curves. Distances are "
+            "two-sided, in units of h. peel runs `--mu auto` and is scored on its refined curves (its .csv); OTR and "
+            "the alpha shape are tuned per input against the noisy truth polyline (an oracle advantage). Targets "
+            "(bands 0.5-2): 97 % of the rings, at most 3 % fragments, median Hausdorff at most 0.5 h.\n\n"
+            + clean_table(rows))
+    (RESULTS / "quality_noise.md").write_text("# Noise bands against the clean curve\n\n" + text + "\n")
+    return text
+
+
 # ---- the CTest smoke check -----------------------------------------------------------------
 
 def smoke():
@@ -649,6 +728,7 @@ def main():
     available = peel_options(ARGS.peel)
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
+        clean_rows = clean_sweep(tmp, available)
         rows, pictures = sweep(tmp, available)
         sheet(RESULTS / "quality-synthetic.svg", "inputs with ground truth: input | peel | OTR | alpha shape",
               list(pictures.values()))
@@ -660,10 +740,13 @@ def main():
     cmd = "python3 bench/quality.py" + (" --quick" if ARGS.quick else "") + \
           "".join(f" --peel-args {shlex.quote(a)}" for a in ARGS.peel_args)
     legend, summary = write_outputs(rows, cmd)
+    noise = write_clean_outputs(clean_rows, cmd)
     print(summary)
-    print(f"{len(rows)} results in {time.perf_counter() - t0:.0f} s")
+    print(noise)
+    print(f"{len(rows) + len(clean_rows)} results in {time.perf_counter() - t0:.0f} s")
     if not ARGS.quick:
         replace_doc_section("quality", f"{legend}\n\n{summary}")
+        replace_doc_section("quality_noise", noise)
 
 
 ARGS = None

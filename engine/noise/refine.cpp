@@ -2,8 +2,11 @@
 #include "engine/noise/refine.hpp"
 
 #include <algorithm>
+#include <array>
+#include <utility>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -17,8 +20,16 @@ namespace {
 // Where no input point lies within μ, the mean is taken over 2 μ, then up to this many μ.
 constexpr double kMaxReach = 4.0;
 
-// Passes of the pull: the second starts from the first's curve, with its normals.
+// Passes over each curve: the mean of pulled(), then the fit of fitted()
+// from the first pass's curve, with its normals.
 constexpr int kPasses = 2;
+
+// The fit's windows: Gaussians of these σ (in μ) along the curve, cut at
+// kFitReach σ; a window needs a weight of kFitMinWeight; kFitAgreement: see fitted().
+constexpr std::array<double, 3> kFitSigmas{0.75, 1.0, 1.5};
+constexpr double kFitReach = 2.5;
+constexpr double kFitMinWeight = 6.0;
+constexpr double kFitAgreement = 2.0;
 
 // Vertices a coarse edge from a to b becomes: kRefineSubdivision, or more on
 // an edge longer than kRefineSubdivision μ / 4, so that no refined edge is longer than μ / 4.
@@ -80,6 +91,85 @@ Point pulled(const PointIndex& index, std::span<const Point> indexed, const Poin
     return {q.x + offset * normal.x, q.y + offset * normal.y};
 }
 
+// The weighted least-squares fit of the offset across the curve, o = a + b s + c s²,
+// over points at distance s along and o across (s in units of the window's σ).
+struct QuadraticFit {
+    double m[5] = {0, 0, 0, 0, 0}, r[3] = {0, 0, 0};  // m[k] = Σ w s^k, r[k] = Σ w s^k o
+    double w2 = 0.0, o2 = 0.0;                         // Σ w², Σ w o²
+
+    void add(double s, double o, double w) {
+        double sk = w;
+        for (int j = 0; j < 5; ++j, sk *= s) {
+            m[j] += sk;
+            if (j < 3) r[j] += sk * o;
+        }
+        w2 += w * w;
+        o2 += w * o * o;
+    }
+
+    // The intercept a and its variance (Var β ≈ Σw²/Σw · RSS/Σw · M⁻¹, M the normal matrix).
+    std::pair<double, double> offset() const {
+        const double det = det3(m[0], m[1], m[2], m[1], m[2], m[3], m[2], m[3], m[4]);
+        const double mean = r[0] / m[0];
+        if (!(std::abs(det) > 1e-9 * m[0] * m[2] * m[4])) return {mean, (o2 / m[0] - mean * mean) * w2 / (m[0] * m[0])};
+        const double a = det3(r[0], m[1], m[2], r[1], m[2], m[3], r[2], m[3], m[4]) / det;
+        const double b = det3(m[0], r[0], m[2], m[1], r[1], m[3], m[2], r[2], m[4]) / det;
+        const double c = det3(m[0], m[1], r[0], m[1], m[2], r[1], m[2], m[3], r[2]) / det;
+        const double rss = std::max(0.0, o2 - (a * r[0] + b * r[1] + c * r[2]));
+        return {a, (w2 / m[0]) * (rss / m[0]) * (m[2] * m[4] - m[3] * m[3]) / det};
+    }
+
+private:
+    static double det3(double a, double b, double c, double d, double e, double f, double g, double h, double i) {
+        return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+    }
+};
+
+// q moved along normal onto a local quadratic fit of the band's middle: the
+// input points within μ of q across the curve, weighted by a Gaussian of their
+// distance along it, give the offset across as a + b s + c s² of the distance s
+// along; q moves by a. The window is chosen per vertex (Lepski's rule): the
+// widest of kFitSigmas whose a lies within kFitAgreement standard errors of
+// every narrower window's a, so that a straight stretch averages many points
+// and a bend keeps the window that still follows it. Where no window holds
+// enough points: the mean of pulled().
+Point fitted(const PointIndex& index, std::span<const Point> indexed, const Point& q, const Point& normal, double mu,
+             std::vector<std::uint32_t>& near) {
+    if (normal.x == 0.0 && normal.y == 0.0) return q;
+    const Point tangent{normal.y, -normal.x};
+    near.clear();
+    const double reach = kFitReach * kFitSigmas.back() * mu;
+    index.within(q, reach * reach, near);
+    std::sort(near.begin(), near.end());
+    std::array<QuadraticFit, kFitSigmas.size()> fits;
+    for (std::uint32_t k : near) {
+        const double dx = indexed[k].x - q.x, dy = indexed[k].y - q.y;
+        const double o = (dx * normal.x + dy * normal.y) / mu;
+        if (std::abs(o) > 1.0) continue;
+        const double along = (dx * tangent.x + dy * tangent.y) / mu;
+        for (std::size_t j = 0; j < fits.size(); ++j) {
+            const double s = along / kFitSigmas[j];
+            if (std::abs(s) <= kFitReach) fits[j].add(s, o, std::exp(-0.5 * s * s));
+        }
+    }
+    std::optional<double> chosen;
+    std::array<std::pair<double, double>, kFitSigmas.size()> estimates;
+    for (std::size_t j = 0; j < fits.size(); ++j) {
+        if (fits[j].m[0] < kFitMinWeight) continue;
+        estimates[j] = fits[j].offset();
+        const double a = estimates[j].first;
+        if (!std::isfinite(a) || std::abs(a) > 1.0) break;
+        bool agrees = true;
+        for (std::size_t i = 0; i < j && agrees; ++i)
+            if (fits[i].m[0] >= kFitMinWeight)
+                agrees = std::abs(a - estimates[i].first) <= kFitAgreement * std::sqrt(std::max(0.0, estimates[i].second));
+        if (!agrees) break;
+        chosen = a;
+    }
+    if (!chosen) return pulled(index, indexed, q, normal, mu, near);
+    return {q.x + *chosen * mu * normal.x, q.y + *chosen * mu * normal.y};
+}
+
 }  // namespace
 
 RefinedCurves refine_curves(std::span<const Point> points, std::span<const PointId> vertices, const Curves& coarse,
@@ -110,7 +200,8 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
         std::vector<std::uint32_t>& near = scratch.local();
         for (int pass = 0; pass < kPasses; ++pass) {
             for (std::size_t i = 0; i < curve.size(); ++i)
-                moved[i] = pulled(index, indexed, curve[i], normal_at(curve, i, closed), mu, near);
+                moved[i] = pass == 0 ? pulled(index, indexed, curve[i], normal_at(curve, i, closed), mu, near)
+                                     : fitted(index, indexed, curve[i], normal_at(curve, i, closed), mu, near);
             curve.swap(moved);
         }
         std::copy(curve.begin(), curve.end(), refined.points.begin() + std::ptrdiff_t(refined.curves.info[c].first));

@@ -1,9 +1,11 @@
 // The refined curve (beyond the paper): the polygon through the μ centres is
 // coarse, its vertices anywhere across the noisy band. Each curve is
 // resampled at least kRefineSubdivision times denser (no refined edge longer
-// than μ / 4) and every vertex moved, twice, along the curve's normal to the
-// mean of the input points within μ of it: the middle of the band. Same
-// curves, same kinds, nesting and order; new coordinates.
+// than μ / 4); every vertex is moved along the curve's normal to the mean of
+// the input points within μ of it, then onto a local quadratic fit of the
+// points within μ across the curve, in a window along it chosen per vertex
+// (the widest that agrees with the narrower ones): the middle of the band.
+// Same curves, same kinds, nesting and order; new coordinates.
 #pragma once
 
 #include <cstddef>
