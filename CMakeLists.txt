@@ -95,10 +95,13 @@ set_target_properties(peel_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME peel
 target_include_directories(peel_engine
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-# The edge order must be bit-identical on every path: no fused multiply-add.
-target_compile_options(peel_engine PUBLIC -ffp-contract=off)
+# The edge order (engine/geometry/edge_order.hpp, inline) must be bit-identical
+# wherever it is compiled: no fused multiply-add. Private to the engine and the
+# tests that include engine internals; nothing that links peel inherits it.
+add_library(peel_exact_fp INTERFACE)
+target_compile_options(peel_exact_fp INTERFACE -ffp-contract=off)
 target_link_libraries(peel_engine PRIVATE CGAL::CGAL TBB::tbb flann::flann_cpp ${PEEL_LZ4_LIBRARY}
-  $<BUILD_INTERFACE:peel_warnings>)
+  $<BUILD_INTERFACE:peel_warnings> $<BUILD_INTERFACE:peel_exact_fp>)
 
 # ---- peel::io : readers and writers ----------------------------------------------
 add_library(peel_io STATIC

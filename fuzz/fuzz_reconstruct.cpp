@@ -152,7 +152,7 @@ std::vector<PointId> expected_duplicates(std::span<const Point> points) {
     return duplicates;
 }
 
-// Aborts unless r satisfies DESIGN 2: valid sorted Delaunay edges (of the
+// Aborts unless r satisfies docs/design.md, Semantics: valid sorted Delaunay edges (of the
 // points the final Steps 1-2 ran on) of degree <= 2 away from duplicates,
 // curves that cover exactly the edges, the isolated points.
 void check_invariants(std::span<const Point> points, const Reconstruction& r) {

@@ -4,7 +4,7 @@ include(Catch)
 # One test executable per area; each links only what it exercises.
 function(peel_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain peel_warnings ${PEEL_TEST_LIBS})
+  target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain peel_warnings peel_exact_fp ${PEEL_TEST_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     PEEL_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"

@@ -23,7 +23,7 @@ using Tds = CGAL::Triangulation_data_structure_2<Vb>;
 using DT = CGAL::Delaunay_triangulation_2<K, Tds>;
 using IdPair = std::pair<PointId, PointId>;
 
-// The "longer" key of DESIGN 2.2 written out as a tuple.
+// The "longer" key of docs/design.md §2 written out as a tuple.
 std::tuple<double, double, double, double, double> order_key(std::span<const Point> pts, IdPair e) {
     Point p = pts[e.first], q = pts[e.second];
     if (std::make_pair(q.x, q.y) < std::make_pair(p.x, p.y)) std::swap(p, q);

@@ -1,4 +1,4 @@
-// A deliberately plain implementation of DESIGN section 2, the oracle of the tests.
+// A deliberately plain implementation of docs/design.md (Semantics), the oracle of the tests.
 #pragma once
 
 #include <span>

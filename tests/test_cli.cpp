@@ -212,7 +212,7 @@ TEST_CASE("simplify writes the retained points with ids and roles", "[cli][noise
     const std::string text = read_file(out);
     REQUIRE(text.rfind("x y id role\n", 0) == 0);
     CHECK(text.find(" centre\n") != std::string::npos);
-    CHECK(text.find(" kept\n") == std::string::npos);  // the simplified set is the centres (DESIGN 2.7)
+    CHECK(text.find(" kept\n") == std::string::npos);  // the simplified set is the centres (docs/design.md §7)
     const auto kept = run_peel("simplify " + shell_quoted(prefix + ".xy") + " -o " + shell_quoted(out) +
                                " --mu 4x --keep-uncovered");
     REQUIRE(kept.exit_code == 0);

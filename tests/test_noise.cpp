@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <set>
 
 #include <catch2/catch.hpp>
@@ -12,7 +13,7 @@
 #include "engine/noise/refine.hpp"
 #include "engine/noise/point_index.hpp"
 #include "peel/delaunay.hpp"
-#include "peel/edge_order.hpp"
+#include "engine/geometry/edge_order.hpp"
 #include "peel/generate/scenes.hpp"
 #include "peel/io/text_reader.hpp"
 #include "peel/reconstruct.hpp"
@@ -47,7 +48,7 @@ std::vector<std::vector<PointId>> delaunay_neighbours(std::span<const Point> poi
     return adjacent;
 }
 
-// The flower test of DESIGN 2.7 on one vertex, by brute force.
+// The flower test of docs/design.md §7 on one vertex, by brute force.
 bool is_flower(std::span<const Point> points, PointId v, const std::vector<PointId>& adjacent) {
     if (adjacent.empty()) return false;
     double lo = INFINITY, hi = 0;
@@ -496,4 +497,24 @@ TEST_CASE("theta: a figure eight's lobes are faces, a ring inside a lobe its hol
         for (std::size_t i = 0; i < moved.faces[k].shell.size(); ++i)
             REQUIRE(shuffled[moved.faces[k].shell[i]] == points[global.faces[k].shell[i]]);
     }
+}
+
+// Regression: a band of half-width 1.5 around a ring of radius 50, 4000 points
+// (about 19 sample spacings thick): --mu auto stopped at 4x with 34 fragments
+// when it required each larger μ to cut the fragments by a quarter.
+TEST_CASE("mu auto: a thick band around a ring comes out as one ring", "[noise][regression]") {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> angle(0.0, 2.0 * std::acos(-1.0)), across(-1.5, 1.5);
+    std::vector<Point> points;
+    for (int k = 0; k < 4000; ++k) {
+        const double t = angle(rng), r = 50.0 + across(rng);
+        points.push_back({r * std::cos(t), r * std::sin(t)});
+    }
+    const Reconstruction global = reconstruct(points, with({Mode::automatic, 0.0}, {}, 1));
+    verify_reconstruction(points, global);
+    CHECK(global.stats.closed_curves == 1);
+    CHECK(global.stats.open_curves == 0);
+    INFO(global.stats.mu_choice);
+    CHECK(global.stats.mu_choice.starts_with("12x"));
+    REQUIRE(same_result(global, reconstruct(points, with({Mode::automatic, 0.0}, {}, 0, 500, 2))));
 }

@@ -1,4 +1,4 @@
-// The engine against the plain reference implementation of DESIGN section 2.
+// The engine against the plain reference implementation of docs/design.md (Semantics).
 #include <cstdlib>
 #include <filesystem>
 

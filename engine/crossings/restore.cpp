@@ -10,7 +10,7 @@
 #include "engine/curves/chains.hpp"
 #include "engine/noise/point_index.hpp"
 #include "engine/peel/degree_constraint.hpp"
-#include "peel/edge_order.hpp"
+#include "engine/geometry/edge_order.hpp"
 
 namespace peel {
 namespace {

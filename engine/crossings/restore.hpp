@@ -1,4 +1,4 @@
-// The ϑ stage (DESIGN 2.6): every vertex of degree 1 after Step 2, with e its
+// The ϑ stage (docs/design.md §6): every vertex of degree 1 after Step 2, with e its
 // one edge, proposes its shortest Delaunay edge pk (k not already adjacent)
 // when |pk| < ϑ |e|; all proposals are added at once.
 #pragma once

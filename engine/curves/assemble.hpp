@@ -1,4 +1,4 @@
-// Curve assembly: components of the final graph become curves (DESIGN 2.8).
+// Curve assembly: components of the final graph become curves (docs/design.md §8).
 #pragma once
 
 #include <functional>

@@ -14,7 +14,7 @@
 
 #include "engine/noise/point_index.hpp"
 #include "engine/peel/degree_constraint.hpp"
-#include "peel/edge_order.hpp"
+#include "engine/geometry/edge_order.hpp"
 
 namespace peel {
 namespace {

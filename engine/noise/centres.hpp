@@ -1,4 +1,4 @@
-// The μ stage (DESIGN 2.7): flower vertices are candidates, taken greedily in
+// The μ stage (docs/design.md §7): flower vertices are candidates, taken greedily in
 // a fixed priority order; the simplified set is the selected centres plus the
 // points within μ of no centre.
 #pragma once

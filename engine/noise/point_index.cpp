@@ -7,7 +7,7 @@
 #include <flann/algorithms/dist.h>
 #include <flann/algorithms/kdtree_single_index.h>
 
-#include "peel/edge_order.hpp"
+#include "engine/geometry/edge_order.hpp"
 
 namespace peel {
 namespace {

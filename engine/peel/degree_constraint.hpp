@@ -1,4 +1,4 @@
-// Step 2, the degree constraint (DESIGN 2.5): an edge of G survives iff it is
+// Step 2, the degree constraint (docs/design.md §5): an edge of G survives iff it is
 // one of the two shortest G-edges at both of its endpoints.
 #pragma once
 
@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "peel/edge_order.hpp"
+#include "engine/geometry/edge_order.hpp"
 #include "peel/types.hpp"
 
 namespace peel {

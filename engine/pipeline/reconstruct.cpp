@@ -19,6 +19,7 @@
 #include "engine/curves/assemble.hpp"
 #include "engine/curves/chains.hpp"
 #include "engine/curves/faces.hpp"
+#include "engine/geometry/edge_order.hpp"
 #include "engine/noise/centres.hpp"
 #include "engine/noise/refine.hpp"
 #include "engine/pipeline/arena.hpp"
@@ -49,9 +50,20 @@ constexpr double kAutoMuMultiples[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
 constexpr double kCoverReach = 4.0;
 constexpr double kMaxFarFraction = 0.02;
 
-// `--mu auto` goes on to a larger μ only while it cuts the fragments by at
-// least this share: past that a larger μ merges curves more than it mends them.
-constexpr double kMinFragmentCut = 0.25;
+// `--mu auto` goes on to a larger μ while it cuts the fragments and keeps the
+// curves' length: a larger μ that mends a broken band joins pieces and
+// straightens the zig-zag of the centres a little (Figure 20c: 3675, 3019,
+// 2820 from 2x to 4x), one that merges nearby curves or rubs out small ones
+// loses a curve's length at once. It stops where a try keeps less than this
+// share of the last one's length, or cuts the fragments by less than
+// kMinFragmentCut of the last one's (a μ past the band's width merges curves
+// more than it mends them: on the mixed scene at 2·10^4 points, 82, 78, 71
+// fragments from 8x to 16x while rings merge; a thick ring's 44, 34, 11, 8, 0).
+constexpr double kMinLengthKept = 0.8;
+constexpr double kMinFragmentCut = 0.2;
+// Tries in a row that may cut less before `--mu auto` stops: the fragments of
+// the smaller μ are few and noisy (a thick ring's 40, 33, then 11).
+constexpr int kWeakTries = 2;
 
 // Fills the curve counts of the stats from the assembled curves.
 void count_curves(Reconstruction& r) {
@@ -314,7 +326,7 @@ struct Selection {
     std::size_t uncovered = 0;      // uncovered vertices kept
 };
 
-// Runs the greedy selection and splits the vertices (DESIGN 2.7): the
+// Runs the greedy selection and splits the vertices (docs/design.md §7): the
 // centres are the simplified set; keep_uncovered adds the vertices that no
 // centre's disc covers, as the paper's text does.
 Selection select(std::span<const Point> points, const Stars& stars, double mu, bool keep_uncovered) {
@@ -429,6 +441,13 @@ Reconstruction plain_try(std::span<const Point> points, const Options& options, 
 // The pieces a reconstruction breaks into: open curves and isolated points.
 std::size_t fragments(const Stats& s) { return s.open_curves + s.isolated_points; }
 
+// The total length of edges.
+double edge_length(std::span<const Point> points, std::span<const Edge> edges) {
+    double length = 0.0;
+    for (const Edge& e : edges) length += std::sqrt(squared_length(points[e.a], points[e.b]));
+    return length;
+}
+
 // The vertices farther than kCoverReach μ from every centre.
 std::size_t far_vertices(std::span<const Point> points, const Stars& stars, const Selection& s) {
     const std::vector<std::uint8_t> near = covered_by_centres(points, stars.vertices, s.centres, kCoverReach * s.mu);
@@ -444,9 +463,10 @@ std::string shortest(double v) {
 }
 
 // `--mu auto`: the plain output, then the centres at each multiple of the
-// spacing that covers the input, smallest first, while each try cuts the
-// fragments by at least kMinFragmentCut of the last one's; the last try kept
-// wins when it has fewer fragments than the plain output. (The fewest
+// spacing that covers the input, smallest first: a try is kept when it cuts
+// the kept one's fragments by kMinFragmentCut, and the tries stop after
+// kWeakTries in a row that do not or at one that keeps less than
+// kMinLengthKept of the last one's length; the last try kept wins when it has fewer fragments than the plain output. (The fewest
 // fragments outright would favour the largest μ, which merges nearby curves
 // and rubs out small ones.) Says why in stats.mu_choice.
 std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, const Options& options,
@@ -460,7 +480,8 @@ std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, co
         return best;
     }
     std::optional<std::pair<Selection, Reconstruction>> kept;
-    double kept_multiple = 0.0;
+    double kept_multiple = 0.0, last_length = 0.0;
+    int weak_tries = 0;
     std::string tried;
     for (double multiple : kAutoMuMultiples) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -474,8 +495,15 @@ std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, co
         }
         Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
         const std::size_t now = fragments(r.stats);
-        tried += std::to_string(now) + " fragments";
-        if (kept && double(now) > (1.0 - kMinFragmentCut) * double(fragments(kept->second.stats))) break;
+        const double length = edge_length(points, r.edges);
+        tried += std::to_string(now) + " fragments, length " + shortest(std::round(length));
+        if (kept && length < kMinLengthKept * last_length) break;
+        last_length = length;
+        if (kept && double(now) > (1.0 - kMinFragmentCut) * double(fragments(kept->second.stats))) {
+            if (++weak_tries == kWeakTries) break;
+            continue;
+        }
+        weak_tries = 0;
         kept.emplace(std::move(s), std::move(r));
         kept_multiple = multiple;
         if (now == 0) break;

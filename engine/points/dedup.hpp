@@ -1,4 +1,4 @@
-// Duplicate removal: identical coordinates are one vertex with the smallest id (DESIGN 2.1).
+// Duplicate removal: identical coordinates are one vertex with the smallest id (docs/design.md §1).
 #pragma once
 
 #include <span>

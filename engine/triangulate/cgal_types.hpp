@@ -11,7 +11,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include "engine/triangulate/star_summary.hpp"
-#include "peel/edge_order.hpp"
+#include "engine/geometry/edge_order.hpp"
 
 namespace peel::cgal {
 

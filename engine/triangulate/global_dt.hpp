@@ -1,4 +1,4 @@
-// The single global Delaunay triangulation and Step 1 on it (DESIGN 2.3-2.4).
+// The single global Delaunay triangulation and Step 1 on it (docs/design.md §3-4).
 #pragma once
 
 #include <cstddef>

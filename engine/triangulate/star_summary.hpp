@@ -1,6 +1,6 @@
 // What the stages after Step 2 need from each vertex's Delaunay star: the
-// flower test of the noise stage (DESIGN 2.7) and the two shortest Delaunay
-// edges that the self-intersection stage proposes from (DESIGN 2.6).
+// flower test of the noise stage (docs/design.md §7) and the two shortest Delaunay
+// edges that the self-intersection stage proposes from (docs/design.md §6).
 #pragma once
 
 #include <algorithm>
@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "engine/peel/degree_constraint.hpp"
-#include "peel/edge_order.hpp"
+#include "engine/geometry/edge_order.hpp"
 #include "peel/types.hpp"
 
 namespace peel {

@@ -20,7 +20,7 @@
 
 #include "engine/geometry/disk.hpp"
 #include "engine/geometry/orientation.hpp"
-#include "peel/edge_order.hpp"
+#include "engine/geometry/edge_order.hpp"
 
 namespace peel {
 namespace {
@@ -398,7 +398,7 @@ private:
     }
 
     // Step 1 and the two-shortest choice of Step 2 for owned vertex v, from its
-    // certified star alone (DESIGN 2.4-2.5): a spoke is removed iff it is the
+    // certified star alone (docs/design.md §4-5): a spoke is removed iff it is the
     // longest edge of one of the two finite faces beside it. Each spoke key is
     // computed once and also feeds the star facts stored in the summary.
     void peel_and_store(Vertex v, ShortestTwo& shortest, StarSummary& summary) {

@@ -1,6 +1,6 @@
 // One tile of the tiled path: a local triangulation grown until the star of
 // every vertex the tile owns is certified global, then Step 1 and the
-// two-shortest choice of Step 2 for those vertices (DESIGN section 3).
+// two-shortest choice of Step 2 for those vertices (docs/design.md, "The tiled path").
 #pragma once
 
 #include <algorithm>

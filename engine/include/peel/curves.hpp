@@ -1,4 +1,4 @@
-// Curves assembled from the final edge graph (DESIGN 2.8).
+// Curves assembled from the final edge graph (docs/design.md §8).
 #pragma once
 
 #include <cstddef>

@@ -29,12 +29,12 @@ struct Options {
                                   // about tile_points points; N > 1: about N tiles
     unsigned threads = 0;         // 0: all cores
     std::size_t tile_points = 8192;  // target points per tile of the tiled path
-    StageParameter mu;            // noise simplification with the μ-disc (DESIGN 2.7)
+    StageParameter mu;            // noise simplification with the μ-disc (docs/design.md §7)
     bool keep_uncovered = false;  // μ: keep the vertices within μ of no centre beside the centres (the
                                   // paper's text); by default the simplified set is the centres alone
     bool refine = true;           // μ: also give the curves moved onto the middle of the noisy band
                                   // (Reconstruction::refined; beyond the paper)
-    StageParameter theta;         // self-intersection restoration with ϑ (DESIGN 2.6)
+    StageParameter theta;         // self-intersection restoration with ϑ (docs/design.md §6)
     bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper), take
                                   // the vertices left isolated out as outliers and reconstruct the rest again
     double jump_ratio = 0.0;      // > 0 (at least 1): drop every edge more than this many times longer than
@@ -99,7 +99,7 @@ struct Stats {
 
 // The curves of a μ run moved onto the middle of the noisy band: each coarse
 // edge resampled into several vertices, each moved along the curve's normal to
-// the mean of the input points within μ (beyond the paper; DESIGN 2.7).
+// the mean of the input points within μ (beyond the paper; docs/design.md §7).
 struct RefinedCurves {
     std::vector<Point> points;  // the refined vertices, curve after curve
     Curves curves;              // the curves of the reconstruction, same kinds, depths and parents; ids into points
@@ -122,7 +122,7 @@ struct Reconstruction {
     Stats stats;
 };
 
-// Runs the pipeline of DESIGN section 2 on the points: μ simplification when
+// Runs the pipeline of docs/design.md (Semantics) on the points: μ simplification when
 // options.mu is on, Steps 1-2, ϑ restoration when options.theta is on, curves.
 Reconstruction reconstruct(std::span<const Point> points, const Options& options = {});
 

@@ -41,7 +41,7 @@ struct DistanceScore {
     double median_truth_edge = 0.0;
 };
 
-// Curve structure of an edge graph, split at vertices of degree != 2 (DESIGN 2.8).
+// Curve structure of an edge graph, split at vertices of degree != 2 (docs/design.md §8).
 struct Topology {
     std::size_t components = 0;  // connected components with at least one edge
     std::size_t closed = 0;      // cycles, and chains that return to their start vertex

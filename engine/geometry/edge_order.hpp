@@ -1,12 +1,12 @@
-// The one strict total order "longer" on edges (DESIGN 2.2).
+// The one strict total order "longer" on edges (docs/design.md §2).
 #pragma once
 
 #include "peel/types.hpp"
 
 namespace peel {
 
-// Squared Euclidean length; the whole library is compiled with
-// -ffp-contract=off so this is the same bit pattern on every code path.
+// Squared Euclidean length; the engine and the tests are compiled with
+// -ffp-contract=off (peel_exact_fp) so this is the same bit pattern on every code path.
 inline double squared_length(const Point& p, const Point& q) {
     const double dx = p.x - q.x;
     const double dy = p.y - q.y;

@@ -1,0 +1,26 @@
+// Samples two nested circles, reconstructs them with peel and writes a GeoJSON:
+// the library's three calls (points in, reconstruct, write) and what comes back.
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "peel/io/writers.hpp"
+#include "peel/reconstruct.hpp"
+
+int main(int argc, char** argv) {
+    const char* output = argc > 1 ? argv[1] : "rings.geojson";
+    std::vector<peel::Point> points;
+    const double pi = std::acos(-1.0);
+    for (const double radius : {10.0, 4.0})
+        for (int k = 0; k < 400; ++k)
+            points.push_back({radius * std::cos(2 * pi * k / 400), radius * std::sin(2 * pi * k / 400)});
+
+    peel::Options options;      // the paper's Algorithm 1; set options.mu, options.theta for noise and crossings
+    const peel::Reconstruction r = peel::reconstruct(points, options);
+    peel::io::write_result(output, peel::io::Format::geojson, points, r);
+
+    std::printf("%zu edges, %zu closed curves (%zu holes), %zu isolated points; wrote %s\n", r.edges.size(),
+                r.stats.closed_curves, r.stats.holes, r.isolated.size(), output);
+    // Two closed curves, the inner one a hole of the outer: one polygon with a hole.
+    return r.stats.closed_curves == 2 && r.stats.holes == 1 ? 0 : 1;
+}
