@@ -59,7 +59,7 @@ endif()
 # ---- warnings live on a private interface target -----------------------------
 add_library(peel_warnings INTERFACE)
 target_compile_options(peel_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-  -Wno-sign-conversion $<$<BOOL:${PEEL_WARNINGS_AS_ERRORS}>:-Werror>)
+  -Wno-sign-conversion $<$<CXX_COMPILER_ID:Clang>:-Wcomma> $<$<BOOL:${PEEL_WARNINGS_AS_ERRORS}>:-Werror>)
 
 # ---- peel::engine : the algorithm ---------------------------------------------
 add_library(peel_engine STATIC

@@ -280,12 +280,29 @@ def experiments(quick):
                     ("generate", "circles", 1000 * mult, 2.0, 0.0, 1), "--jump-ratio 6"))
     for n in ((2000,) if quick else (1000, 3000)):
         gen.append(("figure-eight", f"n={n}", f"figure8 n={n}", ("generate", "figure8", n, 0.0, 0.0, 1), "--theta auto"))
+    # The parameter-free candidate: peel --auto beside the experiments it must not lose (clean) and win (noise,
+    # outliers, crossings) on.
+    for n in ((600,) if quick else (1000, 4000)):
+        gen.append(("peel --auto, clean", f"n={n}", f"mixed n={n} (auto)", ("generate", "mixed", n, 0.0, 0.0, 1),
+                    "--auto"))
+    for f in ((0.4,) if quick else (0.2, 0.4, 0.6)):
+        n = round(1500 / (1 - f))
+        gen.append(("peel --auto, outliers", f"{round(f * 100)}%", f"mixed {round(f * 100)}% outliers seed 1 (auto)",
+                    ("generate", "mixed", n, 0.0, f, 1), "--auto"))
+    for band in ((1.0,) if quick else (0.5, 1.0, 2.0, 3.0)):
+        gen.append(("peel --auto, noise band", f"band {band}", f"circles band {band} (auto)",
+                    ("generate", "circles", 2000, band, 0.0, 1), "--auto"))
+    for n in ((2000,) if quick else (1000, 3000)):
+        gen.append(("peel --auto, figure-eight", f"n={n}", f"figure8 n={n} (auto)", ("generate", "figure8", n, 0.0, 0.0, 1),
+                    "--auto"))
     svgs = sorted(SVG_DIR.glob("*.svg")) if SVG_DIR.is_dir() else []
     if quick:
         svgs = [s for s in svgs if s.stem in ("simple", "Fishi", "f2")]
     for n in ((300, 1200) if quick else (200, 400, 800, 1600)):
         for svg in svgs:
             gen.append(("sampling2d density", f"n={n}", f"{svg.stem} n={n}", ("svg", str(svg), n, 0.0, 0.0, 1), ""))
+            gen.append(("peel --auto, sampling2d density", f"n={n}", f"{svg.stem} n={n} (auto)",
+                        ("svg", str(svg), n, 0.0, 0.0, 1), "--auto"))
     for noise in ((0.5,) if quick else (0.25, 0.5, 1.0)):
         for svg in svgs:
             gen.append(("sampling2d noise", f"noise {noise}", f"{svg.stem} n=1200 noise {noise}",

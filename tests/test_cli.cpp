@@ -455,3 +455,18 @@ TEST_CASE("the streaming path refuses what it cannot do and names bad spill fold
     CHECK(r.output.find("spill file in " + missing) != std::string::npos);
     CHECK_FALSE(std::filesystem::exists(edges));
 }
+
+TEST_CASE("--auto turns on every automatic mode, --plain clears them, later options win", "[cli]") {
+    const std::string input = small_scene("cli_auto");
+    const std::string plain = reconstruct_bytes(shell_quoted(input), temp_path("cli_auto_plain.edges"));
+    CHECK(reconstruct_bytes(shell_quoted(input), temp_path("cli_auto_cleared.edges"),
+                            "--mu 4x --theta 2 --drop-chains --jump-ratio 6 --plain") == plain);
+    const std::string report = temp_path("cli_auto_report.json");
+    reconstruct_bytes(shell_quoted(input), temp_path("cli_auto.edges"), "--auto --mu 4x --report " + shell_quoted(report));
+    const std::string json = read_file(report);
+    CHECK(json.find("\"mu\": \"4x\"") != std::string::npos);
+    CHECK(json.find("\"theta\": \"auto\"") != std::string::npos);
+    CHECK(json.find("\"drop-chains\": \"true\"") != std::string::npos);
+    CHECK(reconstruct_bytes(shell_quoted(input), temp_path("cli_auto_same.edges"), "--auto --mu 4x") ==
+          reconstruct_bytes(shell_quoted(input), temp_path("cli_auto_spelled.edges"), "--mu 4x --theta auto --drop-chains"));
+}

@@ -7,6 +7,7 @@ packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libtbb-dev li
           libpng-dev  # .png pictures (the tests read them back with GDAL's PNG driver)
           libgdal-dev gdal-bin  # GIS outputs through GDAL; the tests read them back with ogr2ogr and ogrinfo
           python3-dev pybind11-dev python3-numpy python3-pytest  # the Python module and its tests
+          python3-shapely  # examples/python checks its polygon with shapely
           python3-open3d)  # the tests read peel's .ply with Open3D, a reader that is not ours
 
 missing=()

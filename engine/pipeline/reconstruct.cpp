@@ -387,11 +387,16 @@ void restore_among_curves(std::span<const Point> points, const Options& options,
 }
 
 // Steps 1-2, ϑ and curves on the retained vertices, renamed to input ids; outliers taken out when asked.
+// The chain filter does not run on μ centres: the polygon through a band's
+// centres zig-zags by nature and would read as outlier chains (--auto on a
+// band of half-width 1: Hausdorff 280 spacings with it, the centres' curve without).
 Reconstruction reconstruct_retained(std::span<const Point> points, const Options& options, const Selection& s) {
-    const Options first = before_theta(options);
+    Options own = options;
+    if (s.mu > 0.0) own.drop_chains = false;
+    const Options first = before_theta(own);
     Reconstruction r = reconstruct_ids(points, first, s.retained, s.mu > 0.0);
     remove_outliers(points, first, s.retained, r);
-    restore_among_curves(points, options, s.retained, r, s.mu > 0.0);
+    restore_among_curves(points, own, s.retained, r, s.mu > 0.0);
     return r;
 }
 

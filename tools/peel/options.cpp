@@ -241,6 +241,31 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
          "detours (zig-zags the curve bypasses without them) out as outliers and reconstruct again",
          [](A& a, std::string_view) { a.drop_chains = true; },
          [](const A& a) { return a.drop_chains ? "true" : "false"; }},
+        {"--auto", "", "", "detect and apply what the input needs: --mu auto --theta auto --drop-chains "
+         "(options after it override; where nothing is detected the output is the plain one only when "
+         "no chain is dropped)",
+         [](A& a, std::string_view) {
+             a.mu = StageParameter{StageParameter::Mode::automatic, 0.0};
+             a.theta = StageParameter{StageParameter::Mode::automatic, 0.0};
+             a.drop_chains = true;
+         },
+         [](const A& a) {
+             return a.mu.mode == StageParameter::Mode::automatic && a.theta.mode == StageParameter::Mode::automatic &&
+                            a.drop_chains
+                        ? "true"
+                        : "false";
+         }},
+        {"--plain", "", "", "the paper's Algorithm 1 alone: no mu, theta, chain filter or jump ratio (clears "
+         "the options before it)",
+         [](A& a, std::string_view) {
+             a.mu = {};
+             a.theta = {};
+             a.drop_chains = false;
+             a.jump_ratio = 0.0;
+         },
+         [](const A& a) {
+             return !a.mu.on() && !a.theta.on() && !a.drop_chains && a.jump_ratio == 0.0 ? "true" : "false";
+         }},
         {"--jump-ratio", "", "X", "drop every edge more than X (at least 1) times longer than every other edge at "
          "both its ends: a jump across a gap, which no sampled curve makes (noisy input; 6 is a good value; "
          "0: off)",
