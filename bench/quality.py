@@ -420,14 +420,24 @@ def clean_sweep(tmp, available):
     return rows
 
 
+def grouped(rows, key):
+    """(group, {method: its rows}) for each distinct key(row), in the order groups first appear."""
+    for k in dict.fromkeys(key(r) for r in rows):
+        yield k, {m: [r for r in rows if key(r) == k and r["method"] == m] for m in METHODS}
+
+
+def per_method(by, how):
+    """how(rows) for peel, OTR and the alpha shape, joined by slashes ("—" where a method has none)."""
+    return " / ".join(how(by[m]) if by[m] else "—" for m in METHODS)
+
+
 def clean_table(rows):
     """Per band and density: rings recovered, fragments per ring, median Hausdorff and RMS in h, per method."""
     lines = ["| band ± (spacings) | points | inputs | rings recovered peel / OTR / α | fragments per ring "
              "peel / OTR / α | median Hausdorff / h peel / OTR / α | median RMS / h peel / OTR / α |",
              "|---:|---:|---:|---|---|---|---|"]
-    for band, n in dict.fromkeys((r["band"], r["points"]) for r in rows):
-        by = {m: [r for r in rows if (r["band"], r["points"], r["method"]) == (band, n, m)] for m in METHODS}
-        over = lambda how: " / ".join(how(by[m]) if by[m] else "—" for m in METHODS)  # noqa: E731
+    for (band, n), by in grouped(rows, lambda r: (r["band"], r["points"])):
+        over = lambda how: per_method(by, how)  # noqa: E731
         rings = over(lambda rs: f"{100 * sum(r['recovered'] for r in rs) / max(1, sum(r['rings'] for r in rs)):.0f} %")
         frag = over(lambda rs: fmt(sum(r["fragments"] for r in rs) / max(1, sum(r["rings"] for r in rs)), 2))
         hd = over(lambda rs: fmt(median(r["hausdorff_h"] for r in rs), 2))
@@ -636,10 +646,9 @@ def summary_table(rows):
     lines = ["| experiment | level | inputs | peel args | mean F1 peel / OTR / α | peel precision / recall (min-max) | "
              "median RMS peel / OTR / α | median Hausdorff peel / OTR / α | closed-curve count right, peel / OTR / α |",
              "|---|---|---:|---|---|---|---|---|---|"]
-    for exp, level in dict.fromkeys((r["experiment"], r["level"]) for r in rows):
-        by = {m: [r for r in rows if (r["experiment"], r["level"], r["method"]) == (exp, level, m)] for m in METHODS}
+    for (exp, level), by in grouped(rows, lambda r: (r["experiment"], r["level"])):
         note = "; ".join(sorted({r["peel_args"] for r in by["peel"]}))
-        over = lambda how: " / ".join(how(by[m]) if by[m] else "—" for m in METHODS)  # noqa: E731
+        over = lambda how: per_method(by, how)  # noqa: E731
         f1 = over(lambda rs: fmt(sum(r["f1"] for r in rs) / len(rs)))
         span = lambda k: fmt(min(r[k] for r in by["peel"]), 4) + (  # noqa: E731
             "" if len(by["peel"]) < 2 else "-" + fmt(max(r[k] for r in by["peel"]), 4))

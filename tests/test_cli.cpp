@@ -456,7 +456,7 @@ TEST_CASE("the streaming path refuses what it cannot do and names bad spill fold
     CHECK_FALSE(std::filesystem::exists(edges));
 }
 
-TEST_CASE("--auto turns on every automatic mode, --plain clears them, later options win", "[cli]") {
+TEST_CASE("the option --auto turns on every automatic mode, --plain clears them, later options win", "[cli]") {
     const std::string input = small_scene("cli_auto");
     const std::string plain = reconstruct_bytes(shell_quoted(input), temp_path("cli_auto_plain.edges"));
     CHECK(reconstruct_bytes(shell_quoted(input), temp_path("cli_auto_cleared.edges"),

@@ -19,6 +19,7 @@
 #include "peel/io/error.hpp"
 #include "peel/io/writers.hpp"
 #include "io/write/raster.hpp"
+#include "extreme_squares.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -233,26 +234,19 @@ TEST_CASE(".png takes its height from the data's aspect when only the width is g
 }
 
 TEST_CASE(".png maps extreme coordinate ranges onto the whole plot", "[png]") {
-    const auto corners = [](double x0, double y0, double side) {
-        return std::vector<Point>{{x0, y0}, {x0 + side, y0}, {x0 + side, y0 + side}, {x0, y0 + side}};
-    };
-    std::vector<Point> points;
-    SECTION("the whole double range") {
-        points = {{-1.7e308, -1.7e308}, {1.7e308, -1.7e308}, {1.7e308, 1.7e308}, {-1.7e308, 1.7e308}};
+    for (const auto& [what, points] : peel::testing::extreme_squares()) {
+        INFO(what);
+        Reconstruction r;
+        add_curve(r.curves, CurveKind::closed, {0, 1, 2, 3}, 0, -1);
+        const Image img = decode(png_of(points, r, sized(400, 400), "extreme"));
+        unsigned x0 = img.width, x1 = 0, y0 = img.height, y1 = 0;
+        for (unsigned y = 0; y < img.height; ++y)
+            for (unsigned x = 0; x < img.width; ++x)
+                if (img.at(x, y) == kOuter) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = y;
+        CHECK(x1 - x0 > 300);  // a square filling the plot's height
+        CHECK(y1 - y0 > 300);
+        CHECK(std::abs(int(x1 - x0) - int(y1 - y0)) <= 2);
     }
-    SECTION("side 1e290 around 1e300") { points = corners(1e300, 1e300, 1e290); }
-    SECTION("side 1e-300") { points = corners(1e-300, 0.0, 1e-300); }
-    SECTION("side of a few subnormals") { points = corners(0.0, 0.0, 4e-323); }
-    Reconstruction r;
-    add_curve(r.curves, CurveKind::closed, {0, 1, 2, 3}, 0, -1);
-    const Image img = decode(png_of(points, r, sized(400, 400), "extreme"));
-    unsigned x0 = img.width, x1 = 0, y0 = img.height, y1 = 0;
-    for (unsigned y = 0; y < img.height; ++y)
-        for (unsigned x = 0; x < img.width; ++x)
-            if (img.at(x, y) == kOuter) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = y;
-    CHECK(x1 - x0 > 300);  // a square filling the plot's height
-    CHECK(y1 - y0 > 300);
-    CHECK(std::abs(int(x1 - x0) - int(y1 - y0)) <= 2);
 }
 
 TEST_CASE(".png is the same whatever the order or direction of the curves", "[png][determinism]") {

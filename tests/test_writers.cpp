@@ -21,6 +21,7 @@
 #include <tuple>
 #include <vector>
 
+#include "extreme_squares.hpp"
 #include "peel/io/atomic_file.hpp"
 #include "peel/io/error.hpp"
 #include "peel/io/ply_reader.hpp"
@@ -867,24 +868,17 @@ TEST_CASE(".svg of an empty result is still a valid picture", "[writers][svg]") 
 }
 
 TEST_CASE(".svg maps extreme coordinate ranges to finite, spread-out pixels", "[writers][svg]") {
-    const auto corners = [](double x0, double y0, double side) {
-        return std::vector<Point>{{x0, y0}, {x0 + side, y0}, {x0 + side, y0 + side}, {x0, y0 + side}};
-    };
-    std::vector<Point> points;
-    SECTION("the whole double range (its width overflows)") {
-        points = {{-1.7e308, -1.7e308}, {1.7e308, -1.7e308}, {1.7e308, 1.7e308}, {-1.7e308, 1.7e308}};
+    for (const auto& [what, points] : peel::testing::extreme_squares()) {
+        INFO(what);
+        const std::string path = tmp_path("extreme.svg");
+        io::write_result(path, Format::svg, points, square_result());
+        const XmlDoc doc = check_svg(path);
+        const std::vector<Point> px = pixel_points(doc, "polygon");
+        REQUIRE(px.size() == 4);
+        CHECK(px[2].x - px[0].x > 500.0);  // a square fills the width ...
+        CHECK(px[0].y - px[2].y > 500.0);  // ... and as much height, y up
+        CHECK(std::abs((px[2].x - px[0].x) - (px[0].y - px[2].y)) < 1.0);
     }
-    SECTION("side 1e290 around 1e300") { points = corners(1e300, 1e300, 1e290); }
-    SECTION("side 1e-300") { points = corners(1e-300, 0.0, 1e-300); }
-    SECTION("side of a few subnormals") { points = corners(0.0, 0.0, 4e-323); }
-    const std::string path = tmp_path("extreme.svg");
-    io::write_result(path, Format::svg, points, square_result());
-    const XmlDoc doc = check_svg(path);
-    const std::vector<Point> px = pixel_points(doc, "polygon");
-    REQUIRE(px.size() == 4);
-    CHECK(px[2].x - px[0].x > 500.0);  // a square fills the width ...
-    CHECK(px[0].y - px[2].y > 500.0);  // ... and as much height, y up
-    CHECK(std::abs((px[2].x - px[0].x) - (px[0].y - px[2].y)) < 1.0);
 }
 
 TEST_CASE(".svg handles a single point and a horizontal line", "[writers][svg]") {

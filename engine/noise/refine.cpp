@@ -12,6 +12,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "engine/geometry/edge_order.hpp"
 #include "engine/noise/point_index.hpp"
 
 namespace peel {
@@ -26,7 +27,7 @@ constexpr int kPasses = 2;
 
 // The fit's windows: Gaussians of these σ (in μ) along the curve, cut at
 // kFitReach σ; a window needs a weight of kFitMinWeight; kFitAgreement: see fitted().
-constexpr std::array<double, 3> kFitSigmas{0.75, 1.0, 1.5};
+constexpr std::array<double, 3> kFitSigmas{0.75, 0.75 * 1.4142135623730951, 1.5};
 constexpr double kFitReach = 2.5;
 constexpr double kFitMinWeight = 6.0;
 constexpr double kFitAgreement = 2.0;
@@ -125,6 +126,26 @@ private:
     }
 };
 
+// How far fitted() looks from a vertex: its widest window's cut.
+double fit_reach(double mu) { return kFitReach * kFitSigmas.back() * mu; }
+
+// The vertices fitted() moves at once from one index query: a run of
+// consecutive vertices of a curve, which lie within about 2 μ of each other.
+constexpr std::size_t kFitBlock = 8;
+
+// The ascending indices of the indexed points within fit_reach(mu) of some
+// vertex of block: one query around its middle vertex, wide enough for all
+// (fitted() then keeps each vertex's own disc, the set one query each gives).
+void nearby_points(const PointIndex& index, std::span<const Point> block, double mu, std::vector<std::uint32_t>& out) {
+    const Point& middle = block[block.size() / 2];
+    double extent = 0.0;
+    for (const Point& p : block) extent = std::max(extent, std::sqrt(squared_length(middle, p)));
+    const double reach = (fit_reach(mu) + extent) * (1.0 + 1e-9) + 1e-300;  // rounding: never narrower than the discs
+    out.clear();
+    index.within(middle, reach * reach, out);
+    std::sort(out.begin(), out.end());
+}
+
 // q moved along normal onto a local quadratic fit of the band's middle: the
 // input points within μ of q across the curve, weighted by a Gaussian of their
 // distance along it, give the offset across as a + b s + c s² of the distance s
@@ -133,23 +154,26 @@ private:
 // every narrower window's a, so that a straight stretch averages many points
 // and a bend keeps the window that still follows it. Where no window holds
 // enough points: the mean of pulled().
-Point fitted(const PointIndex& index, std::span<const Point> indexed, const Point& q, const Point& normal, double mu,
-             std::vector<std::uint32_t>& near) {
+// candidates: ascending indices of indexed points, among them every one within
+// fit_reach(mu) of q (see nearby_points).
+Point fitted(const PointIndex& index, std::span<const Point> indexed, std::span<const std::uint32_t> candidates,
+             const Point& q, const Point& normal, double mu, std::vector<std::uint32_t>& near) {
     if (normal.x == 0.0 && normal.y == 0.0) return q;
     const Point tangent{normal.y, -normal.x};
-    near.clear();
-    const double reach = kFitReach * kFitSigmas.back() * mu;
-    index.within(q, reach * reach, near);
-    std::sort(near.begin(), near.end());
+    const double reach = fit_reach(mu);
     std::array<QuadraticFit, kFitSigmas.size()> fits;
-    for (std::uint32_t k : near) {
+    for (std::uint32_t k : candidates) {
+        if (squared_length(q, indexed[k]) > reach * reach) continue;  // the disc test of PointIndex::within
         const double dx = indexed[k].x - q.x, dy = indexed[k].y - q.y;
         const double o = (dx * normal.x + dy * normal.y) / mu;
         if (std::abs(o) > 1.0) continue;
         const double along = (dx * tangent.x + dy * tangent.y) / mu;
+        // Each window's σ is √2 times the last: its weight is the square root of the last one's.
+        double w = std::exp(-0.5 * (along / kFitSigmas[0]) * (along / kFitSigmas[0]));
         for (std::size_t j = 0; j < fits.size(); ++j) {
+            if (j > 0) w = std::sqrt(w);
             const double s = along / kFitSigmas[j];
-            if (std::abs(s) <= kFitReach) fits[j].add(s, o, std::exp(-0.5 * s * s));
+            if (std::abs(s) <= kFitReach) fits[j].add(s, o, w);
         }
     }
     std::optional<double> chosen;
@@ -189,7 +213,7 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
     refined.points.resize(total);
     refined.curves.ids.resize(total);
     for (std::size_t i = 0; i < total; ++i) refined.curves.ids[i] = static_cast<PointId>(i);
-    tbb::enumerable_thread_specific<std::vector<std::uint32_t>> scratch;
+    tbb::enumerable_thread_specific<std::vector<std::uint32_t>> scratch, candidate_scratch;
     tbb::parallel_for(std::size_t{0}, coarse.size(), [&](std::size_t c) {
         const bool closed = coarse.info[c].kind == CurveKind::closed;
         if (coarse.info[c].count < 2) {
@@ -198,10 +222,19 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
         }
         std::vector<Point> curve = resampled(points, coarse.vertices(c), closed, mu), moved(curve.size());
         std::vector<std::uint32_t>& near = scratch.local();
+        std::vector<std::uint32_t>& candidates = candidate_scratch.local();
         for (int pass = 0; pass < kPasses; ++pass) {
-            for (std::size_t i = 0; i < curve.size(); ++i)
-                moved[i] = pass == 0 ? pulled(index, indexed, curve[i], normal_at(curve, i, closed), mu, near)
-                                     : fitted(index, indexed, curve[i], normal_at(curve, i, closed), mu, near);
+            if (pass == 0) {
+                for (std::size_t i = 0; i < curve.size(); ++i)
+                    moved[i] = pulled(index, indexed, curve[i], normal_at(curve, i, closed), mu, near);
+            } else {
+                for (std::size_t first = 0; first < curve.size(); first += kFitBlock) {
+                    const std::size_t last = std::min(curve.size(), first + kFitBlock);
+                    nearby_points(index, std::span<const Point>(curve).subspan(first, last - first), mu, candidates);
+                    for (std::size_t i = first; i < last; ++i)
+                        moved[i] = fitted(index, indexed, candidates, curve[i], normal_at(curve, i, closed), mu, near);
+                }
+            }
             curve.swap(moved);
         }
         std::copy(curve.begin(), curve.end(), refined.points.begin() + std::ptrdiff_t(refined.curves.info[c].first));

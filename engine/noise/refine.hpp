@@ -5,6 +5,7 @@
 // the input points within μ of it, then onto a local quadratic fit of the
 // points within μ across the curve, in a window along it chosen per vertex
 // (the widest that agrees with the narrower ones): the middle of the band.
+// One index query serves kFitBlock consecutive vertices.
 // Same curves, same kinds, nesting and order; new coordinates.
 #pragma once
 
