@@ -14,7 +14,6 @@ usage: python3 bench/quality.py [--quick] [--peel PATH] [--peers PATH] [--peel-a
 """
 
 import argparse
-import csv
 import json
 import math
 import os
@@ -30,7 +29,7 @@ import time
 
 sys.dont_write_bytecode = True  # no bench/__pycache__
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from benchlib import replace_doc_section  # noqa: E402
+from benchlib import replace_doc_section, write_rows_csv  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "bench" / "results"
@@ -663,10 +662,7 @@ def summary_table(rows):
 
 def write_outputs(rows, cmd):
     RESULTS.mkdir(parents=True, exist_ok=True)
-    with open(RESULTS / "quality.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(RESULTS / "quality.csv", rows)
     legend = (f"`{cmd}`. Distances are in units of the median truth edge length (the sample spacing); "
               "F1 is the mean edge F1 (edges as unordered id pairs). OTR output vertices are relocated "
               "points snapped to the nearest input id, so OTR edges rarely equal truth edges: compare it on "
@@ -693,10 +689,7 @@ def write_outputs(rows, cmd):
 
 def write_clean_outputs(rows, cmd):
     """bench/results/quality_noise.{csv,md}; returns the docs text (legend and table)."""
-    with open(RESULTS / "quality_noise.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(RESULTS / "quality_noise.csv", rows)
     text = (f"`{cmd}`: closed curves in a noise band of half-width h (`peel generate --noise`, in sample spacings; "
             "uniform across the band), scored by `peel evaluate --clean` against the noise-free curve. A ring is "
             "recovered when exactly one closed output curve follows it (8 of its vertices nearest that ring, within "

@@ -20,6 +20,7 @@
 #include "peel/io/writers.hpp"
 #include "io/write/raster.hpp"
 #include "extreme_squares.hpp"
+#include "sample_result.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -88,27 +89,8 @@ std::string scratch(const std::string& name) {
     return (dir / name).string();
 }
 
-void add_curve(Curves& curves, CurveKind kind, std::vector<PointId> ids, int depth, int parent) {
-    CurveInfo info;
-    info.kind = kind, info.first = curves.ids.size(), info.count = ids.size(), info.depth = depth, info.parent = parent;
-    curves.info.push_back(info);
-    curves.ids.insert(curves.ids.end(), ids.begin(), ids.end());
-}
-
-// An open path, a 4x4 square with a 2x2 hole, a triangle and two isolated points (test_writers' sample).
-struct Sample {
-    std::vector<Point> points{{5.1, 0.3}, {6.000000000000001, 1e-7}, {7, 0.5}, {0, 0}, {4, 0}, {4, 4},
-                              {0, 4},     {1, 1},                    {1, 3},   {3, 3}, {3, 1}, {10, 10},
-                              {-1.5, 2.25}, {20, 0},                 {22, 0},  {21, 1.5}};
-    Reconstruction result;
-    Sample() {
-        add_curve(result.curves, CurveKind::open, {0, 1, 2}, -1, -1);
-        add_curve(result.curves, CurveKind::closed, {3, 4, 5, 6}, 0, -1);
-        add_curve(result.curves, CurveKind::closed, {7, 8, 9, 10}, 1, 1);
-        add_curve(result.curves, CurveKind::closed, {13, 14, 15}, 0, -1);
-        result.isolated = {11, 12};
-    }
-};
+using peel::testing::add_curve;
+using peel::testing::Sample;
 
 // The .png bytes write_result writes.
 std::string png_of(std::span<const Point> points, const Reconstruction& r, const io::WriteOptions& options,
