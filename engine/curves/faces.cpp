@@ -207,7 +207,6 @@ std::vector<PointId> junctions_of(const Curves& curves) {
 }
 
 std::vector<Face> junction_faces(std::span<const Point> points, const Curves& curves) {
-    if (junctions_of(curves).empty()) return {};
     const std::vector<Edge> edges = curve_edges(curves);
     const HalfEdges half(points, edges);
     const auto junction = [&](PointId v) { return half.degree(v) >= 3; };

@@ -11,7 +11,8 @@ namespace peel {
 
 // The bounded faces of the planar graph of the curves' edges whose outer ring
 // runs through a junction (a vertex of degree 3 or more), each with the pieces
-// of the graph directly inside it as holes; none when there is no junction.
+// of the graph directly inside it as holes; none when there is no junction
+// (a caller that knows there is none, from junctions_of, need not call it).
 // The faces depend on the curves' edges and the coordinates only (canonical
 // order: by their shells' coordinate sequences), not on the vertex numbering.
 std::vector<Face> junction_faces(std::span<const Point> points, const Curves& curves);

@@ -55,8 +55,8 @@ constexpr double kMaxFarFraction = 0.02;
 // straightens the zig-zag of the centres a little (Figure 20c: 3675, 3019,
 // 2820 from 2x to 4x), one that merges nearby curves or rubs out small ones
 // loses a curve's length at once. It stops where a try keeps less than this
-// share of the last one's length, or cuts the fragments by less than
-// kMinFragmentCut of the last one's (a μ past the band's width merges curves
+// share of the last one's length. A try is kept only when it cuts the kept
+// one's fragments by kMinFragmentCut (a μ past the band's width merges curves
 // more than it mends them: on the mixed scene at 2·10^4 points, 82, 78, 71
 // fragments from 8x to 16x while rings merge; a thick ring's 44, 34, 11, 8, 0).
 constexpr double kMinLengthKept = 0.8;
@@ -471,7 +471,8 @@ std::string shortest(double v) {
 // spacing that covers the input, smallest first: a try is kept when it cuts
 // the kept one's fragments by kMinFragmentCut, and the tries stop after
 // kWeakTries in a row that do not or at one that keeps less than
-// kMinLengthKept of the last one's length; the last try kept wins when it has fewer fragments than the plain output. (The fewest
+// kMinLengthKept of the last one's length; the last try kept wins when it
+// has fewer fragments than the plain output. (The fewest
 // fragments outright would favour the largest μ, which merges nearby curves
 // and rubs out small ones.) Says why in stats.mu_choice.
 std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, const Options& options,

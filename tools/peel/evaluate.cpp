@@ -128,10 +128,13 @@ std::string evaluation_text(const evaluate::Evaluation& e) {
     const auto& s = e.edges;
     const auto& d = e.distance;
     std::ostringstream out;
-    out << "edges (unordered id pairs, repeats once, equal points merged)\n"
-        << "  truth " << s.truth << ", result " << s.result << ", matched " << s.matched << "\n"
-        << "  precision " << num(s.precision) << "  recall " << num(s.recall) << "  F1 " << num(s.f1) << "\n"
-        << "distance (samples every " << num(d.spacing) << " along the edges; median truth edge "
+    if (e.edges_scored)
+        out << "edges (unordered id pairs, repeats once, equal points merged)\n"
+            << "  truth " << s.truth << ", result " << s.result << ", matched " << s.matched << "\n"
+            << "  precision " << num(s.precision) << "  recall " << num(s.recall) << "  F1 " << num(s.f1) << "\n";
+    else
+        out << "(edges not scored: the result's vertices are not input points)\n";
+    out << "distance (samples every " << num(d.spacing) << " along the edges; median truth edge "
         << num(d.median_truth_edge) << ")\n"
         << "  Hausdorff " << num(d.hausdorff) << "  RMS " << num(d.rms) << "\n"
         << "  result -> truth: max " << num(d.result_to_truth.max) << ", RMS " << num(d.result_to_truth.rms)
@@ -139,8 +142,6 @@ std::string evaluation_text(const evaluate::Evaluation& e) {
         << "  truth -> result: max " << num(d.truth_to_result.max) << ", RMS " << num(d.truth_to_result.rms)
         << " (" << d.truth_to_result.samples << " samples)\n"
         << "topology              truth     result\n";
-    if (!e.edges_scored) out.str("(edges not scored: the result's vertices are not input points)\n" + out.str().substr(out.str().find("distance")));
-    out.seekp(0, std::ios::end);
     topology_row(out, "components", e.truth.components, e.result.components);
     topology_row(out, "closed curves", e.truth.closed, e.result.closed);
     topology_row(out, "open curves", e.truth.open, e.result.open);
