@@ -83,6 +83,9 @@ add_library(peel_engine STATIC
   engine/geometry/orientation.cpp
   engine/pipeline/global.cpp
   engine/pipeline/tiled.cpp
+  engine/pipeline/mu_stage.cpp
+  engine/pipeline/outliers.cpp
+  engine/pipeline/path.cpp
   engine/pipeline/reconstruct.cpp
   engine/stream/spill.cpp
   engine/stream/window.cpp

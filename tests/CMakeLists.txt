@@ -37,6 +37,9 @@ target_link_libraries(test_reference PRIVATE CGAL::CGAL)
 peel_add_test(test_noise test_noise.cpp test_support.cpp)
 # test_noise checks the greedy order itself, so it reads the engine's internal header.
 target_include_directories(test_noise PRIVATE ${CMAKE_SOURCE_DIR})
+peel_add_test(test_point_index test_point_index.cpp)
+# test_point_index checks the μ stage's disc index, an engine-internal header.
+target_include_directories(test_point_index PRIVATE ${CMAKE_SOURCE_DIR})
 peel_add_test(test_chains test_chains.cpp test_support.cpp)
 peel_add_test(test_cli test_cli.cpp test_support.cpp binary_fixtures.cpp)
 add_dependencies(test_cli peel)

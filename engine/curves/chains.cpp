@@ -70,7 +70,8 @@ std::vector<std::size_t> components(const Curves& curves) {
     for (std::size_t c = 0; c < curves.size(); ++c) {
         if (curves.info[c].kind != CurveKind::open) continue;
         const auto ids = curves.vertices(c);
-        ends.emplace_back(ids.front(), c), ends.emplace_back(ids.back(), c);
+        ends.emplace_back(ids.front(), c);
+        ends.emplace_back(ids.back(), c);
     }
     std::sort(ends.begin(), ends.end());
     for (std::size_t i = 1; i < ends.size(); ++i)
@@ -131,7 +132,10 @@ NeighbourTable neighbour_table(std::size_t point_count, std::span<const Edge> ed
         if (n.degree < 2) n.ids[n.degree] = w;
         n.degree = static_cast<std::uint8_t>(std::min(n.degree + 1, 3));
     };
-    for (const Edge& e : edges) add(e.a, e.b), add(e.b, e.a);
+    for (const Edge& e : edges) {
+        add(e.a, e.b);
+        add(e.b, e.a);
+    }
     return out;
 }
 
@@ -142,7 +146,9 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
     std::vector<Bend> total(curves.size());
     for (std::size_t c = 0; c < curves.size(); ++c) {
         Bend& t = total[component[c]];
-        t.edges += bends[c].edges, t.turns += bends[c].turns, t.sum += bends[c].sum;
+        t.edges += bends[c].edges;
+        t.turns += bends[c].turns;
+        t.sum += bends[c].sum;
     }
     std::vector<char> drop(curves.size(), 0);
     for (std::size_t c = 0; c < curves.size(); ++c) {
@@ -181,8 +187,12 @@ std::vector<Edge> edges_without_jumps(std::span<const Point> points, std::span<c
         for (PointId v : {e.a, e.b}) {
             auto& l = longest[v];
             const double s = squared(e);
-            if (s > l[0]) l[1] = l[0], l[0] = s;
-            else if (s > l[1]) l[1] = s;
+            if (s > l[0]) {
+                l[1] = l[0];
+                l[0] = s;
+            } else if (s > l[1]) {
+                l[1] = s;
+            }
         }
     // The longest other edge at v: the second longest when e is the longest (equal ones share the place).
     const auto other = [&](PointId v, double s) { return longest[v][0] == s ? longest[v][1] : longest[v][0]; };
@@ -201,8 +211,10 @@ std::vector<SpurCandidate> spur_candidates(const NeighbourTable& table, std::siz
     for (std::size_t end = 0; end < table.size(); ++end) {
         if (table[end].degree != 1) continue;
         SpurCandidate c{{static_cast<PointId>(end)}, table[end].ids[0]};
-        while (table[c.hub].degree == 2 && c.tail.size() < length)
-            c.tail.push_back(c.hub), c.hub = other_neighbour(table[c.hub], c.tail[c.tail.size() - 2]);
+        while (table[c.hub].degree == 2 && c.tail.size() < length) {
+            c.tail.push_back(c.hub);
+            c.hub = other_neighbour(table[c.hub], c.tail[c.tail.size() - 2]);
+        }
         if (c.tail.size() == length && table[c.hub].degree == 2) candidates.push_back(std::move(c));
     }
     return candidates;

@@ -93,7 +93,7 @@ bool higher_priority(const Point& p, const Point& q) {
 std::vector<PointId> select_centres(std::span<const Point> points, std::span<const PointId> candidates, double mu) {
     std::vector<PointId> order;
     const std::vector<Point> ordered = in_priority_order(points, candidates, order);
-    const PointIndex index(ordered);
+    const PointIndex index(ordered, mu);  // every query is a disc of radius μ
     const double mu2 = mu * mu;
     // In priority order every earlier candidate is decided: a selected one
     // suppresses the candidates in its disc, and only later ones read the mark.
@@ -116,7 +116,7 @@ std::vector<std::uint8_t> covered_by_centres(std::span<const Point> points, std:
     std::vector<Point> centre_points(centres.size());
     for (std::size_t i = 0; i < centres.size(); ++i) centre_points[i] = points[centres[i]];
     const CentreCells cells(centre_points, mu);
-    const PointIndex index(std::move(centre_points));
+    const PointIndex index(std::move(centre_points), mu);  // every query is a disc of radius mu
     std::vector<std::uint8_t> covered(points.size(), 0);
     const double mu2 = mu * mu;
     tbb::parallel_for(std::size_t{0}, vertices.size(), [&](std::size_t i) {

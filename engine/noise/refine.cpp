@@ -21,10 +21,6 @@ namespace {
 // Where no input point lies within μ, the mean is taken over 2 μ, then up to this many μ.
 constexpr double kMaxReach = 4.0;
 
-// Passes over each curve: the mean of pulled(), then the fit of fitted()
-// from the first pass's curve, with its normals.
-constexpr int kPasses = 2;
-
 // The fit's windows: Gaussians of these σ (in μ) along the curve, cut at
 // kFitReach σ; a window needs a weight of kFitMinWeight; kFitAgreement: see fitted().
 constexpr std::array<double, 3> kFitSigmas{0.75, 0.75 * 1.4142135623730951, 1.5};
@@ -194,13 +190,9 @@ Point fitted(const PointIndex& index, std::span<const Point> indexed, std::span<
     return {q.x + *chosen * mu * normal.x, q.y + *chosen * mu * normal.y};
 }
 
-}  // namespace
-
-RefinedCurves refine_curves(std::span<const Point> points, std::span<const PointId> vertices, const Curves& coarse,
-                            double mu) {
-    std::vector<Point> indexed(vertices.size());
-    for (std::size_t i = 0; i < vertices.size(); ++i) indexed[i] = points[vertices[i]];
-    const PointIndex index(indexed);
+// The coarse curves resampled (pieces() vertices per coarse edge), with their
+// kinds, nesting and order; a curve of one vertex stays that vertex.
+RefinedCurves resampled_curves(std::span<const Point> points, const Curves& coarse, double mu) {
     RefinedCurves refined;
     refined.curves.info = coarse.info;
     std::size_t total = 0;
@@ -213,31 +205,68 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
     refined.points.resize(total);
     refined.curves.ids.resize(total);
     for (std::size_t i = 0; i < total; ++i) refined.curves.ids[i] = static_cast<PointId>(i);
-    tbb::enumerable_thread_specific<std::vector<std::uint32_t>> scratch, candidate_scratch;
     tbb::parallel_for(std::size_t{0}, coarse.size(), [&](std::size_t c) {
-        const bool closed = coarse.info[c].kind == CurveKind::closed;
+        const CurveInfo& info = refined.curves.info[c];
+        const auto at = refined.points.begin() + std::ptrdiff_t(info.first);
         if (coarse.info[c].count < 2) {
-            refined.points[refined.curves.info[c].first] = points[coarse.vertices(c).front()];
+            *at = points[coarse.vertices(c).front()];
             return;
         }
-        std::vector<Point> curve = resampled(points, coarse.vertices(c), closed, mu), moved(curve.size());
-        std::vector<std::uint32_t>& near = scratch.local();
+        const std::vector<Point> curve = resampled(points, coarse.vertices(c), info.kind == CurveKind::closed, mu);
+        std::copy(curve.begin(), curve.end(), at);
+    });
+    return refined;
+}
+
+// kFitBlock consecutive vertices of one refined curve: the unit of work of
+// both passes, so that a long curve spreads over every thread.
+struct VertexRun {
+    std::size_t start = 0, count = 0;  // the curve's vertices in the flat array
+    std::size_t first = 0, last = 0;   // the run, as indices into the curve
+    bool closed = false;
+
+    // The run's curve within a flat array of every curve's vertices.
+    std::span<const Point> curve(std::span<const Point> all) const { return all.subspan(start, count); }
+};
+
+// The runs of every curve of two vertices or more, in curve order.
+std::vector<VertexRun> vertex_runs(const Curves& curves) {
+    std::vector<VertexRun> runs;
+    for (const CurveInfo& info : curves.info) {
+        if (info.count < 2) continue;
+        for (std::size_t first = 0; first < info.count; first += kFitBlock)
+            runs.push_back({info.first, info.count, first, std::min(info.count, first + kFitBlock),
+                            info.kind == CurveKind::closed});
+    }
+    return runs;
+}
+
+}  // namespace
+
+RefinedCurves refine_curves(std::span<const Point> points, std::span<const PointId> vertices, const Curves& coarse,
+                            double mu) {
+    std::vector<Point> indexed(vertices.size());
+    for (std::size_t i = 0; i < vertices.size(); ++i) indexed[i] = points[vertices[i]];
+    const PointIndex index(indexed, mu);  // cells of side μ: the mean's first disc, a ninth of the fit's
+    RefinedCurves refined = resampled_curves(points, coarse, mu);
+    const std::vector<VertexRun> runs = vertex_runs(refined.curves);
+    std::vector<Point> pulled_points(refined.points.size());
+    tbb::enumerable_thread_specific<std::vector<std::uint32_t>> scratch, candidate_scratch;
+    // The first pass moves every vertex by the mean; the second fits, with the normals of the first's curve.
+    tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t k) {
+        const VertexRun& run = runs[k];
+        const std::span<const Point> curve = run.curve(refined.points);
+        for (std::size_t i = run.first; i < run.last; ++i)
+            pulled_points[run.start + i] = pulled(index, indexed, curve[i], normal_at(curve, i, run.closed), mu, scratch.local());
+    });
+    tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t k) {
+        const VertexRun& run = runs[k];
+        const std::span<const Point> curve = run.curve(pulled_points);
         std::vector<std::uint32_t>& candidates = candidate_scratch.local();
-        for (int pass = 0; pass < kPasses; ++pass) {
-            if (pass == 0) {
-                for (std::size_t i = 0; i < curve.size(); ++i)
-                    moved[i] = pulled(index, indexed, curve[i], normal_at(curve, i, closed), mu, near);
-            } else {
-                for (std::size_t first = 0; first < curve.size(); first += kFitBlock) {
-                    const std::size_t last = std::min(curve.size(), first + kFitBlock);
-                    nearby_points(index, std::span<const Point>(curve).subspan(first, last - first), mu, candidates);
-                    for (std::size_t i = first; i < last; ++i)
-                        moved[i] = fitted(index, indexed, candidates, curve[i], normal_at(curve, i, closed), mu, near);
-                }
-            }
-            curve.swap(moved);
-        }
-        std::copy(curve.begin(), curve.end(), refined.points.begin() + std::ptrdiff_t(refined.curves.info[c].first));
+        nearby_points(index, curve.subspan(run.first, run.last - run.first), mu, candidates);
+        for (std::size_t i = run.first; i < run.last; ++i)
+            refined.points[run.start + i] =
+                fitted(index, indexed, candidates, curve[i], normal_at(curve, i, run.closed), mu, scratch.local());
     });
     return refined;
 }

@@ -18,12 +18,17 @@ void summary_to_representatives(StarSummary& summary, std::span<const PointId> r
         for (PointId& q : ids)
             if (q != ShortestTwo::kNone) q = representative[q];
     };
-    rename(summary.nearest), rename(summary.second);
+    rename(summary.nearest);
+    rename(summary.second);
     for (PointId d : duplicates) {
         const PointId r = representative[d];
-        if (!summary.flower.empty() && summary.flower[d]) summary.flower[r] = 1, summary.flower[d] = 0;
+        if (!summary.flower.empty() && summary.flower[d]) {
+            summary.flower[r] = 1;
+            summary.flower[d] = 0;
+        }
         if (!summary.nearest.empty() && summary.nearest[d] != ShortestTwo::kNone) {
-            summary.nearest[r] = summary.nearest[d], summary.second[r] = summary.second[d];
+            summary.nearest[r] = summary.nearest[d];
+            summary.second[r] = summary.second[d];
             summary.nearest[d] = summary.second[d] = ShortestTwo::kNone;
         }
     }
@@ -45,7 +50,8 @@ void run_global(std::span<const Point> points, const PathPlan& plan, Reconstruct
     r.stats.triangulated_points = peeled.vertex_count;
     r.stats.flower_vertices = peeled.flower_vertices;
     const FlowerCensus flowers = census(peeled.spacing);
-    r.stats.dense_vertices = flowers.dense, r.stats.dense_flower_vertices = flowers.dense_flowers;
+    r.stats.dense_vertices = flowers.dense;
+    r.stats.dense_flower_vertices = flowers.dense_flowers;
     r.stats.dense_same_side_vertices = flowers.dense_same_side;
     clock.lap("triangulate+step1");
 

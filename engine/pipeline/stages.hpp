@@ -28,6 +28,11 @@ private:
     std::chrono::steady_clock::time_point start_;
 };
 
+// Seconds since t0.
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // What a path computes besides Steps 1-2 (the flower count always).
 struct PathPlan {
     StarNeeds needs;        // star facts to hand back, indexed by id

@@ -30,8 +30,11 @@ double tile_points_of(const Options& options, std::size_t point_count) {
 struct Totals {
     std::atomic<std::size_t> delaunay_edges{0}, step1_edges{0}, triangulated{0}, rounds{0}, flowers{0};
     void add(const TileCounts& c) {
-        delaunay_edges += c.delaunay_edges, step1_edges += c.step1_edges, triangulated += c.triangulated;
-        rounds += c.rounds, flowers += c.flowers;
+        delaunay_edges += c.delaunay_edges;
+        step1_edges += c.step1_edges;
+        triangulated += c.triangulated;
+        rounds += c.rounds;
+        flowers += c.flowers;
     }
 };
 
@@ -108,10 +111,13 @@ StarSummary summary_as_ids(const StarSummary& by_position, std::span<const Point
         for (std::size_t k = 0; k < id.size(); ++k) by_id.flower[id[k]] = by_position.flower[k];
     }
     if (!by_position.nearest.empty()) {
-        by_id.nearest.assign(point_count, ShortestTwo::kNone), by_id.second.assign(point_count, ShortestTwo::kNone);
+        by_id.nearest.assign(point_count, ShortestTwo::kNone);
+        by_id.second.assign(point_count, ShortestTwo::kNone);
         const auto rename = [&](PointId q) { return q == ShortestTwo::kNone ? q : id[q]; };
-        for (std::size_t k = 0; k < id.size(); ++k)
-            by_id.nearest[id[k]] = rename(by_position.nearest[k]), by_id.second[id[k]] = rename(by_position.second[k]);
+        for (std::size_t k = 0; k < id.size(); ++k) {
+            by_id.nearest[id[k]] = rename(by_position.nearest[k]);
+            by_id.second[id[k]] = rename(by_position.second[k]);
+        }
     }
     return by_id;
 }
@@ -160,7 +166,8 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     r.stats.certification_rounds = totals.rounds;
     r.stats.flower_vertices = totals.flowers;
     const FlowerCensus flowers = census(spacing);
-    r.stats.dense_vertices = flowers.dense, r.stats.dense_flower_vertices = flowers.dense_flowers;
+    r.stats.dense_vertices = flowers.dense;
+    r.stats.dense_flower_vertices = flowers.dense_flowers;
     r.stats.dense_same_side_vertices = flowers.dense_same_side;
 }
 

@@ -1,0 +1,244 @@
+// Centres at a μ, reconstructed; `--mu auto` weighs the tries by their fragments and length.
+#include "engine/pipeline/mu_stage.hpp"
+
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "engine/geometry/edge_order.hpp"
+#include "engine/noise/centres.hpp"
+#include "engine/pipeline/outliers.hpp"
+#include "engine/pipeline/path.hpp"
+#include "engine/pipeline/stages.hpp"
+
+namespace peel {
+namespace {
+
+// `--mu auto` weighs the plain output against the centres at these multiples
+// of the median spacing, smallest first, by their fragments (open curves and
+// isolated points); see choose_mu.
+constexpr double kAutoMuMultiples[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
+
+// A μ is only a candidate of `--mu auto` when its centres cover the input: at
+// most kMaxFarFraction of the vertices lies farther than kCoverReach μ from
+// every centre. A clean stretch of curve has no flowers, so the centres alone
+// would drop it; inside a noise band every point is that close to a centre.
+constexpr double kCoverReach = 4.0;
+constexpr double kMaxFarFraction = 0.02;
+
+// `--mu auto` goes on to a larger μ while it cuts the fragments and keeps the
+// curves' length: a larger μ that mends a broken band joins pieces and
+// straightens the zig-zag of the centres a little (Figure 20c: 3675, 3019,
+// 2820 from 2x to 4x), one that merges nearby curves or rubs out small ones
+// loses a curve's length at once. It stops where a try keeps less than this
+// share of the last one's length. A try is kept only when it cuts the kept
+// one's fragments by kMinFragmentCut (a μ past the band's width merges curves
+// more than it mends them: on the mixed scene at 2·10^4 points, 82, 78, 71
+// fragments from 8x to 16x while rings merge; a thick ring's 44, 34, 11, 8, 0).
+constexpr double kMinLengthKept = 0.8;
+constexpr double kMinFragmentCut = 0.2;
+// Tries in a row that may cut less before `--mu auto` stops: the fragments of
+// the smaller μ are few and noisy (a thick ring's 40, 33, then 11).
+constexpr int kWeakTries = 2;
+
+// Triangulates the input for its flowers (and spacing when μ needs it); under
+// `--mu auto` the same pass also runs the plain pipeline's first pass, which
+// is choose_mu's first try (see plain_try), so the input is triangulated once.
+Stars triangulate_stars(std::span<const Point> points, const Options& options) {
+    const bool automatic = options.mu.mode == StageParameter::Mode::automatic;
+    Options first = before_theta(options);
+    first.mu = {};
+    first.edges_ready = {};
+    PathPlan plan = automatic ? full_plan(first) : PathPlan{};
+    plan.needs.flowers = true;
+    plan.needs.nearest = options.mu.mode != StageParameter::Mode::value;
+    plan.curves = automatic;
+    Stars stars;
+    stars.base = run_path(points, options, plan, stars.summary);
+    stars.vertices = ids_except(points.size(), stars.base.duplicates);
+    return stars;
+}
+
+// Steps 1-2, ϑ and curves on the retained vertices, renamed to input ids; outliers taken out when asked.
+// The chain filter does not run on μ centres: the polygon through a band's
+// centres zig-zags by nature and would read as outlier chains (--auto on a
+// band of half-width 1: Hausdorff 280 spacings with it, the centres' curve without).
+Reconstruction reconstruct_retained(std::span<const Point> points, const Options& options, const Selection& s) {
+    Options own = options;
+    if (s.mu > 0.0) own.drop_chains = false;
+    const Options first = before_theta(own);
+    Reconstruction r = reconstruct_ids(points, first, s.retained, s.mu > 0.0);
+    remove_outliers(points, first, s.retained, r);
+    restore_among_curves(points, own, s.retained, r, s.mu > 0.0);
+    return r;
+}
+
+// Reconstructs one selection and gives it the μ stage's facts and times.
+Reconstruction reconstruct_selection(std::span<const Point> points, const Options& options, const Stars& stars,
+                                     const Selection& s, double select_seconds) {
+    Reconstruction r = reconstruct_retained(points, options, s);
+    std::vector<StageTime> stages = stars.base.stats.stages;
+    stages.push_back({"mu-select", select_seconds});
+    stages.insert(stages.end(), r.stats.stages.begin(), r.stats.stages.end());
+    r.stats.stages = std::move(stages);
+    r.stats.triangulated_points += stars.base.stats.triangulated_points;
+    r.stats.retained_flower_vertices = r.stats.flower_vertices;
+    record_selection(stars, s, r);
+    return r;
+}
+
+// choose_mu's plain try: what run_plain gives, from the stars pass's own
+// Steps 1-2 (triangulate_stars ran the plain plan under --mu auto).
+Reconstruction plain_try(std::span<const Point> points, const Options& options, const Stars& stars,
+                         const Selection& plain) {
+    Reconstruction r = stars.base;
+    finish_plain(points, options, stars.vertices, r);
+    r.stats.retained_flower_vertices = r.stats.flower_vertices;
+    record_selection(stars, plain, r);
+    return r;
+}
+
+// The pieces a reconstruction breaks into: open curves and isolated points.
+std::size_t fragments(const Stats& s) { return s.open_curves + s.isolated_points; }
+
+// The total length of edges.
+double edge_length(std::span<const Point> points, std::span<const Edge> edges) {
+    double length = 0.0;
+    for (const Edge& e : edges) length += std::sqrt(squared_length(points[e.a], points[e.b]));
+    return length;
+}
+
+// The vertices farther than kCoverReach μ from every centre.
+std::size_t far_vertices(std::span<const Point> points, const Stars& stars, const Selection& s) {
+    const std::vector<std::uint8_t> near = covered_by_centres(points, stars.vertices, s.centres, kCoverReach * s.mu);
+    std::size_t n = 0;
+    for (PointId p : stars.vertices) n += near[p];
+    return stars.vertices.size() - s.centres.size() - n;
+}
+
+// A number in the shortest form that reads back, for the reasons.
+std::string shortest(double v) {
+    char text[32];
+    return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
+}
+
+// `--mu auto`: the plain output, then the centres at each multiple of the
+// spacing that covers the input, smallest first: a try is kept when it cuts
+// the kept one's fragments by kMinFragmentCut, and the tries stop after
+// kWeakTries in a row that do not or at one that keeps less than
+// kMinLengthKept of the last one's length; the last try kept wins when it
+// has fewer fragments than the plain output. (The fewest
+// fragments outright would favour the largest μ, which merges nearby curves
+// and rubs out small ones.) Says why in stats.mu_choice.
+std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, const Options& options,
+                                               const Stars& stars) {
+    const Stats& input = stars.base.stats;
+    Selection plain{0.0, {}, {}, stars.vertices, 0};
+    std::pair<Selection, Reconstruction> best{plain, plain_try(points, options, stars, plain)};
+    const std::size_t plain_fragments = fragments(best.second.stats);
+    if (!input.noise_detected || input.median_spacing <= 0.0 || plain_fragments == 0) {
+        best.second.stats.mu_choice = input.noise_detected ? "plain: 0 fragments" : "no noise detected";
+        return best;
+    }
+    std::optional<std::pair<Selection, Reconstruction>> kept;
+    double kept_multiple = 0.0, last_length = 0.0;
+    int weak_tries = 0;
+    std::string tried;
+    for (double multiple : kAutoMuMultiples) {
+        const auto t0 = std::chrono::steady_clock::now();
+        Selection s = select(points, stars, multiple * input.median_spacing, options.keep_uncovered);
+        const std::size_t far = options.keep_uncovered ? 0 : far_vertices(points, stars, s);
+        const double seconds = seconds_since(t0);
+        tried += "; " + shortest(multiple) + "x: ";
+        if (double(far) > kMaxFarFraction * double(stars.vertices.size())) {
+            tried += std::to_string(far) + " points far from the centres";
+            continue;
+        }
+        Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
+        const std::size_t now = fragments(r.stats);
+        const double length = edge_length(points, r.edges);
+        tried += std::to_string(now) + " fragments, length " + shortest(std::round(length));
+        if (kept && length < kMinLengthKept * last_length) break;
+        last_length = length;
+        if (kept && double(now) > (1.0 - kMinFragmentCut) * double(fragments(kept->second.stats))) {
+            if (++weak_tries == kWeakTries) break;
+            continue;
+        }
+        weak_tries = 0;
+        kept.emplace(std::move(s), std::move(r));
+        kept_multiple = multiple;
+        if (now == 0) break;
+    }
+    std::string why = "plain";
+    if (kept && fragments(kept->second.stats) < plain_fragments) {
+        best = std::move(*kept);
+        why = shortest(kept_multiple) + "x";
+    }
+    best.second.stats.mu_choice = why + " (plain " + std::to_string(plain_fragments) + " fragments" + tried + ")";
+    return best;
+}
+
+}  // namespace
+
+Selection select(std::span<const Point> points, const Stars& stars, double mu, bool keep_uncovered) {
+    Selection s;
+    s.mu = mu;
+    std::vector<PointId> candidates;
+    for (PointId p : stars.vertices)
+        if (stars.summary.flower[p]) candidates.push_back(p);
+    s.centres = select_centres(points, candidates, mu);
+    if (!keep_uncovered) {
+        s.retained = s.centres;
+        s.removed = ids_minus(stars.vertices, s.centres);
+        return s;
+    }
+    const std::vector<std::uint8_t> covered = covered_by_centres(points, stars.vertices, s.centres, mu);
+    for (PointId p : stars.vertices) (covered[p] ? s.removed : s.retained).push_back(p);
+    s.uncovered = s.retained.size() - s.centres.size();
+    return s;
+}
+
+void record_selection(const Stars& stars, const Selection& s, Reconstruction& r) {
+    r.duplicates = stars.base.duplicates;
+    r.centres = s.centres;
+    r.removed = s.removed;
+    Stats& st = r.stats;
+    const Stats& in = stars.base.stats;
+    st.points = in.points;
+    st.duplicates = in.duplicates;
+    st.vertices = in.vertices;
+    st.flower_vertices = in.flower_vertices;
+    st.noise_detected = in.noise_detected;
+    st.dense_vertices = in.dense_vertices;
+    st.dense_flower_vertices = in.dense_flower_vertices;
+    st.dense_same_side_vertices = in.dense_same_side_vertices;
+    st.median_spacing = in.median_spacing;
+    st.mu = s.mu;
+    st.centres = s.centres.size();
+    st.simplified_away = s.removed.size();
+    st.uncovered = s.uncovered;
+}
+
+double mu_distance(const StageParameter& mu, double spacing) {
+    return mu.mode == StageParameter::Mode::spacing_multiple ? mu.value * spacing : mu.value;
+}
+
+std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Point> points, const Options& options,
+                                                              const Stars& stars) {
+    if (options.mu.mode == StageParameter::Mode::automatic) return choose_mu(points, options, stars);
+    const auto t0 = std::chrono::steady_clock::now();
+    Selection s = select(points, stars, mu_distance(options.mu, stars.base.stats.median_spacing), options.keep_uncovered);
+    const double seconds = seconds_since(t0);
+    Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
+    return {std::move(s), std::move(r)};
+}
+
+Stars stars_with_spacing(std::span<const Point> points, const Options& options) {
+    Stars stars = triangulate_stars(points, options);
+    if (!stars.summary.nearest.empty())
+        stars.base.stats.median_spacing = median_spacing(points, stars.vertices, stars.summary.nearest);
+    return stars;
+}
+
+}  // namespace peel

@@ -1,0 +1,49 @@
+// The μ stage: the input's stars, the flower centres at a μ, and `--mu auto`'s
+// tries (docs/design.md §7).
+#pragma once
+
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/triangulate/star_summary.hpp"
+#include "peel/reconstruct.hpp"
+
+namespace peel {
+
+// The first pass of the μ stage: the input's stars, without Steps 1-2.
+struct Stars {
+    Reconstruction base;   // duplicates, vertex and flower counts, stage times
+    StarSummary summary;   // by id
+    std::vector<PointId> vertices;
+};
+
+// The selected centres and the vertices they cover, for one μ.
+struct Selection {
+    double mu = 0.0;
+    std::vector<PointId> centres;   // ascending
+    std::vector<PointId> removed;   // ascending
+    std::vector<PointId> retained;  // ascending: the centres (and the uncovered vertices when kept)
+    std::size_t uncovered = 0;      // uncovered vertices kept
+};
+
+// Runs the greedy selection and splits the vertices (docs/design.md §7): the
+// centres are the simplified set; keep_uncovered adds the vertices that no
+// centre's disc covers, as the paper's text does.
+Selection select(std::span<const Point> points, const Stars& stars, double mu, bool keep_uncovered);
+
+// Copies the facts of the μ stage into a result.
+void record_selection(const Stars& stars, const Selection& s, Reconstruction& r);
+
+// The μ distance a value or spacing multiple asks for.
+double mu_distance(const StageParameter& mu, double spacing);
+
+// Selects and reconstructs at the μ asked for, or as `--mu auto` chooses.
+std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Point> points, const Options& options,
+                                                              const Stars& stars);
+
+// Reads the input's stars and its spacing when μ needs it.
+Stars stars_with_spacing(std::span<const Point> points, const Options& options);
+
+}  // namespace peel
