@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include "engine/noise/hash_mix.hpp"
 #include "engine/noise/point_index.hpp"
 #include "engine/peel/degree_constraint.hpp"
 #include "engine/geometry/edge_order.hpp"
@@ -19,26 +20,8 @@
 namespace peel {
 namespace {
 
-// splitmix64's finaliser: a fixed, well-mixed 64-bit permutation.
-std::uint64_t mix(std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
-
 // The bits of a coordinate, with -0.0 read as 0.0 (they are the same coordinate).
 std::uint64_t coordinate_bits(double v) { return std::bit_cast<std::uint64_t>(v == 0.0 ? 0.0 : v); }
-
-// Candidate coordinates in greedy order.
-std::vector<Point> in_priority_order(std::span<const Point> points, std::span<const PointId> candidates,
-                                     std::vector<PointId>& order) {
-    order.assign(candidates.begin(), candidates.end());
-    tbb::parallel_sort(order.begin(), order.end(),
-                       [&](PointId a, PointId b) { return higher_priority(points[a], points[b]); });
-    std::vector<Point> ordered(order.size());
-    for (std::size_t i = 0; i < order.size(); ++i) ordered[i] = points[order[i]];
-    return ordered;
-}
 
 // The cells of a grid of side just under r / sqrt(2) that hold a centre: two
 // points in one cell are closer than r (the 0.1 % margin keeps that true through
@@ -90,21 +73,38 @@ bool higher_priority(const Point& p, const Point& q) {
     return hp != hq ? hp < hq : lex_less(p, q);
 }
 
-std::vector<PointId> select_centres(std::span<const Point> points, std::span<const PointId> candidates, double mu) {
-    std::vector<PointId> order;
-    const std::vector<Point> ordered = in_priority_order(points, candidates, order);
-    const PointIndex index(ordered, mu);  // every query is a disc of radius μ
+std::vector<PointId> in_priority_order(std::span<const Point> points, std::span<const PointId> candidates) {
+    struct Keyed {
+        std::uint64_t hash;
+        PointId id;
+    };
+    std::vector<Keyed> keyed(candidates.size());
+    tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t i) {
+        keyed[i] = {priority_hash(points[candidates[i]]), candidates[i]};
+    });
+    tbb::parallel_sort(keyed.begin(), keyed.end(), [&](const Keyed& a, const Keyed& b) {
+        return a.hash != b.hash ? a.hash < b.hash : lex_less(points[a.id], points[b.id]);
+    });
+    std::vector<PointId> order(keyed.size());
+    for (std::size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].id;
+    return order;
+}
+
+std::vector<PointId> select_centres(std::span<const Point> points, std::span<const PointId> by_priority, double mu) {
+    std::vector<Point> ordered(by_priority.size());
+    for (std::size_t i = 0; i < by_priority.size(); ++i) ordered[i] = points[by_priority[i]];
+    const PointIndex index(std::move(ordered), mu);  // every query is a disc of radius μ
     const double mu2 = mu * mu;
     // In priority order every earlier candidate is decided: a selected one
     // suppresses the candidates in its disc, and only later ones read the mark.
-    std::vector<std::uint8_t> suppressed(ordered.size(), 0);
+    std::vector<std::uint8_t> suppressed(by_priority.size(), 0);
     std::vector<std::uint32_t> disc;
     std::vector<PointId> centres;
-    for (std::uint32_t i = 0; i < ordered.size(); ++i) {
+    for (std::uint32_t i = 0; i < by_priority.size(); ++i) {
         if (suppressed[i]) continue;
-        centres.push_back(order[i]);
+        centres.push_back(by_priority[i]);
         disc.clear();
-        index.within(ordered[i], mu2, disc);
+        index.within(points[by_priority[i]], mu2, disc);
         for (std::uint32_t j : disc) suppressed[j] = 1;
     }
     std::sort(centres.begin(), centres.end());

@@ -12,6 +12,7 @@
 #include <flann/algorithms/kdtree_single_index.h>
 
 #include "engine/geometry/edge_order.hpp"
+#include "engine/noise/hash_mix.hpp"
 
 namespace peel {
 namespace {
@@ -49,13 +50,6 @@ private:
     bool first_only_;
     bool found_ = false;
 };
-
-// splitmix64's finaliser: nearby cells' packed keys spread over the table.
-std::uint64_t mix(std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
 
 // Cell coordinates stay well inside 32 bits, so a query's cell range never wraps.
 constexpr double kCellLimit = 1e9;

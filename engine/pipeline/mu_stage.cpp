@@ -184,10 +184,7 @@ std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, co
 Selection select(std::span<const Point> points, const Stars& stars, double mu, bool keep_uncovered) {
     Selection s;
     s.mu = mu;
-    std::vector<PointId> candidates;
-    for (PointId p : stars.vertices)
-        if (stars.summary.flower[p]) candidates.push_back(p);
-    s.centres = select_centres(points, candidates, mu);
+    s.centres = select_centres(points, stars.flowers_by_priority, mu);
     if (!keep_uncovered) {
         s.retained = s.centres;
         s.removed = ids_minus(stars.vertices, s.centres);
@@ -238,6 +235,12 @@ Stars stars_with_spacing(std::span<const Point> points, const Options& options) 
     Stars stars = triangulate_stars(points, options);
     if (!stars.summary.nearest.empty())
         stars.base.stats.median_spacing = median_spacing(points, stars.vertices, stars.summary.nearest);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<PointId> flowers;
+    for (PointId p : stars.vertices)
+        if (stars.summary.flower[p]) flowers.push_back(p);
+    stars.flowers_by_priority = in_priority_order(points, flowers);
+    stars.base.stats.stages.push_back({"mu-order", seconds_since(t0)});
     return stars;
 }
 

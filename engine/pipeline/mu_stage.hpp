@@ -17,6 +17,7 @@ struct Stars {
     Reconstruction base;   // duplicates, vertex and flower counts, stage times
     StarSummary summary;   // by id
     std::vector<PointId> vertices;
+    std::vector<PointId> flowers_by_priority;  // the flower vertices in greedy order (in_priority_order)
 };
 
 // The selected centres and the vertices they cover, for one μ.
@@ -43,7 +44,7 @@ double mu_distance(const StageParameter& mu, double spacing);
 std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Point> points, const Options& options,
                                                               const Stars& stars);
 
-// Reads the input's stars and its spacing when μ needs it.
+// Reads the input's stars, its spacing when μ needs it, and the flowers' greedy order.
 Stars stars_with_spacing(std::span<const Point> points, const Options& options);
 
 }  // namespace peel
