@@ -314,3 +314,48 @@ TEST_CASE("jumps: a ratio below 1 or not finite is refused", "[chains][jumps][er
     for (double bad : {0.5, -1.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
         CHECK_THROWS_AS(reconstruct(points, jumps(bad)), std::invalid_argument);
 }
+
+// Options of `peel --auto`: μ and ϑ automatic, the chain filter where outlier chains are detected.
+Options automatic_modes(bool filter_when_detected, unsigned tiles = 0, std::size_t tile_points = 8192) {
+    Options o;
+    o.mu = {StageParameter::Mode::automatic, 0.0};
+    o.theta = {StageParameter::Mode::automatic, 0.0};
+    o.drop_chains = filter_when_detected;
+    o.drop_chains_when_outliers = filter_when_detected;
+    o.tiles = tiles;
+    o.tile_points = tile_points;
+    return o;
+}
+
+// Regression: --auto dropped every curve of a noise band of half-width 0.5 (its zig-zag reads as a chain).
+TEST_CASE("auto chains: no outlier chains on noise bands and clean curves, so the filter stays off", "[chains][noise]") {
+    for (const auto& [kind, points, noise] : {std::tuple{"circles", 2000, 0.5}, std::tuple{"circles", 2000, 1.0},
+                                              std::tuple{"mixed", 20000, 0.0}, std::tuple{"figure8", 3000, 0.0}}) {
+        INFO(kind << " " << points << " noise " << noise);
+        const auto s = generate::generate_scene({kind, std::size_t(points), 1, noise, 0.0});
+        const Reconstruction with_verdict = reconstruct(s.points, automatic_modes(true));
+        testing::verify_reconstruction(s.points, with_verdict);
+        CHECK(!with_verdict.stats.outlier_chains);
+        CHECK(with_verdict.stats.dropped_curves == 0);
+        CHECK(testing::same_result(with_verdict, reconstruct(s.points, automatic_modes(false))));
+    }
+}
+
+TEST_CASE("auto chains: outlier chains are detected and filtered as --drop-chains does, on every path", "[chains][tiled]") {
+    for (double outliers : {0.2, 0.6}) {
+        INFO("outliers " << outliers);
+        const auto s = generate::generate_scene({"mixed", 20000, 3, 0.0, outliers});
+        Options forced = filtered(1);
+        Options when_detected = forced;
+        when_detected.drop_chains_when_outliers = true;
+        const Reconstruction global = reconstruct(s.points, when_detected);
+        testing::verify_reconstruction(s.points, global);
+        CHECK(global.stats.outlier_chains);
+        REQUIRE(testing::same_result(global, reconstruct(s.points, forced)));
+        for (std::size_t tile_points : {300, 3000}) {
+            when_detected.tiles = 0;
+            when_detected.tile_points = tile_points;
+            REQUIRE(testing::same_result(global, reconstruct(s.points, when_detected)));
+        }
+    }
+}

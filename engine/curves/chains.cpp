@@ -10,6 +10,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "engine/geometry/edge_order.hpp"
+
 namespace peel {
 namespace {
 
@@ -155,6 +157,24 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
         drop[c] = spurious(total[component[c]]);
     }
     return drop;
+}
+
+bool outlier_chains(const Curves& curves, std::span<const Point> points, const std::vector<char>& drop) {
+    std::vector<double> dropped, kept;  // squared edge lengths
+    for (std::size_t c = 0; c < curves.size(); ++c) {
+        const auto ids = curves.vertices(c);
+        std::vector<double>& to = drop[c] ? dropped : kept;
+        for (std::size_t i = 0; i + 1 < ids.size(); ++i) to.push_back(squared_length(points[ids[i]], points[ids[i + 1]]));
+        if (curves.info[c].kind == CurveKind::closed && ids.size() > 2)
+            to.push_back(squared_length(points[ids.back()], points[ids.front()]));
+    }
+    if (dropped.empty() || kept.empty()) return false;
+    const auto median = [](std::vector<double>& v) {
+        const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+        std::nth_element(v.begin(), middle, v.end());
+        return *middle;
+    };
+    return median(dropped) >= kOutlierEdgeRatio * kOutlierEdgeRatio * median(kept);
 }
 
 bool spurious_path(std::span<const Point> points, std::span<const PointId> ids, bool closed) {

@@ -129,6 +129,17 @@ void restore_among_curves(std::span<const Point> points, const Options& options,
 
 void finish_plain(std::span<const Point> points, const Options& options, std::span<const PointId> vertices,
                   Reconstruction& r) {
+    if (options.drop_chains && options.drop_chains_when_outliers) {
+        Options decided = options;  // the first pass's verdict holds for every later pass
+        decided.drop_chains_when_outliers = false;
+        decided.drop_chains = r.stats.outlier_chains;
+        if (decided.drop_chains) {
+            finish_plain(points, decided, vertices, r);
+        } else if (theta_after_filter(options)) {
+            adopt_later_pass(r, reconstruct_ids(points, decided, vertices));  // the first pass left ϑ for later
+        }
+        return;
+    }
     remove_outliers(points, before_theta(options), {vertices.begin(), vertices.end()}, r);
     restore_among_curves(points, options, vertices, r, false);
 }

@@ -33,6 +33,8 @@ void restore_among_curves(std::span<const Point> points, const Options& options,
 
 // The plain pipeline's passes after its first: the outlier rounds (with the
 // chain filter), then ϑ among the curves they kept (see theta_after_filter).
+// With drop_chains_when_outliers they run only where the first pass found
+// outlier chains; elsewhere the result is the first pass's, with ϑ.
 void finish_plain(std::span<const Point> points, const Options& options, std::span<const PointId> vertices,
                   Reconstruction& r);
 

@@ -34,6 +34,7 @@ PathPlan full_plan(const Options& options) {
     PathPlan plan;
     plan.theta = options.theta;
     plan.drop_chains = options.drop_chains;
+    plan.drop_chains_when_outliers = options.drop_chains_when_outliers;
     plan.jump_ratio = options.jump_ratio;
     if (!options.drop_chains) plan.edges_ready = options.edges_ready;  // with the filter the edges come last
     return plan;

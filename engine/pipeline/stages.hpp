@@ -39,6 +39,7 @@ struct PathPlan {
     StageParameter theta;   // ϑ: off, a value or automatic
     bool curves = true;     // false: stop after the stars (the μ stage's first pass)
     bool drop_chains = false;  // the spurious-chain filter (engine/curves/chains.hpp)
+    bool drop_chains_when_outliers = false;  // the filter drops curves only where outlier_chains() says so
     double jump_ratio = 0.0;   // > 0: the jump filter (engine/curves/chains.hpp)
     // ϑ auto joins only ends on real pieces (ends_of_real_curves); off on μ centres, which
     // outliers no longer reach and whose pieces have few vertices between crossings.

@@ -185,6 +185,7 @@ Options engine_options(const ReconstructArgs& args) {
     options.refine = args.refine;
     options.theta = args.theta;
     options.drop_chains = args.drop_chains;
+    options.drop_chains_when_outliers = args.drop_chains_when_outliers;
     options.jump_ratio = args.jump_ratio;
     return options;
 }
@@ -239,7 +240,10 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
         {"--drop-chains", "", "", "drop curves of fewer than 8 vertices or a mean turning angle above 0.5 rad "
          "(outlier chains), then take spurs and long tails (curve ends that a smoother curve replaces) and "
          "detours (zig-zags the curve bypasses without them) out as outliers and reconstruct again",
-         [](A& a, std::string_view) { a.drop_chains = true; },
+         [](A& a, std::string_view) {
+             a.drop_chains = true;
+             a.drop_chains_when_outliers = false;
+         },
          [](const A& a) { return a.drop_chains ? "true" : "false"; }},
         {"--auto", "", "", "detect and apply what the input needs: --mu auto --theta auto --drop-chains "
          "(options after it override; where nothing is detected the output is the plain one only when "
@@ -248,6 +252,7 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
              a.mu = StageParameter{StageParameter::Mode::automatic, 0.0};
              a.theta = StageParameter{StageParameter::Mode::automatic, 0.0};
              a.drop_chains = true;
+             a.drop_chains_when_outliers = true;
          },
          [](const A& a) {
              return a.mu.mode == StageParameter::Mode::automatic && a.theta.mode == StageParameter::Mode::automatic &&

@@ -36,6 +36,7 @@ struct ReconstructArgs {
     bool refine = Options{}.refine;
     StageParameter theta;
     bool drop_chains = Options{}.drop_chains;
+    bool drop_chains_when_outliers = Options{}.drop_chains_when_outliers;
     double jump_ratio = Options{}.jump_ratio;
     std::string report;
     bool quiet = false;

@@ -62,7 +62,8 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"crossing_edges", std::to_string(s.crossing_edges)},
             {"junctions", std::to_string(s.junctions)},
             {"faces", std::to_string(s.faces)},
-            {"loose_ends", std::to_string(s.loose_ends)}};
+            {"loose_ends", std::to_string(s.loose_ends)},
+            {"outlier_chains", s.outlier_chains ? "true" : "false"}};
 }
 
 // The outlier note of the summary: how many isolated points --drop-chains took out, in how many rounds.

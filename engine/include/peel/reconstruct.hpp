@@ -37,6 +37,8 @@ struct Options {
     StageParameter theta;         // self-intersection restoration with ϑ (docs/design.md §6)
     bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper), take
                                   // the vertices left isolated out as outliers and reconstruct the rest again
+    bool drop_chains_when_outliers = false;  // with drop_chains: only where the first pass shows
+                                             // outlier chains (Stats::outlier_chains; --auto)
     double jump_ratio = 0.0;      // > 0 (at least 1): drop every edge more than this many times longer than
                                   // every other edge at both its ends (a jump across a gap; beyond the paper)
     std::function<void(double)> progress;  // if set: the fraction of tiles done, from the calling thread
@@ -89,6 +91,8 @@ struct Stats {
     std::size_t junctions = 0;        // vertices of degree >= 3 (made by ϑ)
     std::size_t faces = 0;            // faces through junctions (Reconstruction::faces)
     std::size_t loose_ends = 0;       // vertices of degree 1 left after ϑ
+    bool outlier_chains = false;      // the chain filter's verdict on the first pass: the curves it would drop
+                                      // have edges kOutlierEdgeRatio times longer than those it keeps
     std::size_t dropped_curves = 0;   // curves the spurious-chain filter removed
     std::size_t dropped_edges = 0;    // their edges
     std::size_t jump_edges = 0;       // edges the jump filter removed
