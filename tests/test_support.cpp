@@ -230,6 +230,7 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
            s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices &&
            s.dropped_curves == t.dropped_curves && s.dropped_edges == t.dropped_edges && a.outliers == b.outliers &&
            s.jump_edges == t.jump_edges && s.outlier_chains == t.outlier_chains &&
+           s.outlier_edge_ratio == t.outlier_edge_ratio &&
            s.outliers == t.outliers && s.outlier_rounds == t.outlier_rounds && s.uncovered == t.uncovered &&
            s.mu_choice == t.mu_choice && s.refined_vertices == t.refined_vertices &&
            a.refined.points == b.refined.points && a.refined.curves.ids == b.refined.curves.ids &&

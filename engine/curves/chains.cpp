@@ -159,7 +159,7 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
     return drop;
 }
 
-bool outlier_chains(const Curves& curves, std::span<const Point> points, const std::vector<char>& drop) {
+double outlier_edge_ratio(const Curves& curves, std::span<const Point> points, const std::vector<char>& drop) {
     std::vector<double> dropped, kept;  // squared edge lengths
     for (std::size_t c = 0; c < curves.size(); ++c) {
         const auto ids = curves.vertices(c);
@@ -168,13 +168,14 @@ bool outlier_chains(const Curves& curves, std::span<const Point> points, const s
         if (curves.info[c].kind == CurveKind::closed && ids.size() > 2)
             to.push_back(squared_length(points[ids.back()], points[ids.front()]));
     }
-    if (dropped.empty() || kept.empty()) return false;
+    if (dropped.empty() || kept.empty()) return 0.0;
     const auto median = [](std::vector<double>& v) {
         const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
         std::nth_element(v.begin(), middle, v.end());
         return *middle;
     };
-    return median(dropped) >= kOutlierEdgeRatio * kOutlierEdgeRatio * median(kept);
+    const double kept_median = median(kept);
+    return kept_median > 0.0 ? std::sqrt(median(dropped) / kept_median) : 0.0;
 }
 
 bool spurious_path(std::span<const Point> points, std::span<const PointId> ids, bool closed) {

@@ -29,15 +29,14 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
 // Outlier chains are detected when the curves the filter drops have a median
 // edge this many times the median edge of the curves it keeps: Steps 1-2 link
 // scattered outliers with edges of the outliers' spacing, while the short or
-// bent pieces of a sparse clean drawing have its own spacing (bench/quality.py's
-// inputs: 8-28x with 20-60 % outliers, at most 1.05x on every clean drawing,
-// figure-eight and noise band).
+// bent pieces of a sparse clean drawing have its own spacing (bench/outlier_verdict.py
+// measures the ratio on the quality bench's inputs).
 constexpr double kOutlierEdgeRatio = 3.0;
 
-// True when the curves flagged in drop (spurious_curves) are outlier chains:
-// some are flagged, some are not, and the flagged ones' median edge is at least
-// kOutlierEdgeRatio times the others'. Uses only the curves, so every path agrees.
-bool outlier_chains(const Curves& curves, std::span<const Point> points, const std::vector<char>& drop);
+// The median edge of the curves flagged in drop (spurious_curves) over the
+// median edge of the others; 0 where either set is empty. Outlier chains are
+// detected at kOutlierEdgeRatio or more. Uses only the curves, so every path agrees.
+double outlier_edge_ratio(const Curves& curves, std::span<const Point> points, const std::vector<char>& drop);
 
 // True when a path through ids (closed: a cycle) is what spurious_curves drops.
 bool spurious_path(std::span<const Point> points, std::span<const PointId> ids, bool closed);

@@ -112,7 +112,8 @@ void finish_curves(std::span<const Point> points, std::span<const PointId> skipp
         assemble_curves(points, skipped, r.edges, plan.drop_chains ? std::function<void()>{} : edges_read);
     if (plan.drop_chains) {
         std::vector<char> drop = spurious_curves(assembled.curves, points);
-        r.stats.outlier_chains = outlier_chains(assembled.curves, points, drop);
+        r.stats.outlier_edge_ratio = outlier_edge_ratio(assembled.curves, points, drop);
+        r.stats.outlier_chains = r.stats.outlier_edge_ratio >= kOutlierEdgeRatio;
         if (plan.drop_chains_when_outliers && !r.stats.outlier_chains) drop.assign(drop.size(), 0);
         r.stats.dropped_curves = static_cast<std::size_t>(std::count(drop.begin(), drop.end(), char{1}));
         if (r.stats.dropped_curves > 0) {

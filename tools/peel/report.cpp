@@ -63,6 +63,7 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"junctions", std::to_string(s.junctions)},
             {"faces", std::to_string(s.faces)},
             {"loose_ends", std::to_string(s.loose_ends)},
+            {"outlier_edge_ratio", number(s.outlier_edge_ratio)},
             {"outlier_chains", s.outlier_chains ? "true" : "false"}};
 }
 

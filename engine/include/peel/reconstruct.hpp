@@ -91,8 +91,9 @@ struct Stats {
     std::size_t junctions = 0;        // vertices of degree >= 3 (made by ϑ)
     std::size_t faces = 0;            // faces through junctions (Reconstruction::faces)
     std::size_t loose_ends = 0;       // vertices of degree 1 left after ϑ
-    bool outlier_chains = false;      // the chain filter's verdict on the first pass: the curves it would drop
-                                      // have edges kOutlierEdgeRatio times longer than those it keeps
+    double outlier_edge_ratio = 0.0;  // the chain filter on the first pass: the median edge of the curves it
+                                      // would drop over that of the curves it keeps (0: either is empty)
+    bool outlier_chains = false;      // that ratio is at least 3 (kOutlierEdgeRatio): outlier chains
     std::size_t dropped_curves = 0;   // curves the spurious-chain filter removed
     std::size_t dropped_edges = 0;    // their edges
     std::size_t jump_edges = 0;       // edges the jump filter removed
