@@ -227,7 +227,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     filtered.jump_ratio = 3.0, filtered.drop_chains = true;
     const Reconstruction global_filtered = peel::reconstruct(points, filtered);
     check_invariants(points, global_filtered);
-    filtered.tiles = 0, filtered.threads = 2, filtered.tile_points = 24;
+    filtered.path = Options::Path::automatic;
+    filtered.threads = 2;
+    filtered.tile_points = 24;
     check_same(global_filtered, peel::reconstruct(points, filtered));
     return 0;
 }

@@ -1,7 +1,7 @@
 // The Python module `peel`: reconstruct NumPy point arrays with the CLI's
 // options, readers and writers. The keyword arguments are the CLI's
-// `peel reconstruct` options (tools/peel/options.cpp), so names, defaults,
-// parsing and messages are declared once.
+// `peel reconstruct` options of Scope::engine (tools/peel/options.cpp): names,
+// defaults, parsing, messages and the docstring come from that one table.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -31,10 +31,36 @@ namespace py = pybind11;
 namespace peel::python {
 namespace {
 
-// The CLI options a Python call has no use for (files, the terminal, the streaming path).
-constexpr std::string_view kNotForPython[] = {"--output", "--format", "--crs", "--report", "--quiet", "--progress",
-                                              "--stream", "--memory", "--tmp", "--block-points",
-                                              "--size", "--svg-points"};  // writing: Result.write's
+// The Python keyword of a CLI option: --tile-points is tile_points, and a
+// --no-X flag is the keyword X=bool (--no-refine: refine=False).
+std::string keyword_of(const cli::OptionSpec<cli::ReconstructArgs>& spec) {
+    std::string name(spec.name.substr(2));
+    if (spec.value_name.empty() && name.starts_with("no-")) name.erase(0, 3);
+    for (char& c : name) c = c == '-' ? '_' : c;
+    return name;
+}
+
+// The reconstruct options a Python call takes, by keyword (the engine's; the
+// files, the terminal and the streaming path are the CLI's, writing is Result.write's).
+const cli::OptionSpec<cli::ReconstructArgs>* python_option(const std::string& keyword) {
+    for (const auto& spec : cli::reconstruct_options())
+        if (spec.scope == cli::Scope::engine && keyword_of(spec) == keyword) return &spec;
+    return nullptr;
+}
+
+// reconstruct()'s docstring: every keyword with its default, from the table.
+std::string reconstruct_doc() {
+    const cli::ReconstructArgs defaults;
+    std::string doc = "reconstruct(points, *";
+    for (const auto& spec : cli::reconstruct_options()) {
+        if (spec.scope != cli::Scope::engine) continue;
+        doc += ", " + keyword_of(spec) + "=";
+        const std::string shown = spec.show(defaults);
+        if (spec.value_name.empty()) doc += spec.name.starts_with("--no-") ? "True" : "False";  // flags: not given
+        else doc += shown == "off" ? "None" : shown;
+    }
+    return doc + "): the options of `peel reconstruct`";
+}
 
 // The points of a NumPy array: the array's own memory for a C-contiguous float64
 // (N, 2) array, else a float64 copy of its first two columns.
@@ -75,23 +101,17 @@ InputPoints input_points(const py::object& object) {
 cli::ReconstructArgs reconstruct_args(const py::kwargs& kwargs) {
     cli::ReconstructArgs args;
     for (const auto& [key, value] : kwargs) {
-        std::string name = "--" + py::cast<std::string>(key);
-        for (char& c : name) c = c == '_' ? '-' : c;
-        if (name == "--refine") {  // the CLI spells it --no-refine
-            args.refine = py::cast<bool>(value);
-            continue;
-        }
-        const auto& table = cli::reconstruct_options();
-        const auto spec = std::find_if(table.begin(), table.end(), [&](const auto& s) { return s.name == name; });
-        const bool refused = std::find(std::begin(kNotForPython), std::end(kNotForPython), name) != std::end(kNotForPython);
-        if (spec == table.end() || refused || name == "--no-refine")
-            throw py::type_error("reconstruct() got an unexpected keyword argument '" + py::cast<std::string>(key) + "'");
+        const std::string keyword = py::cast<std::string>(key);
+        const auto* spec = python_option(keyword);
+        if (spec == nullptr) throw py::type_error("reconstruct() got an unexpected keyword argument '" + keyword + "'");
         if (value.is_none()) continue;
-        if (spec->value_name.empty()) {
-            if (py::cast<bool>(value)) spec->set(args, "");
+        if (!spec->value_name.empty()) {
+            spec->set(args, py::cast<std::string>(py::str(value)));
             continue;
         }
-        spec->set(args, py::cast<std::string>(py::str(value)));
+        // A flag: X=True sets it; a --no-X flag is set by X=False.
+        const bool negated = spec->name.starts_with("--no-");
+        if (py::cast<bool>(value) != negated) spec->set(args, "");
     }
     return args;
 }
@@ -100,7 +120,10 @@ cli::ReconstructArgs reconstruct_args(const py::kwargs& kwargs) {
 py::array_t<std::int64_t> edge_array(std::span<const Edge> edges) {
     py::array_t<std::int64_t> out({static_cast<py::ssize_t>(edges.size()), py::ssize_t{2}});
     auto view = out.mutable_unchecked<2>();
-    for (std::size_t i = 0; i < edges.size(); ++i) view(i, 0) = edges[i].a, view(i, 1) = edges[i].b;
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+        view(i, 0) = edges[i].a;
+        view(i, 1) = edges[i].b;
+    }
     return out;
 }
 
@@ -257,7 +280,7 @@ std::unique_ptr<Result> reconstruct(const py::object& points, const py::kwargs& 
     cli::ReconstructArgs args = reconstruct_args(kwargs);
     args.inputs = {"<array>"};  // what the report names as its input
     InputPoints in = input_points(points);
-    Options options = cli::engine_options(args);
+    Options options = args.engine;
     options.progress = [](double) {
         py::gil_scoped_acquire held;
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -305,7 +328,8 @@ std::vector<Edge> edges_of(const py::object& object, const char* what) {
     if (a.ndim() != 2 || a.shape(1) != 2) throw py::value_error(std::string(what) + ": expected an (M, 2) array of ids");
     std::vector<Edge> edges(static_cast<std::size_t>(a.shape(0)));
     for (std::size_t i = 0; i < edges.size(); ++i) {
-        const std::int64_t x = a.data()[2 * i], y = a.data()[2 * i + 1];
+        const std::int64_t x = a.data()[2 * i];
+        const std::int64_t y = a.data()[2 * i + 1];
         if (x < 0 || y < 0 || x > 0xffffffffLL || y > 0xffffffffLL) throw py::value_error(std::string(what) + ": negative or too large id");
         edges[i] = make_edge(static_cast<PointId>(x), static_cast<PointId>(y));
     }
@@ -326,17 +350,30 @@ py::dict evaluate(const py::object& points, const py::object& truth, const py::o
     }
     const auto topology = [](const evaluate::Topology& x) {
         py::dict d;
-        d["components"] = x.components, d["closed"] = x.closed, d["open"] = x.open, d["holes"] = x.holes;
-        d["junctions"] = x.junctions, d["crossings"] = x.crossings;
+        d["components"] = x.components;
+        d["closed"] = x.closed;
+        d["open"] = x.open;
+        d["holes"] = x.holes;
+        d["junctions"] = x.junctions;
+        d["crossings"] = x.crossings;
         return d;
     };
     py::dict edges, distance, topo, out;
-    edges["truth"] = ev.edges.truth, edges["result"] = ev.edges.result, edges["matched"] = ev.edges.matched;
-    edges["precision"] = ev.edges.precision, edges["recall"] = ev.edges.recall, edges["f1"] = ev.edges.f1;
-    distance["hausdorff"] = ev.distance.hausdorff, distance["rms"] = ev.distance.rms;
-    distance["spacing"] = ev.distance.spacing, distance["median_truth_edge"] = ev.distance.median_truth_edge;
-    topo["truth"] = topology(ev.truth), topo["result"] = topology(ev.result);
-    out["edges"] = edges, out["distance"] = distance, out["topology"] = topo;
+    edges["truth"] = ev.edges.truth;
+    edges["result"] = ev.edges.result;
+    edges["matched"] = ev.edges.matched;
+    edges["precision"] = ev.edges.precision;
+    edges["recall"] = ev.edges.recall;
+    edges["f1"] = ev.edges.f1;
+    distance["hausdorff"] = ev.distance.hausdorff;
+    distance["rms"] = ev.distance.rms;
+    distance["spacing"] = ev.distance.spacing;
+    distance["median_truth_edge"] = ev.distance.median_truth_edge;
+    topo["truth"] = topology(ev.truth);
+    topo["result"] = topology(ev.result);
+    out["edges"] = edges;
+    out["distance"] = distance;
+    out["topology"] = topo;
     return out;
 }
 
@@ -349,8 +386,12 @@ PYBIND11_MODULE(peel, m) {
     py::register_exception_translator([](std::exception_ptr p) {
         try {
             if (p) std::rethrow_exception(p);
-        } catch (const peel::io::IoError& e) {
+        } catch (const peel::FileError& e) {  // io::IoError among them
             PyErr_SetString(PyExc_OSError, e.what());
+        } catch (const peel::InvalidOption& e) {
+            PyErr_SetString(PyExc_ValueError, e.what());
+        } catch (const peel::TooManyPoints& e) {
+            PyErr_SetString(PyExc_ValueError, e.what());
         } catch (const peel::cli::UsageError& e) {
             PyErr_SetString(PyExc_ValueError, e.what());
         }
@@ -370,9 +411,8 @@ PYBIND11_MODULE(peel, m) {
              "writes the result as the CLI does (format from the extension or format=; size=\"WxH\" for .png, "
              "svg_points= all, sample or none for .svg and .png)")
         .def("__repr__", &Result::repr);
-    m.def("reconstruct", &reconstruct, py::arg("points"),
-          "reconstruct(points, *, mu=None, theta=None, drop_chains=False, jump_ratio=None, keep_uncovered=False, "
-          "refine=True, tiles=0, threads=0, tile_points=8192): the options of `peel reconstruct`");
+    static const std::string doc = reconstruct_doc();  // pybind11 keeps the pointer
+    m.def("reconstruct", &reconstruct, py::arg("points"), doc.c_str());
     m.def("read_points", &read_points, py::arg("paths"), "the points of one file or a list of files, (N, 2) float64");
     m.def("generate", &generate, py::arg("scene"), py::arg("points") = 10000, py::arg("seed") = 1,
           py::arg("noise") = 0.0, py::arg("outliers") = 0.0, "(points, truth edges) of a generated scene");

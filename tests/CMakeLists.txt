@@ -38,6 +38,8 @@ peel_add_test(test_noise test_noise.cpp test_support.cpp)
 # test_noise checks the greedy order itself, so it reads the engine's internal header.
 target_include_directories(test_noise PRIVATE ${CMAKE_SOURCE_DIR})
 peel_add_test(test_chains test_chains.cpp test_support.cpp)
+# test_chains holds the public filter limits (peel/reconstruct.hpp) to the engine's, an engine-internal header.
+target_include_directories(test_chains PRIVATE ${CMAKE_SOURCE_DIR})
 peel_add_test(test_cli test_cli.cpp test_support.cpp binary_fixtures.cpp)
 add_dependencies(test_cli peel)
 peel_add_test(test_outputs test_outputs.cpp test_support.cpp binary_fixtures.cpp)

@@ -8,18 +8,26 @@
 
 #include <catch2/catch.hpp>
 
+#include "engine/curves/chains.hpp"
 #include "peel/generate/scenes.hpp"
 #include "peel/reconstruct.hpp"
 #include "test_support.hpp"
 
 using namespace peel;
 
+// The limits --drop-chains' help prints are the ones the filter applies.
+static_assert(peel::kChainMinVertices == peel::kMinChainVertices);
+static_assert(peel::kChainMaxMeanTurn == peel::kMaxMeanTurn);
+
 namespace {
 
 // Reconstruction options with the filter on.
 Options filtered(unsigned tiles, std::size_t tile_points = 8192, unsigned threads = 0) {
     Options o;
-    o.drop_chains = true, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    o.drop_chains = true;
+    set_tiles(o, tiles);
+    o.tile_points = tile_points;
+    o.threads = threads;
     return o;
 }
 
@@ -60,7 +68,7 @@ TEST_CASE("chains: theta auto after the filter restores the crossings of clean f
     CHECK(precision(r.edges, s.truth) >= 0.99);
     CHECK(recall(r.edges, s.truth) >= 0.99);
     Options global = o;
-    global.tiles = 1;
+    global.path = Options::Path::global;
     REQUIRE(testing::same_result(r, reconstruct(s.points, global)));
 }
 
@@ -244,7 +252,9 @@ TEST_CASE("chains: with mu the outliers come from the retained set, the same on 
     std::set_intersection(global.outliers.begin(), global.outliers.end(), global.removed.begin(), global.removed.end(),
                           std::back_inserter(both));
     CHECK(both.empty());
-    o.tiles = 0, o.tile_points = 400, o.threads = 2;
+    o.path = Options::Path::automatic;
+    o.tile_points = 400;
+    o.threads = 2;
     REQUIRE(testing::same_result(global, reconstruct(s.points, o)));
 }
 
@@ -269,7 +279,10 @@ std::pair<std::vector<Point>, std::vector<Edge>> arcs_with_gap(double gap) {
 // Options with the jump filter at `ratio`.
 Options jumps(double ratio, unsigned tiles = 1, std::size_t tile_points = 8192, unsigned threads = 0) {
     Options o;
-    o.jump_ratio = ratio, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    o.jump_ratio = ratio;
+    set_tiles(o, tiles);
+    o.tile_points = tile_points;
+    o.threads = threads;
     return o;
 }
 
@@ -312,5 +325,5 @@ TEST_CASE("jumps: clean curves keep every edge, noisy ones agree on every path",
 TEST_CASE("jumps: a ratio below 1 or not finite is refused", "[chains][jumps][errors]") {
     const auto [points, arcs] = arcs_with_gap(10.0);
     for (double bad : {0.5, -1.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
-        CHECK_THROWS_AS(reconstruct(points, jumps(bad)), std::invalid_argument);
+        CHECK_THROWS_AS(reconstruct(points, jumps(bad)), InvalidOption);
 }

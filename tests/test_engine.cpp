@@ -18,7 +18,7 @@ namespace {
 // sizes and thread counts; checks all invariants and that every path agrees.
 Reconstruction checked(const std::vector<Point>& points) {
     Options global;
-    global.tiles = 1;
+    global.path = Options::Path::global;
     Reconstruction r = reconstruct(points, global);
     verify_reconstruction(points, r);
     for (auto [tile_points, threads] : {std::pair<std::size_t, unsigned>{300, 1}, {2000, 2}, {8192, 0}}) {
@@ -202,4 +202,60 @@ TEST_CASE("shuffled input gives the same geometry", "[engine][order]") {
         CHECK(rs.stats.closed_curves == r.stats.closed_curves);
         CHECK(rs.stats.holes == r.stats.holes);
     }
+}
+
+TEST_CASE("the error family carries its data", "[engine][errors]") {
+    CHECK_NOTHROW(check_point_count(kMaxPoints));
+    try {
+        check_point_count(kMaxPoints + 1);
+        FAIL("no TooManyPoints");
+    } catch (const TooManyPoints& e) {
+        CHECK(e.count() == kMaxPoints + 1);
+        CHECK(e.limit() == kMaxPoints);
+        CHECK(std::string(e.what()).starts_with("too many points for 32-bit ids"));
+    }
+    const std::vector<Point> points = circle(40, 10.0);
+    Options bad;
+    bad.jump_ratio = 0.5;
+    try {
+        reconstruct(points, bad);
+        FAIL("no InvalidOption");
+    } catch (const InvalidOption& e) {
+        CHECK(e.name() == "jump_ratio");
+        CHECK(e.value() == std::to_string(0.5));
+    }
+    Options off;
+    CHECK_THROWS_AS(simplify(points, off), InvalidOption);
+    const FileError file("pts.xy", 3, "expected a number");
+    CHECK(std::string(file.what()) == "pts.xy:3: expected a number");
+    CHECK(file.file() == "pts.xy");
+    CHECK(file.line() == 3);
+    const Error& base = file;  // one family: a caller catches peel::Error
+    CHECK(std::string(base.what()) == file.what());
+}
+
+TEST_CASE("the path: --tiles N maps onto Options::path and tile_count", "[engine][tiled]") {
+    Options o;
+    CHECK(o.path == Options::Path::automatic);
+    set_tiles(o, 1);
+    CHECK(o.path == Options::Path::global);
+    CHECK(o.tile_count == 0);
+    set_tiles(o, 6);
+    CHECK(o.path == Options::Path::tiled);
+    CHECK(o.tile_count == 6);
+    set_tiles(o, 0);
+    CHECK(o.path == Options::Path::automatic);
+    CHECK(o.tile_count == 0);
+    // About N tiles: the stats count them; the edges are the global path's.
+    const auto s = generate::generate_scene({"mixed", 6000, 3, 0.0, 0.0});
+    Options global;
+    global.path = Options::Path::global;
+    const Reconstruction g = reconstruct(s.points, global);
+    CHECK(g.stats.tiles == 0);
+    Options tiled;
+    tiled.path = Options::Path::tiled;
+    tiled.tile_count = 6;
+    const Reconstruction t = reconstruct(s.points, tiled);
+    CHECK(t.stats.tiles >= 2);
+    CHECK(testing::same_result(g, t));
 }

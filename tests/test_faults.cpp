@@ -41,7 +41,9 @@ namespace {
 // Options that pick a path: tiles, threads, points per tile.
 Options paths(unsigned tiles, unsigned threads, std::size_t tile_points) {
     Options o;
-    o.tiles = tiles, o.threads = threads, o.tile_points = tile_points;
+    set_tiles(o, tiles);
+    o.threads = threads;
+    o.tile_points = tile_points;
     return o;
 }
 

@@ -37,7 +37,11 @@ generate::Scene scene(const std::string& kind, std::size_t n, double noise, doub
 Options with(StageParameter mu, StageParameter theta, unsigned tiles = 1, std::size_t tile_points = 8192,
              unsigned threads = 0) {
     Options o;
-    o.mu = mu, o.theta = theta, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    o.mu = mu;
+    o.theta = theta;
+    set_tiles(o, tiles);
+    o.tile_points = tile_points;
+    o.threads = threads;
     return o;
 }
 
@@ -142,7 +146,7 @@ TEST_CASE("mu: the centres follow the greedy rule and the retained set rule", "[
         for (double mu : {0.5, 2.0, 6.0}) {
             Options options = with({Mode::value, mu}, {});
             options.keep_uncovered = keep_uncovered;
-            const Reconstruction r = simplify(s.points, options);
+            const Simplification r = simplify(s.points, options);
             CHECK(r.stats.flower_vertices == flowers.size());
             // The centres are exactly the plain greedy selection over the flower vertices.
             REQUIRE(r.centres == brute_centres(s.points, flowers, mu));
@@ -421,10 +425,10 @@ TEST_CASE("noise verdict: collinear points and fewer than 4 points never read as
 
 TEST_CASE("mu and theta: bad parameters are refused", "[noise]") {
     const auto s = scene("circles", 500, 0.0, 0.0);
-    REQUIRE_THROWS_AS(reconstruct(s.points, with({Mode::value, -1.0}, {})), std::invalid_argument);
-    REQUIRE_THROWS_AS(reconstruct(s.points, with({}, {Mode::value, NAN})), std::invalid_argument);
-    REQUIRE_THROWS_AS(reconstruct(s.points, with({}, {Mode::spacing_multiple, 2.0})), std::invalid_argument);
-    REQUIRE_THROWS_AS(simplify(s.points, with({}, {})), std::invalid_argument);
+    REQUIRE_THROWS_AS(reconstruct(s.points, with({Mode::value, -1.0}, {})), InvalidOption);
+    REQUIRE_THROWS_AS(reconstruct(s.points, with({}, {Mode::value, NAN})), InvalidOption);
+    REQUIRE_THROWS_AS(reconstruct(s.points, with({}, {Mode::spacing_multiple, 2.0})), InvalidOption);
+    REQUIRE_THROWS_AS(simplify(s.points, with({}, {})), InvalidOption);
 }
 
 TEST_CASE("mu and theta: degenerate inputs", "[noise][crossings]") {

@@ -17,7 +17,7 @@ namespace {
 // Engine edges (global and tiled path) equal reference edges, and the invariants hold.
 void check_against_reference(const std::vector<Point>& points, std::size_t tile_points = 500) {
     Options global;
-    global.tiles = 1;
+    global.path = Options::Path::global;
     const Reconstruction r = reconstruct(points, global);
     testing::verify_reconstruction(points, r);
     REQUIRE(r.edges == testing::reference_edges(points));

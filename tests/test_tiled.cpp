@@ -18,7 +18,7 @@ namespace {
 void require_tiled_equals_global(const std::vector<Point>& points, std::initializer_list<std::size_t> tile_sizes,
                                  std::initializer_list<unsigned> thread_counts = {1, 2, 4}) {
     Options global;
-    global.tiles = 1;
+    global.path = Options::Path::global;
     const Reconstruction g = reconstruct(points, global);
     testing::verify_reconstruction(points, g);
     for (std::size_t tile_points : tile_sizes) {
@@ -113,17 +113,20 @@ TEST_CASE("edges_ready is handed the final edges once on every path, and what it
     const std::vector<Point> points = scene("mixed", 20000, 31, 0.0, 0.2);
     const StageParameter automatic{StageParameter::Mode::automatic, 0.0};
     std::vector<Options> runs(9);
-    runs[0].tiles = 1;
+    runs[0].path = Options::Path::global;
     runs[1].tile_points = 500;
     runs[2].threads = 1;
     runs[3].theta = automatic;
     runs[4].drop_chains = true;
     runs[5].mu = automatic;
-    runs[6].tiles = 1, runs[6].mu = automatic, runs[6].drop_chains = true;
+    runs[6].path = Options::Path::global;
+    runs[6].mu = automatic;
+    runs[6].drop_chains = true;
     // μ that simplifies vertices away: the inner runs see renumbered subsets and must not hand theirs over.
     const StageParameter twice_spacing{StageParameter::Mode::spacing_multiple, 2.0};
     runs[7].mu = twice_spacing;
-    runs[8].mu = twice_spacing, runs[8].tiles = 1;
+    runs[8].mu = twice_spacing;
+    runs[8].path = Options::Path::global;
     for (std::size_t k = 0; k < runs.size(); ++k) {
         Options options = runs[k];
         std::size_t calls = 0;
@@ -138,7 +141,7 @@ TEST_CASE("edges_ready is handed the final edges once on every path, and what it
     }
     for (unsigned tiles : {0u, 1u}) {
         Options failing;
-        failing.tiles = tiles;
+        set_tiles(failing, tiles);
         failing.edges_ready = [](std::span<const Edge>) { throw std::runtime_error("sink failed"); };
         REQUIRE_THROWS_WITH(reconstruct(points, failing), "sink failed");
     }

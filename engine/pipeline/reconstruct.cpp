@@ -93,7 +93,7 @@ Reconstruction run_path(std::span<const Point> points, const Options& options, c
     Reconstruction r;
     r.stats.points = points.size();
     StageClock clock(r.stats.stages);
-    if (options.tiles != 1) {
+    if (options.path != Options::Path::global) {
         try {
             run_tiled(points, options, plan, r, clock, summary);
             r.stats.noise_detected = noise_verdict(r.stats);
@@ -562,18 +562,32 @@ void refine_stage(std::span<const Point> points, Reconstruction& r) {
 
 // Rejects inputs and parameters the engine cannot take.
 void check_request(std::span<const Point> points, const Options& options) {
-    if (points.size() >= std::size_t{0xffffffffu}) throw std::invalid_argument("too many points for 32-bit ids");
+    check_point_count(points.size());
     const auto check = [](const StageParameter& p, const char* name) {
         if (p.mode != StageParameter::Mode::off && p.mode != StageParameter::Mode::automatic &&
             !(p.value > 0.0 && p.value < std::numeric_limits<double>::infinity()))
-            throw std::invalid_argument(std::string(name) + " must be a positive finite number");
+            throw InvalidOption(name, std::to_string(p.value), "must be a positive finite number");
     };
     check(options.mu, "mu");
     if (options.jump_ratio != 0.0 && !(options.jump_ratio >= 1.0 && std::isfinite(options.jump_ratio)))
-        throw std::invalid_argument("the jump ratio must be 0 (off) or a finite number of at least 1");
+        throw InvalidOption("jump_ratio", std::to_string(options.jump_ratio),
+                            "must be 0 (off) or a finite number of at least 1");
     check(options.theta, "theta");
     if (options.theta.mode == StageParameter::Mode::spacing_multiple)
-        throw std::invalid_argument("theta is a ratio of edge lengths, not a multiple of the spacing");
+        throw InvalidOption("theta", std::to_string(options.theta.value) + "x",
+                            "theta is a ratio of edge lengths, not a multiple of the spacing");
+}
+
+// The μ stage's part of a run: its centres, removed and duplicate ids and its counts.
+Simplification simplification_of(Reconstruction&& r) {
+    Simplification s;
+    s.centres = std::move(r.centres);
+    s.removed = std::move(r.removed);
+    s.duplicates = std::move(r.duplicates);
+    s.mu = r.stats.mu;
+    s.mu_choice = r.stats.mu_choice;
+    s.stats = std::move(r.stats);
+    return s;
 }
 
 }  // namespace
@@ -674,21 +688,18 @@ Reconstruction reconstruct(std::span<const Point> points, const Options& options
     });
 }
 
-Reconstruction simplify(std::span<const Point> points, const Options& options) {
+Simplification simplify(std::span<const Point> points, const Options& options) {
     check_request(points, options);
-    if (!options.mu.on()) throw std::invalid_argument("simplify needs mu");
+    if (!options.mu.on()) throw InvalidOption("mu", "off", "simplify needs mu");
     return run_in_arena(options.threads, [&] {
         const Stars stars = read_stars_and_spacing(points, options);
-        if (options.mu.mode == StageParameter::Mode::automatic) {
-            Reconstruction r = simplify_and_reconstruct(points, options, stars).second;
-            r.edges.clear(), r.curves = {}, r.isolated.clear();
-            return r;
-        }
+        if (options.mu.mode == StageParameter::Mode::automatic)
+            return simplification_of(simplify_and_reconstruct(points, options, stars).second);
         const double mu = mu_distance(options.mu, stars.base.stats.median_spacing);
         Reconstruction r;
         r.stats.stages = stars.base.stats.stages;
         record_selection(stars, select(points, stars, mu, options.keep_uncovered), r);
-        return r;
+        return simplification_of(std::move(r));
     });
 }
 

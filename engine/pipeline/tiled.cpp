@@ -22,7 +22,8 @@ namespace {
 
 // The target tile size implied by the options.
 double tile_points_of(const Options& options, std::size_t point_count) {
-    if (options.tiles > 1) return std::max(1.0, double(point_count) / options.tiles);
+    if (options.path == Options::Path::tiled && options.tile_count > 0)
+        return std::max(1.0, double(point_count) / options.tile_count);
     return std::max<double>(1.0, double(options.tile_points));
 }
 

@@ -19,15 +19,17 @@ namespace peel::io {
 
 namespace {
 
-// Every accepted format name with the format it selects; the first of each is canonical.
+// Every accepted format name with the format it selects; the first of each is canonical,
+// and the canonical names are in the order formats() (the help texts) lists them.
 constexpr std::array<std::pair<std::string_view, Format>, 15> kNames{{
     {"edges", Format::edges},
     {"geojson", Format::geojson},
     {"json", Format::geojson},
+    {"geojsonl", Format::geojsonl},
     {"wkt", Format::wkt},
     {"csv", Format::csv},
     {"svg", Format::svg},
-    {"geojsonl", Format::geojsonl},
+    {"png", Format::png},
     {"obj", Format::obj},
     {"ply", Format::ply},
     {"gpkg", Format::gpkg},
@@ -35,7 +37,6 @@ constexpr std::array<std::pair<std::string_view, Format>, 15> kNames{{
     {"fgb", Format::fgb},
     {"flatgeobuf", Format::fgb},
     {"ogr", Format::ogr},
-    {"png", Format::png},
 }};
 
 constexpr std::string_view kOgrPrefix = "ogr:";
@@ -95,6 +96,13 @@ std::string_view format_name(Format f) {
     for (const auto& [text, format] : kNames)
         if (format == f) return text;
     return "unknown";
+}
+
+std::vector<Format> formats() {
+    std::vector<Format> listed;
+    for (const auto& [text, format] : kNames)
+        if (format_name(format) == text) listed.push_back(format);
+    return listed;
 }
 
 // The curves of a result as the curve formats show them: the refined ones

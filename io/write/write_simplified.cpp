@@ -14,7 +14,7 @@ void write_retained(AtomicFile& out, std::span<const Point> points, PointId id, 
 
 }  // namespace
 
-void write_simplified(const std::string& path, std::span<const Point> points, const Reconstruction& simplified) {
+void write_simplified(const std::string& path, std::span<const Point> points, const Simplification& simplified) {
     AtomicFile out(path);
     out.write("x y id role\n");
     const std::vector<PointId>& centres = simplified.centres;

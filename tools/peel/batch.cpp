@@ -44,7 +44,7 @@ struct Sharing {
 };
 
 Sharing share_cores(const BatchArgs& args, std::size_t inputs) {
-    const unsigned cores = args.job.threads ? args.job.threads : std::max(1u, std::thread::hardware_concurrency());
+    const unsigned cores = args.job.engine.threads ? args.job.engine.threads : std::max(1u, std::thread::hardware_concurrency());
     Sharing s;
     s.jobs = args.jobs ? args.jobs : std::min<unsigned>(cores, static_cast<unsigned>(std::max<std::size_t>(inputs, 1)));
     s.jobs = std::max(1u, std::min<unsigned>(s.jobs, static_cast<unsigned>(std::max<std::size_t>(inputs, 1))));
@@ -87,7 +87,7 @@ void run_job(const BatchArgs& args, io::Format format, const io::WriteOptions& w
         one.output = job.output;
         io::WriteOptions options = writing;
         carry_input_crs(one, format, options);
-        Options engine = engine_options(one);
+        Options engine = one.engine;
         engine.threads = threads;
         with_threads(threads, [&] {
             const std::vector<Point> points = io::read_points(one.inputs);
@@ -97,9 +97,11 @@ void run_job(const BatchArgs& args, io::Format format, const io::WriteOptions& w
         });
         job.status = "ok";
     } catch (const std::bad_alloc&) {
-        job.status = "failed", job.message = job.input + ": out of memory";
+        job.status = "failed";
+        job.message = job.input + ": out of memory";
     } catch (const std::exception& e) {
-        job.status = "failed", job.message = e.what();
+        job.status = "failed";
+        job.message = e.what();
     }
     job.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -152,7 +154,10 @@ int run_batch(const std::vector<std::string_view>& argv) {
             throw UsageError("the output " + outputs[i] + " is the input " + args.job.inputs[i]);
 
     std::vector<JobResult> results(outputs.size());
-    for (std::size_t i = 0; i < outputs.size(); ++i) results[i].input = args.job.inputs[i], results[i].output = outputs[i];
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        results[i].input = args.job.inputs[i];
+        results[i].output = outputs[i];
+    }
     const Sharing sharing = share_cores(args, results.size());
     const bool show_progress = args.progress || (!args.quiet && ::isatty(STDERR_FILENO));
     ProgressLine progress(show_progress ? stderr : nullptr);

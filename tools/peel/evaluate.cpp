@@ -90,7 +90,9 @@ CurveTable read_curve_table(const std::string& path, std::size_t input_points) {
     const auto close_curve = [&] {
         if (kind != "outer" && kind != "hole") return;
         const auto n = static_cast<PointId>(table.points.size());
-        if (n - first > 2) table.edges.push_back(Edge{n - 1, static_cast<PointId>(first)}), ids.push_back(Edge{last_id, first_id});
+        if (n - first <= 2) return;
+        table.edges.push_back(Edge{n - 1, static_cast<PointId>(first)});
+        ids.push_back(Edge{last_id, first_id});
     };
     while (std::getline(in, line)) {
         ++line_number;
@@ -108,7 +110,10 @@ CurveTable read_curve_table(const std::string& path, std::size_t input_points) {
         input_ids = input_ids && point < input_points;
         if (cells[0] != curve) {
             close_curve();
-            curve = cells[0], kind = cells[1], first = table.points.size(), first_id = id;
+            curve = cells[0];
+            kind = cells[1];
+            first = table.points.size();
+            first_id = id;
         } else {
             const auto n = static_cast<PointId>(table.points.size());
             table.edges.push_back(Edge{n - 1, n});

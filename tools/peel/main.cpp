@@ -22,6 +22,7 @@
 #include "peel/io/point_stream.hpp"
 #include "peel/io/read_points.hpp"
 #include "peel/io/writers.hpp"
+#include "peel/errors.hpp"
 #include "peel/reconstruct.hpp"
 #include "peel/stream.hpp"
 #include "progress.hpp"
@@ -63,8 +64,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 io::Format output_format(const cli::ReconstructArgs& args) {
     if (!args.format.empty()) {
         if (auto f = io::parse_format(args.format)) return *f;
-        throw cli::UsageError("--format: unknown format \"" + args.format +
-                               "\" (edges, geojson, geojsonl, wkt, csv, svg, png, obj, ply, gpkg, shp, fgb, ogr:DRIVER)");
+        std::vector<std::string> names = cli::format_names(false);
+        for (std::string& name : cli::format_names(true)) names.push_back(std::move(name));
+        throw cli::UsageError("--format: unknown format \"" + args.format + "\" (" + cli::join_words(names, ", ") + ")");
     }
     if (auto f = io::format_from_path(args.output)) return *f;
     if (args.output == "-") throw cli::UsageError("-o - writes to standard output; name its format with --format");
@@ -116,7 +118,8 @@ void write_text_file(const std::string& path, const std::string& text) {
 // The memory budget in MiB: --memory, else 80 % of the physical memory.
 std::size_t memory_budget_mb(const cli::ReconstructArgs& args) {
     if (args.memory_mb > 0) return args.memory_mb;
-    const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
+    const long pages = ::sysconf(_SC_PHYS_PAGES);
+    const long page_size = ::sysconf(_SC_PAGE_SIZE);
     if (pages <= 0 || page_size <= 0) return std::size_t{1} << 20;
     return static_cast<std::size_t>(double(pages) * double(page_size) * 0.8 / double(1 << 20));
 }
@@ -126,11 +129,11 @@ std::string streaming_blocker(const cli::ReconstructArgs& args, io::Format forma
     if (!io::StreamWriter::supports(format) && !io::streams_curves(format) && format != io::Format::png)
         return "the streaming path does not write ." + std::string(io::format_name(format)) +
                " (it draws every input point)";
-    if (args.mu.on()) return "the streaming path has no --mu";
-    if (args.theta.on()) return "the streaming path has no --theta";
-    if (args.drop_chains) return "the streaming path has no --drop-chains";
-    if (args.jump_ratio > 0.0) return "the streaming path has no --jump-ratio";
-    if (args.tiles == 1) return "--tiles 1 asks for the global path";
+    if (args.engine.mu.on()) return "the streaming path has no --mu";
+    if (args.engine.theta.on()) return "the streaming path has no --theta";
+    if (args.engine.drop_chains) return "the streaming path has no --drop-chains";
+    if (args.engine.jump_ratio > 0.0) return "the streaming path has no --jump-ratio";
+    if (args.engine.path == Options::Path::global) return "--tiles 1 asks for the global path";
     return "";
 }
 
@@ -167,8 +170,8 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, const io:
                   cli::ProgressLine& progress) {
     const io::PointStream input(args.inputs);
     StreamOptions options;
-    options.threads = args.threads;
-    options.tile_points = args.tile_points;
+    options.threads = args.engine.threads;
+    options.tile_points = args.engine.tile_points;
     options.tmp_dir = args.tmp;
     options.memory_mb = memory_budget_mb(args);
     options.block_points = args.block_points;
@@ -229,7 +232,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
         io::read_points(args.inputs, [&](double done) { progress.update(done * kReadEnd); });
     const double read_seconds = seconds_since(t0);
 
-    Options options = cli::engine_options(args);
+    Options options = args.engine;
     options.progress = [&](double done) { progress.update(kReadEnd + done * (kTilesEnd - kReadEnd)); };
     // Edge formats are written as soon as the edges are final (on the tiled
     // path while the curves are assembled) and appear once the run succeeded.
@@ -264,13 +267,7 @@ int run_simplify(const std::vector<std::string_view>& argv) {
     const cli::SimplifyArgs args = cli::parse_simplify(argv);
     check_outputs({args.input}, {args.output});
     const std::vector<Point> points = io::read_point_file(take_standard_input({args.input}, "").front());
-    Options options;
-    options.tiles = args.tiles;
-    options.threads = args.threads;
-    options.tile_points = args.tile_points;
-    options.mu = args.mu;
-    options.keep_uncovered = args.keep_uncovered;
-    const Reconstruction simplified = simplify(points, options);
+    const Simplification simplified = simplify(points, args.engine);
     io::write_simplified(args.output, points, simplified);
     if (!args.quiet) std::cerr << cli::noise_text(simplified.stats) << "peel: wrote " << cli::output_name(args.output) << "\n";
     return kExitOk;
@@ -331,7 +328,10 @@ int run(const std::vector<std::string_view>& args) {
     if (args.empty()) throw cli::UsageError("missing COMMAND (try: peel help)");
     const std::string_view command = args[0];
     const std::vector<std::string_view> rest(args.begin() + 1, args.end());
-    if (command == "--version") return std::cout << "peel " << PEEL_VERSION << "\n", kExitOk;
+    if (command == "--version") {
+        std::cout << "peel " << PEEL_VERSION << "\n";
+        return kExitOk;
+    }
     if (command == "help" || command == "-h" || command == "--help") return run_help(rest);
     if (wants_help(rest)) return run_help({command});
     if (command == "reconstruct") return run_reconstruct(rest);
@@ -350,10 +350,16 @@ int main(int argc, char** argv) {
     } catch (const cli::UsageError& e) {
         std::cerr << "peel: " << e.what() << "\n";
         return kExitUsage;
-    } catch (const io::IoError& e) {
+    } catch (const FileError& e) {  // io::IoError among them
         std::cerr << "peel: " << e.what() << "\n";
         return kExitIo;
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidOption& e) {
+        std::cerr << "peel: " << e.what() << "\n";
+        return kExitUsage;
+    } catch (const TooManyPoints& e) {  // exit 2 as when it was a std::invalid_argument
+        std::cerr << "peel: " << e.what() << "\n";
+        return kExitUsage;
+    } catch (const std::invalid_argument& e) {  // the generator's and the scorer's checks
         std::cerr << "peel: " << e.what() << "\n";
         return kExitUsage;
     } catch (const std::bad_alloc&) {

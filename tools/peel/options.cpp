@@ -99,53 +99,118 @@ std::string options_help(const std::vector<OptionSpec<Args>>& table) {
     return out.str();
 }
 
-// The options several commands share, each declared once here.
+// Shows a flag's member.
+std::string show_bool(bool on) { return on ? "true" : "false"; }
+
+// An option reading an unsigned integer into the member `field` picks
+// (field: a generic lambda returning a reference to it).
+template <class A, class Field>
+OptionSpec<A> unsigned_option(std::string_view name, std::string_view short_name, std::string_view value_name,
+                              std::string help, Field field, Scope scope = Scope::run) {
+    return {name, short_name, value_name, std::move(help),
+            [name, field](A& a, std::string_view v) {
+                auto& member = field(a);
+                member = parse_unsigned<std::remove_reference_t<decltype(member)>>(name, v);
+            },
+            [field](const A& a) { return std::to_string(field(a)); }, scope};
+}
+
+// An option reading a text into the member `field` picks.
+template <class A, class Field>
+OptionSpec<A> text_option(std::string_view name, std::string_view short_name, std::string_view value_name,
+                          std::string help, Field field, Scope scope = Scope::run) {
+    return {name, short_name, value_name, std::move(help), [field](A& a, std::string_view v) { field(a) = v; },
+            [field](const A& a) { return std::string(field(a)); }, scope};
+}
+
+// An option reading a finite number into the member `field` picks.
+template <class A, class Field>
+OptionSpec<A> double_option(std::string_view name, std::string_view value_name, std::string help, Field field) {
+    return {name, "", value_name, std::move(help), [name, field](A& a, std::string_view v) { field(a) = parse_double(name, v); },
+            [field](const A& a) { return show_double(field(a)); }};
+}
+
+// A flag setting the member `field` picks to `to`; shown as that member.
+template <class A, class Field>
+OptionSpec<A> flag_option(std::string_view name, std::string_view short_name, std::string help, Field field,
+                          Scope scope = Scope::run, bool to = true) {
+    return {name, short_name, "", std::move(help), [field, to](A& a, std::string_view) { field(a) = to; },
+            [field](const A& a) { return show_bool(field(a)); }, scope};
+}
+
+// Options::path and tile_count as --tiles reads them.
+std::string show_tiles(const Options& options) {
+    switch (options.path) {
+    case Options::Path::automatic: return "0";
+    case Options::Path::global: return "1";
+    case Options::Path::tiled: break;
+    }
+    return std::to_string(options.tile_count);
+}
+
+// The options several commands share, each declared once here; A has an `engine` (Options).
+// --tiles: Options::path and tile_count (set_tiles).
 template <class A>
 OptionSpec<A> tiles_option() {
     return {"--tiles", "", "N", "1: one global triangulation (the exact oracle); 0: tiles of --tile-points; N: about N tiles",
-            [](A& a, std::string_view v) { a.tiles = parse_unsigned<unsigned>("--tiles", v); },
-            [](const A& a) { return std::to_string(a.tiles); }};
+            [](A& a, std::string_view v) { set_tiles(a.engine, parse_unsigned<unsigned>("--tiles", v)); },
+            [](const A& a) { return show_tiles(a.engine); }, Scope::engine};
 }
 
+// --threads.
 template <class A>
 OptionSpec<A> threads_option() {
-    return {"--threads", "", "N", "worker threads; 0 = all cores",
-            [](A& a, std::string_view v) { a.threads = parse_unsigned<unsigned>("--threads", v); },
-            [](const A& a) { return std::to_string(a.threads); }};
+    return unsigned_option<A>("--threads", "", "N", "worker threads; 0 = all cores",
+                              [](auto& a) -> auto& { return a.engine.threads; }, Scope::engine);
 }
 
+// --tile-points (at least 1).
 template <class A>
 OptionSpec<A> tile_points_option() {
     return {"--tile-points", "", "N", "target points per tile of the tiled path",
             [](A& a, std::string_view v) {
-                a.tile_points = parse_unsigned<std::size_t>("--tile-points", v);
-                if (a.tile_points == 0) throw UsageError("--tile-points: must be at least 1");
+                a.engine.tile_points = parse_unsigned<std::size_t>("--tile-points", v);
+                if (a.engine.tile_points == 0) throw UsageError("--tile-points: must be at least 1");
             },
-            [](const A& a) { return std::to_string(a.tile_points); }};
+            [](const A& a) { return std::to_string(a.engine.tile_points); }, Scope::engine};
 }
 
+// --mu.
 template <class A>
 OptionSpec<A> mu_option() {
     return {"--mu", "", "X|Nx|auto",
             "simplify noise: discs of radius X around flower centres; Nx: N times the median spacing; "
             "auto: chosen from the data",
-            [](A& a, std::string_view v) { a.mu = parse_stage_parameter("--mu", v, true); },
-            [](const A& a) { return show_stage_parameter(a.mu); }};
+            [](A& a, std::string_view v) { a.engine.mu = parse_stage_parameter("--mu", v, true); },
+            [](const A& a) { return show_stage_parameter(a.engine.mu); }, Scope::engine};
 }
 
+// --keep-uncovered.
 template <class A>
 OptionSpec<A> keep_uncovered_option() {
-    return {"--keep-uncovered", "", "",
-            "with --mu: keep the points within mu of no centre beside the centres, as the paper's text does "
-            "(default: the centres alone, as the authors' code; the leftovers break noisy curves into fragments)",
-            [](A& a, std::string_view) { a.keep_uncovered = true; },
-            [](const A& a) { return a.keep_uncovered ? "true" : "false"; }};
+    return flag_option<A>(
+        "--keep-uncovered", "",
+        "with --mu: keep the points within mu of no centre beside the centres, as the paper's text does "
+        "(default: the centres alone, as the authors' code; the leftovers break noisy curves into fragments)",
+        [](auto& a) -> auto& { return a.engine.keep_uncovered; }, Scope::engine);
 }
 
+// --quiet, with the command's help.
 template <class A>
-OptionSpec<A> quiet_option(std::string_view help) {
-    return {"--quiet", "-q", "", help, [](A& a, std::string_view) { a.quiet = true; },
-            [](const A& a) { return a.quiet ? "true" : "false"; }};
+OptionSpec<A> quiet_option(std::string help) {
+    return flag_option<A>("--quiet", "-q", std::move(help), [](auto& a) -> auto& { return a.quiet; });
+}
+
+// --progress, with the command's help.
+template <class A>
+OptionSpec<A> progress_option(std::string help) {
+    return flag_option<A>("--progress", "", std::move(help), [](auto& a) -> auto& { return a.progress; });
+}
+
+// --report, with the command's help.
+template <class A>
+OptionSpec<A> report_option(std::string help) {
+    return text_option<A>("--report", "", "FILE", std::move(help), [](auto& a) -> auto& { return a.report; });
 }
 
 }  // namespace
@@ -175,45 +240,119 @@ std::string show_stage_parameter(const StageParameter& p) {
     return show_double(p.value);
 }
 
-Options engine_options(const ReconstructArgs& args) {
-    Options options;
-    options.tiles = args.tiles;
-    options.threads = args.threads;
-    options.tile_points = args.tile_points;
-    options.mu = args.mu;
-    options.keep_uncovered = args.keep_uncovered;
-    options.refine = args.refine;
-    options.theta = args.theta;
-    options.drop_chains = args.drop_chains;
-    options.jump_ratio = args.jump_ratio;
-    return options;
+std::vector<std::string> format_names(bool gis) {
+    std::vector<std::string> names;
+    for (const io::Format format : io::formats()) {
+        if (io::is_gis_format(format) != gis) continue;
+        names.emplace_back(format == io::Format::ogr ? std::string_view("ogr:DRIVER") : io::format_name(format));
+    }
+    return names;
+}
+
+std::string join_words(const std::vector<std::string>& words, std::string_view last_join) {
+    std::string out;
+    for (std::size_t i = 0; i < words.size(); ++i) {
+        if (i > 0) out += i + 1 == words.size() ? last_join : std::string_view(", ");
+        out += words[i];
+    }
+    return out;
+}
+
+// The --drop-chains help, with the filter's limits from the engine.
+std::string drop_chains_help() {
+    return "drop curves of fewer than " + std::to_string(kChainMinVertices) + " vertices or a mean turning angle "
+           "above " + show_double(kChainMaxMeanTurn) + " rad (outlier chains), then take spurs and long tails (curve "
+           "ends that a smoother curve replaces) and detours (zig-zags the curve bypasses without them) out as "
+           "outliers and reconstruct again";
+}
+
+// The --size option (.png pictures).
+OptionSpec<ReconstructArgs> size_option() {
+    using A = ReconstructArgs;
+    return {"--size", "", "WxH|W", "size of a .png picture in pixels (16 to 32768 a side, 2^28 in all); W alone: "
+            "that wide, as tall as the data's aspect asks (a quarter to twice the width)",
+            [](A& a, std::string_view v) {
+                try {
+                    std::tie(a.width, a.height) = io::parse_picture_size(v);
+                } catch (const std::invalid_argument& e) {
+                    throw UsageError(e.what());
+                }
+            },
+            [](const A& a) {
+                const std::string w = std::to_string(a.width == 0 ? io::kPngDefaultWidth : a.width);
+                return a.height == 0 ? w : w + "x" + std::to_string(a.height);
+            },
+            Scope::writing};
+}
+
+// The --auto option: every automatic mode.
+OptionSpec<ReconstructArgs> auto_option() {
+    using A = ReconstructArgs;
+    using Mode = StageParameter::Mode;
+    return {"--auto", "", "", "detect and apply what the input needs: --mu auto --theta auto --drop-chains "
+            "(options after it override; where nothing is detected the output is the plain one only when "
+            "no chain is dropped)",
+            [](A& a, std::string_view) {
+                a.engine.mu = StageParameter{Mode::automatic, 0.0};
+                a.engine.theta = StageParameter{Mode::automatic, 0.0};
+                a.engine.drop_chains = true;
+            },
+            [](const A& a) {
+                const Options& o = a.engine;
+                return show_bool(o.mu.mode == Mode::automatic && o.theta.mode == Mode::automatic && o.drop_chains);
+            },
+            Scope::engine};
+}
+
+// The --plain option: Algorithm 1 alone.
+OptionSpec<ReconstructArgs> plain_option() {
+    using A = ReconstructArgs;
+    return {"--plain", "", "", "the paper's Algorithm 1 alone: no mu, theta, chain filter or jump ratio (clears "
+            "the options before it)",
+            [](A& a, std::string_view) {
+                a.engine.mu = {};
+                a.engine.theta = {};
+                a.engine.drop_chains = false;
+                a.engine.jump_ratio = 0.0;
+            },
+            [](const A& a) {
+                const Options& o = a.engine;
+                return show_bool(!o.mu.on() && !o.theta.on() && !o.drop_chains && o.jump_ratio == 0.0);
+            },
+            Scope::engine};
+}
+
+// The --jump-ratio option.
+OptionSpec<ReconstructArgs> jump_ratio_option() {
+    using A = ReconstructArgs;
+    return {"--jump-ratio", "", "X", "drop every edge more than X (at least 1) times longer than every other edge at "
+            "both its ends: a jump across a gap, which no sampled curve makes (noisy input; 6 is a good value; "
+            "0: off)",
+            [](A& a, std::string_view v) {
+                a.engine.jump_ratio = parse_double("--jump-ratio", v);
+                if (a.engine.jump_ratio != 0.0 && a.engine.jump_ratio < 1.0)
+                    throw UsageError("--jump-ratio: expected 0 or a number of at least 1, got \"" + std::string(v) + "\"");
+            },
+            [](const A& a) { return a.engine.jump_ratio > 0.0 ? show_double(a.engine.jump_ratio) : std::string("off"); },
+            Scope::engine};
 }
 
 const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
     using A = ReconstructArgs;
     static const std::vector<OptionSpec<A>> table = {
-        {"--output", "-o", "OUTPUT", "output file; its extension picks the format",
-         [](A& a, std::string_view v) { a.output = v; }, [](const A& a) { return a.output; }},
-        {"--format", "", "F", "output format: edges, geojson, geojsonl, wkt, csv, svg, png, obj, ply; through GDAL: "
-         "gpkg, shp, fgb, or ogr:DRIVER for any OGR vector driver (overrides the extension)",
-         [](A& a, std::string_view v) { a.format = v; }, [](const A& a) { return a.format; }},
-        {"--crs", "", "CRS", "coordinate reference system of the points, as GDAL reads it (EPSG:25832, WKT, "
-         "PROJJSON); written into .gpkg, .shp, .fgb and OGR outputs, and into .geojson only when given "
-         "(RFC 7946 assumes WGS 84)",
-         [](A& a, std::string_view v) { a.crs = v; }, [](const A& a) { return a.crs; }},
-        {"--size", "", "WxH|W", "size of a .png picture in pixels (16 to 32768 a side, 2^28 in all); W alone: "
-         "that wide, as tall as the data's aspect asks (a quarter to twice the width)",
-         [](A& a, std::string_view v) {
-             try {
-                 std::tie(a.width, a.height) = io::parse_picture_size(v);
-             } catch (const std::invalid_argument& e) {
-                 throw UsageError(e.what());
-             }
-         },
-         [](const A& a) {
-             const std::string w = std::to_string(a.width == 0 ? io::kPngDefaultWidth : a.width);
-             return a.height == 0 ? w : w + "x" + std::to_string(a.height);
-         }},
+        text_option<A>("--output", "-o", "OUTPUT", "output file; its extension picks the format",
+                       [](auto& a) -> auto& { return a.output; }),
+        text_option<A>("--format", "", "F",
+                       "output format: " + join_words(format_names(false), ", ") + "; through GDAL: " +
+                           join_words(format_names(true), ", or ") +
+                           " for any OGR vector driver (overrides the extension)",
+                       [](auto& a) -> auto& { return a.format; }, Scope::writing),
+        text_option<A>("--crs", "", "CRS",
+                       "coordinate reference system of the points, as GDAL reads it (EPSG:25832, WKT, "
+                       "PROJJSON); written into .gpkg, .shp, .fgb and OGR outputs, and into .geojson only when given "
+                       "(RFC 7946 assumes WGS 84)",
+                       [](auto& a) -> auto& { return a.crs; }, Scope::writing),
+        size_option(),
         {"--svg-points", "", "all|sample|none", "input points an .svg draws: all; sample: at most 20000 (every "
          "k-th), isolated points as crosses up to 500 of them, as small dots beyond; none: no input points",
          [](A& a, std::string_view v) {
@@ -221,79 +360,42 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
                  throw UsageError("--svg-points: expected all, sample or none, got \"" + std::string(v) + "\"");
              a.svg_points = v;
          },
-         [](const A& a) { return a.svg_points.empty() ? std::string("sample") : a.svg_points; }},
+         [](const A& a) { return a.svg_points.empty() ? std::string("sample") : a.svg_points; }, Scope::writing},
         tiles_option<A>(),
         threads_option<A>(),
         tile_points_option<A>(),
         mu_option<A>(),
         keep_uncovered_option<A>(),
-        {"--no-refine", "", "", "with --mu: write the polygon through the centres, not the curve moved onto the "
-         "middle of the noisy band (the curve formats show the refined curve by default; .edges, .obj and .ply "
-         "always hold the coarse edges between input ids)",
-         [](A& a, std::string_view) { a.refine = false; }, [](const A& a) { return a.refine ? "true" : "false"; }},
+        flag_option<A>("--no-refine", "",
+                       "with --mu: write the polygon through the centres, not the curve moved onto the middle of the "
+                       "noisy band (the curve formats show the refined curve by default; .edges, .obj and .ply "
+                       "always hold the coarse edges between input ids)",
+                       [](auto& a) -> auto& { return a.engine.refine; }, Scope::engine, false),
         {"--theta", "", "Y|auto",
          "restore self-intersections: a curve end joins its nearest Delaunay neighbour closer than Y times its "
          "edge; auto: chosen from facing curve ends",
-         [](A& a, std::string_view v) { a.theta = parse_stage_parameter("--theta", v, false); },
-         [](const A& a) { return show_stage_parameter(a.theta); }},
-        {"--drop-chains", "", "", "drop curves of fewer than 8 vertices or a mean turning angle above 0.5 rad "
-         "(outlier chains), then take spurs and long tails (curve ends that a smoother curve replaces) and "
-         "detours (zig-zags the curve bypasses without them) out as outliers and reconstruct again",
-         [](A& a, std::string_view) { a.drop_chains = true; },
-         [](const A& a) { return a.drop_chains ? "true" : "false"; }},
-        {"--auto", "", "", "detect and apply what the input needs: --mu auto --theta auto --drop-chains "
-         "(options after it override; where nothing is detected the output is the plain one only when "
-         "no chain is dropped)",
-         [](A& a, std::string_view) {
-             a.mu = StageParameter{StageParameter::Mode::automatic, 0.0};
-             a.theta = StageParameter{StageParameter::Mode::automatic, 0.0};
-             a.drop_chains = true;
-         },
-         [](const A& a) {
-             return a.mu.mode == StageParameter::Mode::automatic && a.theta.mode == StageParameter::Mode::automatic &&
-                            a.drop_chains
-                        ? "true"
-                        : "false";
-         }},
-        {"--plain", "", "", "the paper's Algorithm 1 alone: no mu, theta, chain filter or jump ratio (clears "
-         "the options before it)",
-         [](A& a, std::string_view) {
-             a.mu = {};
-             a.theta = {};
-             a.drop_chains = false;
-             a.jump_ratio = 0.0;
-         },
-         [](const A& a) {
-             return !a.mu.on() && !a.theta.on() && !a.drop_chains && a.jump_ratio == 0.0 ? "true" : "false";
-         }},
-        {"--jump-ratio", "", "X", "drop every edge more than X (at least 1) times longer than every other edge at "
-         "both its ends: a jump across a gap, which no sampled curve makes (noisy input; 6 is a good value; "
-         "0: off)",
-         [](A& a, std::string_view v) {
-             a.jump_ratio = parse_double("--jump-ratio", v);
-             if (a.jump_ratio != 0.0 && a.jump_ratio < 1.0)
-                 throw UsageError("--jump-ratio: expected 0 or a number of at least 1, got \"" + std::string(v) + "\"");
-         },
-         [](const A& a) { return a.jump_ratio > 0.0 ? show_double(a.jump_ratio) : std::string("off"); }},
-        {"--report", "", "FILE", "write a JSON run report (counts and time per stage)",
-         [](A& a, std::string_view v) { a.report = v; }, [](const A& a) { return a.report; }},
-        {"--quiet", "-q", "", "no summary on stderr (and no progress line unless --progress)",
-         [](A& a, std::string_view) { a.quiet = true; }, [](const A& a) { return a.quiet ? "true" : "false"; }},
-        {"--progress", "", "", "show the progress line on stderr (default: only when stderr is a terminal)",
-         [](A& a, std::string_view) { a.progress = true; },
-         [](const A& a) { return a.progress ? "true" : "false"; }},
-        {"--stream", "", "", "take the out-of-core streaming path (any output but .svg, Steps 1-2 only) "
-         "even when the input fits in --memory; it starts by itself when the input would not fit",
-         [](A& a, std::string_view) { a.stream = true; }, [](const A& a) { return a.stream ? "true" : "false"; }},
-        {"--memory", "", "MB", "memory budget in MiB; inputs needing more stream through spill files "
-         "(0 = 80 % of the physical memory)",
-         [](A& a, std::string_view v) { a.memory_mb = parse_unsigned<std::size_t>("--memory", v); },
-         [](const A& a) { return std::to_string(a.memory_mb); }},
-        {"--tmp", "", "DIR", "folder for the streaming path's spill files (default: $TMPDIR or /tmp)",
-         [](A& a, std::string_view v) { a.tmp = v; }, [](const A& a) { return a.tmp; }},
-        {"--block-points", "", "N", "points per block of the streaming path (0 = from --memory)",
-         [](A& a, std::string_view v) { a.block_points = parse_unsigned<std::size_t>("--block-points", v); },
-         [](const A& a) { return std::to_string(a.block_points); }},
+         [](A& a, std::string_view v) { a.engine.theta = parse_stage_parameter("--theta", v, false); },
+         [](const A& a) { return show_stage_parameter(a.engine.theta); }, Scope::engine},
+        flag_option<A>("--drop-chains", "", drop_chains_help(), [](auto& a) -> auto& { return a.engine.drop_chains; },
+                       Scope::engine),
+        auto_option(),
+        plain_option(),
+        jump_ratio_option(),
+        report_option<A>("write a JSON run report (counts and time per stage)"),
+        quiet_option<A>("no summary on stderr (and no progress line unless --progress)"),
+        progress_option<A>("show the progress line on stderr (default: only when stderr is a terminal)"),
+        flag_option<A>("--stream", "",
+                       "take the out-of-core streaming path (any output but .svg, Steps 1-2 only) even when the "
+                       "input fits in --memory; it starts by itself when the input would not fit",
+                       [](auto& a) -> auto& { return a.stream; }),
+        unsigned_option<A>("--memory", "", "MB",
+                           "memory budget in MiB; inputs needing more stream through spill files "
+                           "(0 = 80 % of the physical memory)",
+                           [](auto& a) -> auto& { return a.memory_mb; }),
+        text_option<A>("--tmp", "", "DIR", "folder for the streaming path's spill files (default: $TMPDIR or /tmp)",
+                       [](auto& a) -> auto& { return a.tmp; }, Scope::writing),
+        unsigned_option<A>("--block-points", "", "N", "points per block of the streaming path (0 = from --memory)",
+                           [](auto& a) -> auto& { return a.block_points; }),
     };
     return table;
 }
@@ -301,8 +403,8 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
 const std::vector<OptionSpec<SimplifyArgs>>& simplify_options() {
     using A = SimplifyArgs;
     static const std::vector<OptionSpec<A>> table = {
-        {"--output", "-o", "OUTPUT", "output file: \"x y id role\" lines (role: centre or kept)",
-         [](A& a, std::string_view v) { a.output = v; }, [](const A& a) { return a.output; }},
+        text_option<A>("--output", "-o", "OUTPUT", "output file: \"x y id role\" lines (role: centre or kept)",
+                       [](auto& a) -> auto& { return a.output; }),
         mu_option<A>(),
         keep_uncovered_option<A>(),
         tiles_option<A>(),
@@ -316,26 +418,19 @@ const std::vector<OptionSpec<SimplifyArgs>>& simplify_options() {
 const std::vector<OptionSpec<GenerateArgs>>& generate_options() {
     using A = GenerateArgs;
     static const std::vector<OptionSpec<A>> table = {
-        {"--output", "-o", "PREFIX", "write PREFIX.xy (points) and PREFIX.edges (ground truth)",
-         [](A& a, std::string_view v) { a.prefix = v; }, [](const A& a) { return a.prefix; }},
-        {"--points", "-n", "N", "total number of points, outliers included",
-         [](A& a, std::string_view v) { a.points = parse_unsigned<std::size_t>("--points", v); },
-         [](const A& a) { return std::to_string(a.points); }},
-        {"--seed", "", "S", "random seed (same seed, same scene)",
-         [](A& a, std::string_view v) { a.seed = parse_unsigned<std::uint64_t>("--seed", v); },
-         [](const A& a) { return std::to_string(a.seed); }},
-        {"--noise", "", "X", "half-width of a noise band around the curves, in sample spacings",
-         [](A& a, std::string_view v) { a.noise = parse_double("--noise", v); },
-         [](const A& a) { return show_double(a.noise); }},
-        {"--outliers", "", "F", "fraction of points scattered uniformly (0 <= F < 1)",
-         [](A& a, std::string_view v) { a.outliers = parse_double("--outliers", v); },
-         [](const A& a) { return show_double(a.outliers); }},
-        {"--npy", "", "", "write the points as PREFIX.npy (float64, shape (N, 2)) instead of PREFIX.xy",
-         [](A& a, std::string_view) { a.npy = true; }, [](const A& a) { return a.npy ? "true" : "false"; }},
-        {"--no-truth", "", "", "do not write PREFIX.edges",
-         [](A& a, std::string_view) { a.no_truth = true; }, [](const A& a) { return a.no_truth ? "true" : "false"; }},
-        {"--quiet", "-q", "", "print nothing on success",
-         [](A& a, std::string_view) { a.quiet = true; }, [](const A& a) { return a.quiet ? "true" : "false"; }},
+        text_option<A>("--output", "-o", "PREFIX", "write PREFIX.xy (points) and PREFIX.edges (ground truth)",
+                       [](auto& a) -> auto& { return a.prefix; }),
+        unsigned_option<A>("--points", "-n", "N", "total number of points, outliers included",
+                           [](auto& a) -> auto& { return a.points; }),
+        unsigned_option<A>("--seed", "", "S", "random seed (same seed, same scene)", [](auto& a) -> auto& { return a.seed; }),
+        double_option<A>("--noise", "X", "half-width of a noise band around the curves, in sample spacings",
+                         [](auto& a) -> auto& { return a.noise; }),
+        double_option<A>("--outliers", "F", "fraction of points scattered uniformly (0 <= F < 1)",
+                         [](auto& a) -> auto& { return a.outliers; }),
+        flag_option<A>("--npy", "", "write the points as PREFIX.npy (float64, shape (N, 2)) instead of PREFIX.xy",
+                       [](auto& a) -> auto& { return a.npy; }),
+        flag_option<A>("--no-truth", "", "do not write PREFIX.edges", [](auto& a) -> auto& { return a.no_truth; }),
+        quiet_option<A>("print nothing on success"),
     };
     return table;
 }
@@ -343,15 +438,15 @@ const std::vector<OptionSpec<GenerateArgs>>& generate_options() {
 const std::vector<OptionSpec<EvaluateArgs>>& evaluate_options() {
     using A = EvaluateArgs;
     static const std::vector<OptionSpec<A>> table = {
-        {"--points", "-p", "FILE", "the input point file both edge lists refer to (required)",
-         [](A& a, std::string_view v) { a.points = v; }, [](const A& a) { return a.points; }},
-        {"--truth", "-t", "FILE", "the ground-truth edge list, \"i j\" per line (required)",
-         [](A& a, std::string_view v) { a.truth = v; }, [](const A& a) { return a.truth; }},
-        {"--clean", "-c", "FILE", "the noise-free position of every point (peel generate --noise writes "
-                                  "PREFIX.clean.xy): the truth is measured there",
-         [](A& a, std::string_view v) { a.clean = v; }, [](const A& a) { return a.clean; }},
-        {"--json", "", "", "print the metrics as JSON",
-         [](A& a, std::string_view) { a.json = true; }, [](const A& a) { return a.json ? "true" : "false"; }},
+        text_option<A>("--points", "-p", "FILE", "the input point file both edge lists refer to (required)",
+                       [](auto& a) -> auto& { return a.points; }),
+        text_option<A>("--truth", "-t", "FILE", "the ground-truth edge list, \"i j\" per line (required)",
+                       [](auto& a) -> auto& { return a.truth; }),
+        text_option<A>("--clean", "-c", "FILE",
+                       "the noise-free position of every point (peel generate --noise writes PREFIX.clean.xy): the "
+                       "truth is measured there",
+                       [](auto& a) -> auto& { return a.clean; }),
+        flag_option<A>("--json", "", "print the metrics as JSON", [](auto& a) -> auto& { return a.json; }),
     };
     return table;
 }
@@ -360,30 +455,24 @@ const std::vector<OptionSpec<BatchArgs>>& batch_options() {
     using B = BatchArgs;
     static const std::vector<OptionSpec<B>> table = [] {
         std::vector<OptionSpec<B>> t = {
-            {"--out-dir", "", "DIR", "folder of the outputs, DIR/<input name without extension>.<format> (made if missing)",
-             [](B& b, std::string_view v) { b.out_dir = v; }, [](const B& b) { return b.out_dir; }},
-            {"--jobs", "-j", "N", "inputs reconstructed at once (0: as many as the cores, each on cores / N threads)",
-             [](B& b, std::string_view v) { b.jobs = parse_unsigned<unsigned>("--jobs", v); },
-             [](const B& b) { return std::to_string(b.jobs); }},
-            {"--skip-existing", "", "", "leave inputs whose output exists alone (resumes a batch)",
-             [](B& b, std::string_view) { b.skip_existing = true; },
-             [](const B& b) { return b.skip_existing ? "true" : "false"; }},
-            {"--report", "", "FILE", "write a JSON report: every input's status, message, counts and seconds",
-             [](B& b, std::string_view v) { b.report = v; }, [](const B& b) { return b.report; }},
-            {"--quiet", "-q", "", "no summary on stderr (failures are still named)",
-             [](B& b, std::string_view) { b.quiet = true; }, [](const B& b) { return b.quiet ? "true" : "false"; }},
-            {"--progress", "", "", "show the batch's progress line (default: only when stderr is a terminal)",
-             [](B& b, std::string_view) { b.progress = true; },
-             [](const B& b) { return b.progress ? "true" : "false"; }},
+            text_option<B>("--out-dir", "", "DIR",
+                           "folder of the outputs, DIR/<input name without extension>.<format> (made if missing)",
+                           [](auto& b) -> auto& { return b.out_dir; }),
+            unsigned_option<B>("--jobs", "-j", "N",
+                               "inputs reconstructed at once (0: as many as the cores, each on cores / N threads)",
+                               [](auto& b) -> auto& { return b.jobs; }),
+            flag_option<B>("--skip-existing", "", "leave inputs whose output exists alone (resumes a batch)",
+                           [](auto& b) -> auto& { return b.skip_existing; }),
+            report_option<B>("write a JSON report: every input's status, message, counts and seconds"),
+            quiet_option<B>("no summary on stderr (failures are still named)"),
+            progress_option<B>("show the batch's progress line (default: only when stderr is a terminal)"),
         };
-        // One input's reconstruct options, declared once in reconstruct_options().
-        constexpr std::string_view kBatchOwn[] = {"--output", "--report", "--quiet", "--progress", "--stream",
-                                                  "--memory", "--block-points"};
+        // One input's reconstruct options (how it is written and reconstructed), declared once in reconstruct_options().
         for (const OptionSpec<ReconstructArgs>& s : reconstruct_options()) {
-            if (std::find(std::begin(kBatchOwn), std::end(kBatchOwn), s.name) != std::end(kBatchOwn)) continue;
+            if (s.scope == Scope::run) continue;
             t.push_back({s.name, s.short_name, s.value_name, s.help,
                          [set = s.set](B& b, std::string_view v) { set(b.job, v); },
-                         [show = s.show](const B& b) { return show(b.job); }});
+                         [show = s.show](const B& b) { return show(b.job); }, s.scope});
         }
         return t;
     }();
@@ -432,7 +521,7 @@ SimplifyArgs parse_simplify(const std::vector<std::string_view>& argv) {
     if (positional.size() != 1) throw UsageError("simplify needs exactly one INPUT file");
     args.input = positional[0];
     if (args.output.empty()) throw UsageError("simplify needs -o OUTPUT");
-    if (!args.mu.on()) throw UsageError("simplify needs --mu X, --mu Nx or --mu auto");
+    if (!args.engine.mu.on()) throw UsageError("simplify needs --mu X, --mu Nx or --mu auto");
     return args;
 }
 
@@ -454,11 +543,22 @@ EvaluateArgs parse_evaluate(const std::vector<std::string_view>& argv) {
     return args;
 }
 
+namespace {
+
+// The extensions of the formats peel writes itself, as the usage text lists them.
+std::string output_extensions() {
+    std::vector<std::string> extensions = format_names(false);
+    for (std::string& name : extensions) name.insert(0, ".");
+    return join_words(extensions, " or ");
+}
+
+}  // namespace
+
 std::string reconstruct_help() {
     return "usage: peel reconstruct INPUT [INPUT ...] -o OUTPUT [options]\n\n"
            "Reconstructs curves from the points in the INPUT files (text: x y per line, .ply,\n"
            ".las, .npy; picked per file by its first bytes, then its extension) and writes\n"
-           "them to OUTPUT (.edges, .geojson, .geojsonl, .wkt, .csv, .svg, .png, .obj or .ply).\n"
+           "them to OUTPUT (" + output_extensions() + ").\n"
            "Several inputs are read in order; point ids continue from one file to the next.\n\n" +
            options_help(reconstruct_options());
 }

@@ -28,24 +28,17 @@ struct ReconstructArgs {
     std::string output;
     std::string format;
     std::string crs;  // --crs: written where the format carries one
-    unsigned tiles = Options{}.tiles;  // the engine's defaults, declared once in peel::Options
-    unsigned threads = Options{}.threads;
-    std::size_t tile_points = Options{}.tile_points;
-    StageParameter mu;
-    bool keep_uncovered = Options{}.keep_uncovered;
-    bool refine = Options{}.refine;
-    StageParameter theta;
-    bool drop_chains = Options{}.drop_chains;
-    double jump_ratio = Options{}.jump_ratio;
+    Options engine;   // the engine options, with the defaults peel::Options declares
     std::string report;
     bool quiet = false;
     bool progress = false;  // --progress: the progress line even when stderr is not a terminal
     bool stream = false;    // --stream: the streaming path even when the input fits the memory budget
     std::string tmp;        // spill folder of the streaming path
-    std::size_t memory_mb = 0;  // memory budget; 0: 80 % of the physical memory
+    std::size_t memory_mb = 0;  // memory budget; 0: 80 % of the physical memory (StreamOptions takes the result)
     std::size_t block_points = StreamOptions{}.block_points;
-    unsigned width = 0, height = 0;  // --size (.png); width 0: the default, height 0: from the data
-    std::string svg_points;          // --svg-points (.svg): all, sample or none; empty: the default (sample)
+    unsigned width = 0;      // --size (.png): the width; 0: the default
+    unsigned height = 0;     // --size: the height; 0: from the data
+    std::string svg_points;  // --svg-points (.svg): all, sample or none; empty: the default (sample)
 };
 
 // Arguments of `peel batch`: each input reconstructed on its own with `job`'s options.
@@ -63,11 +56,7 @@ struct BatchArgs {
 struct SimplifyArgs {
     std::string input;
     std::string output;
-    unsigned tiles = Options{}.tiles;
-    unsigned threads = Options{}.threads;
-    std::size_t tile_points = Options{}.tile_points;
-    StageParameter mu;
-    bool keep_uncovered = Options{}.keep_uncovered;
+    Options engine;  // the engine options simplify takes (path, threads, tile points, mu, keep_uncovered)
     bool quiet = false;
 };
 
@@ -93,15 +82,24 @@ struct EvaluateArgs {
     bool json = false;
 };
 
-// One option: its spelling, help, default and how it reads and shows its member.
+// Which runs a `peel reconstruct` option applies to.
+enum class Scope : std::uint8_t {
+    run,      // one command line only: its output, report, terminal and streaming path
+    writing,  // also every input of `peel batch`: how its output is written
+    engine,   // also every input of `peel batch` and the Python keywords: the reconstruction itself
+};
+
+// One option: its spelling and help, and how it reads and shows the member it
+// sets; its default is that member's in a default-constructed Args.
 template <class Args>
 struct OptionSpec {
     std::string_view name;        // "--tiles"
     std::string_view short_name;  // "-o" or empty
     std::string_view value_name;  // "N"; empty for a flag
-    std::string_view help;
+    std::string help;
     std::function<void(Args&, std::string_view)> set;
     std::function<std::string(const Args&)> show;
+    Scope scope = Scope::run;
 };
 
 // The option tables.
@@ -123,8 +121,12 @@ StageParameter parse_stage_parameter(std::string_view name, std::string_view tex
 // Shows a μ or ϑ value the way parse_stage_parameter reads it ("off" when off).
 std::string show_stage_parameter(const StageParameter& p);
 
-// The engine options the reconstruct arguments ask for (the CLI and the Python module).
-Options engine_options(const ReconstructArgs& args);
+// The names of the formats peel writes itself (gis false) or through GDAL
+// (gis true), from io's list; the OGR one as "ogr:DRIVER".
+std::vector<std::string> format_names(bool gis);
+
+// The words joined by ", ", the last two by last_join (", " or " or ").
+std::string join_words(const std::vector<std::string>& words, std::string_view last_join);
 EvaluateArgs parse_evaluate(const std::vector<std::string_view>& argv);
 BatchArgs parse_batch(const std::vector<std::string_view>& argv);
 std::string batch_help();

@@ -51,7 +51,10 @@ io::WriteOptions write_options(const ReconstructArgs& args, io::Format format) {
     if (format == io::Format::png && !io::png_available())
         throw UsageError(".png is written through libpng, and this peel was built without it (install libpng-dev, "
                          "rerun tools/build.sh)");
-    if (args.width != 0) options.width = args.width, options.height = args.height;
+    if (args.width != 0) {
+        options.width = args.width;
+        options.height = args.height;
+    }
     if (args.svg_points == "all") options.svg_points = io::SvgPoints::all;
     if (args.svg_points == "none") options.svg_points = io::SvgPoints::none;
     if (args.width != 0 && format != io::Format::png && !args.quiet)

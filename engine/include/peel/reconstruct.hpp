@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "peel/curves.hpp"
+#include "peel/errors.hpp"
 #include "peel/types.hpp"
 
 namespace peel {
@@ -23,10 +24,22 @@ struct StageParameter {
     bool on() const { return mode != Mode::off; }
 };
 
+// The chain filter (Options::drop_chains) drops the curves of fewer vertices
+// than kChainMinVertices or a mean absolute turning angle above
+// kChainMaxMeanTurn radians (engine/curves/chains.hpp applies them).
+constexpr std::size_t kChainMinVertices = 8;
+constexpr double kChainMaxMeanTurn = 0.5;
+
 // How to run a reconstruction.
 struct Options {
-    unsigned tiles = 0;           // 1: the single global triangulation (the oracle); 0: tiles of
-                                  // about tile_points points; N > 1: about N tiles
+    // Which triangulation the run takes; every path gives the same bytes (docs/design.md).
+    enum class Path : std::uint8_t {
+        automatic,  // tiles of about tile_points points; the global triangulation where the input cannot be tiled
+        global,     // the single global triangulation (the exact oracle)
+        tiled,      // about tile_count tiles (0: of about tile_points points); global where it cannot be tiled
+    };
+    Path path = Path::automatic;
+    unsigned tile_count = 0;      // Path::tiled: about this many tiles
     unsigned threads = 0;         // 0: all cores
     std::size_t tile_points = 8192;  // target points per tile of the tiled path
     StageParameter mu;            // noise simplification with the μ-disc (docs/design.md §7)
@@ -47,6 +60,13 @@ struct Options {
     // What it throws comes out of reconstruct().
     std::function<void(std::span<const Edge>)> edges_ready;
 };
+
+// Sets the path the CLI's `--tiles N` names: 0 automatic, 1 the global path,
+// N > 1 about N tiles.
+inline void set_tiles(Options& options, unsigned tiles) {
+    options.path = tiles == 0 ? Options::Path::automatic : tiles == 1 ? Options::Path::global : Options::Path::tiled;
+    options.tile_count = tiles > 1 ? tiles : 0;
+}
 
 // Wall time of one pipeline stage.
 struct StageTime {
@@ -122,8 +142,23 @@ struct Reconstruction {
     Stats stats;
 };
 
+// What the μ stage alone finds (simplify()): the centres and what they
+// replace; the retained points are the ids in none of the three lists.
+struct Simplification {
+    std::vector<PointId> centres;     // the selected flower centres, ascending
+    std::vector<PointId> removed;     // vertices simplified away, ascending (with keep_uncovered, not the
+                                      // vertices within μ of no centre: those are retained beside the centres)
+    std::vector<PointId> duplicates;  // ids whose coordinates repeat a smaller id, ascending
+    double mu = 0.0;                  // the μ distance used
+    std::string mu_choice;            // --mu auto: the μ chosen and why, with every try's fragments; else empty
+    Stats stats;                      // the input and noise counts (points, flowers, the noise verdict, centres,
+                                      // simplified_away, uncovered; with --mu auto also those of the chosen try)
+};
+
 // Runs the pipeline of docs/design.md (Semantics) on the points: μ simplification when
 // options.mu is on, Steps 1-2, ϑ restoration when options.theta is on, curves.
+// Throws TooManyPoints beyond kMaxPoints points and InvalidOption for an
+// option value it cannot take (peel/errors.hpp).
 Reconstruction reconstruct(std::span<const Point> points, const Options& options = {});
 
 // Runs work with at most `threads` worker threads (0: all cores) for the
@@ -131,9 +166,9 @@ Reconstruction reconstruct(std::span<const Point> points, const Options& options
 // each take their share of the cores do not oversubscribe them.
 void with_threads(unsigned threads, const std::function<void()>& work);
 
-// The μ stage alone: the flower test, the centres and the retained set
-// (r.centres, r.removed, r.duplicates and the noise stats; no edges or curves).
-Reconstruction simplify(std::span<const Point> points, const Options& options);
+// The μ stage alone: the flower test, the centres and the retained set.
+// Throws as reconstruct() does, and InvalidOption when options.mu is off.
+Simplification simplify(std::span<const Point> points, const Options& options);
 
 // The noise verdict, on the dense vertices (shortest edge at most 1.5 times
 // the median spacing, from a histogram in 1/16-octave bins; sparse outliers

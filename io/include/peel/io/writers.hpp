@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "peel/io/atomic_file.hpp"
 #include "peel/reconstruct.hpp"
@@ -68,6 +69,9 @@ std::optional<Format> format_from_path(std::string_view path);
 // The canonical name of a format.
 std::string_view format_name(Format f);
 
+// Every format once, in the order help texts list them (their names: format_name).
+std::vector<Format> formats();
+
 // Writes result in format f to path atomically. Throws IoError.
 void write_result(const std::string& path, Format f, std::span<const Point> points,
                   const Reconstruction& result, const WriteOptions& options = {});
@@ -77,7 +81,7 @@ void write_edge_list(const std::string& path, std::span<const Edge> edges);
 
 // Writes the points `simplify` retained as "x y id role" lines (role: centre or
 // kept), after a header line, in id order, atomically.
-void write_simplified(const std::string& path, std::span<const Point> points, const Reconstruction& simplified);
+void write_simplified(const std::string& path, std::span<const Point> points, const Simplification& simplified);
 
 // Writes a streaming run's output as it comes: .edges ("i j" lines), .obj
 // (every point as a "v x y 0" line first, then "l i j" lines, 1-based) or .ply
