@@ -33,33 +33,59 @@ namespace {
 
 // The Python keyword of a CLI option: --tile-points is tile_points, and a
 // --no-X flag is the keyword X=bool (--no-refine: refine=False).
-std::string keyword_of(const cli::OptionSpec<cli::ReconstructArgs>& spec) {
+template <class Args>
+std::string keyword_of(const cli::OptionSpec<Args>& spec) {
     std::string name(spec.name.substr(2));
     if (spec.value_name.empty() && name.starts_with("no-")) name.erase(0, 3);
     for (char& c : name) c = c == '-' ? '_' : c;
     return name;
 }
 
-// The reconstruct options a Python call takes, by keyword (the engine's; the
-// files, the terminal and the streaming path are the CLI's, writing is Result.write's).
-const cli::OptionSpec<cli::ReconstructArgs>* python_option(const std::string& keyword) {
-    for (const auto& spec : cli::reconstruct_options())
+// The option of a command's table a Python call takes by this keyword: the
+// engine's (the files, the terminal and the streaming path are the CLI's,
+// writing is Result.write's); null when there is none.
+template <class Args>
+const cli::OptionSpec<Args>* python_option(const std::vector<cli::OptionSpec<Args>>& table, const std::string& keyword) {
+    for (const auto& spec : table)
         if (spec.scope == cli::Scope::engine && keyword_of(spec) == keyword) return &spec;
     return nullptr;
 }
 
-// reconstruct()'s docstring: every keyword with its default, from the table.
-std::string reconstruct_doc() {
-    const cli::ReconstructArgs defaults;
-    std::string doc = "reconstruct(points, *";
-    for (const auto& spec : cli::reconstruct_options()) {
+// A function's docstring: every keyword of the table with its default.
+template <class Args>
+std::string keywords_doc(const std::vector<cli::OptionSpec<Args>>& table, const std::string& function,
+                         const std::string& command) {
+    const Args defaults;
+    std::string doc = function + "(points, *";
+    for (const auto& spec : table) {
         if (spec.scope != cli::Scope::engine) continue;
         doc += ", " + keyword_of(spec) + "=";
         const std::string shown = spec.show(defaults);
         if (spec.value_name.empty()) doc += spec.name.starts_with("--no-") ? "True" : "False";  // flags: not given
         else doc += shown == "off" ? "None" : shown;
     }
-    return doc + "): the options of `peel reconstruct`";
+    return doc + "): the options of `peel " + command + "`";
+}
+
+// The command's arguments the keywords ask for, through its option table.
+template <class Args>
+Args keyword_args(const std::vector<cli::OptionSpec<Args>>& table, const py::kwargs& kwargs,
+                  const std::string& function) {
+    Args args;
+    for (const auto& [key, value] : kwargs) {
+        const std::string keyword = py::cast<std::string>(key);
+        const auto* spec = python_option(table, keyword);
+        if (spec == nullptr) throw py::type_error(function + "() got an unexpected keyword argument '" + keyword + "'");
+        if (value.is_none()) continue;
+        if (!spec->value_name.empty()) {
+            spec->set(args, py::cast<std::string>(py::str(value)));
+            continue;
+        }
+        // A flag: X=True sets it; a --no-X flag is set by X=False.
+        const bool negated = spec->name.starts_with("--no-");
+        if (py::cast<bool>(value) != negated) spec->set(args, "");
+    }
+    return args;
 }
 
 // The points of a NumPy array: the array's own memory for a C-contiguous float64
@@ -95,25 +121,6 @@ InputPoints input_points(const py::object& object) {
     for (std::size_t i = 0; i < rows; ++i) in.copy[i] = {data[i * cols], data[i * cols + 1]};
     in.view = in.copy;
     return in;
-}
-
-// The reconstruct arguments the keywords ask for, through the CLI's option table.
-cli::ReconstructArgs reconstruct_args(const py::kwargs& kwargs) {
-    cli::ReconstructArgs args;
-    for (const auto& [key, value] : kwargs) {
-        const std::string keyword = py::cast<std::string>(key);
-        const auto* spec = python_option(keyword);
-        if (spec == nullptr) throw py::type_error("reconstruct() got an unexpected keyword argument '" + keyword + "'");
-        if (value.is_none()) continue;
-        if (!spec->value_name.empty()) {
-            spec->set(args, py::cast<std::string>(py::str(value)));
-            continue;
-        }
-        // A flag: X=True sets it; a --no-X flag is set by X=False.
-        const bool negated = spec->name.starts_with("--no-");
-        if (py::cast<bool>(value) != negated) spec->set(args, "");
-    }
-    return args;
 }
 
 // An (n, 2) int64 array of edges.
@@ -277,7 +284,7 @@ private:
 
 // Reconstructs the points with the CLI's options, the GIL released; Ctrl-C stops it between tiles.
 std::unique_ptr<Result> reconstruct(const py::object& points, const py::kwargs& kwargs) {
-    cli::ReconstructArgs args = reconstruct_args(kwargs);
+    cli::ReconstructArgs args = keyword_args(cli::reconstruct_options(), kwargs, "reconstruct");
     args.inputs = {"<array>"};  // what the report names as its input
     InputPoints in = input_points(points);
     Options options = args.engine;
@@ -291,6 +298,25 @@ std::unique_ptr<Result> reconstruct(const py::object& points, const py::kwargs& 
         r = peel::reconstruct(in.view, options);
     }
     return std::make_unique<Result>(std::move(in), std::move(args), std::move(r));
+}
+
+// `peel simplify` as a dict: the centres, removed and duplicate ids, the μ used and why.
+py::dict simplify(const py::object& points, const py::kwargs& kwargs) {
+    const cli::SimplifyArgs args = keyword_args(cli::simplify_options(), kwargs, "simplify");
+    if (!args.engine.mu.on()) throw py::value_error("simplify() needs mu (a distance, \"Nx\" or \"auto\")");
+    const InputPoints in = input_points(points);
+    Simplification s;
+    {
+        py::gil_scoped_release released;
+        s = peel::simplify(in.view, args.engine);
+    }
+    py::dict out;
+    out["centres"] = id_array(s.centres);
+    out["removed"] = id_array(s.removed);
+    out["duplicates"] = id_array(s.duplicates);
+    out["mu"] = s.mu;
+    out["mu_choice"] = s.mu_choice;
+    return out;
 }
 
 // The points of files through the CLI's readers (text, PLY, LAS, NPY), as an (N, 2) float64 array.
@@ -411,8 +437,12 @@ PYBIND11_MODULE(peel, m) {
              "writes the result as the CLI does (format from the extension or format=; size=\"WxH\" for .png, "
              "svg_points= all, sample or none for .svg and .png)")
         .def("__repr__", &Result::repr);
-    static const std::string doc = reconstruct_doc();  // pybind11 keeps the pointer
-    m.def("reconstruct", &reconstruct, py::arg("points"), doc.c_str());
+    // pybind11 keeps the docstrings' pointers.
+    static const std::string reconstruct_doc = keywords_doc(peel::cli::reconstruct_options(), "reconstruct", "reconstruct");
+    m.def("reconstruct", &reconstruct, py::arg("points"), reconstruct_doc.c_str());
+    static const std::string simplify_doc = keywords_doc(peel::cli::simplify_options(), "simplify", "simplify") +
+                                            ": dict of centres, removed and duplicates (int64 ids), mu and mu_choice";
+    m.def("simplify", &simplify, py::arg("points"), simplify_doc.c_str());
     m.def("read_points", &read_points, py::arg("paths"), "the points of one file or a list of files, (N, 2) float64");
     m.def("generate", &generate, py::arg("scene"), py::arg("points") = 10000, py::arg("seed") = 1,
           py::arg("noise") = 0.0, py::arg("outliers") = 0.0, "(points, truth edges) of a generated scene");

@@ -195,3 +195,26 @@ def test_ctrl_c_interrupts_a_run():
     with pytest.raises(KeyboardInterrupt):
         peel.reconstruct(points, tile_points=2048)
     timer.join()
+
+
+@pytest.mark.parametrize("options", [({"mu": "auto"}, ["--mu", "auto"]), ({"mu": "3x"}, ["--mu", "3x"]),
+                                     ({"mu": "3x", "keep_uncovered": True, "tiles": 1},
+                                      ["--mu", "3x", "--keep-uncovered", "--tiles", "1"])],
+                         ids=lambda o: " ".join(o[1]))
+def test_simplify_is_the_cli_simplify(tmp_path, options):
+    points, _ = peel.generate("circles", 4000, 3, noise=2.0)
+    kwargs, flags = options
+    s = peel.simplify(points, **kwargs)
+    xy, out = tmp_path / "in.xy", tmp_path / "out.txt"
+    np.savetxt(xy, points, fmt="%.17g")
+    subprocess.run([PEEL, "simplify", str(xy), "-q", "-o", str(out), *flags], check=True)
+    rows = [line.split() for line in out.read_text().splitlines()[1:]]
+    assert [int(r[2]) for r in rows if r[3] == "centre"] == s["centres"].tolist()
+    dropped = set(s["removed"].tolist()) | set(s["duplicates"].tolist())
+    assert [int(r[2]) for r in rows] == [i for i in range(len(points)) if i not in dropped]
+    assert s["mu"] > 0
+    assert (s["mu_choice"] != "") == (kwargs["mu"] == "auto")
+    with pytest.raises(ValueError, match="needs mu"):
+        peel.simplify(points)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'theta'"):
+        peel.simplify(points, mu="auto", theta="auto")

@@ -528,8 +528,8 @@ SimplifyArgs parse_simplify(const std::vector<std::string_view>& argv) {
 std::string simplify_help() {
     return "usage: peel simplify INPUT -o OUTPUT --mu X|Nx|auto [options]\n\n"
            "Finds the flower vertices of INPUT (noise), selects centres greedily at least\n"
-           "mu apart, and writes the retained points: the centres and every point within\n"
-           "mu of no centre, as \"x y id role\" lines with the original ids.\n\n" +
+           "mu apart, and writes the retained points: the centres (with --keep-uncovered also\n"
+           "every point within mu of no centre), as \"x y id role\" lines with the original ids.\n\n" +
            options_help(simplify_options());
 }
 
