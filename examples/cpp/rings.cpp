@@ -4,11 +4,12 @@
 #include <cstdio>
 #include <vector>
 
+#include "peel/errors.hpp"
 #include "peel/io/writers.hpp"
 #include "peel/reconstruct.hpp"
 
-int main(int argc, char** argv) {
-    const char* output = argc > 1 ? argv[1] : "rings.geojson";
+// Reconstructs the rings into output; the same calls a program would make on its own points.
+int run(const char* output) {
     std::vector<peel::Point> points;
     const double pi = std::acos(-1.0);
     for (const double radius : {10.0, 4.0})
@@ -23,4 +24,13 @@ int main(int argc, char** argv) {
                 r.stats.closed_curves, r.stats.holes, r.isolated.size(), output);
     // Two closed curves, the inner one a hole of the outer: one polygon with a hole.
     return r.stats.closed_curves == 2 && r.stats.holes == 1 ? 0 : 1;
+}
+
+int main(int argc, char** argv) {
+    try {
+        return run(argc > 1 ? argv[1] : "rings.geojson");
+    } catch (const peel::Error& e) {  // bad options, too many points, a file that cannot be written (peel/errors.hpp)
+        std::fprintf(stderr, "rings: %s\n", e.what());
+        return 2;
+    }
 }
