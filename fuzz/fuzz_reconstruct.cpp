@@ -191,8 +191,17 @@ void check_same(const Reconstruction& a, const Reconstruction& b) {
 }
 
 // The tiled runs compared with the global one: tiny tiles and several thread counts.
+// Options for `--tiles tiles --threads threads --tile-points tile_points`.
+peel::Options run_options(unsigned tiles, unsigned threads, std::size_t tile_points) {
+    peel::Options options;
+    peel::set_tiles(options, tiles);
+    options.threads = threads;
+    options.tile_points = tile_points;
+    return options;
+}
+
 const peel::Options kTiledRuns[] = {
-    {0, 1, 1}, {0, 2, 3}, {0, 3, 24}, {7, 2, 8192}, {0, 4, 8192},
+    run_options(0, 1, 1), run_options(0, 2, 3), run_options(0, 3, 24), run_options(7, 2, 8192), run_options(0, 4, 8192),
 };
 
 // Aborts unless the streaming path, with blocks of a few points, writes the global edges.
@@ -218,16 +227,17 @@ void check_streaming(const std::vector<Point>& points, const Reconstruction& glo
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     Bytes in(data, size);
     const std::vector<Point> points = decode(in);
-    const Reconstruction global = peel::reconstruct(points, peel::Options{1, 1, 8192});
+    const Reconstruction global = peel::reconstruct(points, run_options(1, 1, 8192));
     check_invariants(points, global);
     for (const peel::Options& options : kTiledRuns) check_same(global, peel::reconstruct(points, options));
     check_streaming(points, global);
     // The filters of the final graph (jumps, chains, outliers) agree between the paths too.
-    peel::Options filtered{1, 1, 8192};
-    filtered.jump_ratio = 3.0, filtered.drop_chains = true;
+    peel::Options filtered = run_options(1, 1, 8192);
+    filtered.jump_ratio = 3.0;
+    filtered.drop_chains = true;
     const Reconstruction global_filtered = peel::reconstruct(points, filtered);
     check_invariants(points, global_filtered);
-    filtered.path = Options::Path::automatic;
+    filtered.path = peel::Options::Path::automatic;
     filtered.threads = 2;
     filtered.tile_points = 24;
     check_same(global_filtered, peel::reconstruct(points, filtered));
