@@ -444,8 +444,10 @@ PYBIND11_MODULE(peel, m) {
                                             ": dict of centres, removed and duplicates (int64 ids), mu and mu_choice";
     m.def("simplify", &simplify, py::arg("points"), simplify_doc.c_str());
     m.def("read_points", &read_points, py::arg("paths"), "the points of one file or a list of files, (N, 2) float64");
-    m.def("generate", &generate, py::arg("scene"), py::arg("points") = 10000, py::arg("seed") = 1,
-          py::arg("noise") = 0.0, py::arg("outliers") = 0.0, "(points, truth edges) of a generated scene");
+    const peel::cli::GenerateArgs generated;  // `peel generate`'s defaults, declared once there
+    m.def("generate", &generate, py::arg("scene"), py::arg("points") = generated.points,
+          py::arg("seed") = generated.seed, py::arg("noise") = generated.noise, py::arg("outliers") = generated.outliers,
+          "(points, truth edges) of a generated scene");
     m.def("evaluate", &evaluate, py::arg("points"), py::arg("truth"), py::arg("result"),
           "`peel evaluate --json` as a dict");
 }
