@@ -108,6 +108,24 @@ TEST_CASE("usage errors exit with 2", "[cli][errors]") {
     CHECK(help.output.find("--tiles") != std::string::npos);
 }
 
+TEST_CASE("help texts print io's formats and the chain filter's limits; batch takes the per-input options", "[cli]") {
+    const std::string help = run_peel("help reconstruct").output;
+    for (const peel::io::Format format : peel::io::formats()) {
+        const std::string name(peel::io::format_name(format));
+        INFO(name);
+        CHECK(help.find(format == peel::io::Format::ogr ? "ogr:DRIVER" : " " + name) != std::string::npos);
+    }
+    CHECK(help.find("fewer than " + std::to_string(peel::kChainMinVertices) + " vertices") != std::string::npos);
+    const std::string unknown = run_peel("reconstruct x.xy -o x.edges --format nope").output;
+    CHECK(unknown.find("(edges, geojson, geojsonl, wkt, csv, svg, png, obj, ply, gpkg, shp, fgb, ogr:DRIVER)") !=
+          std::string::npos);
+    const std::string batch = run_peel("help batch").output;
+    for (const char* option : {"--format F", "--crs", "--size", "--tmp", "--tiles", "--mu", "--no-refine", "--plain"})
+        CHECK(batch.find(option) != std::string::npos);
+    for (const char* option : {"--stream", "--memory", "--block-points", "--output"})
+        CHECK(batch.find(option) == std::string::npos);
+}
+
 TEST_CASE("bad input exits with 1, names file and line, and leaves no output", "[cli][errors]") {
     const std::string bad = temp_path("cli_bad.xy");
     write_file(bad, "1 2\n3 4\nfoo 5\n");
