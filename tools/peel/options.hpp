@@ -1,5 +1,5 @@
 // Command-line options of the peel program, each declared once in a table
-// that parsing, --help and the run report share.
+// that parsing, --help, the run report, batch and the Python keywords share.
 #pragma once
 
 #include <cstdint>
