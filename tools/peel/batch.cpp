@@ -140,9 +140,7 @@ std::string batch_report(const std::vector<JobResult>& results, const Sharing& s
 
 int run_batch(const std::vector<std::string_view>& argv) {
     BatchArgs args = parse_batch(argv);
-    const auto parsed = io::parse_format(args.job.format);
-    if (!parsed) throw UsageError("--format: unknown format \"" + args.job.format + "\"");
-    const io::Format format = *parsed;
+    const io::Format format = format_option(args.job.format);
     args.job.output = (fs::path(args.out_dir) / "check").string();
     const io::WriteOptions writing = write_options(args.job, format);
     const std::vector<std::string> outputs = output_paths(args, output_extension(format, args.job.format));

@@ -62,12 +62,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // The output format: --format if given, else the extension of OUTPUT.
 io::Format output_format(const cli::ReconstructArgs& args) {
-    if (!args.format.empty()) {
-        if (auto f = io::parse_format(args.format)) return *f;
-        std::vector<std::string> names = cli::format_names(false);
-        for (std::string& name : cli::format_names(true)) names.push_back(std::move(name));
-        throw cli::UsageError("--format: unknown format \"" + args.format + "\" (" + cli::join_words(names, ", ") + ")");
-    }
+    if (!args.format.empty()) return cli::format_option(args.format);
     if (auto f = io::format_from_path(args.output)) return *f;
     if (args.output == "-") throw cli::UsageError("-o - writes to standard output; name its format with --format");
     throw cli::UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");

@@ -3,11 +3,19 @@
 
 #include <iostream>
 #include <stdexcept>
+#include <vector>
 
 #include "peel/io/gis.hpp"
 #include "peel/io/point_stream.hpp"
 
 namespace peel::cli {
+
+io::Format format_option(const std::string& name) {
+    if (const auto format = io::parse_format(name)) return *format;
+    std::vector<std::string> names = format_names(false);
+    for (std::string& gis : format_names(true)) names.push_back(std::move(gis));
+    throw UsageError("--format: unknown format \"" + name + "\" (" + join_words(names, ", ") + ")");
+}
 
 bool carries_crs(io::Format format) { return io::is_gis_format(format) || format == io::Format::ply; }
 

@@ -10,6 +10,9 @@
 
 namespace peel::cli {
 
+// The format --format names. Throws UsageError listing every format when it names none.
+io::Format format_option(const std::string& name);
+
 // True for the formats that carry a CRS given by the inputs (GeoJSON only takes one given by --crs).
 bool carries_crs(io::Format format);
 
