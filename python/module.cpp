@@ -1,7 +1,7 @@
 // The Python module `peel`: reconstruct NumPy point arrays with the CLI's
 // options, readers and writers. The keyword arguments are the CLI's
-// `peel reconstruct` options (tools/peel/options.cpp), so names, defaults,
-// parsing and messages are declared once.
+// `peel reconstruct` options of Scope::engine (tools/peel/options.cpp): names,
+// defaults, parsing, messages and the docstring come from that one table.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -31,10 +31,62 @@ namespace py = pybind11;
 namespace peel::python {
 namespace {
 
-// The CLI options a Python call has no use for (files, the terminal, the streaming path).
-constexpr std::string_view kNotForPython[] = {"--output", "--format", "--crs", "--report", "--quiet", "--progress",
-                                              "--stream", "--memory", "--tmp", "--block-points",
-                                              "--size", "--svg-points"};  // writing: Result.write's
+// The Python keyword of a CLI option: --tile-points is tile_points, and a
+// --no-X flag is the keyword X=bool (--no-refine: refine=False).
+template <class Args>
+std::string keyword_of(const cli::OptionSpec<Args>& spec) {
+    std::string name(spec.name.substr(2));
+    if (spec.value_name.empty() && name.starts_with("no-")) name.erase(0, 3);
+    for (char& c : name) c = c == '-' ? '_' : c;
+    return name;
+}
+
+// The option of a command's table a Python call takes by this keyword: the
+// engine's (the files, the terminal and the streaming path are the CLI's,
+// writing is Result.write's); null when there is none.
+template <class Args>
+const cli::OptionSpec<Args>* python_option(const std::vector<cli::OptionSpec<Args>>& table, const std::string& keyword) {
+    for (const auto& spec : table)
+        if (spec.scope == cli::Scope::engine && keyword_of(spec) == keyword) return &spec;
+    return nullptr;
+}
+
+// A function's docstring: every keyword of the table with its default.
+template <class Args>
+std::string keywords_doc(const std::vector<cli::OptionSpec<Args>>& table, const std::string& function,
+                         const std::string& command) {
+    const Args defaults;
+    std::string doc = function + "(points, *";
+    for (const auto& spec : table) {
+        if (spec.scope != cli::Scope::engine) continue;
+        doc += ", " + keyword_of(spec) + "=";
+        const std::string shown = spec.show(defaults);
+        if (spec.value_name.empty()) doc += spec.name.starts_with("--no-") ? "True" : "False";  // flags: not given
+        else doc += shown == "off" ? "None" : shown;
+    }
+    return doc + "): the options of `peel " + command + "`";
+}
+
+// The command's arguments the keywords ask for, through its option table.
+template <class Args>
+Args keyword_args(const std::vector<cli::OptionSpec<Args>>& table, const py::kwargs& kwargs,
+                  const std::string& function) {
+    Args args;
+    for (const auto& [key, value] : kwargs) {
+        const std::string keyword = py::cast<std::string>(key);
+        const auto* spec = python_option(table, keyword);
+        if (spec == nullptr) throw py::type_error(function + "() got an unexpected keyword argument '" + keyword + "'");
+        if (value.is_none()) continue;
+        if (!spec->value_name.empty()) {
+            spec->set(args, py::cast<std::string>(py::str(value)));
+            continue;
+        }
+        // A flag: X=True sets it; a --no-X flag is set by X=False.
+        const bool negated = spec->name.starts_with("--no-");
+        if (py::cast<bool>(value) != negated) spec->set(args, "");
+    }
+    return args;
+}
 
 // The points of a NumPy array: the array's own memory for a C-contiguous float64
 // (N, 2) array, else a float64 copy of its first two columns.
@@ -71,36 +123,14 @@ InputPoints input_points(const py::object& object) {
     return in;
 }
 
-// The reconstruct arguments the keywords ask for, through the CLI's option table.
-cli::ReconstructArgs reconstruct_args(const py::kwargs& kwargs) {
-    cli::ReconstructArgs args;
-    for (const auto& [key, value] : kwargs) {
-        std::string name = "--" + py::cast<std::string>(key);
-        for (char& c : name) c = c == '_' ? '-' : c;
-        if (name == "--refine") {  // the CLI spells it --no-refine
-            args.refine = py::cast<bool>(value);
-            continue;
-        }
-        const auto& table = cli::reconstruct_options();
-        const auto spec = std::find_if(table.begin(), table.end(), [&](const auto& s) { return s.name == name; });
-        const bool refused = std::find(std::begin(kNotForPython), std::end(kNotForPython), name) != std::end(kNotForPython);
-        if (spec == table.end() || refused || name == "--no-refine")
-            throw py::type_error("reconstruct() got an unexpected keyword argument '" + py::cast<std::string>(key) + "'");
-        if (value.is_none()) continue;
-        if (spec->value_name.empty()) {
-            if (py::cast<bool>(value)) spec->set(args, "");
-            continue;
-        }
-        spec->set(args, py::cast<std::string>(py::str(value)));
-    }
-    return args;
-}
-
 // An (n, 2) int64 array of edges.
 py::array_t<std::int64_t> edge_array(std::span<const Edge> edges) {
     py::array_t<std::int64_t> out({static_cast<py::ssize_t>(edges.size()), py::ssize_t{2}});
     auto view = out.mutable_unchecked<2>();
-    for (std::size_t i = 0; i < edges.size(); ++i) view(i, 0) = edges[i].a, view(i, 1) = edges[i].b;
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+        view(i, 0) = edges[i].a;
+        view(i, 1) = edges[i].b;
+    }
     return out;
 }
 
@@ -254,10 +284,10 @@ private:
 
 // Reconstructs the points with the CLI's options, the GIL released; Ctrl-C stops it between tiles.
 std::unique_ptr<Result> reconstruct(const py::object& points, const py::kwargs& kwargs) {
-    cli::ReconstructArgs args = reconstruct_args(kwargs);
+    cli::ReconstructArgs args = keyword_args(cli::reconstruct_options(), kwargs, "reconstruct");
     args.inputs = {"<array>"};  // what the report names as its input
     InputPoints in = input_points(points);
-    Options options = cli::engine_options(args);
+    Options options = args.engine;
     options.progress = [](double) {
         py::gil_scoped_acquire held;
         if (PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -268,6 +298,25 @@ std::unique_ptr<Result> reconstruct(const py::object& points, const py::kwargs& 
         r = peel::reconstruct(in.view, options);
     }
     return std::make_unique<Result>(std::move(in), std::move(args), std::move(r));
+}
+
+// `peel simplify` as a dict: the centres, removed and duplicate ids, the μ used and why.
+py::dict simplify(const py::object& points, const py::kwargs& kwargs) {
+    const cli::SimplifyArgs args = keyword_args(cli::simplify_options(), kwargs, "simplify");
+    if (!args.engine.mu.on()) throw py::value_error("simplify() needs mu (a distance, \"Nx\" or \"auto\")");
+    const InputPoints in = input_points(points);
+    Simplification s;
+    {
+        py::gil_scoped_release released;
+        s = peel::simplify(in.view, args.engine);
+    }
+    py::dict out;
+    out["centres"] = id_array(s.centres);
+    out["removed"] = id_array(s.removed);
+    out["duplicates"] = id_array(s.duplicates);
+    out["mu"] = s.mu;
+    out["mu_choice"] = s.mu_choice;
+    return out;
 }
 
 // The points of files through the CLI's readers (text, PLY, LAS, NPY), as an (N, 2) float64 array.
@@ -305,7 +354,8 @@ std::vector<Edge> edges_of(const py::object& object, const char* what) {
     if (a.ndim() != 2 || a.shape(1) != 2) throw py::value_error(std::string(what) + ": expected an (M, 2) array of ids");
     std::vector<Edge> edges(static_cast<std::size_t>(a.shape(0)));
     for (std::size_t i = 0; i < edges.size(); ++i) {
-        const std::int64_t x = a.data()[2 * i], y = a.data()[2 * i + 1];
+        const std::int64_t x = a.data()[2 * i];
+        const std::int64_t y = a.data()[2 * i + 1];
         if (x < 0 || y < 0 || x > 0xffffffffLL || y > 0xffffffffLL) throw py::value_error(std::string(what) + ": negative or too large id");
         edges[i] = make_edge(static_cast<PointId>(x), static_cast<PointId>(y));
     }
@@ -326,17 +376,30 @@ py::dict evaluate(const py::object& points, const py::object& truth, const py::o
     }
     const auto topology = [](const evaluate::Topology& x) {
         py::dict d;
-        d["components"] = x.components, d["closed"] = x.closed, d["open"] = x.open, d["holes"] = x.holes;
-        d["junctions"] = x.junctions, d["crossings"] = x.crossings;
+        d["components"] = x.components;
+        d["closed"] = x.closed;
+        d["open"] = x.open;
+        d["holes"] = x.holes;
+        d["junctions"] = x.junctions;
+        d["crossings"] = x.crossings;
         return d;
     };
     py::dict edges, distance, topo, out;
-    edges["truth"] = ev.edges.truth, edges["result"] = ev.edges.result, edges["matched"] = ev.edges.matched;
-    edges["precision"] = ev.edges.precision, edges["recall"] = ev.edges.recall, edges["f1"] = ev.edges.f1;
-    distance["hausdorff"] = ev.distance.hausdorff, distance["rms"] = ev.distance.rms;
-    distance["spacing"] = ev.distance.spacing, distance["median_truth_edge"] = ev.distance.median_truth_edge;
-    topo["truth"] = topology(ev.truth), topo["result"] = topology(ev.result);
-    out["edges"] = edges, out["distance"] = distance, out["topology"] = topo;
+    edges["truth"] = ev.edges.truth;
+    edges["result"] = ev.edges.result;
+    edges["matched"] = ev.edges.matched;
+    edges["precision"] = ev.edges.precision;
+    edges["recall"] = ev.edges.recall;
+    edges["f1"] = ev.edges.f1;
+    distance["hausdorff"] = ev.distance.hausdorff;
+    distance["rms"] = ev.distance.rms;
+    distance["spacing"] = ev.distance.spacing;
+    distance["median_truth_edge"] = ev.distance.median_truth_edge;
+    topo["truth"] = topology(ev.truth);
+    topo["result"] = topology(ev.result);
+    out["edges"] = edges;
+    out["distance"] = distance;
+    out["topology"] = topo;
     return out;
 }
 
@@ -349,8 +412,12 @@ PYBIND11_MODULE(peel, m) {
     py::register_exception_translator([](std::exception_ptr p) {
         try {
             if (p) std::rethrow_exception(p);
-        } catch (const peel::io::IoError& e) {
+        } catch (const peel::FileError& e) {  // io::IoError among them
             PyErr_SetString(PyExc_OSError, e.what());
+        } catch (const peel::InvalidOption& e) {
+            PyErr_SetString(PyExc_ValueError, e.what());
+        } catch (const peel::TooManyPoints& e) {
+            PyErr_SetString(PyExc_ValueError, e.what());
         } catch (const peel::cli::UsageError& e) {
             PyErr_SetString(PyExc_ValueError, e.what());
         }
@@ -370,12 +437,17 @@ PYBIND11_MODULE(peel, m) {
              "writes the result as the CLI does (format from the extension or format=; size=\"WxH\" for .png, "
              "svg_points= all, sample or none for .svg and .png)")
         .def("__repr__", &Result::repr);
-    m.def("reconstruct", &reconstruct, py::arg("points"),
-          "reconstruct(points, *, mu=None, theta=None, drop_chains=False, jump_ratio=None, keep_uncovered=False, "
-          "refine=True, tiles=0, threads=0, tile_points=8192): the options of `peel reconstruct`");
+    // pybind11 keeps the docstrings' pointers.
+    static const std::string reconstruct_doc = keywords_doc(peel::cli::reconstruct_options(), "reconstruct", "reconstruct");
+    m.def("reconstruct", &reconstruct, py::arg("points"), reconstruct_doc.c_str());
+    static const std::string simplify_doc = keywords_doc(peel::cli::simplify_options(), "simplify", "simplify") +
+                                            ": dict of centres, removed and duplicates (int64 ids), mu and mu_choice";
+    m.def("simplify", &simplify, py::arg("points"), simplify_doc.c_str());
     m.def("read_points", &read_points, py::arg("paths"), "the points of one file or a list of files, (N, 2) float64");
-    m.def("generate", &generate, py::arg("scene"), py::arg("points") = 10000, py::arg("seed") = 1,
-          py::arg("noise") = 0.0, py::arg("outliers") = 0.0, "(points, truth edges) of a generated scene");
+    const peel::cli::GenerateArgs generated;  // `peel generate`'s defaults, declared once there
+    m.def("generate", &generate, py::arg("scene"), py::arg("points") = generated.points,
+          py::arg("seed") = generated.seed, py::arg("noise") = generated.noise, py::arg("outliers") = generated.outliers,
+          "(points, truth edges) of a generated scene");
     m.def("evaluate", &evaluate, py::arg("points"), py::arg("truth"), py::arg("result"),
           "`peel evaluate --json` as a dict");
 }

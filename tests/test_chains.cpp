@@ -8,6 +8,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "engine/curves/chains.hpp"
 #include "peel/generate/scenes.hpp"
 #include "peel/reconstruct.hpp"
 #include "test_support.hpp"
@@ -19,7 +20,10 @@ namespace {
 // Reconstruction options with the filter on.
 Options filtered(unsigned tiles, std::size_t tile_points = 8192, unsigned threads = 0) {
     Options o;
-    o.drop_chains = true, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    o.drop_chains = true;
+    set_tiles(o, tiles);
+    o.tile_points = tile_points;
+    o.threads = threads;
     return o;
 }
 
@@ -60,7 +64,7 @@ TEST_CASE("chains: theta auto after the filter restores the crossings of clean f
     CHECK(precision(r.edges, s.truth) >= 0.99);
     CHECK(recall(r.edges, s.truth) >= 0.99);
     Options global = o;
-    global.tiles = 1;
+    global.path = Options::Path::global;
     REQUIRE(testing::same_result(r, reconstruct(s.points, global)));
 }
 
@@ -244,7 +248,9 @@ TEST_CASE("chains: with mu the outliers come from the retained set, the same on 
     std::set_intersection(global.outliers.begin(), global.outliers.end(), global.removed.begin(), global.removed.end(),
                           std::back_inserter(both));
     CHECK(both.empty());
-    o.tiles = 0, o.tile_points = 400, o.threads = 2;
+    o.path = Options::Path::automatic;
+    o.tile_points = 400;
+    o.threads = 2;
     REQUIRE(testing::same_result(global, reconstruct(s.points, o)));
 }
 
@@ -269,7 +275,10 @@ std::pair<std::vector<Point>, std::vector<Edge>> arcs_with_gap(double gap) {
 // Options with the jump filter at `ratio`.
 Options jumps(double ratio, unsigned tiles = 1, std::size_t tile_points = 8192, unsigned threads = 0) {
     Options o;
-    o.jump_ratio = ratio, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    o.jump_ratio = ratio;
+    set_tiles(o, tiles);
+    o.tile_points = tile_points;
+    o.threads = threads;
     return o;
 }
 
@@ -312,7 +321,7 @@ TEST_CASE("jumps: clean curves keep every edge, noisy ones agree on every path",
 TEST_CASE("jumps: a ratio below 1 or not finite is refused", "[chains][jumps][errors]") {
     const auto [points, arcs] = arcs_with_gap(10.0);
     for (double bad : {0.5, -1.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
-        CHECK_THROWS_AS(reconstruct(points, jumps(bad)), std::invalid_argument);
+        CHECK_THROWS_AS(reconstruct(points, jumps(bad)), InvalidOption);
 }
 
 // Options of `peel --auto`: μ and ϑ automatic, the chain filter where outlier chains are detected.
@@ -322,7 +331,7 @@ Options automatic_modes(bool filter_when_detected, unsigned tiles = 0, std::size
     o.theta = {StageParameter::Mode::automatic, 0.0};
     o.drop_chains = filter_when_detected;
     o.drop_chains_when_outliers = filter_when_detected;
-    o.tiles = tiles;
+    set_tiles(o, tiles);
     o.tile_points = tile_points;
     return o;
 }
@@ -337,7 +346,11 @@ TEST_CASE("auto chains: no outlier chains on noise bands and clean curves, so th
         testing::verify_reconstruction(s.points, with_verdict);
         CHECK(!with_verdict.stats.outlier_chains);
         CHECK(with_verdict.stats.dropped_curves == 0);
-        CHECK(testing::same_result(with_verdict, reconstruct(s.points, automatic_modes(false))));
+        const Reconstruction without_filter = reconstruct(s.points, automatic_modes(false));
+        CHECK(with_verdict.edges == without_filter.edges);
+        CHECK(with_verdict.curves.ids == without_filter.curves.ids);
+        CHECK(with_verdict.isolated == without_filter.isolated);
+        CHECK(with_verdict.refined.points == without_filter.refined.points);
     }
 }
 
@@ -353,7 +366,7 @@ TEST_CASE("auto chains: outlier chains are detected and filtered as --drop-chain
         CHECK(global.stats.outlier_chains);
         REQUIRE(testing::same_result(global, reconstruct(s.points, forced)));
         for (std::size_t tile_points : {300, 3000}) {
-            when_detected.tiles = 0;
+            set_tiles(when_detected, 0);
             when_detected.tile_points = tile_points;
             REQUIRE(testing::same_result(global, reconstruct(s.points, when_detected)));
         }

@@ -108,6 +108,24 @@ TEST_CASE("usage errors exit with 2", "[cli][errors]") {
     CHECK(help.output.find("--tiles") != std::string::npos);
 }
 
+TEST_CASE("help texts print io's formats and the chain filter's limits; batch takes the per-input options", "[cli]") {
+    const std::string help = run_peel("help reconstruct").output;
+    for (const peel::io::Format format : peel::io::formats()) {
+        const std::string name(peel::io::format_name(format));
+        INFO(name);
+        CHECK(help.find(format == peel::io::Format::ogr ? "ogr:DRIVER" : " " + name) != std::string::npos);
+    }
+    CHECK(help.find("fewer than " + std::to_string(peel::kChainMinVertices) + " vertices") != std::string::npos);
+    const std::string unknown = run_peel("reconstruct x.xy -o x.edges --format nope").output;
+    CHECK(unknown.find("(edges, geojson, geojsonl, wkt, csv, svg, png, obj, ply, gpkg, shp, fgb, ogr:DRIVER)") !=
+          std::string::npos);
+    const std::string batch = run_peel("help batch").output;
+    for (const char* option : {"--format F", "--crs", "--size", "--tmp", "--tiles", "--mu", "--no-refine", "--plain"})
+        CHECK(batch.find(option) != std::string::npos);
+    for (const char* option : {"--stream", "--memory", "--block-points", "--output"})
+        CHECK(batch.find(option) == std::string::npos);
+}
+
 TEST_CASE("bad input exits with 1, names file and line, and leaves no output", "[cli][errors]") {
     const std::string bad = temp_path("cli_bad.xy");
     write_file(bad, "1 2\n3 4\nfoo 5\n");
@@ -466,7 +484,10 @@ TEST_CASE("the option --auto turns on every automatic mode, --plain clears them,
     const std::string json = read_file(report);
     CHECK(json.find("\"mu\": \"4x\"") != std::string::npos);
     CHECK(json.find("\"theta\": \"auto\"") != std::string::npos);
-    CHECK(json.find("\"drop-chains\": \"true\"") != std::string::npos);
+    // --auto filters chains only where it detects outlier chains; --drop-chains after it filters every input.
+    CHECK(json.find("\"drop-chains\": \"false\"") != std::string::npos);
+    reconstruct_bytes(shell_quoted(input), temp_path("cli_auto_forced.edges"), "--auto --drop-chains --report " + shell_quoted(report));
+    CHECK(read_file(report).find("\"drop-chains\": \"true\"") != std::string::npos);
     CHECK(reconstruct_bytes(shell_quoted(input), temp_path("cli_auto_same.edges"), "--auto --mu 4x") ==
           reconstruct_bytes(shell_quoted(input), temp_path("cli_auto_spelled.edges"), "--mu 4x --theta auto --drop-chains"));
 }

@@ -15,12 +15,13 @@
 #include <vector>
 
 #include "peel/curves.hpp"
+#include "peel/reconstruct.hpp"
 #include "peel/types.hpp"
 
 namespace peel {
 
-constexpr std::size_t kMinChainVertices = 8;
-constexpr double kMaxMeanTurn = 0.5;
+constexpr std::size_t kMinChainVertices = kChainMinVertices;  // declared in peel/reconstruct.hpp for the help texts
+constexpr double kMaxMeanTurn = kChainMaxMeanTurn;
 
 // True for every curve the filter drops. The turning angles are summed in
 // fixed point, so the verdict does not depend on a curve's start, direction or order.
@@ -31,7 +32,7 @@ std::vector<char> spurious_curves(const Curves& curves, std::span<const Point> p
 // scattered outliers with edges of the outliers' spacing, while the short or
 // bent pieces of a sparse clean drawing have its own spacing (bench/outlier_verdict.py
 // measures the ratio on the quality bench's inputs).
-constexpr double kOutlierEdgeRatio = 3.0;
+constexpr double kOutlierEdgeRatio = kChainOutlierEdgeRatio;
 
 // The median edge of the curves flagged in drop (spurious_curves) over the
 // median edge of the others; 0 where either set is empty. Outlier chains are

@@ -45,7 +45,7 @@ Reconstruction run_path(std::span<const Point> points, const Options& options, c
     Reconstruction r;
     r.stats.points = points.size();
     StageClock clock(r.stats.stages);
-    if (options.tiles != 1) {
+    if (options.path != Options::Path::global) {
         try {
             run_tiled(points, options, plan, r, clock, summary);
             r.stats.noise_detected = noise_verdict(r.stats);

@@ -3,11 +3,19 @@
 
 #include <iostream>
 #include <stdexcept>
+#include <vector>
 
 #include "peel/io/gis.hpp"
 #include "peel/io/point_stream.hpp"
 
 namespace peel::cli {
+
+io::Format format_option(const std::string& name) {
+    if (const auto format = io::parse_format(name)) return *format;
+    std::vector<std::string> names = format_names(false);
+    for (std::string& gis : format_names(true)) names.push_back(std::move(gis));
+    throw UsageError("--format: unknown format \"" + name + "\" (" + join_words(names, ", ") + ")");
+}
 
 bool carries_crs(io::Format format) { return io::is_gis_format(format) || format == io::Format::ply; }
 
@@ -51,7 +59,10 @@ io::WriteOptions write_options(const ReconstructArgs& args, io::Format format) {
     if (format == io::Format::png && !io::png_available())
         throw UsageError(".png is written through libpng, and this peel was built without it (install libpng-dev, "
                          "rerun tools/build.sh)");
-    if (args.width != 0) options.width = args.width, options.height = args.height;
+    if (args.width != 0) {
+        options.width = args.width;
+        options.height = args.height;
+    }
     if (args.svg_points == "all") options.svg_points = io::SvgPoints::all;
     if (args.svg_points == "none") options.svg_points = io::SvgPoints::none;
     if (args.width != 0 && format != io::Format::png && !args.quiet)
