@@ -109,7 +109,9 @@ add_library(peel_io STATIC
   io/read/file_data.cpp
   io/read/text_reader.cpp
   io/read/edge_reader.cpp
+  io/read/ply_format.cpp
   io/read/ply_reader.cpp
+  io/read/ply_pieces.cpp
   io/read/las_reader.cpp
   io/read/npy_reader.cpp
   io/read/read_points.cpp

@@ -13,7 +13,7 @@
 #include "read/file_data.hpp"
 #include "read/las_layout.hpp"
 #include "read/npy_layout.hpp"
-#include "read/ply_layout.hpp"
+#include "read/ply_pieces.hpp"
 #include "read/text_pieces.hpp"
 
 namespace peel::io {

@@ -1,5 +1,6 @@
-// The vertex records of a binary PLY file whose elements all have one record
-// size, for the chunked reader (other PLY files are read whole).
+// Reading PLY in pieces, for the chunked reader (read/point_stream.cpp): the
+// vertex records of a binary PLY file whose elements before them all have one
+// record size, and an ascii body piece by piece (other PLY files are read whole).
 #pragma once
 
 #include <cstddef>
