@@ -177,7 +177,16 @@ target_link_libraries(peel_io PUBLIC peel::engine
   PRIVATE TBB::tbb $<BUILD_INTERFACE:FastFloat::fast_float> $<BUILD_INTERFACE:peel_warnings>)
 
 # ---- peel::generate : synthetic scenes with ground truth ---------------------------
-add_library(peel_generate STATIC tools/generate/scenes.cpp)
+add_library(peel_generate STATIC
+  tools/generate/scenes.cpp
+  tools/generate/shapes.cpp
+  tools/generate/cell_shapes.cpp
+  tools/generate/layout.cpp
+  tools/generate/sampling.cpp
+  tools/generate/open_ends.cpp
+  tools/generate/sink.cpp
+  tools/generate/lattice.cpp
+  tools/generate/write_points.cpp)
 add_library(peel::generate ALIAS peel_generate)
 set_target_properties(peel_generate PROPERTIES EXPORT_NAME generate OUTPUT_NAME peel_generate)
 target_include_directories(peel_generate
