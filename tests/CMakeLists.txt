@@ -15,9 +15,11 @@ endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 set(PEEL_TEST_LIBS peel::io peel::engine peel::generate)
-peel_add_test(test_text_reader test_text_reader.cpp)
-peel_add_test(test_readers test_readers.cpp binary_fixtures.cpp)
-peel_add_test(test_writers test_writers.cpp)
+peel_add_test(test_text_reader test_text_reader.cpp test_support.cpp)
+peel_add_test(test_readers test_readers.cpp test_support.cpp binary_fixtures.cpp)
+peel_add_test(test_writers test_writers.cpp test_support.cpp json_check.cpp xml_check.cpp)
+# The JSON and XML checkers the writer tests read their output with, tested themselves.
+peel_add_test(test_checkers test_checkers.cpp test_support.cpp json_check.cpp xml_check.cpp)
 # test_writers checks the .ply header function for counts no test could write, an io-internal header.
 target_include_directories(test_writers PRIVATE ${CMAKE_SOURCE_DIR})
 peel_add_test(test_generate test_generate.cpp)

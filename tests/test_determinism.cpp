@@ -14,6 +14,7 @@
 #include "test_support.hpp"
 
 using peel::Point;
+using peel::testing::lines_of;
 using peel::testing::read_file;
 using peel::testing::shell_quoted;
 using peel::testing::run_peel;
@@ -52,14 +53,6 @@ void check_same_bytes(const std::string& input, const std::string& name, const s
             CHECK(reconstruct_bytes(input, out, options) == golden);
         }
     }
-}
-
-// The lines of a text file, in order.
-std::vector<std::string> lines_of(const std::string& text) {
-    std::vector<std::string> lines;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-    return lines;
 }
 
 // Output edges as sorted coordinate pairs, read from an .edges file and its input.

@@ -32,8 +32,10 @@ using testing::scene;
 namespace fs = std::filesystem;
 using testing::read_file;
 using testing::run_peel;
+using testing::fresh_folder;
 using testing::shell_quoted;
 using testing::temp_path;
+using testing::temporaries_in;
 using testing::write_file;
 
 namespace {
@@ -55,23 +57,6 @@ void require_tiled_equals_global(const std::vector<Point>& points) {
         testing::verify_reconstruction(points, r);
         REQUIRE(testing::same_result(global, r));
     }
-}
-
-// Names in a folder that look like peel temporaries.
-std::vector<std::string> temporaries_in(const fs::path& dir) {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir))
-        if (entry.path().filename().string().find(".peel-tmp-") != std::string::npos)
-            names.push_back(entry.path().filename().string());
-    return names;
-}
-
-// A fresh empty folder under the test temp folder.
-std::string fresh_folder(const std::string& name) {
-    const std::string dir = temp_path(name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
 }
 
 // True when the filesystem of dir supports unnamed temporaries (O_TMPFILE).

@@ -26,6 +26,7 @@
 namespace fs = std::filesystem;
 using namespace peel;
 using io::Format;
+using peel::testing::isolated_temp_path;
 using peel::testing::read_file;
 using peel::testing::run_peel;
 using peel::testing::shell_quoted;
@@ -81,21 +82,13 @@ Image decode(const std::string& bytes) {
     return out;
 }
 
-// A fresh folder of its own for a test case's files.
-std::string scratch(const std::string& name) {
-    const fs::path dir = fs::path(PEEL_TEST_TMP) / "png" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return (dir / name).string();
-}
-
 using peel::testing::add_curve;
 using peel::testing::Sample;
 
 // The .png bytes write_result writes.
 std::string png_of(std::span<const Point> points, const Reconstruction& r, const io::WriteOptions& options,
                    const std::string& name) {
-    const std::string path = scratch(name);
+    const std::string path = isolated_temp_path(name);
     io::write_result(path + ".png", Format::png, points, r, options);
     return read_file(path + ".png");
 }
@@ -278,7 +271,7 @@ TEST_CASE(".png of dense data stays compact and encodes a failing write as an Io
         CHECK_THROWS_AS(io::write_result("/dev/full", Format::png, points, Reconstruction{}, sized(4096, 4096)),
                         io::IoError);
     }
-    const std::string dir = scratch("missing") + "/no/such/folder/out.png";
+    const std::string dir = isolated_temp_path("missing") + "/no/such/folder/out.png";
     CHECK_THROWS_AS(io::write_result(dir, Format::png, points, Reconstruction{}, sized(64, 64)), io::IoError);
 }
 
@@ -396,7 +389,7 @@ TEST_CASE(".svg --svg-points: all, a sample by default, or none", "[svg][cli]") 
 
 TEST_CASE(".svg keeps small inputs as they were and adds a scale bar", "[svg]") {
     const Sample s;
-    const std::string path = scratch("svg_scale") + ".svg";
+    const std::string path = isolated_temp_path("svg_scale") + ".svg";
     io::write_result(path, Format::svg, s.points, s.result);
     const std::string text = read_file(path);
     // 23.5 x 10 data units on 952 pixels: a bar of 5 units (about 200 pixels).

@@ -17,25 +17,19 @@
 #include "peel/io/point_stream.hpp"
 #include "peel/io/read_points.hpp"
 #include "peel/io/text_reader.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using peel::Point;
 using peel::io::InputFormat;
 using peel::io::IoError;
 using peel::testing::put;
+using peel::testing::write_temp;
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Writes bytes to a file in the test temp folder and returns its path.
-std::string write_temp(const std::string& name, const std::string& bytes) {
-    const fs::path dir = fs::path(PEEL_TEST_TMP) / "readers";
-    fs::create_directories(dir);
-    std::ofstream(dir / name, std::ios::binary) << bytes;
-    return (dir / name).string();
-}
 
 // Points with fractions that float holds exactly.
 const std::vector<Point> kPoints{{1.5, -2.25}, {0.125, 3}, {-7, 8.5}, {1e6, -0.5}};

@@ -290,6 +290,30 @@ std::string temp_path(const std::string& name) {
     return folder.path + "/" + name;
 }
 
+// Removes what a name used before left, then makes the folder.
+std::string fresh_folder(const std::string& name) {
+    const std::string dir = temp_path(name);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+std::string isolated_temp_path(const std::string& name) { return fresh_folder(name) + "/" + name; }
+
+std::vector<std::string> temporaries_in(const std::string& dir) {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+        if (entry.path().filename().string().find(".peel-tmp-") != std::string::npos)
+            names.push_back(entry.path().filename().string());
+    return names;
+}
+
+std::string write_temp(const std::string& name, const std::string& bytes) {
+    const std::string path = temp_path(name);
+    write_file(path, bytes);
+    return path;
+}
+
 ProcessResult run_peel(const std::string& arguments) {
     const std::string command = std::string("'") + PEEL_BINARY + "' " + arguments + " 2>&1";
     ProcessResult result;
@@ -305,6 +329,8 @@ ProcessResult run_peel(const std::string& arguments) {
 
 std::string read_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
+    INFO("reading " << path);
+    REQUIRE(in.good());
     std::ostringstream out;
     out << in.rdbuf();
     return out.str();
@@ -312,6 +338,13 @@ std::string read_file(const std::string& path) {
 
 void write_file(const std::string& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
 }
 
 }  // namespace peel::testing

@@ -31,8 +31,21 @@ std::vector<Point> permuted(std::span<const Point> points, std::span<const Point
 // Edges as coordinate pairs (lex-smaller end first), sorted: geometry without ids.
 std::vector<std::pair<Point, Point>> edge_geometry(std::span<const Point> points, std::span<const Edge> edges);
 
-// A fresh path under the test temp folder.
+// A path in this test process's own temp folder (emptied when the process ends).
 std::string temp_path(const std::string& name);
+
+// An emptied folder temp_path(name).
+std::string fresh_folder(const std::string& name);
+
+// A path "<folder>/<name>" in the emptied folder temp_path(name), for checks of
+// what a write leaves beside its file.
+std::string isolated_temp_path(const std::string& name);
+
+// The names in a folder that look like peel temporaries (".peel-tmp-").
+std::vector<std::string> temporaries_in(const std::string& dir);
+
+// Writes bytes to temp_path(name) and returns that path.
+std::string write_temp(const std::string& name, const std::string& bytes);
 
 // Result of running a command.
 struct ProcessResult {
@@ -46,10 +59,13 @@ inline std::string shell_quoted(const std::string& path) { return "'" + path + "
 // Runs the peel binary with the given shell-quoted argument string.
 ProcessResult run_peel(const std::string& arguments);
 
-// Reads a whole file ("" when missing).
+// Reads a whole file; fails the test when it cannot be opened.
 std::string read_file(const std::string& path);
 
 // Writes a whole file.
 void write_file(const std::string& path, const std::string& text);
+
+// The lines of a text (a trailing newline does not start a line).
+std::vector<std::string> lines_of(const std::string& text);
 
 }  // namespace peel::testing

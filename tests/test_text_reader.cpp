@@ -14,24 +14,20 @@
 
 #include "peel/io/error.hpp"
 #include "peel/io/text_reader.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using peel::Point;
 using peel::io::IoError;
 using peel::io::parse_text_points;
 using peel::io::read_text_points;
+using peel::testing::read_file;
+using peel::testing::write_temp;
 
 namespace {
 
 // Parses text under the name used in the expected messages.
 std::vector<Point> parse(const std::string& text) { return parse_text_points(text, "pts.xy"); }
-
-// Writes bytes to a file in the test temp folder and returns its path.
-std::string write_temp(const std::string& name, const std::string& bytes) {
-    const fs::path path = fs::path(PEEL_TEST_TMP) / name;
-    std::ofstream(path, std::ios::binary) << bytes;
-    return path.string();
-}
 
 // Counts lines holding something besides blanks, for any line ending.
 std::size_t count_nonblank_lines(const std::string& text) {
@@ -46,12 +42,6 @@ std::size_t count_nonblank_lines(const std::string& text) {
         }
     }
     return count + content;
-}
-
-// Reads a whole file into a string.
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace
@@ -285,7 +275,7 @@ TEST_CASE("the authors' input files parse, one point per non-blank line", "[text
         if (entry.path().extension() != ".txt") continue;
         INFO(entry.path().string());
         const auto points = read_text_points(entry.path().string());
-        CHECK(points.size() == count_nonblank_lines(slurp(entry.path())));
+        CHECK(points.size() == count_nonblank_lines(read_file(entry.path().string())));
         CHECK(!points.empty());
         ++files;
     }

@@ -22,7 +22,10 @@
 #include <vector>
 
 #include "extreme_squares.hpp"
+#include "json_check.hpp"
 #include "sample_result.hpp"
+#include "test_support.hpp"
+#include "xml_check.hpp"
 #include "peel/io/atomic_file.hpp"
 #include "peel/io/error.hpp"
 #include "peel/io/ply_reader.hpp"
@@ -40,305 +43,25 @@ namespace {
 constexpr Format kAllFormats[] = {Format::edges, Format::geojson, Format::wkt,      Format::csv,
                                   Format::svg,   Format::geojsonl, Format::obj, Format::ply};
 
-// A fresh path "<tmp>/writers/<name>/<name>": each name gets an emptied folder of its
-// own, so test cases run in parallel never see each other's temporaries.
-std::string tmp_path(const std::string& name) {
-    const fs::path dir = fs::path(PEEL_TEST_TMP) / "writers" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return (dir / name).string();
-}
-
-// The whole content of a file.
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    REQUIRE(in.good());
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 // Writes text to path directly (not through AtomicFile).
 void plant(const std::string& path, const std::string& text) {
     std::ofstream(path, std::ios::binary) << text;
 }
 
-// Number of AtomicFile temporaries left in a folder.
-std::size_t temporaries_in(const fs::path& dir) {
-    std::size_t n = 0;
-    for (const auto& entry : fs::directory_iterator(dir))
-        if (entry.path().filename().string().find(".peel-tmp-") != std::string::npos) ++n;
-    return n;
-}
-
-// The lines of a text (a trailing newline does not start a line).
-std::vector<std::string> lines_of(const std::string& text) {
-    std::vector<std::string> lines;
-    std::istringstream in(text);
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
-    return lines;
-}
-
 using peel::testing::add_curve;
+using peel::testing::check_ring;
+using peel::testing::check_svg;
+using peel::testing::isolated_temp_path;
+using peel::testing::lines_of;
+using peel::testing::Json;
+using peel::testing::parse_json;
+using peel::testing::pixel_points;
+using peel::testing::position;
+using peel::testing::read_file;
+using peel::testing::ring_area2;
 using peel::testing::Sample;
-
-// ---- a tiny JSON reader, strict enough to reject unbalanced or malformed text ----
-
-struct Json {
-    enum class Type { null, boolean, number, string, array, object } type = Type::null;
-    double number = 0.0;
-    std::string text;
-    std::vector<Json> items;
-    std::vector<std::pair<std::string, Json>> members;
-
-    // The member named key; fails the test when absent.
-    const Json& operator[](const std::string& key) const {
-        for (const auto& [k, v] : members)
-            if (k == key) return v;
-        FAIL("missing JSON key " << key);
-        return *this;
-    }
-    bool has(const std::string& key) const {
-        for (const auto& m : members)
-            if (m.first == key) return true;
-        return false;
-    }
-};
-
-// Recursive-descent JSON parser; throws std::runtime_error on malformed input.
-class JsonParser {
-public:
-    explicit JsonParser(std::string_view s) : s_(s) {}
-    // Parses the whole text as one value.
-    Json parse() {
-        Json v = value();
-        skip_space();
-        if (i_ != s_.size()) fail("trailing characters");
-        return v;
-    }
-
-private:
-    [[noreturn]] void fail(const std::string& why) {
-        throw std::runtime_error("JSON: " + why + " at offset " + std::to_string(i_));
-    }
-    void skip_space() {
-        while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-    }
-    char peek() {
-        skip_space();
-        if (i_ >= s_.size()) fail("unexpected end");
-        return s_[i_];
-    }
-    void expect(char c) {
-        if (peek() != c) fail(std::string("expected ") + c);
-        ++i_;
-    }
-    Json value() {
-        const char c = peek();
-        if (c == '{') return object();
-        if (c == '[') return array();
-        if (c == '"') return Json{Json::Type::string, 0.0, string(), {}, {}};
-        if (s_.substr(i_, 4) == "null") return i_ += 4, Json{};
-        if (s_.substr(i_, 4) == "true") return i_ += 4, Json{Json::Type::boolean, 1.0, {}, {}, {}};
-        if (s_.substr(i_, 5) == "false") return i_ += 5, Json{Json::Type::boolean, 0.0, {}, {}, {}};
-        return number();
-    }
-    Json object() {
-        Json v{Json::Type::object, 0.0, {}, {}, {}};
-        expect('{');
-        if (peek() == '}') return ++i_, v;
-        do {
-            if (peek() != '"') fail("expected key");
-            std::string key = string();
-            expect(':');
-            v.members.emplace_back(std::move(key), value());
-        } while (peek() == ',' && ++i_);
-        expect('}');
-        return v;
-    }
-    Json array() {
-        Json v{Json::Type::array, 0.0, {}, {}, {}};
-        expect('[');
-        if (peek() == ']') return ++i_, v;
-        do v.items.push_back(value());
-        while (peek() == ',' && ++i_);
-        expect(']');
-        return v;
-    }
-    std::string string() {
-        expect('"');
-        const std::size_t end = s_.find('"', i_);
-        if (end == std::string_view::npos) fail("unterminated string");
-        std::string out(s_.substr(i_, end - i_));
-        if (out.find('\\') != std::string::npos) fail("escapes are not expected");
-        i_ = end + 1;
-        return out;
-    }
-    Json number() {
-        const std::size_t start = i_;
-        auto digits = [&] {
-            const std::size_t from = i_;
-            while (i_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i_]))) ++i_;
-            if (i_ == from) fail("expected digits");
-        };
-        if (s_[i_] == '-') ++i_;
-        digits();
-        if (i_ < s_.size() && s_[i_] == '.') ++i_, digits();
-        if (i_ < s_.size() && (s_[i_] == 'e' || s_[i_] == 'E')) {
-            ++i_;
-            if (i_ < s_.size() && (s_[i_] == '+' || s_[i_] == '-')) ++i_;
-            digits();
-        }
-        const std::string token(s_.substr(start, i_ - start));
-        return Json{Json::Type::number, std::strtod(token.c_str(), nullptr), {}, {}, {}};
-    }
-    std::string_view s_;
-    std::size_t i_ = 0;
-};
-
-// A GeoJSON position as a point (exactly two numbers).
-Point position(const Json& j) {
-    REQUIRE(j.type == Json::Type::array);
-    REQUIRE(j.items.size() == 2);
-    return {j.items[0].number, j.items[1].number};
-}
-
-// Twice the signed area of a closed GeoJSON ring (last position repeats the first).
-double ring_area2(const Json& ring) {
-    double a = 0.0;
-    for (std::size_t i = 0; i + 1 < ring.items.size(); ++i) {
-        const Point p = position(ring.items[i]), q = position(ring.items[i + 1]);
-        a += p.x * q.y - q.x * p.y;
-    }
-    return a;
-}
-
-// Checks that a ring is closed and lists exactly the given points, closed.
-void check_ring(const Json& ring, const std::vector<Point>& points, const std::vector<PointId>& ids) {
-    REQUIRE(ring.items.size() == ids.size() + 1);
-    for (std::size_t i = 0; i <= ids.size(); ++i) CHECK(position(ring.items[i]) == points[ids[i % ids.size()]]);
-}
-
-// ---- a tiny XML checker: balanced tags, quoted unique attributes, one root ----
-
-struct XmlElement {
-    std::string name;
-    std::map<std::string, std::string> attrs;
-};
-
-struct XmlDoc {
-    std::vector<XmlElement> elements;  // in document order
-    std::map<std::string, std::size_t> counts;
-    std::string texts;  // all character data, concatenated
-};
-
-// Parses the attributes of one start tag body ("name a=\"1\" b=\"2\"").
-XmlElement parse_tag(const std::string& body) {
-    XmlElement e;
-    std::size_t i = body.find_first_of(" \t\n");
-    e.name = body.substr(0, i);
-    while (i != std::string::npos && i < body.size()) {
-        i = body.find_first_not_of(" \t\n", i);
-        if (i == std::string::npos) break;
-        const std::size_t eq = body.find('=', i);
-        if (eq == std::string::npos || eq + 1 >= body.size() || body[eq + 1] != '"')
-            throw std::runtime_error("XML: unquoted attribute in <" + e.name + ">");
-        const std::size_t close = body.find('"', eq + 2);
-        if (close == std::string::npos) throw std::runtime_error("XML: unterminated attribute");
-        if (!e.attrs.emplace(body.substr(i, eq - i), body.substr(eq + 2, close - eq - 2)).second)
-            throw std::runtime_error("XML: repeated attribute in <" + e.name + ">");
-        i = close + 1;
-    }
-    return e;
-}
-
-// Checks well-formedness of the (entity-free) XML our SVG writer produces.
-XmlDoc parse_xml(const std::string& s) {
-    XmlDoc doc;
-    std::vector<std::string> open;
-    std::size_t roots = 0, i = 0;
-    while (i < s.size()) {
-        const std::size_t lt = s.find('<', i);
-        const std::string text = s.substr(i, lt == std::string::npos ? std::string::npos : lt - i);
-        if (text.find_first_of(">&") != std::string::npos) throw std::runtime_error("XML: stray > or &");
-        if (open.empty() && text.find_first_not_of(" \n") != std::string::npos)
-            throw std::runtime_error("XML: text outside the root");
-        doc.texts += text;
-        if (lt == std::string::npos) break;
-        const std::size_t gt = s.find('>', lt);
-        if (gt == std::string::npos) throw std::runtime_error("XML: unterminated tag");
-        std::string body = s.substr(lt + 1, gt - lt - 1);
-        i = gt + 1;
-        if (body.front() == '?') continue;
-        if (body.front() == '/') {
-            if (open.empty() || open.back() != body.substr(1)) throw std::runtime_error("XML: mismatched </" + body);
-            open.pop_back();
-            continue;
-        }
-        const bool empty = body.back() == '/';
-        if (empty) body.pop_back();
-        if (open.empty()) ++roots;
-        XmlElement e = parse_tag(body);
-        ++doc.counts[e.name];
-        if (!empty) open.push_back(e.name);
-        doc.elements.push_back(std::move(e));
-    }
-    if (!open.empty() || roots != 1) throw std::runtime_error("XML: unbalanced or several roots");
-    return doc;
-}
-
-// Every number in an attribute value (path data, point lists, lengths).
-std::vector<double> numbers_in(const std::string& value) {
-    std::vector<double> out;
-    const char* p = value.c_str();
-    while (*p) {
-        if (std::isdigit(static_cast<unsigned char>(*p)) || *p == '-' || *p == '.') {
-            char* end = nullptr;
-            out.push_back(std::strtod(p, &end));
-            p = end > p ? end : p + 1;
-        } else {
-            ++p;
-        }
-    }
-    return out;
-}
-
-// Reads and checks an SVG file: well-formed, 1000 wide, all numbers finite and on the canvas.
-XmlDoc check_svg(const std::string& path) {
-    const std::string text = slurp(path);
-    const XmlDoc doc = parse_xml(text);
-    REQUIRE(doc.elements.front().name == "svg");
-    CHECK(doc.elements.front().attrs.at("width") == "1000");
-    const double height = std::strtod(doc.elements.front().attrs.at("height").c_str(), nullptr);
-    CHECK(height > 100.0);
-    CHECK(text.find("nan") == std::string::npos);
-    CHECK(text.find("inf") == std::string::npos);
-    std::string first_bad;  // the first attribute holding a non-finite or off-canvas number
-    for (const XmlElement& e : doc.elements)
-        for (const auto& [name, value] : e.attrs) {
-            if (name != "points" && name != "d" && name != "x" && name != "y" && name != "viewBox") continue;
-            for (double v : numbers_in(value))
-                if (first_bad.empty() && !(std::isfinite(v) && v >= -10.0 && v <= 1010.0 + height))
-                    first_bad = e.name + " " + name + "=" + value.substr(0, 80);
-        }
-    CHECK(first_bad.empty());
-    if (std::system("command -v xmllint >/dev/null 2>&1") == 0)
-        CHECK(std::system(("xmllint --noout --huge '" + path + "'").c_str()) == 0);
-    return doc;
-}
-
-// The (x, y) pixel pairs of the first element named name.
-std::vector<Point> pixel_points(const XmlDoc& doc, const std::string& name) {
-    for (const XmlElement& e : doc.elements)
-        if (e.name == name) {
-            const std::vector<double> v = numbers_in(e.attrs.at("points"));
-            std::vector<Point> out;
-            for (std::size_t i = 0; i + 1 < v.size(); i += 2) out.push_back({v[i], v[i + 1]});
-            return out;
-        }
-    FAIL("no <" << name << ">");
-    return {};
-}
+using peel::testing::temporaries_in;
+using peel::testing::XmlDoc;
 
 // A closed-square result over the given four corners (CCW), for extreme coordinates.
 Reconstruction square_result() {
@@ -433,27 +156,27 @@ TEST_CASE("format_name is canonical and parses back", "[writers][format]") {
 
 TEST_CASE(".edges holds exactly one 'i j' line per edge", "[writers][edges]") {
     const Sample s;
-    const std::string path = tmp_path("sample.edges");
+    const std::string path = isolated_temp_path("sample.edges");
     io::write_result(path, Format::edges, s.points, s.result);
-    CHECK(slurp(path) ==
+    CHECK(read_file(path) ==
           "0 1\n1 2\n3 4\n3 6\n4 5\n5 6\n7 8\n7 10\n8 9\n9 10\n13 14\n13 15\n14 15\n");
     io::write_result(path, Format::edges, {}, Reconstruction{});
-    CHECK(slurp(path).empty());
+    CHECK(read_file(path).empty());
 }
 
 TEST_CASE("write_edge_list writes large ids exactly", "[writers][edges]") {
-    const std::string path = tmp_path("list.edges");
+    const std::string path = isolated_temp_path("list.edges");
     const std::vector<Edge> edges{{0, 4294967295u}, {17, 18}};
     io::write_edge_list(path, edges);
-    CHECK(slurp(path) == "0 4294967295\n17 18\n");
+    CHECK(read_file(path) == "0 4294967295\n17 18\n");
 }
 
 TEST_CASE("write_points round-trips every double exactly", "[writers][points]") {
     const std::vector<Point> points{{0.1, -0.2}, {1e300, -1e-300}, {5e-324, 1.7976931348623157e308},
                                     {123456.789, 3}, {-0.0, 2.5}};
-    const std::string path = tmp_path("points.txt");
+    const std::string path = isolated_temp_path("points.txt");
     io::write_points(path, points);
-    const auto lines = lines_of(slurp(path));
+    const auto lines = lines_of(read_file(path));
     REQUIRE(lines.size() == points.size());
     CHECK(lines[0] == "0.1 -0.2");
     CHECK(lines[1] == "1e+300 -1e-300");
@@ -470,9 +193,9 @@ TEST_CASE("write_points round-trips every double exactly", "[writers][points]") 
 
 TEST_CASE(".wkt has one geometry per line, rings closed, in curve order", "[writers][wkt]") {
     const Sample s;
-    const std::string path = tmp_path("sample.wkt");
+    const std::string path = isolated_temp_path("sample.wkt");
     io::write_result(path, Format::wkt, s.points, s.result);
-    CHECK(slurp(path) ==
+    CHECK(read_file(path) ==
           "LINESTRING (5.1 0.3, 6.000000000000001 1e-07, 7 0.5)\n"
           "POLYGON ((0 0, 4 0, 4 4, 0 4, 0 0), (1 1, 1 3, 3 3, 3 1, 1 1))\n"
           "POLYGON ((20 0, 22 0, 21 1.5, 20 0))\n"
@@ -480,19 +203,19 @@ TEST_CASE(".wkt has one geometry per line, rings closed, in curve order", "[writ
 }
 
 TEST_CASE(".wkt of an empty result is empty", "[writers][wkt]") {
-    const std::string path = tmp_path("empty.wkt");
+    const std::string path = isolated_temp_path("empty.wkt");
     io::write_result(path, Format::wkt, {}, Reconstruction{});
-    CHECK(slurp(path).empty());
+    CHECK(read_file(path).empty());
 }
 
 // ---------------------------------------------------------------- .geojson
 
 TEST_CASE(".geojson is a FeatureCollection of polygons, lines and isolated points", "[writers][geojson]") {
     const Sample s;
-    const std::string path = tmp_path("sample.geojson");
+    const std::string path = isolated_temp_path("sample.geojson");
     io::write_result(path, Format::geojson, s.points, s.result);
-    const std::string text = slurp(path);
-    const Json doc = JsonParser(text).parse();
+    const std::string text = read_file(path);
+    const Json doc = parse_json(text);
     CHECK(doc["type"].text == "FeatureCollection");
     const auto& features = doc["features"].items;
     REQUIRE(features.size() == 4);
@@ -558,38 +281,38 @@ TEST_CASE(".geojson is a FeatureCollection of polygons, lines and isolated point
 
 TEST_CASE(".geojsonl has one Feature per line, the features of .geojson", "[writers][geojsonl]") {
     const Sample s;
-    const std::string path = tmp_path("sample.geojsonl");
+    const std::string path = isolated_temp_path("sample.geojsonl");
     io::write_result(path, Format::geojsonl, s.points, s.result);
-    const std::vector<std::string> lines = lines_of(slurp(path));
+    const std::vector<std::string> lines = lines_of(read_file(path));
     REQUIRE(lines.size() == 4);
-    const std::vector<std::string> collection = lines_of(slurp([&] {
-        const std::string p = tmp_path("sample_for_l.geojson");
+    const std::vector<std::string> collection = lines_of(read_file([&] {
+        const std::string p = isolated_temp_path("sample_for_l.geojson");
         io::write_result(p, Format::geojson, s.points, s.result);
         return p;
     }()));
     REQUIRE(collection.size() == 6);  // opening, four features, closing
     for (std::size_t i = 0; i < lines.size(); ++i) {
-        const Json f = JsonParser(lines[i]).parse();
+        const Json f = parse_json(lines[i]);
         CHECK(f["type"].text == "Feature");
         std::string feature = collection[i + 1];
         if (feature.back() == ',') feature.pop_back();
         CHECK(lines[i] == feature);
     }
-    CHECK(JsonParser(lines[3]).parse()["geometry"]["type"].text == "MultiPoint");
-    CHECK(slurp(path).back() == '\n');
+    CHECK(parse_json(lines[3])["geometry"]["type"].text == "MultiPoint");
+    CHECK(read_file(path).back() == '\n');
 }
 
 TEST_CASE(".geojsonl of an empty result is empty", "[writers][geojsonl]") {
-    const std::string path = tmp_path("empty.geojsonl");
+    const std::string path = isolated_temp_path("empty.geojsonl");
     io::write_result(path, Format::geojsonl, {}, Reconstruction{});
-    CHECK(slurp(path).empty());
+    CHECK(read_file(path).empty());
 }
 
 TEST_CASE(".obj lists every point as 'v x y 0', then every edge as 'l i j', 1-based", "[writers][obj]") {
     const Sample s;
-    const std::string path = tmp_path("sample.obj");
+    const std::string path = isolated_temp_path("sample.obj");
     io::write_result(path, Format::obj, s.points, s.result);
-    const std::vector<std::string> lines = lines_of(slurp(path));
+    const std::vector<std::string> lines = lines_of(read_file(path));
     REQUIRE(lines.size() == s.points.size() + s.result.edges.size());
     CHECK(lines[0] == "v 5.1 0.3 0");
     CHECK(lines[1] == "v 6.000000000000001 1e-07 0");
@@ -613,9 +336,9 @@ TEST_CASE(".obj lists every point as 'v x y 0', then every edge as 'l i j', 1-ba
 // Regression: Open3D read a .ply without z as every point at (0, 0, 0).
 TEST_CASE(".ply is binary little endian: the points as doubles x, y, z = 0, the edges as int pairs", "[writers][ply]") {
     const Sample s;
-    const std::string path = tmp_path("sample.ply");
+    const std::string path = isolated_temp_path("sample.ply");
     io::write_result(path, Format::ply, s.points, s.result);
-    const std::string bytes = slurp(path);
+    const std::string bytes = read_file(path);
     const std::string header =
         "ply\nformat binary_little_endian 1.0\n"
         "comment peel: input points (vertex) and output edges (0-based vertex ids)" +
@@ -668,16 +391,16 @@ TEST_CASE(".ply headers have one length whatever the counts and the id width", "
 
 TEST_CASE(".ply of no edges, and of no points, has the header of the same length", "[writers][ply]") {
     const Sample s;
-    const std::string path = tmp_path("lengths.ply");
+    const std::string path = isolated_temp_path("lengths.ply");
     io::write_result(path, Format::ply, s.points, s.result);
-    const std::size_t length = ply_header_of(slurp(path)).size();
+    const std::size_t length = ply_header_of(read_file(path)).size();
     io::write_result(path, Format::ply, s.points, Reconstruction{});
-    const std::string no_edges = slurp(path);
+    const std::string no_edges = read_file(path);
     CHECK(ply_header_of(no_edges).size() == length);
     CHECK(no_edges.size() == length + 24 * 16);
     CHECK(io::read_ply_points(path) == s.points);
     io::write_result(path, Format::ply, {}, Reconstruction{});
-    CHECK(slurp(path).size() == length);
+    CHECK(read_file(path).size() == length);
     CHECK(io::read_ply_points(path).empty());
 }
 
@@ -688,19 +411,19 @@ TEST_CASE("StreamWriter writes the bytes of write_result for every format it str
     for (Format f : kAllFormats) {
         if (!io::StreamWriter::supports(f)) continue;
         INFO(io::format_name(f));
-        const std::string whole = tmp_path("whole." + std::string(io::format_name(f)));
+        const std::string whole = isolated_temp_path("whole." + std::string(io::format_name(f)));
         io::write_result(whole, f, s.points, s.result);
         for (const std::size_t batch : {std::size_t{1}, std::size_t{5}, std::size_t{100}}) {
-            const std::string streamed = tmp_path("streamed." + std::string(io::format_name(f)));
+            const std::string streamed = isolated_temp_path("streamed." + std::string(io::format_name(f)));
             stream_result(streamed, f, s.points, s.result.edges, batch);
-            CHECK(slurp(streamed) == slurp(whole));
-            CHECK(temporaries_in(fs::path(streamed).parent_path()) == 0);
+            CHECK(read_file(streamed) == read_file(whole));
+            CHECK(temporaries_in(fs::path(streamed).parent_path()).empty());
         }
         // Nothing at all: a .ply is still its header with both counts 0.
         io::write_result(whole, f, {}, Reconstruction{});
-        const std::string empty = tmp_path("empty." + std::string(io::format_name(f)));
+        const std::string empty = isolated_temp_path("empty." + std::string(io::format_name(f)));
         stream_result(empty, f, {}, {}, 1);
-        CHECK(slurp(empty) == slurp(whole));
+        CHECK(read_file(empty) == read_file(whole));
     }
     CHECK(io::StreamWriter::supports(Format::ply));
     CHECK_FALSE(io::StreamWriter::supports(Format::geojson));
@@ -714,10 +437,10 @@ TEST_CASE("a streamed .ply reads back through the PLY reader, over several buffe
         points[i] = {static_cast<double>(i) * 0.25, std::cos(static_cast<double>(i))};
         if (i > 0) edges.push_back({static_cast<PointId>(i - 1), static_cast<PointId>(i)});
     }
-    const std::string path = tmp_path("long.ply");
+    const std::string path = isolated_temp_path("long.ply");
     stream_result(path, Format::ply, points, edges, 4096);
     CHECK(io::read_ply_points(path) == points);
-    const std::string bytes = slurp(path);
+    const std::string bytes = read_file(path);
     const std::string header = ply_header_of(bytes);
     CHECK(header.find("\nelement vertex 200000\n") != std::string::npos);
     CHECK(header.find("\nelement edge 199999\n") != std::string::npos);
@@ -731,7 +454,7 @@ TEST_CASE("a streamed .ply reads back through the PLY reader, over several buffe
 TEST_CASE("StreamWriter leaves no file when it is not committed, and refuses points after edges",
           "[writers][stream]") {
     const Sample s;
-    const std::string path = tmp_path("uncommitted.ply");
+    const std::string path = isolated_temp_path("uncommitted.ply");
     {
         io::StreamWriter out(path, Format::ply);
         out.write_points(s.points);
@@ -739,13 +462,13 @@ TEST_CASE("StreamWriter leaves no file when it is not committed, and refuses poi
         CHECK_THROWS_AS(out.write_points(s.points), std::logic_error);
     }
     CHECK_FALSE(fs::exists(path));
-    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+    CHECK(temporaries_in(fs::path(path).parent_path()).empty());
 }
 
 TEST_CASE(".geojson of an empty result has no features and no MultiPoint", "[writers][geojson]") {
-    const std::string path = tmp_path("empty.geojson");
+    const std::string path = isolated_temp_path("empty.geojson");
     io::write_result(path, Format::geojson, {}, Reconstruction{});
-    const Json doc = JsonParser(slurp(path)).parse();
+    const Json doc = parse_json(read_file(path));
     CHECK(doc["type"].text == "FeatureCollection");
     CHECK(doc["features"].items.empty());
 }
@@ -753,28 +476,20 @@ TEST_CASE(".geojson of an empty result has no features and no MultiPoint", "[wri
 TEST_CASE(".geojson writes null, never inf, for an area that overflows", "[writers][geojson]") {
     const std::vector<Point> points{{-1.7e308, -1.7e308}, {1.7e308, -1.7e308}, {1.7e308, 1.7e308},
                                     {-1.7e308, 1.7e308}};
-    const std::string path = tmp_path("huge.geojson");
+    const std::string path = isolated_temp_path("huge.geojson");
     io::write_result(path, Format::geojson, points, square_result());
-    const Json doc = JsonParser(slurp(path)).parse();
+    const Json doc = parse_json(read_file(path));
     CHECK(doc["features"].items[0]["properties"]["area"].type == Json::Type::null);
     check_ring(doc["features"].items[0]["geometry"]["coordinates"].items[0], points, {0, 1, 2, 3});
-}
-
-TEST_CASE("the JSON checker itself rejects broken text", "[writers][geojson]") {
-    CHECK_THROWS(JsonParser("{\"a\":[1,2}").parse());
-    CHECK_THROWS(JsonParser("{\"a\":1").parse());
-    CHECK_THROWS(JsonParser("[1,2]]").parse());
-    CHECK_THROWS(JsonParser("[inf]").parse());
-    CHECK_NOTHROW(JsonParser("{\"a\":[1e+300,-0.5,null]}").parse());
 }
 
 // ---------------------------------------------------------------- .csv
 
 TEST_CASE(".csv rows parse back to the curves and exact coordinates", "[writers][csv]") {
     const Sample s;
-    const std::string path = tmp_path("sample.csv");
+    const std::string path = isolated_temp_path("sample.csv");
     io::write_result(path, Format::csv, s.points, s.result);
-    const auto lines = lines_of(slurp(path));
+    const auto lines = lines_of(read_file(path));
     REQUIRE(lines.size() == 1 + 3 + 4 + 4 + 3 + 2);
     CHECK(lines[0] == "curve,kind,order,point,x,y,parent,component,junction");
     struct Row {
@@ -810,16 +525,16 @@ TEST_CASE(".csv rows parse back to the curves and exact coordinates", "[writers]
 }
 
 TEST_CASE(".csv of an empty result is the header only", "[writers][csv]") {
-    const std::string path = tmp_path("empty.csv");
+    const std::string path = isolated_temp_path("empty.csv");
     io::write_result(path, Format::csv, {}, Reconstruction{});
-    CHECK(slurp(path) == "curve,kind,order,point,x,y,parent,component,junction\n");
+    CHECK(read_file(path) == "curve,kind,order,point,x,y,parent,component,junction\n");
 }
 
 // ---------------------------------------------------------------- .svg
 
 TEST_CASE(".svg is well-formed with one element per curve", "[writers][svg]") {
     const Sample s;
-    const std::string path = tmp_path("sample.svg");
+    const std::string path = isolated_temp_path("sample.svg");
     io::write_result(path, Format::svg, s.points, s.result);
     const XmlDoc doc = check_svg(path);
     CHECK(doc.counts.at("polygon") == 3);
@@ -838,7 +553,7 @@ TEST_CASE(".svg is well-formed with one element per curve", "[writers][svg]") {
 }
 
 TEST_CASE(".svg of an empty result is still a valid picture", "[writers][svg]") {
-    const std::string path = tmp_path("empty.svg");
+    const std::string path = isolated_temp_path("empty.svg");
     io::write_result(path, Format::svg, {}, Reconstruction{});
     const XmlDoc doc = check_svg(path);
     CHECK(doc.counts.count("polygon") == 0);
@@ -848,7 +563,7 @@ TEST_CASE(".svg of an empty result is still a valid picture", "[writers][svg]") 
 TEST_CASE(".svg maps extreme coordinate ranges to finite, spread-out pixels", "[writers][svg]") {
     for (const auto& [what, points] : peel::testing::extreme_squares()) {
         INFO(what);
-        const std::string path = tmp_path("extreme.svg");
+        const std::string path = isolated_temp_path("extreme.svg");
         io::write_result(path, Format::svg, points, square_result());
         const XmlDoc doc = check_svg(path);
         const std::vector<Point> px = pixel_points(doc, "polygon");
@@ -871,7 +586,7 @@ TEST_CASE(".svg handles a single point and a horizontal line", "[writers][svg]")
         add_curve(r.curves, CurveKind::open, {0, 1}, -1, -1);
         r.edges = {{0, 1}};
     }
-    const std::string path = tmp_path("degenerate.svg");
+    const std::string path = isolated_temp_path("degenerate.svg");
     io::write_result(path, Format::svg, points, r);
     check_svg(path);
 }
@@ -880,10 +595,10 @@ TEST_CASE(".svg draws an evenly strided subset of very many points and says so",
     std::vector<Point> points(250001);
     for (std::size_t i = 0; i < points.size(); ++i)
         points[i] = {std::cos(static_cast<double>(i)) * 100.0, std::sin(static_cast<double>(i) * 1.3) * 50.0};
-    const std::string path = tmp_path("many.svg");
+    const std::string path = isolated_temp_path("many.svg");
     io::write_result(path, Format::svg, points, Reconstruction{});
     const XmlDoc doc = check_svg(path);
-    const std::string text = slurp(path);
+    const std::string text = read_file(path);
     std::size_t dots = 0;
     for (std::size_t at = text.find("h0"); at != std::string::npos; at = text.find("h0", at + 2)) ++dots;
     // --svg-points sample (the default): at most 20000 dots, every 13th point, plus the legend's dot swatch.
@@ -892,31 +607,23 @@ TEST_CASE(".svg draws an evenly strided subset of very many points and says so",
     CHECK(doc.texts.find("250001 input points") != std::string::npos);
 }
 
-TEST_CASE("the XML checker itself rejects broken text", "[writers][svg]") {
-    CHECK_THROWS(parse_xml("<svg><g></svg>"));
-    CHECK_THROWS(parse_xml("<svg a=1/>"));
-    CHECK_THROWS(parse_xml("<svg/><svg/>"));
-    CHECK_THROWS(parse_xml("<svg a=\"1\" a=\"2\"/>"));
-    CHECK_NOTHROW(parse_xml("<?xml version=\"1.0\"?>\n<svg><g x=\"1\"/></svg>\n"));
-}
-
 // ---------------------------------------------------------------- AtomicFile
 
 TEST_CASE("AtomicFile writes nothing until commit", "[writers][atomic]") {
-    const std::string path = tmp_path("atomic.txt");
+    const std::string path = isolated_temp_path("atomic.txt");
     {
         io::AtomicFile out(path);
         out.write("hello");
         CHECK_FALSE(fs::exists(path));
         // An O_TMPFILE temporary has no name until commit; a mkstemp one is the only name.
-        CHECK(temporaries_in(fs::path(path).parent_path()) == (out.unnamed() ? 0u : 1u));
+        CHECK(temporaries_in(fs::path(path).parent_path()).size() == (out.unnamed() ? 0u : 1u));
     }
     CHECK_FALSE(fs::exists(path));
-    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+    CHECK(temporaries_in(fs::path(path).parent_path()).empty());
 }
 
 TEST_CASE("AtomicFile commits exact bytes, numbers and large content", "[writers][atomic]") {
-    const std::string path = tmp_path("atomic-big.txt");
+    const std::string path = isolated_temp_path("atomic-big.txt");
     std::string expected;
     {
         io::AtomicFile out(path);
@@ -939,13 +646,13 @@ TEST_CASE("AtomicFile commits exact bytes, numbers and large content", "[writers
         out.commit();
         CHECK(out.path() == path);
     }
-    CHECK(slurp(path) == expected);
+    CHECK(read_file(path) == expected);
     CHECK((fs::status(path).permissions() & fs::perms::others_read) != fs::perms::none);
-    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+    CHECK(temporaries_in(fs::path(path).parent_path()).empty());
 }
 
 TEST_CASE("AtomicFile overwrites bytes in place, buffered or already flushed", "[writers][atomic]") {
-    const std::string path = tmp_path("overwrite.txt");
+    const std::string path = isolated_temp_path("overwrite.txt");
     std::string expected(3000000, 'x');  // several buffer flushes
     {
         io::AtomicFile out(path);
@@ -962,11 +669,11 @@ TEST_CASE("AtomicFile overwrites bytes in place, buffered or already flushed", "
     expected.replace(0, 4, "head");
     expected.replace(1500000, 6, "middle");
     expected += "TAil!";
-    CHECK(slurp(path) == expected);
+    CHECK(read_file(path) == expected);
 }
 
 TEST_CASE("AtomicFile leaves an existing file untouched when not committed", "[writers][atomic]") {
-    const std::string path = tmp_path("keep.txt");
+    const std::string path = isolated_temp_path("keep.txt");
     plant(path, "old contents\n");
     try {
         io::AtomicFile out(path);
@@ -974,23 +681,23 @@ TEST_CASE("AtomicFile leaves an existing file untouched when not committed", "[w
         throw std::runtime_error("writer failed half way");
     } catch (const std::runtime_error&) {
     }
-    CHECK(slurp(path) == "old contents\n");
-    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+    CHECK(read_file(path) == "old contents\n");
+    CHECK(temporaries_in(fs::path(path).parent_path()).empty());
 }
 
 TEST_CASE("AtomicFile replaces an existing file on commit", "[writers][atomic]") {
-    const std::string path = tmp_path("replace.txt");
+    const std::string path = isolated_temp_path("replace.txt");
     plant(path, "old\n");
     io::AtomicFile out(path);
     out.write("new\n");
     out.commit();
-    CHECK(slurp(path) == "new\n");
+    CHECK(read_file(path) == "new\n");
 }
 
 TEST_CASE("AtomicFile raises IoError naming the path when it cannot create the output",
           "[writers][atomic]") {
     SECTION("a missing folder") {
-        const std::string path = tmp_path("no-such-folder") + "/out.svg";
+        const std::string path = isolated_temp_path("no-such-folder") + "/out.svg";
         try {
             io::AtomicFile out(path);
             FAIL("no error");
@@ -1001,13 +708,13 @@ TEST_CASE("AtomicFile raises IoError naming the path when it cannot create the o
         }
     }
     SECTION("a path under a regular file") {
-        const std::string file = tmp_path("plain-file");
+        const std::string file = isolated_temp_path("plain-file");
         plant(file, "x");
         CHECK_THROWS_WITH(io::AtomicFile(file + "/out.svg"),
                           Catch::Contains(file + "/out.svg") && Catch::Contains("cannot create output"));
     }
     SECTION("a read-only folder") {
-        const std::string dir = tmp_path("read-only");
+        const std::string dir = isolated_temp_path("read-only");
         fs::create_directories(dir);
         fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
         const bool enforced = !std::ofstream(dir + "/probe").good();
@@ -1019,14 +726,14 @@ TEST_CASE("AtomicFile raises IoError naming the path when it cannot create the o
             WARN("permissions are not enforced for this user (root): read-only case not checked here");
         }
         fs::permissions(dir, fs::perms::owner_all);
-        CHECK(temporaries_in(dir) == 0);
+        CHECK(temporaries_in(dir).empty());
     }
 }
 
 // A full disk cannot be arranged here; RLIMIT_FSIZE makes write(2) fail (EFBIG)
 // the same way, exercising the checks in flush_buffer and commit.
 TEST_CASE("AtomicFile turns a failing write into IoError and leaves no file", "[writers][atomic]") {
-    const std::string path = tmp_path("limited.txt");
+    const std::string path = isolated_temp_path("limited.txt");
     plant(path, "old contents\n");
     const std::size_t size = GENERATE(std::size_t{100000}, std::size_t{3000000});  // fails in commit / in write
     try {
@@ -1039,12 +746,12 @@ TEST_CASE("AtomicFile turns a failing write into IoError and leaves no file", "[
         CHECK(e.file() == path);
         CHECK(std::string(e.what()).find("write failed: File too large") != std::string::npos);
     }
-    CHECK(slurp(path) == "old contents\n");
-    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+    CHECK(read_file(path) == "old contents\n");
+    CHECK(temporaries_in(fs::path(path).parent_path()).empty());
 }
 
 TEST_CASE("AtomicFile raises IoError when the rename fails", "[writers][atomic]") {
-    const std::string path = tmp_path("a-folder");
+    const std::string path = isolated_temp_path("a-folder");
     {
         io::AtomicFile out(path);
         out.write("x");
@@ -1052,25 +759,25 @@ TEST_CASE("AtomicFile raises IoError when the rename fails", "[writers][atomic]"
         CHECK_THROWS_WITH(out.commit(), Catch::Contains(path) && Catch::Contains("cannot replace output"));
     }
     CHECK(fs::is_directory(path + "/inside"));
-    CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+    CHECK(temporaries_in(fs::path(path).parent_path()).empty());
 }
 
 TEST_CASE("AtomicFile refuses a folder and a loop of links, creating nothing", "[writers][atomic]") {
-    const std::string folder = tmp_path("out-folder");
+    const std::string folder = isolated_temp_path("out-folder");
     fs::create_directories(folder + "/inside");
     CHECK_THROWS_WITH(io::AtomicFile(folder), Catch::Contains(folder) && Catch::Contains("it is a folder"));
     CHECK(fs::is_directory(folder + "/inside"));
-    const std::string loop = tmp_path("loop.txt");
+    const std::string loop = isolated_temp_path("loop.txt");
     fs::create_symlink(loop, loop);
     CHECK_THROWS_WITH(io::AtomicFile(loop), Catch::Contains("too many levels of symbolic links"));
     CHECK(fs::is_symlink(loop));
-    CHECK(temporaries_in(fs::path(loop).parent_path()) == 0);
+    CHECK(temporaries_in(fs::path(loop).parent_path()).empty());
 }
 
 // Regression: a symlink output was replaced by a file and its target left as it was.
 TEST_CASE("AtomicFile writes a symlink's target atomically in the target's folder and keeps the link",
           "[writers][atomic]") {
-    const std::string target = tmp_path("sym-target.txt");
+    const std::string target = isolated_temp_path("sym-target.txt");
     const fs::path other = fs::path(target).parent_path() / "other";
     fs::create_directories(other);
     const std::string real = (other / "real.txt").string();
@@ -1086,27 +793,27 @@ TEST_CASE("AtomicFile writes a symlink's target atomically in the target's folde
     }
     CHECK(fs::is_symlink(target));
     CHECK(fs::is_symlink(second));
-    CHECK(slurp(real) == "new\n");
-    CHECK(temporaries_in(other) == 0);
+    CHECK(read_file(real) == "new\n");
+    CHECK(temporaries_in(other).empty());
     SECTION("a dangling link creates its target") {
         fs::remove(real);
         io::AtomicFile out(target);
         out.write("made\n");
         out.commit();
         CHECK(fs::is_symlink(target));
-        CHECK(slurp(real) == "made\n");
+        CHECK(read_file(real) == "made\n");
     }
 }
 
 TEST_CASE("AtomicFile keeps the mode of the file it replaces", "[writers][atomic]") {
-    const std::string path = tmp_path("mode.txt");
+    const std::string path = isolated_temp_path("mode.txt");
     plant(path, "old\n");
     fs::permissions(path, fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
     io::AtomicFile out(path);
     out.write("new\n");
     out.commit();
     CHECK(fs::status(path).permissions() == (fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read));
-    CHECK(slurp(path) == "new\n");
+    CHECK(read_file(path) == "new\n");
 }
 
 // Reads everything from fd until every writer closed it.
@@ -1121,7 +828,7 @@ std::string drain(int fd) {
 TEST_CASE("AtomicFile writes through a FIFO, a descriptor and /dev/null, with no rename", "[writers][atomic]") {
     const std::string text = std::string(3000000, 'z') + "end\n";
     SECTION("a FIFO, its header rewritten through a spool") {
-        const std::string fifo = tmp_path("out.fifo");
+        const std::string fifo = isolated_temp_path("out.fifo");
         REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
         const bool rewrites = GENERATE(false, true);
         auto reader = std::async(std::launch::async, [&] {
@@ -1131,7 +838,7 @@ TEST_CASE("AtomicFile writes through a FIFO, a descriptor and /dev/null, with no
             return got;
         });
         {
-            io::AtomicFile out(fifo, rewrites, fs::path(fifo).parent_path().string());
+            io::AtomicFile out(fifo, rewrites, fs::path(fifo).parent_path());
             CHECK(out.direct());
             out.write("HEAD");
             out.write(text);
@@ -1141,7 +848,7 @@ TEST_CASE("AtomicFile writes through a FIFO, a descriptor and /dev/null, with no
         }
         CHECK(reader.get() == (rewrites ? "head" : "HEAD") + text);
         CHECK(fs::is_fifo(fifo));
-        CHECK(temporaries_in(fs::path(fifo).parent_path()) == 0);
+        CHECK(temporaries_in(fs::path(fifo).parent_path()).empty());
     }
     SECTION("a pipe named /dev/fd/N, and /proc/self/fd/N") {
         int ends[2];
@@ -1167,7 +874,7 @@ TEST_CASE("AtomicFile writes through a FIFO, a descriptor and /dev/null, with no
 }
 
 TEST_CASE("output identities: the same file through links, new files by path, and check_output", "[writers][atomic]") {
-    const std::string path = tmp_path("ident.txt");
+    const std::string path = isolated_temp_path("ident.txt");
     plant(path, "x\n");
     const std::string link = (fs::path(path).parent_path() / "link.txt").string();
     fs::create_symlink(path, link);
@@ -1180,7 +887,7 @@ TEST_CASE("output identities: the same file through links, new files by path, an
     CHECK_FALSE(io::same_output(fresh, path));
     CHECK_NOTHROW(io::check_output(fresh));
     CHECK_FALSE(fs::exists(fresh));
-    CHECK_THROWS_WITH(io::check_output(fs::path(path).parent_path().string()), Catch::Contains("it is a folder"));
+    CHECK_THROWS_WITH(io::check_output(fs::path(path).parent_path()), Catch::Contains("it is a folder"));
     const std::string fifo = (fs::path(path).parent_path() / "probe.fifo").string();
     REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
     CHECK_NOTHROW(io::check_output(fifo));  // returns at once: a FIFO is not opened to be checked
@@ -1193,13 +900,13 @@ TEST_CASE("every writer leaves no output file when it fails", "[writers][atomic]
     Reconstruction bad = s.result;
     bad.curves.ids[1] = 99;  // beyond the 16 points
     for (Format f : kAllFormats) {
-        const std::string path = tmp_path("bad." + std::string(io::format_name(f)));
+        const std::string path = isolated_temp_path("bad." + std::string(io::format_name(f)));
         CHECK_THROWS_AS(io::write_result(path, f, s.points, bad), io::IoError);
         CHECK_FALSE(fs::exists(path));
         plant(path, "old\n");
         CHECK_THROWS_AS(io::write_result(path, f, s.points, bad), io::IoError);
-        CHECK(slurp(path) == "old\n");
-        CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+        CHECK(read_file(path) == "old\n");
+        CHECK(temporaries_in(fs::path(path).parent_path()).empty());
     }
 }
 
@@ -1214,27 +921,27 @@ TEST_CASE("every writer fails cleanly when the disk fills half way", "[writers][
     }
     add_curve(r.curves, CurveKind::open, ids, -1, -1);
     for (Format f : kAllFormats) {
-        const std::string path = tmp_path("full." + std::string(io::format_name(f)));
+        const std::string path = isolated_temp_path("full." + std::string(io::format_name(f)));
         {
             FileSizeLimit limit(65536);
             CHECK_THROWS_WITH(io::write_result(path, f, points, r), Catch::Contains("write failed"));
         }
         CHECK_FALSE(fs::exists(path));
-        CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+        CHECK(temporaries_in(fs::path(path).parent_path()).empty());
         if (!io::StreamWriter::supports(f)) continue;
         {
             FileSizeLimit limit(65536);
             CHECK_THROWS_WITH(stream_result(path, f, points, r.edges, 10000), Catch::Contains("write failed"));
         }
         CHECK_FALSE(fs::exists(path));
-        CHECK(temporaries_in(fs::path(path).parent_path()) == 0);
+        CHECK(temporaries_in(fs::path(path).parent_path()).empty());
     }
 }
 
 TEST_CASE("every writer raises IoError for a missing folder", "[writers][atomic]") {
     const Sample s;
     for (Format f : kAllFormats) {
-        const std::string path = tmp_path("missing") + "/out." + std::string(io::format_name(f));
+        const std::string path = isolated_temp_path("missing") + "/out." + std::string(io::format_name(f));
         CHECK_THROWS_WITH(io::write_result(path, f, s.points, s.result), Catch::Contains(path));
     }
 }
@@ -1251,9 +958,9 @@ TEST_CASE(".edges and .obj lines for the largest ids, over several blocks", "[wr
         expected_edges += std::to_string(e.a) + " " + std::to_string(e.b) + "\n";
         expected_obj += "l " + std::to_string(std::uint64_t{e.a} + 1) + " " + std::to_string(std::uint64_t{e.b} + 1) + "\n";
     }
-    const std::string edges_path = tmp_path("largest_ids.edges"), obj_path = tmp_path("largest_ids.obj");
+    const std::string edges_path = isolated_temp_path("largest_ids.edges"), obj_path = isolated_temp_path("largest_ids.obj");
     stream_result(edges_path, Format::edges, {}, edges, 700);
     stream_result(obj_path, Format::obj, {}, edges, 66000);
-    CHECK(slurp(edges_path) == expected_edges);
-    CHECK(slurp(obj_path) == expected_obj);
+    CHECK(read_file(edges_path) == expected_edges);
+    CHECK(read_file(obj_path) == expected_obj);
 }
