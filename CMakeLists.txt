@@ -67,10 +67,10 @@ add_library(peel_engine STATIC
   engine/tile/grid.cpp
   engine/triangulate/global_dt.cpp
   engine/triangulate/hull.cpp
-  engine/triangulate/tile_dt.cpp
+  engine/triangulate/certified_tile.cpp
   engine/triangulate/tile_triangulation.cpp
-  engine/peel/degree_constraint.cpp
-  engine/peel/edge_sort.cpp
+  engine/prune/degree_constraint.cpp
+  engine/prune/edge_sort.cpp
   engine/noise/point_index.cpp
   engine/noise/centres.cpp
   engine/noise/refine.cpp

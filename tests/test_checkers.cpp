@@ -35,8 +35,9 @@ TEST_CASE("the JSON checker itself rejects broken text", "[checkers][json]") {
 }
 
 TEST_CASE("the JSON checker reads every value type, members in their order", "[checkers][json]") {
-    const Json doc = parse_json(" {\"n\": -2.5e1, \"t\": true, \"f\": false, \"z\": null, \"s\": \"x y\",\n"
-                                "  \"a\": [], \"o\": {}, \"m\": [[1, 2], {\"k\": 3}]} ");
+    const Json doc = parse_json(
+        " {\"n\": -2.5e1, \"t\": true, \"f\": false, \"z\": null, \"s\": \"x y\",\n"
+        "  \"a\": [], \"o\": {}, \"m\": [[1, 2], {\"k\": 3}]} ");
     REQUIRE(doc.type == Json::Type::object);
     REQUIRE(doc.members.size() == 8);
     CHECK(doc.members[0].first == "n");
@@ -76,8 +77,9 @@ TEST_CASE("the XML checker itself rejects broken text", "[checkers][xml]") {
 }
 
 TEST_CASE("the XML checker lists elements in order, with attributes, counts and text", "[checkers][xml]") {
-    const XmlDoc doc = parse_xml("<svg width=\"10\"><g>\n<polygon points=\"1,2 3.5,-4\"/>caption</g>"
-                                 "<polygon points=\"0,0\"/></svg>");
+    const XmlDoc doc = parse_xml(
+        "<svg width=\"10\"><g>\n<polygon points=\"1,2 3.5,-4\"/>caption</g>"
+        "<polygon points=\"0,0\"/></svg>");
     REQUIRE(doc.elements.size() == 4);
     CHECK(doc.elements[0].name == "svg");
     CHECK(doc.elements[0].attrs.at("width") == "10");

@@ -4,7 +4,7 @@
 
 #include <catch2/catch.hpp>
 
-#include "engine/peel/edge_sort.hpp"
+#include "engine/prune/edge_sort.hpp"
 
 using namespace peel;
 

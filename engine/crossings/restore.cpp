@@ -9,7 +9,7 @@
 
 #include "engine/curves/chains.hpp"
 #include "engine/noise/point_index.hpp"
-#include "engine/peel/degree_constraint.hpp"
+#include "engine/prune/degree_constraint.hpp"
 #include "engine/geometry/edge_order.hpp"
 
 namespace peel {

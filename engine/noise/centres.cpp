@@ -13,7 +13,7 @@
 #include <tbb/parallel_sort.h>
 
 #include "engine/noise/point_index.hpp"
-#include "engine/peel/degree_constraint.hpp"
+#include "engine/prune/degree_constraint.hpp"
 #include "engine/geometry/edge_order.hpp"
 
 namespace peel {

@@ -1,9 +1,9 @@
 // The global path: one triangulation of all points, Step 1 on its faces, Step 2.
 #include <numeric>
 
-#include "engine/peel/degree_constraint.hpp"
 #include "engine/pipeline/stages.hpp"
 #include "engine/points/dedup.hpp"
+#include "engine/prune/degree_constraint.hpp"
 #include "engine/triangulate/global_dt.hpp"
 
 namespace peel {

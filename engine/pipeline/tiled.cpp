@@ -10,12 +10,12 @@
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
-#include "engine/peel/degree_constraint.hpp"
-#include "engine/peel/edge_sort.hpp"
 #include "engine/pipeline/stages.hpp"
+#include "engine/prune/degree_constraint.hpp"
+#include "engine/prune/edge_sort.hpp"
 #include "engine/tile/grid.hpp"
+#include "engine/triangulate/certified_tile.hpp"
 #include "engine/triangulate/hull.hpp"
-#include "engine/triangulate/tile_dt.hpp"
 
 namespace peel {
 namespace {

@@ -14,16 +14,16 @@
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_group.h>
 
-#include "engine/peel/edge_sort.hpp"
 #include "engine/pipeline/arena.hpp"
 #include "engine/pipeline/stages.hpp"
+#include "engine/prune/edge_sort.hpp"
 #include "engine/stream/curve_feed.hpp"
 #include "engine/stream/curve_store.hpp"
 #include "engine/stream/spill.hpp"
 #include "engine/stream/window.hpp"
 #include "engine/tile/grid.hpp"
+#include "engine/triangulate/certified_tile.hpp"
 #include "engine/triangulate/hull.hpp"
-#include "engine/triangulate/tile_dt.hpp"
 
 namespace peel {
 namespace stream {

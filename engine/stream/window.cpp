@@ -13,9 +13,9 @@
 #include <tbb/parallel_for.h>
 
 #include "engine/geometry/orientation.hpp"
-#include "engine/peel/degree_constraint.hpp"
+#include "engine/prune/degree_constraint.hpp"
+#include "engine/triangulate/certified_tile.hpp"
 #include "engine/triangulate/hull.hpp"
-#include "engine/triangulate/tile_dt.hpp"
 
 namespace peel::stream {
 namespace {

@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include "engine/peel/degree_constraint.hpp"
+#include "engine/prune/degree_constraint.hpp"
 #include "engine/geometry/edge_order.hpp"
 #include "peel/types.hpp"
 

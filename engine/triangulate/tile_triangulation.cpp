@@ -161,7 +161,7 @@ TileTriangulation::Location TileTriangulation::locate(const Point& p, FaceIndex 
         side[i] = orientation(vertex(first, ccw(i)), vertex(first, cw(i)), p);
         if (side[i] < 0) return walk(p, first, i);
     }
-    return settle(first, side);
+    return location_in_face(first, side);
 }
 
 // Continues a walk out of face f across the edge opposite vertex(f, i), which p lies strictly beyond.
@@ -188,12 +188,12 @@ TileTriangulation::Location TileTriangulation::walk(const Point& p, FaceIndex f,
         }
         int side[3];
         side[j] = 1, side[ccw(j)] = beyond_x_apex, side[cw(j)] = beyond_apex_y;
-        return settle(g, side);
+        return location_in_face(g, side);
     }
 }
 
 // Where p lies in face f, given its side of each edge (none negative).
-TileTriangulation::Location TileTriangulation::settle(FaceIndex f, const int side[3]) {
+TileTriangulation::Location TileTriangulation::location_in_face(FaceIndex f, const int side[3]) {
     const int zeros = (side[0] == 0) + (side[1] == 0) + (side[2] == 0);
     if (zeros > 1) throw std::logic_error("tile triangulation: a point inserted twice");
     if (zeros == 0) return Location{f, Where::kFace, 0};

@@ -108,7 +108,7 @@ private:
     void link(FaceIndex f, int i, FaceIndex g, int j) { link(f, i, g * 4 + Across(j)); }
     Location locate(const Point& p, FaceIndex hint) const;
     Location walk(const Point& p, FaceIndex f, int i) const;
-    static Location settle(FaceIndex f, const int side[3]);
+    static Location location_in_face(FaceIndex f, const int side[3]);
     void insert_in_face(VertexIndex p, FaceIndex f);
     void insert_in_edge(VertexIndex p, FaceIndex f, int i);
     void restore_delaunay(VertexIndex p);

@@ -6,8 +6,7 @@
 
 namespace peel::generate::detail {
 
-constexpr std::array<std::string_view, 6> kKindNames = {"circles", "nested", "arcs",
-                                                        "mixed",   "lattice", "figure8"};
+constexpr std::array<std::string_view, 6> kKindNames = {"circles", "nested", "arcs", "mixed", "lattice", "figure8"};
 enum class Kind { circles, nested, arcs, mixed, lattice, figure8 };
 
 }  // namespace peel::generate::detail

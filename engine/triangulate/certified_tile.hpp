@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "engine/geometry/disk.hpp"
-#include "engine/peel/degree_constraint.hpp"
+#include "engine/prune/degree_constraint.hpp"
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
 #include "engine/triangulate/star_summary.hpp"

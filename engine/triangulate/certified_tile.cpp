@@ -12,7 +12,7 @@
 // beyond it are inserted (the hull neighbours of its ends, or the nearest ring
 // of cells that has such points). Certified faces stay certified: a later
 // insertion cannot fall inside an empty circumdisk.
-#include "engine/triangulate/tile_dt.hpp"
+#include "engine/triangulate/certified_tile.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // Step 2 as a join: every vertex names its two shortest G-neighbours, an edge
 // survives where both endpoints name each other.
-#include "engine/peel/degree_constraint.hpp"
+#include "engine/prune/degree_constraint.hpp"
 
 #include <algorithm>
 #include <numeric>

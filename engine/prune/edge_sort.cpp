@@ -5,7 +5,7 @@
 // the time of a comparison sort; the buckets of the first level are sorted in
 // parallel. Beside it, a counting sort by the smaller id for edges of a
 // known id range.
-#include "engine/peel/edge_sort.hpp"
+#include "engine/prune/edge_sort.hpp"
 
 #include <algorithm>
 #include <array>
