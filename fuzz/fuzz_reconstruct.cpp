@@ -224,10 +224,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check_streaming(points, global);
     // The filters of the final graph (jumps, chains, outliers) agree between the paths too.
     peel::Options filtered{1, 1, 8192};
-    filtered.jump_ratio = 3.0, filtered.drop_chains = true;
+    filtered.jump_ratio = 3.0;
+    filtered.drop_chains = true;
     const Reconstruction global_filtered = peel::reconstruct(points, filtered);
     check_invariants(points, global_filtered);
-    filtered.tiles = 0, filtered.threads = 2, filtered.tile_points = 24;
+    filtered.tiles = 0;
+    filtered.threads = 2;
+    filtered.tile_points = 24;
     check_same(global_filtered, peel::reconstruct(points, filtered));
     return 0;
 }

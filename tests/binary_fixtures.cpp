@@ -124,7 +124,10 @@ std::string ply_file(const std::vector<Point>& points, bool big) {
     std::string out = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
                       " 1.0\nelement vertex " + std::to_string(points.size()) +
                       "\nproperty double x\nproperty double y\nend_header\n";
-    for (const Point& p : points) put(out, p.x, big), put(out, p.y, big);
+    for (const Point& p : points) {
+        put(out, p.x, big);
+        put(out, p.y, big);
+    }
     return out;
 }
 

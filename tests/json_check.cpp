@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstdlib>
 #include <stdexcept>
+#include <utility>
 
 namespace peel::testing {
 namespace {
@@ -72,7 +73,7 @@ private:
             if (peek() != '"') fail("expected key");
             std::string key = string();
             expect(':');
-            v.members.emplace_back(std::move(key), value());
+            v.members.push_back(JsonMember{std::move(key), value()});
         } while (peek() == ',' && ++i_);
         expect('}');
         return v;
@@ -139,7 +140,7 @@ const Json& Json::operator[](const std::string& key) const {
 // Looks the key up among the members.
 bool Json::has(const std::string& key) const {
     for (const auto& m : members)
-        if (m.first == key) return true;
+        if (m.key == key) return true;
     return false;
 }
 

@@ -4,12 +4,13 @@
 
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include "peel/types.hpp"
 
 namespace peel::testing {
+
+struct JsonMember;
 
 // One JSON value: its type and, as the type says, its number, text, items or members.
 struct Json {
@@ -17,12 +18,19 @@ struct Json {
     double number = 0.0;  // also a boolean: 1 or 0
     std::string text;
     std::vector<Json> items;
-    std::vector<std::pair<std::string, Json>> members;
+    std::vector<JsonMember> members;  // in their order
 
     // The member named key; fails the test when absent.
     const Json& operator[](const std::string& key) const;
     // Whether a member is named key.
     bool has(const std::string& key) const;
+};
+
+// One member of an object (a struct of its own: a std::pair of a Json inside
+// Json does not compile with clang and libstdc++).
+struct JsonMember {
+    std::string key;
+    Json value;
 };
 
 // Parses the whole text as one JSON value (strings without escapes); throws

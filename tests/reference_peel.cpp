@@ -69,11 +69,18 @@ std::vector<Edge> reference_edges(std::span<const Point> points) {
     std::sort(graph.begin(), graph.end(),
               [&](IdPair l, IdPair r) { return order_key(points, l) > order_key(points, r); });
     std::map<PointId, int> degree;
-    for (auto [a, b] : graph) ++degree[a], ++degree[b];
+    for (auto [a, b] : graph) {
+        ++degree[a];
+        ++degree[b];
+    }
     std::vector<Edge> kept;
     for (auto [a, b] : graph) {
-        if (degree[a] > 2 || degree[b] > 2) --degree[a], --degree[b];
-        else kept.push_back(Edge{a, b});
+        if (degree[a] > 2 || degree[b] > 2) {
+            --degree[a];
+            --degree[b];
+        } else {
+            kept.push_back(Edge{a, b});
+        }
     }
     std::sort(kept.begin(), kept.end());
     return kept;

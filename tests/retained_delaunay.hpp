@@ -33,7 +33,10 @@ inline std::vector<Edge> retained_delaunay_edges(std::span<const Point> points, 
     std::vector<PointId> ids;
     std::vector<Point> kept;
     for (PointId i = 0; i < points.size(); ++i)
-        if (!skipped[i]) ids.push_back(i), kept.push_back(points[i]);
+        if (!skipped[i]) {
+            ids.push_back(i);
+            kept.push_back(points[i]);
+        }
     std::vector<Edge> edges = delaunay_edges(kept);
     for (Edge& e : edges) e = Edge{ids[e.a], ids[e.b]};  // ids ascend: the edges stay sorted, a < b
     return edges;

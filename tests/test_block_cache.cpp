@@ -113,7 +113,9 @@ TEST_CASE("a failed mapping gives the cached ranges back and tries once more", "
     void* b = cache.take(10 * kUnit);
     void* c = cache.take(2 * kUnit);
     cache.take(kUnit);  // stays live
-    cache.give(a, 10 * kUnit), cache.give(b, 10 * kUnit), cache.give(c, 2 * kUnit);
+    cache.give(a, 10 * kUnit);
+    cache.give(b, 10 * kUnit);
+    cache.give(c, 2 * kUnit);
     // 11 units fit no range: the two of 10 go to stay within the peak, the
     // mapping fails, the last range goes too and the second try succeeds.
     tally.fail_after = tally.maps;

@@ -19,7 +19,10 @@ namespace {
 // Reconstruction options with the filter on.
 Options filtered(unsigned tiles, std::size_t tile_points = 8192, unsigned threads = 0) {
     Options o;
-    o.drop_chains = true, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    o.drop_chains = true;
+    o.tiles = tiles;
+    o.tile_points = tile_points;
+    o.threads = threads;
     return o;
 }
 
@@ -85,7 +88,10 @@ TEST_CASE("chains: theta auto with the filter is no worse than the filter alone"
 // The ids of the vertices on truth curves, sorted.
 std::vector<PointId> truth_vertices(const std::vector<Edge>& truth) {
     std::vector<PointId> ids;
-    for (const Edge& e : truth) ids.push_back(e.a), ids.push_back(e.b);
+    for (const Edge& e : truth) {
+        ids.push_back(e.a);
+        ids.push_back(e.b);
+    }
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     return ids;
@@ -244,7 +250,9 @@ TEST_CASE("chains: with mu the outliers come from the retained set, the same on 
     std::set_intersection(global.outliers.begin(), global.outliers.end(), global.removed.begin(), global.removed.end(),
                           std::back_inserter(both));
     CHECK(both.empty());
-    o.tiles = 0, o.tile_points = 400, o.threads = 2;
+    o.tiles = 0;
+    o.tile_points = 400;
+    o.threads = 2;
     REQUIRE(testing::same_result(global, reconstruct(s.points, o)));
 }
 
@@ -269,7 +277,10 @@ std::pair<std::vector<Point>, std::vector<Edge>> arcs_with_gap(double gap) {
 // Options with the jump filter at `ratio`.
 Options jumps(double ratio, unsigned tiles = 1, std::size_t tile_points = 8192, unsigned threads = 0) {
     Options o;
-    o.jump_ratio = ratio, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    o.jump_ratio = ratio;
+    o.tiles = tiles;
+    o.tile_points = tile_points;
+    o.threads = threads;
     return o;
 }
 

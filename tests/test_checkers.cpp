@@ -40,8 +40,8 @@ TEST_CASE("the JSON checker reads every value type, members in their order", "[c
         "  \"a\": [], \"o\": {}, \"m\": [[1, 2], {\"k\": 3}]} ");
     REQUIRE(doc.type == Json::Type::object);
     REQUIRE(doc.members.size() == 8);
-    CHECK(doc.members[0].first == "n");
-    CHECK(doc.members[7].first == "m");
+    CHECK(doc.members[0].key == "n");
+    CHECK(doc.members[7].key == "m");
     CHECK(doc["n"].number == -25.0);
     CHECK(doc["t"].type == Json::Type::boolean);
     CHECK(doc["t"].number == 1.0);

@@ -43,7 +43,10 @@ TEST_CASE("sort_edges: dense ids, sparse ids and the whole 32-bit range") {
     require_sorted_like_std(random_edges(100000, 1, 0xffffffffu, 3));        // one a: only b differs
     require_sorted_like_std(random_edges(100000, 1000, 4, 4));               // many equal keys
     std::vector<Edge> ends = random_edges(50000, 16, 16, 5);
-    for (Edge& e : ends) e.a = e.a ? 0xffffffffu - e.a : 0, e.b = e.b ? 0xffffffffu : 0;  // keys at both extremes
+    for (Edge& e : ends) {
+        e.a = e.a ? 0xffffffffu - e.a : 0;
+        e.b = e.b ? 0xffffffffu : 0;  // keys at both extremes
+    }
     require_sorted_like_std(ends);
 }
 

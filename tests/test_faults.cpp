@@ -43,7 +43,9 @@ namespace {
 // Options that pick a path: tiles, threads, points per tile.
 Options paths(unsigned tiles, unsigned threads, std::size_t tile_points) {
     Options o;
-    o.tiles = tiles, o.threads = threads, o.tile_points = tile_points;
+    o.tiles = tiles;
+    o.threads = threads;
+    o.tile_points = tile_points;
     return o;
 }
 
@@ -377,7 +379,8 @@ TEST_CASE("a spill disk that holds the points but not the curves is exit 1, and 
         return;
     }
     const std::string edges = temp_path("faults_curve_spill_out.edges"), csv = temp_path("faults_curve_spill_out.csv");
-    fs::remove(edges), fs::remove(csv);
+    fs::remove(edges);
+    fs::remove(csv);
     CHECK(run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(edges) + " -q --stream --tmp " +
                    shell_quoted(dir)).exit_code == 0);
     const auto r = run_peel("reconstruct " + shell_quoted(input) + " -o " + shell_quoted(csv) + " --stream --tmp " +

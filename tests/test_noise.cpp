@@ -37,14 +37,21 @@ generate::Scene scene(const std::string& kind, std::size_t n, double noise, doub
 Options with(StageParameter mu, StageParameter theta, unsigned tiles = 1, std::size_t tile_points = 8192,
              unsigned threads = 0) {
     Options o;
-    o.mu = mu, o.theta = theta, o.tiles = tiles, o.tile_points = tile_points, o.threads = threads;
+    o.mu = mu;
+    o.theta = theta;
+    o.tiles = tiles;
+    o.tile_points = tile_points;
+    o.threads = threads;
     return o;
 }
 
 // Delaunay neighbours of every vertex (brute force from the public edge list).
 std::vector<std::vector<PointId>> delaunay_neighbours(std::span<const Point> points) {
     std::vector<std::vector<PointId>> adjacent(points.size());
-    for (const Edge& e : delaunay_edges(points)) adjacent[e.a].push_back(e.b), adjacent[e.b].push_back(e.a);
+    for (const Edge& e : delaunay_edges(points)) {
+        adjacent[e.a].push_back(e.b);
+        adjacent[e.b].push_back(e.a);
+    }
     return adjacent;
 }
 
@@ -52,7 +59,10 @@ std::vector<std::vector<PointId>> delaunay_neighbours(std::span<const Point> poi
 bool is_flower(std::span<const Point> points, PointId v, const std::vector<PointId>& adjacent) {
     if (adjacent.empty()) return false;
     double lo = INFINITY, hi = 0;
-    for (PointId q : adjacent) lo = std::min(lo, squared_length(points[v], points[q])), hi = std::max(hi, squared_length(points[v], points[q]));
+    for (PointId q : adjacent) {
+        lo = std::min(lo, squared_length(points[v], points[q]));
+        hi = std::max(hi, squared_length(points[v], points[q]));
+    }
     return hi < 4.0 * lo;
 }
 
@@ -77,7 +87,10 @@ std::vector<PointId> brute_centres(std::span<const Point> points, std::vector<Po
 std::vector<Edge> brute_theta(std::span<const Point> points, const std::vector<Edge>& step2, double theta) {
     const auto adjacent = delaunay_neighbours(points);
     std::vector<std::vector<PointId>> final_adjacent(points.size());
-    for (const Edge& e : step2) final_adjacent[e.a].push_back(e.b), final_adjacent[e.b].push_back(e.a);
+    for (const Edge& e : step2) {
+        final_adjacent[e.a].push_back(e.b);
+        final_adjacent[e.b].push_back(e.a);
+    }
     std::set<Edge> out(step2.begin(), step2.end());
     for (PointId p = 0; p < points.size(); ++p) {
         if (final_adjacent[p].size() != 1) continue;
@@ -117,7 +130,12 @@ std::size_t curves_closed_up(const generate::Scene& s, const std::vector<Edge>& 
             while (up.count(v) && up[v] != v) v = up[v];
             return v;
         };
-        for (const Edge& e : by_curve[root]) ++degree[e.a], ++degree[e.b], up.emplace(e.a, e.a), up.emplace(e.b, e.b);
+        for (const Edge& e : by_curve[root]) {
+            ++degree[e.a];
+            ++degree[e.b];
+            up.emplace(e.a, e.a);
+            up.emplace(e.b, e.b);
+        }
         for (const Edge& e : by_curve[root]) up[f2(e.a)] = f2(e.b);
         std::set<PointId> components;
         for (auto [v, d] : degree) components.insert(f2(v));
@@ -175,7 +193,10 @@ TEST_CASE("mu: reconstruct runs Steps 1-2 on the retained set only", "[noise]") 
     std::vector<Point> retained;
     std::vector<PointId> ids;
     for (PointId p = 0; p < s.points.size(); ++p)
-        if (!std::binary_search(r.removed.begin(), r.removed.end(), p)) retained.push_back(s.points[p]), ids.push_back(p);
+        if (!std::binary_search(r.removed.begin(), r.removed.end(), p)) {
+            retained.push_back(s.points[p]);
+            ids.push_back(p);
+        }
     Reconstruction plain = reconstruct(retained, with({}, {}));
     for (Edge& e : plain.edges) e = Edge{ids[e.a], ids[e.b]};
     REQUIRE(plain.edges == r.edges);
@@ -277,7 +298,10 @@ TEST_CASE("mu auto: a noisy band comes back as its closed curves, close to them"
         CHECK(r.stats.open_curves + r.stats.isolated_points == 0);
         // The simplified set is the centres; every sample lies near one of them: the output follows the band.
         std::vector<Point> used;
-        for (const Edge& e : r.edges) used.push_back(s.points[e.a]), used.push_back(s.points[e.b]);
+        for (const Edge& e : r.edges) {
+            used.push_back(s.points[e.a]);
+            used.push_back(s.points[e.b]);
+        }
         const PointIndex index(used);
         std::size_t far = 0;
         const double reach = 4 * r.stats.mu;

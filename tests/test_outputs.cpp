@@ -287,7 +287,8 @@ TEST_CASE("GIS outputs: a symlink's target is written, a FIFO gets the whole fil
     }
 
     const std::string fifo = temp_path("outputs_gis.fifo"), got = temp_path("outputs_gis_fifo.gpkg");
-    fs::remove(fifo), fs::remove(got);
+    fs::remove(fifo);
+    fs::remove(got);
     REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
     REQUIRE(run_shell("sh -c 'cat " + fifo + " > " + got + " & " + PEEL_BINARY + " reconstruct " + input + " -q -o " +
                       fifo + " --format gpkg; rc=$?; wait; exit $rc'") == 0);
@@ -297,7 +298,9 @@ TEST_CASE("GIS outputs: a symlink's target is written, a FIFO gets the whole fil
     const std::string bad = temp_path("outputs_gis_bad.xy"), out = temp_path("outputs_gis_bad.gpkg");
     const std::string scratch = temp_path("outputs_gis_scratch");
     write_file(bad, read_file(input) + "1 oops\n");
-    fs::remove(out), fs::remove_all(scratch), fs::create_directories(scratch);
+    fs::remove(out);
+    fs::remove_all(scratch);
+    fs::create_directories(scratch);
     for (const char* format : {"gpkg", "shp", "fgb"}) {
         const auto r = run_peel("reconstruct " + shell_quoted(bad) + " -q --tmp " + shell_quoted(scratch) + " -o " +
                                 shell_quoted(out) + " --format " + format);
@@ -336,7 +339,8 @@ TEST_CASE("GIS outputs: a bad --crs, an unknown driver and a Shapefile to standa
 // `peel batch` writes what `peel reconstruct` writes for each input, goes on past a bad one, and resumes.
 TEST_CASE("batch: every output is reconstruct's, a bad input fails alone, --skip-existing resumes", "[cli][batch]") {
     const std::string dir = temp_path("batch"), out = dir + "/out", report = dir + "/report.json";
-    fs::remove_all(dir), fs::create_directories(dir + "/in");
+    fs::remove_all(dir);
+    fs::create_directories(dir + "/in");
     std::string inputs;
     for (int seed = 1; seed <= 5; ++seed) {
         const std::string prefix = dir + "/in/scene" + std::to_string(seed);
@@ -374,7 +378,9 @@ TEST_CASE("batch: every output is reconstruct's, a bad input fails alone, --skip
 
 TEST_CASE("batch: two inputs of one name, standard input and a missing --format are usage errors", "[cli][batch][errors]") {
     const std::string dir = temp_path("batch_errors");
-    fs::remove_all(dir), fs::create_directories(dir + "/a"), fs::create_directories(dir + "/b");
+    fs::remove_all(dir);
+    fs::create_directories(dir + "/a");
+    fs::create_directories(dir + "/b");
     write_file(dir + "/a/x.xy", "0 0\n1 0\n0 1\n");
     write_file(dir + "/b/x.xy", "0 0\n1 0\n0 1\n");
     const auto clash = run_peel("batch " + shell_quoted(dir + "/a/x.xy") + " " + shell_quoted(dir + "/b/x.xy") +

@@ -76,7 +76,8 @@ Image decode(const std::string& bytes) {
     REQUIRE(png_image_begin_read_from_memory(&image, bytes.data(), bytes.size()) != 0);
     image.format = PNG_FORMAT_RGB;
     Image out;
-    out.width = image.width, out.height = image.height;
+    out.width = image.width;
+    out.height = image.height;
     out.rgb.resize(PNG_IMAGE_SIZE(image));
     REQUIRE(png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr) != 0);
     return out;
@@ -95,7 +96,8 @@ std::string png_of(std::span<const Point> points, const Reconstruction& r, const
 
 io::WriteOptions sized(unsigned w, unsigned h) {
     io::WriteOptions o;
-    o.width = w, o.height = h;
+    o.width = w;
+    o.height = h;
     return o;
 }
 
@@ -184,7 +186,10 @@ TEST_CASE(".png draws the density and the curves by kind, with a scale bar", "[p
     unsigned first_outer_row = img.height, last_outer_row = 0;
     for (unsigned y = 0; y < img.height; ++y)
         for (unsigned x = 0; x < img.width; ++x)
-            if (img.at(x, y) == kOuter) first_outer_row = std::min(first_outer_row, y), last_outer_row = y;
+            if (img.at(x, y) == kOuter) {
+                first_outer_row = std::min(first_outer_row, y);
+                last_outer_row = y;
+            }
     CHECK(last_outer_row - first_outer_row > 100);
 }
 
@@ -217,7 +222,12 @@ TEST_CASE(".png maps extreme coordinate ranges onto the whole plot", "[png]") {
         unsigned x0 = img.width, x1 = 0, y0 = img.height, y1 = 0;
         for (unsigned y = 0; y < img.height; ++y)
             for (unsigned x = 0; x < img.width; ++x)
-                if (img.at(x, y) == kOuter) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = y;
+                if (img.at(x, y) == kOuter) {
+                    x0 = std::min(x0, x);
+                    x1 = std::max(x1, x);
+                    y0 = std::min(y0, y);
+                    y1 = y;
+                }
         CHECK(x1 - x0 > 300);  // a square filling the plot's height
         CHECK(y1 - y0 > 300);
         CHECK(std::abs(int(x1 - x0) - int(y1 - y0)) <= 2);

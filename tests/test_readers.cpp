@@ -84,7 +84,10 @@ std::string binary_ply(const std::vector<Point>& pts, bool big, const std::strin
                     (vertex_list ? "property list uint short normal\n" : "property ushort b\n") +
                     "property " + ty + " y\nproperty uint c\n";
     s += "element face 2\nproperty list uchar uint vertex_indices\nend_header\n";
-    for (int i = 0; i < 2; ++i) put(s, 1.5, big), put(s, std::int16_t{-3}, big);
+    for (int i = 0; i < 2; ++i) {
+        put(s, 1.5, big);
+        put(s, std::int16_t{-3}, big);
+    }
     for (std::uint16_t n : {std::uint16_t{2}, std::uint16_t{0}}) {
         put(s, n, big);
         for (std::uint16_t k = 0; k < n; ++k) put(s, std::int32_t{k}, big);
@@ -546,7 +549,9 @@ TEST_CASE("the point stream reads text and NPY in pieces exactly as the whole-fi
 
 TEST_CASE("the point stream reads LAS records in pieces, and names a truncated file as the whole-file reader", "[readers][stream][las]") {
     peel::testing::LasSpec spec = las_spec(4, 7, 3000);
-    spec.extra_bytes = 5, spec.padding = 11, spec.wide_count = true;
+    spec.extra_bytes = 5;
+    spec.padding = 11;
+    spec.wide_count = true;
     const std::string bytes = peel::testing::las_file(spec);
     const std::string las = write_temp("stream.las", bytes);
     const std::string text = write_temp("stream_before.csv", awkward_text(700));
@@ -575,7 +580,9 @@ std::string fixed_ply(const std::vector<Point>& pts, bool big, std::size_t trail
                     "element stat " + std::to_string(trailing) + "\nproperty double value\nend_header\n";
     put(s, 2.5, big);
     for (const Point& p : pts) {
-        put(s, std::uint8_t{7}, big), put(s, p.x, big), put(s, std::int16_t{-2}, big);
+        put(s, std::uint8_t{7}, big);
+        put(s, p.x, big);
+        put(s, std::int16_t{-2}, big);
         put(s, static_cast<float>(p.y), big);
     }
     for (std::size_t i = 0; i < trailing; ++i) put(s, 1.0, big);
@@ -620,7 +627,11 @@ std::string mesh_ply(const std::vector<Point>& pts, bool big, std::size_t faces,
                     "\nproperty float x\nproperty float y\nproperty uchar k\nelement face " + std::to_string(faces) +
                     "\nproperty list char int vertex_indices\nproperty uchar flag\nelement stat " +
                     std::to_string(trailing) + "\nproperty double value\nend_header\n";
-    for (const Point& p : pts) put(s, static_cast<float>(p.x), big), put(s, static_cast<float>(p.y), big), put(s, std::uint8_t{1}, big);
+    for (const Point& p : pts) {
+        put(s, static_cast<float>(p.x), big);
+        put(s, static_cast<float>(p.y), big);
+        put(s, std::uint8_t{1}, big);
+    }
     for (std::size_t f = 0; f < faces; ++f) {
         put(s, static_cast<std::int8_t>(f % 5), big);
         for (std::size_t k = 0; k < f % 5; ++k) put(s, static_cast<std::int32_t>(k), big);
@@ -745,7 +756,8 @@ std::string geokeys(std::uint16_t key, std::uint16_t value) {
 TEST_CASE("inputs_crs reads a LAS WKT record (VLR or EVLR), GeoTIFF EPSG keys and a PLY comment", "[readers][crs]") {
     const std::string wkt = "PROJCS[\"ETRS89 / UTM zone 32N\",AUTHORITY[\"EPSG\",\"25832\"]]";
     peel::testing::LasSpec spec;
-    spec.xs = {0, 4, 4}, spec.ys = {0, 0, 3};
+    spec.xs = {0, 4, 4};
+    spec.ys = {0, 0, 3};
     CHECK(peel::io::inputs_crs({write_temp("crs_none.las", peel::testing::las_file(spec))}).empty());
     spec.laszip_vlr = false;
     spec.projection = {{34735, geokeys(3072, 25832)}, {2112, wkt + std::string(1, '\0')}};
@@ -756,7 +768,9 @@ TEST_CASE("inputs_crs reads a LAS WKT record (VLR or EVLR), GeoTIFF EPSG keys an
     CHECK(peel::io::inputs_crs({write_temp("crs_geographic.las", peel::testing::las_file(spec))}) == "EPSG:4258");
     spec.projection = {{34735, geokeys(3072, 32767)}};  // user-defined: no code to name
     CHECK(peel::io::inputs_crs({write_temp("crs_user.las", peel::testing::las_file(spec))}).empty());
-    spec.minor = 4, spec.evlr = true, spec.projection = {{2112, wkt}};
+    spec.minor = 4;
+    spec.evlr = true;
+    spec.projection = {{2112, wkt}};
     const std::string extended = write_temp("crs_evlr.las", peel::testing::las_file(spec));
     CHECK(peel::io::inputs_crs({extended}) == wkt);
     CHECK(peel::io::read_points({extended}) == peel::testing::las_points(spec));

@@ -77,7 +77,10 @@ constexpr std::array kCurveFormats{io::Format::csv, io::Format::geojsonl, io::Fo
 std::vector<std::string> memory_curve_files(const std::vector<Point>& points, const Reconstruction& memory) {
     const std::string path = testing::temp_path("stream_memory_curves_" + std::to_string(::getpid()));
     std::vector<std::string> files;
-    for (io::Format f : kCurveFormats) io::write_result(path, f, points, memory), files.push_back(file_bytes(path));
+    for (io::Format f : kCurveFormats) {
+        io::write_result(path, f, points, memory);
+        files.push_back(file_bytes(path));
+    }
     fs::remove(path);
     return files;
 }
@@ -95,7 +98,10 @@ void require_streamed_curves_equal(const std::vector<Point>& points, const Recon
     const StreamStats stats = reconstruct_streaming_curves(scan_of(points, 1777), options, [&](const StreamedCurves& curves) {
         CHECK(curves.size() == memory.curves.size());
         CHECK(curves.isolated() == memory.isolated.size());
-        for (io::Format f : kCurveFormats) io::write_streamed_curves(path, f, curves), got.push_back(file_bytes(path));
+        for (io::Format f : kCurveFormats) {
+            io::write_streamed_curves(path, f, curves);
+            got.push_back(file_bytes(path));
+        }
     });
     fs::remove(path);
     CHECK(fs::is_empty(options.tmp_dir));
@@ -162,7 +168,10 @@ TEST_CASE("streaming equals in memory on shuffled lattices and collinear runs", 
     require_streaming_equals_memory(testing::permuted(lattice, testing::permutation(lattice.size(), 3)), {300, 3000});
     std::vector<Point> runs = scene("arcs", 6000, 13);
     double lo = INFINITY, hi = -INFINITY;
-    for (const Point& p : runs) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+    for (const Point& p : runs) {
+        lo = std::min(lo, p.x);
+        hi = std::max(hi, p.x);
+    }
     for (int line = 0; line <= 8; ++line)
         for (int k = 0; k < 300; ++k) runs.push_back({lo + (hi - lo) * line / 8.0, lo + (hi - lo) * k / 300.0});
     require_streaming_equals_memory(runs, {400, 2000});
@@ -179,7 +188,10 @@ TEST_CASE("streaming equals in memory with duplicates, empty blocks and degenera
     for (std::size_t i = 0; i < n; i += 5) points.push_back(points[i]);
     require_streaming_equals_memory(points, {500, 3000});
     std::vector<Point> two;
-    for (const Point& p : scene("circles", 3000, 15)) two.push_back(p), two.push_back({p.x + 1e5, p.y + 1e5});
+    for (const Point& p : scene("circles", 3000, 15)) {
+        two.push_back(p);
+        two.push_back({p.x + 1e5, p.y + 1e5});
+    }
     require_streaming_equals_memory(two, {400});
     for (std::size_t k : {0, 1, 2, 3, 4, 7}) require_streaming_equals_memory(scene("mixed", k, 16), {1, 300}, {1});
     std::vector<Point> collinear;
@@ -243,7 +255,8 @@ TEST_CASE("the hull filter's fan test agrees with the linear test, on the ring's
         const InnerBox box = inner_box(ring);
         std::size_t inside = 0, in_box = 0;
         for (const Point& p : probes) {
-            inside += strictly_inside(ring, p), in_box += box.contains(p);
+            inside += strictly_inside(ring, p);
+            in_box += box.contains(p);
             if (box.contains(p)) REQUIRE(strictly_inside(ring, p));
         }
         CHECK(in_box * 3 >= inside);
@@ -306,14 +319,19 @@ TEST_CASE("the id map agrees with std::map through inserts, overwrites and erase
     stream::IdMap map;
     std::map<PointId, std::uint32_t> expected;
     std::uint64_t state = 12345;
-    const auto next = [&] { return state = state * 6364136223846793005ull + 1442695040888963407ull, state >> 33; };
+    const auto next = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return state >> 33;
+    };
     for (int step = 0; step < 200000; ++step) {
         const auto key = static_cast<PointId>(next() % 5000);  // few keys: long probe runs, many erases
         if (next() % 3 == 0) {
-            map.erase(key), expected.erase(key);
+            map.erase(key);
+            expected.erase(key);
         } else {
             const auto value = static_cast<std::uint32_t>(next());
-            map.set(key, value), expected[key] = value;
+            map.set(key, value);
+            expected[key] = value;
         }
         if (step % 997 == 0)
             for (PointId k = 0; k < 5000; ++k) {
@@ -339,7 +357,8 @@ TEST_CASE("curve pieces join edges given in any order into the same curves", "[s
             for (std::size_t i = 0; i < ids.size(); ++i) REQUIRE(xy[i].x == double(ids[i]));
             std::vector<PointId> sorted(ids.begin(), ids.end());
             std::sort(sorted.begin(), sorted.end());
-            curves.push_back(sorted), kinds.push_back(kind);
+            curves.push_back(sorted);
+            kinds.push_back(kind);
         });
         std::shuffle(order.begin(), order.end(), std::mt19937(round));
         // An end is final right after its only edge: a path may be handed on before its middle is joined.

@@ -28,7 +28,10 @@ namespace {
 // Degree of every point in an edge list.
 std::vector<int> degrees(std::size_t n, std::span<const Edge> edges) {
     std::vector<int> degree(n, 0);
-    for (const Edge& e : edges) ++degree[e.a], ++degree[e.b];
+    for (const Edge& e : edges) {
+        ++degree[e.a];
+        ++degree[e.b];
+    }
     return degree;
 }
 

@@ -226,7 +226,8 @@ TEST_CASE("a file read in parallel pieces comes back whole, its last line and a 
     CHECK(read_text_points(path) == expected);
     const std::string bad = write_temp("pieces_bad.xy", text + "\n9\n");
     REQUIRE_THROWS_WITH(read_text_points(bad), bad + ":" + std::to_string(expected.size() + 1) + ": expected 2 coordinates, got 1");
-    fs::remove(path), fs::remove(bad);
+    fs::remove(path);
+    fs::remove(bad);
 }
 
 TEST_CASE("a missing file or a directory cannot be opened", "[text_reader]") {

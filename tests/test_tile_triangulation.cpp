@@ -89,8 +89,10 @@ TEST_CASE("tile triangulation: collinear runs first, and collinear hull edges", 
     require_cgal_edges_in_every_order(points);
     std::vector<Point> square;  // many points on each side of a square, a few inside
     for (int k = 0; k < 25; ++k) {
-        square.push_back(Point{double(k), 0}), square.push_back(Point{25, double(k)});
-        square.push_back(Point{25.0 - k, 25}), square.push_back(Point{0, 25.0 - k});
+        square.push_back(Point{double(k), 0});
+        square.push_back(Point{25, double(k)});
+        square.push_back(Point{25.0 - k, 25});
+        square.push_back(Point{0, 25.0 - k});
     }
     for (int k = 0; k < 12; ++k) square.push_back(Point{3.0 + 1.5 * k, 12.0 + (k % 3)});
     require_cgal_edges_in_every_order(square);

@@ -76,7 +76,10 @@ TEST_CASE("tiled equals global on lattices with points on tile borders", "[tiled
 TEST_CASE("tiled equals global with collinear runs along tile borders", "[tiled][collinear]") {
     std::vector<Point> points = scene("arcs", 6000, 13);
     double lo = INFINITY, hi = -INFINITY;
-    for (const Point& p : points) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+    for (const Point& p : points) {
+        lo = std::min(lo, p.x);
+        hi = std::max(hi, p.x);
+    }
     for (int line = 0; line <= 8; ++line)
         for (int k = 0; k < 300; ++k) points.push_back({lo + (hi - lo) * line / 8.0, lo + (hi - lo) * k / 300.0});
     require_tiled_equals_global(points, {200, 2000}, {1, 2});
@@ -89,7 +92,10 @@ TEST_CASE("tiled equals global with duplicates, empty tiles and tiny inputs", "[
     require_tiled_equals_global(points, {200, 3000}, {1, 2});
     // Two far clusters: every tile between them is empty.
     std::vector<Point> two;
-    for (const Point& p : scene("circles", 3000, 15)) two.push_back(p), two.push_back({p.x + 1e5, p.y + 1e5});
+    for (const Point& p : scene("circles", 3000, 15)) {
+        two.push_back(p);
+        two.push_back({p.x + 1e5, p.y + 1e5});
+    }
     require_tiled_equals_global(two, {200, 2000}, {1, 2});
     for (std::size_t k : {0, 1, 2, 3, 4, 7}) require_tiled_equals_global(scene("mixed", k, 16), {1, 300}, {1});
     std::vector<Point> collinear;
@@ -119,16 +125,22 @@ TEST_CASE("edges_ready is handed the final edges once on every path, and what it
     runs[3].theta = automatic;
     runs[4].drop_chains = true;
     runs[5].mu = automatic;
-    runs[6].tiles = 1, runs[6].mu = automatic, runs[6].drop_chains = true;
+    runs[6].tiles = 1;
+    runs[6].mu = automatic;
+    runs[6].drop_chains = true;
     // μ that simplifies vertices away: the inner runs see renumbered subsets and must not hand theirs over.
     const StageParameter twice_spacing{StageParameter::Mode::spacing_multiple, 2.0};
     runs[7].mu = twice_spacing;
-    runs[8].mu = twice_spacing, runs[8].tiles = 1;
+    runs[8].mu = twice_spacing;
+    runs[8].tiles = 1;
     for (std::size_t k = 0; k < runs.size(); ++k) {
         Options options = runs[k];
         std::size_t calls = 0;
         std::vector<Edge> handed;
-        options.edges_ready = [&](std::span<const Edge> edges) { ++calls, handed.assign(edges.begin(), edges.end()); };
+        options.edges_ready = [&](std::span<const Edge> edges) {
+            ++calls;
+            handed.assign(edges.begin(), edges.end());
+        };
         const Reconstruction r = reconstruct(points, options);
         INFO("run " << k);
         if (options.mu.mode == StageParameter::Mode::spacing_multiple) CHECK(r.stats.simplified_away > 0);

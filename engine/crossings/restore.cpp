@@ -101,7 +101,10 @@ std::vector<CurveEnd> ends_of_real_curves(std::span<const Point> points, std::sp
 std::vector<CurveEnd> curve_ends(std::size_t point_count, std::span<const Edge> edges, const StarSummary& summary) {
     const std::vector<std::uint8_t> degree = capped_degrees(point_count, edges);
     std::vector<PointId> neighbor(point_count, ShortestTwo::kNone);
-    for (const Edge& e : edges) neighbor[e.a] = e.b, neighbor[e.b] = e.a;
+    for (const Edge& e : edges) {
+        neighbor[e.a] = e.b;
+        neighbor[e.b] = e.a;
+    }
     std::vector<CurveEnd> ends;
     for (PointId p = 0; p < point_count; ++p) {
         if (degree[p] != 1) continue;

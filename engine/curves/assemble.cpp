@@ -22,13 +22,15 @@ struct Incidence {
             return std::atomic_ref<std::uint32_t>(slot).fetch_add(1, std::memory_order_relaxed);
         };
         tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t i) {
-            claim(offset[edges[i].a + 1]), claim(offset[edges[i].b + 1]);
+            claim(offset[edges[i].a + 1]);
+            claim(offset[edges[i].b + 1]);
         });
         std::partial_sum(offset.begin(), offset.end(), offset.begin());
         neighbor.resize(edges.size() * 2);
         std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
         tbb::parallel_for(std::size_t{0}, edges.size(), [&](std::size_t i) {
-            neighbor[claim(fill[edges[i].a])] = edges[i].b, neighbor[claim(fill[edges[i].b])] = edges[i].a;
+            neighbor[claim(fill[edges[i].a])] = edges[i].b;
+            neighbor[claim(fill[edges[i].b])] = edges[i].a;
         });
         tbb::parallel_for(std::size_t{0}, point_count, [&](std::size_t p) {
             if (offset[p + 1] - offset[p] > 1) std::sort(neighbor.begin() + offset[p], neighbor.begin() + offset[p + 1]);
@@ -84,7 +86,8 @@ private:
             visited_[at] = 1;
             const std::uint32_t s = inc_.offset[at];
             const PointId onward = inc_.neighbor[s] == from ? inc_.neighbor[s + 1] : inc_.neighbor[s];
-            from = at, at = onward;
+            from = at;
+            at = onward;
         }
         info.count = curves_.ids.size() - info.first;
         curves_.info.push_back(info);

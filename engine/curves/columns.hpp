@@ -41,7 +41,10 @@ public:
         min_x_ = lo;
         count_ = static_cast<std::uint32_t>(std::clamp<std::size_t>(std::min(2 * queries, edges / 64), 1, 1 << 20));
         width_ = (hi - lo) / count_;
-        if (!(width_ > 0) || !std::isfinite(width_)) count_ = 1, width_ = 1;
+        if (!(width_ > 0) || !std::isfinite(width_)) {
+            count_ = 1;
+            width_ = 1;
+        }
         per_width_ = 1.0 / width_;
         fill(edges);
     }

@@ -31,13 +31,19 @@ struct HalfEdges {
     std::vector<std::uint32_t> twin;
 
     HalfEdges(std::span<const Point> points, std::span<const Edge> edges) : offset(points.size() + 1, 0) {
-        for (const Edge& e : edges) ++offset[e.a + 1], ++offset[e.b + 1];
+        for (const Edge& e : edges) {
+            ++offset[e.a + 1];
+            ++offset[e.b + 1];
+        }
         std::partial_sum(offset.begin(), offset.end(), offset.begin());
-        owner.resize(edges.size() * 2), to.resize(edges.size() * 2);
+        owner.resize(edges.size() * 2);
+        to.resize(edges.size() * 2);
         std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
         for (const Edge& e : edges) {
-            owner[fill[e.a]] = e.a, to[fill[e.a]++] = e.b;
-            owner[fill[e.b]] = e.b, to[fill[e.b]++] = e.a;
+            owner[fill[e.a]] = e.a;
+            to[fill[e.a]++] = e.b;
+            owner[fill[e.b]] = e.b;
+            to[fill[e.b]++] = e.a;
         }
         for (PointId v = 0; v < points.size(); ++v) sort_around(points, v);
         twin.resize(to.size());
@@ -198,7 +204,10 @@ std::vector<Edge> curve_edges(const Curves& curves) {
 std::vector<PointId> junctions_of(const Curves& curves) {
     std::vector<PointId> ends;
     for (std::size_t c = 0; c < curves.size(); ++c)
-        if (curves.info[c].kind == CurveKind::open) ends.push_back(curves.vertices(c).front()), ends.push_back(curves.vertices(c).back());
+        if (curves.info[c].kind == CurveKind::open) {
+            ends.push_back(curves.vertices(c).front());
+            ends.push_back(curves.vertices(c).back());
+        }
     std::sort(ends.begin(), ends.end());
     std::vector<PointId> junctions;
     for (std::size_t k = 0; k + 2 < ends.size(); ++k)

@@ -19,7 +19,9 @@ inline bool disk_reaches(const Disk& d, double dx, double dy) {
     if (!(r > 1e-140 && r < 1e140)) {
         if (!(r > 0)) return true;
         const int e = std::ilogb(r);
-        dx = std::scalbn(dx, -e), dy = std::scalbn(dy, -e), r = std::scalbn(r, -e);
+        dx = std::scalbn(dx, -e);
+        dy = std::scalbn(dy, -e);
+        r = std::scalbn(r, -e);
     }
     return dx * dx + dy * dy <= r * r * (1 + 1e-9);
 }

@@ -31,7 +31,10 @@ public:
     }
 
     // Sets p's two shortest G-neighbours at once (from a caller that saw all of p's G-edges).
-    void assign(PointId p, PointId first, PointId second) { first_[p] = first, second_[p] = second; }
+    void assign(PointId p, PointId first, PointId second) {
+        first_[p] = first;
+        second_[p] = second;
+    }
 
     // True when q is one of p's two shortest.
     bool keeps(PointId p, PointId q) const { return first_[p] == q || second_[p] == q; }

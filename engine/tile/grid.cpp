@@ -24,7 +24,10 @@ struct Extent {
         bounds.add(p);
         filter_safe = filter_safe && in_filter_range(p.x) && in_filter_range(p.y);
     }
-    void add(const Extent& e) { bounds.add(e.bounds), filter_safe = filter_safe && e.filter_safe; }
+    void add(const Extent& e) {
+        bounds.add(e.bounds);
+        filter_safe = filter_safe && e.filter_safe;
+    }
 };
 
 // The extent of all points, in one parallel pass.
@@ -83,7 +86,8 @@ bool fold_repeats(std::span<const Point> xy, std::span<PointId> id, std::uint32_
         for (std::uint32_t i = begin + 1; i < end; ++i)
             for (std::uint32_t j = begin; j < i; ++j)
                 if (id[j] != kFolded && xy[i] == xy[j]) {
-                    id[i] = kFolded, folded = true;
+                    id[i] = kFolded;
+                    folded = true;
                     break;
                 }
         return folded;
@@ -97,7 +101,10 @@ bool fold_repeats(std::span<const Point> xy, std::span<PointId> id, std::uint32_
         return l < r;
     });
     for (std::size_t k = 1; k < order.size(); ++k)
-        if (xy[order[k]] == xy[order[k - 1]]) id[order[k]] = kFolded, folded = true;
+        if (xy[order[k]] == xy[order[k - 1]]) {
+            id[order[k]] = kFolded;
+            folded = true;
+        }
     return folded;
 }
 
@@ -113,10 +120,15 @@ void compact(CellBins& bins, std::span<const Point> points) {
         const std::uint32_t b = bins.start[c], e = bins.start[c + 1];
         bins.start[c] = static_cast<std::uint32_t>(out);
         for (std::uint32_t k = b; k < e; ++k)
-            if (bins.id[k] != kFolded) bins.xy[out] = bins.xy[k], bins.id[out] = bins.id[k], ++out;
+            if (bins.id[k] != kFolded) {
+                bins.xy[out] = bins.xy[k];
+                bins.id[out] = bins.id[k];
+                ++out;
+            }
     }
     bins.start.back() = static_cast<std::uint32_t>(out);
-    bins.xy.resize(out), bins.id.resize(out);
+    bins.xy.resize(out);
+    bins.id.resize(out);
 }
 
 // Orders each cell's points along a Hilbert curve over the cell, in parallel,
@@ -155,16 +167,21 @@ bool order_and_fold_cells(CellBins& bins) {
             slot.assign(std::size_t(n) * n + 1, 0);  // a stable counting sort by index: n * n <= 4 m
             for (std::uint32_t k : key) ++slot[k + 1];
             std::partial_sum(slot.begin(), slot.end(), slot.begin());
-            xy.resize(m), id.resize(m), sorted_key.resize(m);
+            xy.resize(m);
+            id.resize(m);
+            sorted_key.resize(m);
             for (std::uint32_t k = 0; k < m; ++k) {
                 const std::uint32_t to = slot[key[k]]++;
-                xy[to] = bins.xy[b + k], id[to] = bins.id[b + k], sorted_key[to] = key[k];
+                xy[to] = bins.xy[b + k];
+                id[to] = bins.id[b + k];
+                sorted_key[to] = key[k];
             }
             for (std::uint32_t run = 0, next; run < m; run = next) {
                 for (next = run + 1; next < m && sorted_key[next] == sorted_key[run];) ++next;
                 if (next - run > 1) folded |= fold_repeats(xy, id, run, next);
             }
-            std::copy(xy.begin(), xy.end(), bins.xy.begin() + b), std::copy(id.begin(), id.end(), bins.id.begin() + b);
+            std::copy(xy.begin(), xy.end(), bins.xy.begin() + b);
+            std::copy(id.begin(), id.end(), bins.id.begin() + b);
         }
         if (folded) any_folded = true;
     });
@@ -178,8 +195,10 @@ void box_cells(CellBins& bins) {
         CellBox b{INFINITY, INFINITY, -INFINITY, -INFINITY};
         for (std::uint32_t k = bins.start[c]; k < bins.start[c + 1]; ++k) {
             const Point& p = bins.xy[k];
-            b.min_x = std::min(b.min_x, p.x), b.max_x = std::max(b.max_x, p.x);
-            b.min_y = std::min(b.min_y, p.y), b.max_y = std::max(b.max_y, p.y);
+            b.min_x = std::min(b.min_x, p.x);
+            b.max_x = std::max(b.max_x, p.x);
+            b.min_y = std::min(b.min_y, p.y);
+            b.max_y = std::max(b.max_y, p.y);
         }
         bins.box[c] = b;
     });
@@ -193,7 +212,10 @@ std::uint64_t hilbert_index(std::uint32_t n, std::uint32_t x, std::uint32_t y) {
         const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
         index += std::uint64_t(s) * s * ((3 * rx) ^ ry);
         if (ry == 0) {
-            if (rx == 1) x = n - 1 - x, y = n - 1 - y;
+            if (rx == 1) {
+                x = n - 1 - x;
+                y = n - 1 - y;
+            }
             std::swap(x, y);
         }
     }
@@ -207,11 +229,14 @@ Grid make_grid(const Bounds& b, double target_cells) {
     const double cell = std::sqrt(w / target_cells * h);
     const double max_side = std::max(1.0, target_cells);
     Grid g;
-    g.min_x = b.min_x, g.min_y = b.min_y;
+    g.min_x = b.min_x;
+    g.min_y = b.min_y;
     g.nx = static_cast<std::uint32_t>(std::clamp(std::round(w / cell), 1.0, max_side));
     g.ny = static_cast<std::uint32_t>(std::clamp(std::round(h / cell), 1.0, max_side));
-    g.cell_w = w / g.nx, g.cell_h = h / g.ny;
-    g.per_w = 1 / g.cell_w, g.per_h = 1 / g.cell_h;
+    g.cell_w = w / g.nx;
+    g.cell_h = h / g.ny;
+    g.per_w = 1 / g.cell_w;
+    g.per_h = 1 / g.cell_h;
     if (!(g.cell_w > 1e-300) || !(g.cell_h > 1e-300) || !std::isfinite(g.per_w) || !std::isfinite(g.per_h))
         throw NotTileable("cells too small to compute with");
     return g;

@@ -46,13 +46,17 @@ struct Bounds {
     double min_x = INFINITY, min_y = INFINITY, max_x = -INFINITY, max_y = -INFINITY;
     // Grows the bounds to hold p.
     void add(const Point& p) {
-        min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x);
-        min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
+        min_x = std::min(min_x, p.x);
+        max_x = std::max(max_x, p.x);
+        min_y = std::min(min_y, p.y);
+        max_y = std::max(max_y, p.y);
     }
     // Grows the bounds to hold b.
     void add(const Bounds& b) {
-        min_x = std::min(min_x, b.min_x), max_x = std::max(max_x, b.max_x);
-        min_y = std::min(min_y, b.min_y), max_y = std::max(max_y, b.max_y);
+        min_x = std::min(min_x, b.min_x);
+        max_x = std::max(max_x, b.max_x);
+        min_y = std::min(min_y, b.min_y);
+        max_y = std::max(max_y, b.max_y);
     }
 };
 

@@ -42,8 +42,12 @@ Disk padded_circumdisk(const Point& p, const Point& b, const Point& q) {
     double qx = q.x - p.x, qy = q.y - p.y;
     const double extent = std::max({std::fabs(bx), std::fabs(by), std::fabs(qx), std::fabs(qy)});
     const int scale = extent > 1e-60 && extent < 1e60 ? 0 : std::ilogb(extent);
-    if (scale != 0)
-        bx = std::scalbn(bx, -scale), by = std::scalbn(by, -scale), qx = std::scalbn(qx, -scale), qy = std::scalbn(qy, -scale);
+    if (scale != 0) {
+        bx = std::scalbn(bx, -scale);
+        by = std::scalbn(by, -scale);
+        qx = std::scalbn(qx, -scale);
+        qy = std::scalbn(qy, -scale);
+    }
     const double b2 = bx * bx + by * by, q2 = qx * qx + qy * qy;
     const double d = 2 * (bx * qy - by * qx);
     // One division: multiplying by 1/d adds two roundings (a few 1e-16 of |u|)
@@ -278,7 +282,10 @@ private:
         for (PointId end : {p, q}) {
             hull_.for_each_neighbor(end, [&](std::uint32_t k) {
                 const std::uint32_t cell = grid_.cell_of(bins_.xy[k]);
-                if (!inserted(k, cell) && beyond_hull_edge(pp, qq, bins_.xy[k])) violators.push_back(k), found = true;
+                if (!inserted(k, cell) && beyond_hull_edge(pp, qq, bins_.xy[k])) {
+                    violators.push_back(k);
+                    found = true;
+                }
             });
         }
         if (!found) gaps.push_back(HullGap{pp, qq});
@@ -419,7 +426,10 @@ private:
                 continue;
             }
             scan.add(s.to, s.length2);
-            if (at < s.to) counts_.delaunay_edges++, counts_.step1_edges += !s.removed;
+            if (at < s.to) {
+                counts_.delaunay_edges++;
+                counts_.step1_edges += !s.removed;
+            }
             if (!s.removed) kept.offer(s.to, s.length2);
         }
         shortest.assign(at, kept.first(), kept.second());

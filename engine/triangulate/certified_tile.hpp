@@ -39,7 +39,8 @@ public:
     // Starts a new tile: forgets all insertions in O(1).
     void next_tile() {
         if (++epoch_ == 0) {
-            std::fill(cell_.begin(), cell_.end(), 0), std::fill(point_.begin(), point_.end(), 0);
+            std::fill(cell_.begin(), cell_.end(), 0);
+            std::fill(point_.begin(), point_.end(), 0);
             epoch_ = 1;
         }
     }

@@ -35,12 +35,18 @@ struct Extremes {
     void add(const Point& p) {
         const std::array<double, 8> s = direction_scores(p);
         for (int k = 0; k < 8; ++k)
-            if (s[k] > score[k]) score[k] = s[k], at[k] = p;
+            if (s[k] > score[k]) {
+                score[k] = s[k];
+                at[k] = p;
+            }
     }
     // Takes the other's extremes where they score higher (it comes after).
     void join(const Extremes& other) {
         for (int k = 0; k < 8; ++k)
-            if (other.score[k] > score[k]) score[k] = other.score[k], at[k] = other.at[k];
+            if (other.score[k] > score[k]) {
+                score[k] = other.score[k];
+                at[k] = other.at[k];
+            }
     }
 };
 
@@ -129,13 +135,20 @@ InnerBox inner_box(std::span<const Point> ring) {
     if (ring.size() < 3) return {};
     double cx = 0, cy = 0, lo_x = ring[0].x, hi_x = ring[0].x, lo_y = ring[0].y, hi_y = ring[0].y;
     for (const Point& p : ring) {
-        cx += p.x / double(ring.size()), cy += p.y / double(ring.size());
-        lo_x = std::min(lo_x, p.x), hi_x = std::max(hi_x, p.x), lo_y = std::min(lo_y, p.y), hi_y = std::max(hi_y, p.y);
+        cx += p.x / double(ring.size());
+        cy += p.y / double(ring.size());
+        lo_x = std::min(lo_x, p.x);
+        hi_x = std::max(hi_x, p.x);
+        lo_y = std::min(lo_y, p.y);
+        hi_y = std::max(hi_y, p.y);
     }
     const double hx = (hi_x - lo_x) / 2, hy = (hi_y - lo_y) / 2;
     if (!std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(hx) || !std::isfinite(hy)) return {};
     // The bounding box's centre when it is inside (a lopsided ring moves the mean off it).
-    if (const Point middle{lo_x + hx, lo_y + hy}; strictly_inside(ring, middle)) cx = middle.x, cy = middle.y;
+    if (const Point middle{lo_x + hx, lo_y + hy}; strictly_inside(ring, middle)) {
+        cx = middle.x;
+        cy = middle.y;
+    }
     const auto box_at = [&](double t) { return InnerBox{cx - t * hx, cy - t * hy, cx + t * hx, cy + t * hy}; };
     const auto inside = [&](const InnerBox& box) {
         if (!(box.x0 < box.x1 && box.y0 < box.y1)) return false;

@@ -15,7 +15,10 @@ namespace peel {
 class HullEdges {
 public:
     explicit HullEdges(std::vector<Edge> edges) : edges_(std::move(edges)) {
-        for (const Edge& e : edges_) by_vertex_.push_back({e.a, e.b}), by_vertex_.push_back({e.b, e.a});
+        for (const Edge& e : edges_) {
+            by_vertex_.push_back({e.a, e.b});
+            by_vertex_.push_back({e.b, e.a});
+        }
         std::sort(edges_.begin(), edges_.end());
         std::sort(by_vertex_.begin(), by_vertex_.end());
     }

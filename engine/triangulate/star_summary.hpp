@@ -31,7 +31,10 @@ struct StarSummary {
     // Sizes the requested arrays for point_count vertices.
     void prepare(const StarNeeds& needs, std::size_t point_count) {
         if (needs.flowers) flower.assign(point_count, 0);
-        if (needs.nearest) nearest.assign(point_count, ShortestTwo::kNone), second.assign(point_count, ShortestTwo::kNone);
+        if (needs.nearest) {
+            nearest.assign(point_count, ShortestTwo::kNone);
+            second.assign(point_count, ShortestTwo::kNone);
+        }
     }
 };
 
@@ -50,7 +53,11 @@ struct SpacingHistogram {
 
     // Counts one vertex by its shortest squared edge length.
     void add(double shortest2, bool flower, bool same) {
-        if (all.empty()) all.assign(kBins, 0), flowers.assign(kBins, 0), same_side.assign(kBins, 0);
+        if (all.empty()) {
+            all.assign(kBins, 0);
+            flowers.assign(kBins, 0);
+            same_side.assign(kBins, 0);
+        }
         const std::size_t b = bin(shortest2);
         ++all[b];
         flowers[b] += flower;
@@ -59,9 +66,16 @@ struct SpacingHistogram {
     // Adds another histogram's counts.
     void merge(const SpacingHistogram& other) {
         if (other.all.empty()) return;
-        if (all.empty()) all.assign(kBins, 0), flowers.assign(kBins, 0), same_side.assign(kBins, 0);
-        for (std::size_t b = 0; b < kBins; ++b)
-            all[b] += other.all[b], flowers[b] += other.flowers[b], same_side[b] += other.same_side[b];
+        if (all.empty()) {
+            all.assign(kBins, 0);
+            flowers.assign(kBins, 0);
+            same_side.assign(kBins, 0);
+        }
+        for (std::size_t b = 0; b < kBins; ++b) {
+            all[b] += other.all[b];
+            flowers[b] += other.flowers[b];
+            same_side[b] += other.same_side[b];
+        }
     }
 };
 
@@ -84,8 +98,11 @@ inline FlowerCensus census(const SpacingHistogram& h) {
     for (std::size_t seen = 0; median < SpacingHistogram::kBins; ++median)
         if ((seen += h.all[median]) * 2 >= total) break;
     const std::size_t last = SpacingHistogram::bin(2.25 * SpacingHistogram::lower_edge(median));
-    for (std::size_t b = 0; b <= last && b < SpacingHistogram::kBins; ++b)
-        c.dense += h.all[b], c.dense_flowers += h.flowers[b], c.dense_same_side += h.same_side[b];
+    for (std::size_t b = 0; b <= last && b < SpacingHistogram::kBins; ++b) {
+        c.dense += h.all[b];
+        c.dense_flowers += h.flowers[b];
+        c.dense_same_side += h.same_side[b];
+    }
     return c;
 }
 
@@ -105,10 +122,13 @@ public:
     // Offers neighbour q, length2 being squared_length(v, q).
     void offer(PointId q, double length2) {
         if (first_ == ShortestTwo::kNone || closer(q, length2, first_, first2_)) {
-            second_ = first_, second2_ = first2_;
-            first_ = q, first2_ = length2;
+            second_ = first_;
+            second2_ = first2_;
+            first_ = q;
+            first2_ = length2;
         } else if (second_ == ShortestTwo::kNone || closer(q, length2, second_, second2_)) {
-            second_ = q, second2_ = length2;
+            second_ = q;
+            second2_ = length2;
         }
     }
 
@@ -143,7 +163,8 @@ public:
 
     // Takes finite Delaunay neighbour q into account, length2 being squared_length(v, q).
     void add(PointId q, double length2) {
-        min2_ = std::min(min2_, length2), max2_ = std::max(max2_, length2);  // no branches on random lengths
+        min2_ = std::min(min2_, length2);
+        max2_ = std::max(max2_, length2);  // no branches on random lengths
         ++count_;
         nearest_.offer(q, length2);
     }
@@ -170,7 +191,10 @@ public:
         // about noise, so the verdict's histogram leaves them out.
         if (count_ > 0 && !on_hull_) histogram.add(min2_, is_flower, same_side());
         if (!summary.flower.empty()) summary.flower[at] = is_flower;
-        if (!summary.nearest.empty()) summary.nearest[at] = nearest_.first(), summary.second[at] = nearest_.second();
+        if (!summary.nearest.empty()) {
+            summary.nearest[at] = nearest_.first();
+            summary.second[at] = nearest_.second();
+        }
         return is_flower;
     }
 

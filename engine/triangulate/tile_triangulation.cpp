@@ -84,13 +84,19 @@ bool in_incircle_range(Values... values) {
 }  // namespace
 
 void TileTriangulation::clear() {
-    point_.resize(1), info_.resize(1), face_.resize(1);
-    face_data_.clear(), collinear_.clear(), to_check_.clear();
+    point_.resize(1);
+    info_.resize(1);
+    face_.resize(1);
+    face_data_.clear();
+    collinear_.clear();
+    to_check_.clear();
     recent_ = kNoFace;
 }
 
 TileTriangulation::VertexIndex TileTriangulation::add_vertex(const Point& p, PointId info) {
-    point_.push_back(p), info_.push_back(info), face_.push_back(kNoFace);
+    point_.push_back(p);
+    info_.push_back(info);
+    face_.push_back(kNoFace);
     return static_cast<VertexIndex>(info_.size() - 1);
 }
 
@@ -119,9 +125,15 @@ void TileTriangulation::start_two_dimensions(VertexIndex c) {
     if (orientation(a, b, point_[c]) < 0) std::swap(a, b);
     const FaceIndex t = new_face(), ab = new_face(), bc = new_face(), ca = new_face();
     set_face(t, a, b, c);
-    set_face(ab, b, a, kInfinite), set_face(bc, c, b, kInfinite), set_face(ca, a, c, kInfinite);
-    link(t, 2, ab, 2), link(t, 0, bc, 2), link(t, 1, ca, 2);
-    link(ab, 0, ca, 1), link(ab, 1, bc, 0), link(bc, 1, ca, 0);
+    set_face(ab, b, a, kInfinite);
+    set_face(bc, c, b, kInfinite);
+    set_face(ca, a, c, kInfinite);
+    link(t, 2, ab, 2);
+    link(t, 0, bc, 2);
+    link(t, 1, ca, 2);
+    link(ab, 0, ca, 1);
+    link(ab, 1, bc, 0);
+    link(bc, 1, ca, 0);
     recent_ = t;
     const std::vector<VertexIndex> rest(collinear_.begin() + 2, collinear_.end() - 1);
     collinear_.clear();
@@ -135,9 +147,13 @@ TileTriangulation::FaceIndex TileTriangulation::new_face() {
 
 void TileTriangulation::set_face(FaceIndex f, VertexIndex a, VertexIndex b, VertexIndex c) {
     FaceData& d = face_data_[f];
-    d.vertex[0] = a, d.vertex[1] = b, d.vertex[2] = c;
+    d.vertex[0] = a;
+    d.vertex[1] = b;
+    d.vertex[2] = c;
     d.flags = FaceFlags{};
-    face_[a] = f, face_[b] = f, face_[c] = f;
+    face_[a] = f;
+    face_[b] = f;
+    face_[c] = f;
 }
 
 // Makes g (a face and its slot) the neighbour across the edge opposite vertex(f, i), and f g's.
@@ -178,16 +194,22 @@ TileTriangulation::Location TileTriangulation::walk(const Point& p, FaceIndex f,
         const Point* a = &point_[apex];
         const int beyond_x_apex = peel::orientation(*x, *a, p);  // the edge opposite ccw(j): from x to the apex
         if (beyond_x_apex < 0) {
-            f = g, i = ccw(j), y = a;
+            f = g;
+            i = ccw(j);
+            y = a;
             continue;
         }
         const int beyond_apex_y = peel::orientation(*a, *y, p);  // the edge opposite cw(j): from the apex to y
         if (beyond_apex_y < 0) {
-            f = g, i = cw(j), x = a;
+            f = g;
+            i = cw(j);
+            x = a;
             continue;
         }
         int side[3];
-        side[j] = 1, side[ccw(j)] = beyond_x_apex, side[cw(j)] = beyond_apex_y;
+        side[j] = 1;
+        side[ccw(j)] = beyond_x_apex;
+        side[cw(j)] = beyond_apex_y;
         return location_in_face(g, side);
     }
 }
@@ -205,9 +227,15 @@ void TileTriangulation::insert_in_face(VertexIndex p, FaceIndex f) {
     const VertexIndex a = vertex(f, 0), b = vertex(f, 1), c = vertex(f, 2);
     const Across across_a = across(f, 0), across_b = across(f, 1), across_c = across(f, 2);
     const FaceIndex g = new_face(), h = new_face();
-    set_face(f, a, b, p), set_face(g, b, c, p), set_face(h, c, a, p);
-    link(f, 2, across_c), link(g, 2, across_a), link(h, 2, across_b);
-    link(f, 0, g, 1), link(f, 1, h, 0), link(g, 0, h, 1);
+    set_face(f, a, b, p);
+    set_face(g, b, c, p);
+    set_face(h, c, a, p);
+    link(f, 2, across_c);
+    link(g, 2, across_a);
+    link(h, 2, across_b);
+    link(f, 0, g, 1);
+    link(f, 1, h, 0);
+    link(g, 0, h, 1);
     to_check_.insert(to_check_.end(), {f, g, h});
 }
 
@@ -219,9 +247,18 @@ void TileTriangulation::insert_in_edge(VertexIndex p, FaceIndex f, int i) {
     const Across across_fb = across(f, ccw(i)), across_fc = across(f, cw(i));
     const Across across_gc = across(g, ccw(j)), across_gb = across(g, cw(j));
     const FaceIndex f2 = new_face(), g2 = new_face();
-    set_face(f, p, a, b), set_face(f2, p, c, a), set_face(g, p, b, d), set_face(g2, p, d, c);
-    link(f, 0, across_fc), link(f2, 0, across_fb), link(g, 0, across_gc), link(g2, 0, across_gb);
-    link(f, 1, g, 2), link(f, 2, f2, 1), link(g, 1, g2, 2), link(f2, 2, g2, 1);
+    set_face(f, p, a, b);
+    set_face(f2, p, c, a);
+    set_face(g, p, b, d);
+    set_face(g2, p, d, c);
+    link(f, 0, across_fc);
+    link(f2, 0, across_fb);
+    link(g, 0, across_gc);
+    link(g2, 0, across_gb);
+    link(f, 1, g, 2);
+    link(f, 2, f2, 1);
+    link(g, 1, g2, 2);
+    link(f2, 2, g2, 1);
     to_check_.insert(to_check_.end(), {f, f2, g, g2});
 }
 
@@ -257,10 +294,15 @@ void TileTriangulation::flip(FaceIndex f, int i) {
     const VertexIndex p = vertex(f, i), x = vertex(f, ccw(i)), y = vertex(f, cw(i)), q = vertex(g, j);
     const Across across_fx = across(f, ccw(i)), across_fy = across(f, cw(i));
     const Across across_gy = across(g, ccw(j)), across_gx = across(g, cw(j));
-    set_face(f, p, x, q), set_face(g, p, q, y);
-    link(f, 0, across_gy), link(f, 2, across_fy), link(g, 0, across_gx), link(g, 1, across_fx);
+    set_face(f, p, x, q);
+    set_face(g, p, q, y);
+    link(f, 0, across_gy);
+    link(f, 2, across_fy);
+    link(g, 0, across_gx);
+    link(g, 1, across_fx);
     link(f, 1, g, 2);
-    to_check_.push_back(f), to_check_.push_back(g);
+    to_check_.push_back(f);
+    to_check_.push_back(g);
 }
 
 bool TileTriangulation::inside_circumcircle(FaceIndex f, const Point& s) const {

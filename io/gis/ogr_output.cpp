@@ -285,7 +285,9 @@ struct OgrOutput::Impl {
 
 OgrOutput::OgrOutput(std::string path, std::string driver, const std::string& crs, const std::string& spool_dir)
     : impl_(std::make_unique<Impl>()) {
-    impl_->path = std::move(path), impl_->driver_name = std::move(driver), impl_->spool_dir = spool_dir;
+    impl_->path = std::move(path);
+    impl_->driver_name = std::move(driver);
+    impl_->spool_dir = spool_dir;
     impl_->shapefile = impl_->driver_name == "ESRI Shapefile";
     if (impl_->driver_name.empty()) throw impl_->failure("no OGR driver named for it (--format ogr:DRIVER)");
     GDALDriver* writer = vector_writer(impl_->driver_name);

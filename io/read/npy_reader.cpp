@@ -86,7 +86,10 @@ private:
     bool boolean() {
         peek();
         for (const auto& [word, value] : {std::pair{std::string_view("True"), true}, {"False", false}}) {
-            if (s_.substr(i_, word.size()) == word) return i_ += word.size(), value;
+            if (s_.substr(i_, word.size()) == word) {
+                i_ += word.size();
+                return value;
+            }
         }
         error("expected True or False");
     }

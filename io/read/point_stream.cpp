@@ -281,7 +281,8 @@ std::string inputs_crs(const std::vector<std::string>& paths) {
         if (!crs.empty() && here != crs)
             throw IoError(path, 0, "names another CRS than " + named_by + " (" + here + " and " + crs +
                                        "); give the one to write with --crs");
-        crs = here, named_by = path;
+        crs = here;
+        named_by = path;
     }
     return crs;
 }

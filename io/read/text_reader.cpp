@@ -496,12 +496,16 @@ TextPieces::~TextPieces() = default;
 
 std::vector<Point> TextPieces::parse(std::string_view piece) {
     State& st = *state_;
-    if (st.at_file_start && !piece.empty()) piece = skip_bom(piece), st.at_file_start = false;
+    if (st.at_file_start && !piece.empty()) {
+        piece = skip_bom(piece);
+        st.at_file_start = false;
+    }
     Body body{0, st.lines_before, st.cols};
     if (!st.body_found) {
         body = *find_body_in(piece, true);
         body.lines_before += st.lines_before;
-        st.cols = body.cols, st.body_found = body.found;  // not found: only blank and comment lines so far
+        st.cols = body.cols;
+        st.body_found = body.found;  // not found: only blank and comment lines so far
         st.header = body.header;
         if (st.header) st.header_line = first_written_line(piece, st.lines_before, true);
     }

@@ -199,7 +199,8 @@ std::string npy_header(std::size_t n) {
     const auto len = static_cast<std::uint16_t>(dict.size());
     std::string header = "\x93NUMPY\x01";
     header.push_back('\0');
-    header.push_back(static_cast<char>(len & 0xff)), header.push_back(static_cast<char>(len >> 8));
+    header.push_back(static_cast<char>(len & 0xff));
+    header.push_back(static_cast<char>(len >> 8));
     return header + dict;
 }
 

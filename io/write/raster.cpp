@@ -77,9 +77,15 @@ ScaleBar scale_bar(double units_per_pixel, double target_pixels) {
     double best = std::numeric_limits<double>::infinity();
     for (int m : {1, 2, 5, 10}) {
         const double off = std::abs(std::log(double(m) * std::pow(10.0, k) / want));
-        if (off < best) best = off, mantissa = m;
+        if (off < best) {
+            best = off;
+            mantissa = m;
+        }
     }
-    if (mantissa == 10) mantissa = 1, ++k;
+    if (mantissa == 10) {
+        mantissa = 1;
+        ++k;
+    }
     ScaleBar bar;
     bar.length = double(mantissa) * std::pow(10.0, k);
     bar.pixels = bar.length / units_per_pixel;
@@ -94,7 +100,10 @@ ScaleBar scale_bar(double units_per_pixel, double target_pixels) {
 void PictureBounds::add(std::span<const Point> points) {
     for (const Point& p : points) {
         if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
-        x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+        x0 = std::min(x0, p.x);
+        y0 = std::min(y0, p.y);
+        x1 = std::max(x1, p.x);
+        y1 = std::max(y1, p.y);
     }
 }
 
@@ -123,7 +132,8 @@ Raster::Raster(const PictureBounds& bounds, unsigned width, unsigned height) {
             a.extent = a.halve ? hi * 0.5 - lo * 0.5 : hi - lo;
             return a;
         };
-        ax_ = axis(bounds.x0, bounds.x1), ay_ = axis(bounds.y0, bounds.y1);
+        ax_ = axis(bounds.x0, bounds.x1);
+        ay_ = axis(bounds.y0, bounds.y1);
     }
     if (width < kPngMinSide || width > kPngMaxSide || (height != 0 && (height < kPngMinSide || height > kPngMaxSide)) ||
         std::uint64_t{width} * std::max(height, 1u) > kPngMaxPixels)
@@ -146,7 +156,8 @@ Raster::Raster(const PictureBounds& bounds, unsigned width, unsigned height) {
 // Margin, scale of the font, width of the lines, the scale bar's strip, and
 // the content: the data's box fitted into the plot at its aspect, centred.
 void Raster::layout(unsigned width, unsigned height) {
-    width_ = width, height_ = height;
+    width_ = width;
+    height_ = height;
     const unsigned side = std::min(width, height);
     margin_ = std::max(2u, static_cast<unsigned>(std::lround(0.02 * side)));
     scale_ = std::max(1u, side / 400);
@@ -155,13 +166,21 @@ void Raster::layout(unsigned width, unsigned height) {
     // The plot's last pixel is at plot_w_ from its first: u = 1 lands inside it.
     plot_w_ = double(width) - 2.0 * margin_ - 1.0;
     plot_h_ = double(height) - 2.0 * margin_ - 1.0 - strip_;
-    if (plot_h_ < 1.0) strip_ = 0, plot_h_ = double(height) - 2.0 * margin_ - 1.0;
+    if (plot_h_ < 1.0) {
+        strip_ = 0;
+        plot_h_ = double(height) - 2.0 * margin_ - 1.0;
+    }
     const double ex = ax_.extent, ey = ay_.extent;
     content_w_ = content_h_ = 0.0;
     if (ex > 0.0 && ey > 0.0) {
         const double aspect = ey / ex * (ay_.factor() / ax_.factor());
-        if (aspect * plot_w_ <= plot_h_) content_w_ = plot_w_, content_h_ = aspect * plot_w_;
-        else content_w_ = plot_h_ / aspect, content_h_ = plot_h_;
+        if (aspect * plot_w_ <= plot_h_) {
+            content_w_ = plot_w_;
+            content_h_ = aspect * plot_w_;
+        } else {
+            content_w_ = plot_h_ / aspect;
+            content_h_ = plot_h_;
+        }
     } else if (ex > 0.0) {
         content_w_ = plot_w_;
     } else if (ey > 0.0) {
@@ -238,8 +257,14 @@ void Raster::draw_segment(const Point& a0, const Point& b0, PixelLayer layer) {
         brush(x, y, layer);
         if (x == x1 && y == y1) break;
         const long e2 = 2 * err;
-        if (e2 >= ddy) err += ddy, x += sx;
-        if (e2 <= ddx) err += ddx, y += sy;
+        if (e2 >= ddy) {
+            err += ddy;
+            x += sx;
+        }
+        if (e2 <= ddx) {
+            err += ddx;
+            y += sy;
+        }
     }
 }
 
@@ -256,7 +281,10 @@ void Raster::mark_isolated(const Point& p) {
     const long y = std::lround(std::floor(std::clamp(px.y, -1.0, double(height_))));
     if (isolated_ == IsolatedMark::pixel) return brush(x, y, PixelLayer::isolated);
     const long arm = 2 * long(scale_);
-    for (long k = -arm; k <= arm; ++k) brush(x + k, y + k, PixelLayer::isolated), brush(x + k, y - k, PixelLayer::isolated);
+    for (long k = -arm; k <= arm; ++k) {
+        brush(x + k, y + k, PixelLayer::isolated);
+        brush(x + k, y - k, PixelLayer::isolated);
+    }
 }
 
 double Raster::units_per_pixel() const {
@@ -277,7 +305,10 @@ void Raster::draw_scale_bar() {
     for (long y = top + 3 * s; y < top + 4 * s; ++y)
         for (long x = x0; x <= x0 + len; ++x) paint(x, y, PixelLayer::text);
     for (long y = top + s; y < top + 6 * s; ++y)
-        for (long k = 0; k < s; ++k) paint(x0 + k, y, PixelLayer::text), paint(x0 + len - k, y, PixelLayer::text);
+        for (long k = 0; k < s; ++k) {
+            paint(x0 + k, y, PixelLayer::text);
+            paint(x0 + len - k, y, PixelLayer::text);
+        }
     long x = x0 + len + 3 * s;
     for (char c : bar.label) {
         if (const Glyph* g = glyph_of(c))

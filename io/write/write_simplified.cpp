@@ -22,10 +22,16 @@ void write_simplified(const std::string& path, std::span<const Point> points, co
     const std::vector<PointId>& duplicates = simplified.duplicates;
     std::size_t c = 0, r = 0, d = 0;
     for (PointId p = 0; p < points.size(); ++p) {
-        if (d < duplicates.size() && duplicates[d] == p) ++d;
-        else if (r < removed.size() && removed[r] == p) ++r;
-        else if (c < centres.size() && centres[c] == p) ++c, write_retained(out, points, p, " centre\n");
-        else write_retained(out, points, p, " kept\n");
+        if (d < duplicates.size() && duplicates[d] == p) {
+            ++d;
+        } else if (r < removed.size() && removed[r] == p) {
+            ++r;
+        } else if (c < centres.size() && centres[c] == p) {
+            ++c;
+            write_retained(out, points, p, " centre\n");
+        } else {
+            write_retained(out, points, p, " kept\n");
+        }
     }
     out.commit();
 }

@@ -27,7 +27,8 @@ public:
     void write(AtomicFile& out, Format format) {
         detail::write_formatted(out, shapes_.size(), [&](std::size_t k) { return shapes_[k].points.size(); },
                                 [&](std::size_t k, detail::TextBuffer& text) { format(shapes_[k], text); });
-        shapes_.clear(), vertices_ = 0;
+        shapes_.clear();
+        vertices_ = 0;
     }
 
     struct Shape {
@@ -46,7 +47,10 @@ public:
         s.number = number;
         s.id = outer.index;
         add_curve(s, outer);
-        for (const StreamedCurves::Curve& hole : holes) s.polygon.holes.push_back(s.curves.size()), add_curve(s, hole);
+        for (const StreamedCurves::Curve& hole : holes) {
+            s.polygon.holes.push_back(s.curves.size());
+            add_curve(s, hole);
+        }
         return s;
     }
 

@@ -172,7 +172,8 @@ void write_curve(AtomicFile& out, const PixelMap& map, std::span<const Point> po
         write_px(out, x);
         out.write(",");
         write_px(out, y);
-        last_x = x, last_y = y;
+        last_x = x;
+        last_y = y;
     }
     out.write("\"/>\n");
 }

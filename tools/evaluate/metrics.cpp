@@ -175,7 +175,9 @@ Evaluation score(std::span<const Point> points, std::span<const Point> clean, st
             rings.band = std::max(rings.band, std::hypot(points[v].x - clean[v].x, points[v].y - clean[v].y));
     rings.reach = rings.band + 2.0 * median_edge_length(clean, t);
     const RingScore followed = score_rings(both, on_clean, r, rings.reach);
-    rings.rings = followed.rings, rings.recovered = followed.recovered, rings.fragments = followed.fragments;
+    rings.rings = followed.rings;
+    rings.recovered = followed.recovered;
+    rings.fragments = followed.fragments;
     e.rings = rings;
     return e;
 }

@@ -50,8 +50,10 @@ std::uint32_t SegmentTree::build(std::uint32_t begin, std::uint32_t end) {
     Node node{kInf, kInf, -kInf, -kInf, begin, end};
     for (std::uint32_t k = begin; k < end; ++k) {
         const Segment& s = segments_[order_[k]];
-        node.x0 = std::min({node.x0, s.p.x, s.q.x}), node.x1 = std::max({node.x1, s.p.x, s.q.x});
-        node.y0 = std::min({node.y0, s.p.y, s.q.y}), node.y1 = std::max({node.y1, s.p.y, s.q.y});
+        node.x0 = std::min({node.x0, s.p.x, s.q.x});
+        node.x1 = std::max({node.x1, s.p.x, s.q.x});
+        node.y0 = std::min({node.y0, s.p.y, s.q.y});
+        node.y1 = std::max({node.y1, s.p.y, s.q.y});
     }
     const auto index = static_cast<std::uint32_t>(nodes_.size());
     nodes_.push_back(node);
@@ -67,7 +69,8 @@ std::uint32_t SegmentTree::build(std::uint32_t begin, std::uint32_t end) {
                      [&](std::uint32_t l, std::uint32_t r) { return mid_of(l) < mid_of(r); });
     const std::uint32_t left = build(begin, mid);
     const std::uint32_t right = build(mid, end);
-    nodes_[index].left = left, nodes_[index].right = right;
+    nodes_[index].left = left;
+    nodes_[index].right = right;
     return index;
 }
 
@@ -82,7 +85,10 @@ std::pair<double, std::uint32_t> SegmentTree::nearest(const Point& x, std::uint3
     double best = kInf;  // squared
     std::uint32_t arg = kNoHint;
     if (nodes_.empty()) return {best, arg};
-    if (hint < segments_.size()) best = point_segment_distance2(x, segments_[hint]), arg = hint;
+    if (hint < segments_.size()) {
+        best = point_segment_distance2(x, segments_[hint]);
+        arg = hint;
+    }
     std::uint32_t stack[64];  // depth <= log2(segments) + 1
     std::size_t top = 0;
     stack[top++] = 0;
@@ -92,7 +98,10 @@ std::pair<double, std::uint32_t> SegmentTree::nearest(const Point& x, std::uint3
         if (n.left == 0) {
             for (std::uint32_t k = n.begin; k < n.end; ++k) {
                 const double d = point_segment_distance2(x, segments_[order_[k]]);
-                if (d < best) best = d, arg = order_[k];
+                if (d < best) {
+                    best = d;
+                    arg = order_[k];
+                }
             }
             continue;
         }

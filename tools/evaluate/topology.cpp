@@ -27,7 +27,10 @@ struct Graph {
 // Builds the adjacency of edges over n vertices.
 Graph build_graph(std::size_t n, std::span<const Edge> edges) {
     Graph g{std::vector<std::uint32_t>(n + 1, 0), std::vector<std::uint32_t>(2 * edges.size()), edges};
-    for (const Edge& e : edges) ++g.start[e.a + 1], ++g.start[e.b + 1];
+    for (const Edge& e : edges) {
+        ++g.start[e.a + 1];
+        ++g.start[e.b + 1];
+    }
     std::partial_sum(g.start.begin(), g.start.end(), g.start.begin());
     std::vector<std::uint32_t> fill(g.start.begin(), g.start.end() - 1);
     for (std::uint32_t i = 0; i < edges.size(); ++i) g.incident[fill[edges[i].a]++] = g.incident[fill[edges[i].b]++] = i;
@@ -68,7 +71,10 @@ std::size_t count_components(std::size_t n, std::span<const Edge> edges) {
         components += !touched[e.a] + !touched[e.b];
         touched[e.a] = touched[e.b] = true;
         const PointId ra = find(e.a), rb = find(e.b);
-        if (ra != rb) parent[ra] = rb, --components;
+        if (ra != rb) {
+            parent[ra] = rb;
+            --components;
+        }
     }
     return components;
 }
@@ -82,8 +88,10 @@ struct Box {
 Box box_of(std::span<const Point> points, const std::vector<PointId>& poly) {
     Box b{points[poly[0]].x, points[poly[0]].y, points[poly[0]].x, points[poly[0]].y};
     for (PointId v : poly) {
-        b.x0 = std::min(b.x0, points[v].x), b.x1 = std::max(b.x1, points[v].x);
-        b.y0 = std::min(b.y0, points[v].y), b.y1 = std::max(b.y1, points[v].y);
+        b.x0 = std::min(b.x0, points[v].x);
+        b.x1 = std::max(b.x1, points[v].x);
+        b.y0 = std::min(b.y0, points[v].y);
+        b.y1 = std::max(b.y1, points[v].y);
     }
     return b;
 }
@@ -106,7 +114,8 @@ public:
         Box all = boxes.front();
         for (const Box& b : boxes)
             all = {std::min(all.x0, b.x0), std::min(all.y0, b.y0), std::max(all.x1, b.x1), std::max(all.y1, b.y1)};
-        x0_ = all.x0, y0_ = all.y0;
+        x0_ = all.x0;
+        y0_ = all.y0;
         n_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::sqrt(static_cast<double>(boxes.size()))));
         cell_ = std::max({all.x1 - all.x0, all.y1 - all.y0, 1e-300}) / static_cast<double>(n_);
         std::vector<std::pair<std::size_t, std::uint32_t>> pairs;
