@@ -67,10 +67,10 @@ add_library(peel_engine STATIC
   engine/tile/grid.cpp
   engine/triangulate/global_dt.cpp
   engine/triangulate/hull.cpp
-  engine/triangulate/tile_dt.cpp
+  engine/triangulate/certified_tile.cpp
   engine/triangulate/tile_triangulation.cpp
-  engine/peel/degree_constraint.cpp
-  engine/peel/edge_sort.cpp
+  engine/prune/degree_constraint.cpp
+  engine/prune/edge_sort.cpp
   engine/noise/point_index.cpp
   engine/noise/centres.cpp
   engine/noise/refine.cpp
@@ -112,7 +112,9 @@ add_library(peel_io STATIC
   io/read/file_data.cpp
   io/read/text_reader.cpp
   io/read/edge_reader.cpp
+  io/read/ply_format.cpp
   io/read/ply_reader.cpp
+  io/read/ply_pieces.cpp
   io/read/las_reader.cpp
   io/read/npy_reader.cpp
   io/read/read_points.cpp
@@ -178,7 +180,16 @@ target_link_libraries(peel_io PUBLIC peel::engine
   PRIVATE TBB::tbb $<BUILD_INTERFACE:FastFloat::fast_float> $<BUILD_INTERFACE:peel_warnings>)
 
 # ---- peel::generate : synthetic scenes with ground truth ---------------------------
-add_library(peel_generate STATIC tools/generate/scenes.cpp)
+add_library(peel_generate STATIC
+  tools/generate/scenes.cpp
+  tools/generate/shapes.cpp
+  tools/generate/cell_shapes.cpp
+  tools/generate/layout.cpp
+  tools/generate/sampling.cpp
+  tools/generate/open_ends.cpp
+  tools/generate/sink.cpp
+  tools/generate/lattice.cpp
+  tools/generate/write_points.cpp)
 add_library(peel::generate ALIAS peel_generate)
 set_target_properties(peel_generate PROPERTIES EXPORT_NAME generate OUTPUT_NAME peel_generate)
 target_include_directories(peel_generate

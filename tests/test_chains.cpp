@@ -89,7 +89,10 @@ TEST_CASE("chains: theta auto with the filter is no worse than the filter alone"
 // The ids of the vertices on truth curves, sorted.
 std::vector<PointId> truth_vertices(const std::vector<Edge>& truth) {
     std::vector<PointId> ids;
-    for (const Edge& e : truth) ids.push_back(e.a), ids.push_back(e.b);
+    for (const Edge& e : truth) {
+        ids.push_back(e.a);
+        ids.push_back(e.b);
+    }
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     return ids;

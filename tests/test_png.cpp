@@ -26,6 +26,7 @@
 namespace fs = std::filesystem;
 using namespace peel;
 using io::Format;
+using peel::testing::isolated_temp_path;
 using peel::testing::read_file;
 using peel::testing::run_peel;
 using peel::testing::shell_quoted;
@@ -75,18 +76,11 @@ Image decode(const std::string& bytes) {
     REQUIRE(png_image_begin_read_from_memory(&image, bytes.data(), bytes.size()) != 0);
     image.format = PNG_FORMAT_RGB;
     Image out;
-    out.width = image.width, out.height = image.height;
+    out.width = image.width;
+    out.height = image.height;
     out.rgb.resize(PNG_IMAGE_SIZE(image));
     REQUIRE(png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr) != 0);
     return out;
-}
-
-// A fresh folder of its own for a test case's files.
-std::string scratch(const std::string& name) {
-    const fs::path dir = fs::path(PEEL_TEST_TMP) / "png" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return (dir / name).string();
 }
 
 using peel::testing::add_curve;
@@ -95,14 +89,15 @@ using peel::testing::Sample;
 // The .png bytes write_result writes.
 std::string png_of(std::span<const Point> points, const Reconstruction& r, const io::WriteOptions& options,
                    const std::string& name) {
-    const std::string path = scratch(name);
+    const std::string path = isolated_temp_path(name);
     io::write_result(path + ".png", Format::png, points, r, options);
     return read_file(path + ".png");
 }
 
 io::WriteOptions sized(unsigned w, unsigned h) {
     io::WriteOptions o;
-    o.width = w, o.height = h;
+    o.width = w;
+    o.height = h;
     return o;
 }
 
@@ -191,7 +186,10 @@ TEST_CASE(".png draws the density and the curves by kind, with a scale bar", "[p
     unsigned first_outer_row = img.height, last_outer_row = 0;
     for (unsigned y = 0; y < img.height; ++y)
         for (unsigned x = 0; x < img.width; ++x)
-            if (img.at(x, y) == kOuter) first_outer_row = std::min(first_outer_row, y), last_outer_row = y;
+            if (img.at(x, y) == kOuter) {
+                first_outer_row = std::min(first_outer_row, y);
+                last_outer_row = y;
+            }
     CHECK(last_outer_row - first_outer_row > 100);
 }
 
@@ -224,7 +222,12 @@ TEST_CASE(".png maps extreme coordinate ranges onto the whole plot", "[png]") {
         unsigned x0 = img.width, x1 = 0, y0 = img.height, y1 = 0;
         for (unsigned y = 0; y < img.height; ++y)
             for (unsigned x = 0; x < img.width; ++x)
-                if (img.at(x, y) == kOuter) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = y;
+                if (img.at(x, y) == kOuter) {
+                    x0 = std::min(x0, x);
+                    x1 = std::max(x1, x);
+                    y0 = std::min(y0, y);
+                    y1 = y;
+                }
         CHECK(x1 - x0 > 300);  // a square filling the plot's height
         CHECK(y1 - y0 > 300);
         CHECK(std::abs(int(x1 - x0) - int(y1 - y0)) <= 2);
@@ -278,7 +281,7 @@ TEST_CASE(".png of dense data stays compact and encodes a failing write as an Io
         CHECK_THROWS_AS(io::write_result("/dev/full", Format::png, points, Reconstruction{}, sized(4096, 4096)),
                         io::IoError);
     }
-    const std::string dir = scratch("missing") + "/no/such/folder/out.png";
+    const std::string dir = isolated_temp_path("missing") + "/no/such/folder/out.png";
     CHECK_THROWS_AS(io::write_result(dir, Format::png, points, Reconstruction{}, sized(64, 64)), io::IoError);
 }
 
@@ -396,7 +399,7 @@ TEST_CASE(".svg --svg-points: all, a sample by default, or none", "[svg][cli]") 
 
 TEST_CASE(".svg keeps small inputs as they were and adds a scale bar", "[svg]") {
     const Sample s;
-    const std::string path = scratch("svg_scale") + ".svg";
+    const std::string path = isolated_temp_path("svg_scale") + ".svg";
     io::write_result(path, Format::svg, s.points, s.result);
     const std::string text = read_file(path);
     // 23.5 x 10 data units on 952 pixels: a bar of 5 units (about 200 pixels).

@@ -13,7 +13,7 @@
 #include "read/file_data.hpp"
 #include "read/las_layout.hpp"
 #include "read/npy_layout.hpp"
-#include "read/ply_layout.hpp"
+#include "read/ply_pieces.hpp"
 #include "read/text_pieces.hpp"
 
 namespace peel::io {
@@ -281,7 +281,8 @@ std::string inputs_crs(const std::vector<std::string>& paths) {
         if (!crs.empty() && here != crs)
             throw IoError(path, 0, "names another CRS than " + named_by + " (" + here + " and " + crs +
                                        "); give the one to write with --crs");
-        crs = here, named_by = path;
+        crs = here;
+        named_by = path;
     }
     return crs;
 }

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "engine/geometry/disk.hpp"
-#include "engine/peel/degree_constraint.hpp"
+#include "engine/prune/degree_constraint.hpp"
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
 #include "engine/triangulate/star_summary.hpp"
@@ -39,7 +39,8 @@ public:
     // Starts a new tile: forgets all insertions in O(1).
     void next_tile() {
         if (++epoch_ == 0) {
-            std::fill(cell_.begin(), cell_.end(), 0), std::fill(point_.begin(), point_.end(), 0);
+            std::fill(cell_.begin(), cell_.end(), 0);
+            std::fill(point_.begin(), point_.end(), 0);
             epoch_ = 1;
         }
     }
