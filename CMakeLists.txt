@@ -89,6 +89,11 @@ add_library(peel_engine STATIC
   engine/stream/curve_pieces.cpp
   engine/stream/curve_store.cpp
   engine/stream/curve_feed.cpp
+  engine/stream/blocks.cpp
+  engine/stream/hull_candidates.cpp
+  engine/stream/edge_runs.cpp
+  engine/stream/cross_choices.cpp
+  engine/stream/block_peel.cpp
   engine/stream/stream.cpp)
 add_library(peel::engine ALIAS peel_engine)
 set_target_properties(peel_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME peel_engine)

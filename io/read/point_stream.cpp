@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string_view>
 
 #include "peel/io/error.hpp"
@@ -45,23 +46,32 @@ std::uint64_t records_held(const std::string& path, const Records& r) {
     return bytes > r.offset ? (bytes - r.offset) / r.stride : 0;
 }
 
-// Visits decode(bytes, count, first record) of the records, read in pieces of
-// about piece_bytes. A file short of records fails with short_of(records held),
-// before any piece when its size says so, as the whole-file readers do.
+// Visits decode(bytes, count, first record) of records [begin, end), read in
+// pieces of about piece_bytes. A file short of records fails with
+// short_of(records held), before any piece when its size says so, as the
+// whole-file readers do.
 template <class Decode, class ShortOf>
-void scan_records(const std::string& path, const Records& r, std::size_t piece_bytes, Decode decode, ShortOf short_of,
-                  const std::function<void(std::span<const Point>)>& visit) {
+void scan_record_range(const std::string& path, const Records& r, std::uint64_t begin, std::uint64_t end,
+                       std::size_t piece_bytes, Decode decode, ShortOf short_of,
+                       const std::function<void(std::span<const Point>)>& visit) {
     if (const std::uint64_t held = records_held(path, r); held < r.count) throw IoError(path, 0, short_of(held));
     const detail::FileHandle file(path);
     const std::size_t per_piece = std::max<std::size_t>(1, piece_bytes / r.stride);
     std::unique_ptr<char[]> buffer(new char[per_piece * r.stride]);
-    for (std::uint64_t record = 0; record < r.count;) {
-        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(per_piece, r.count - record));
+    for (std::uint64_t record = begin; record < end;) {
+        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(per_piece, end - record));
         const std::size_t got = file.read_at(r.offset + record * r.stride, buffer.get(), want * r.stride);
         if (got < want * r.stride) throw IoError(path, 0, short_of(record + got / r.stride));
         visit(decode(buffer.get(), want, record));
         record += want;
     }
+}
+
+// Visits every record of the file (see scan_record_range).
+template <class Decode, class ShortOf>
+void scan_records(const std::string& path, const Records& r, std::size_t piece_bytes, Decode decode, ShortOf short_of,
+                  const std::function<void(std::span<const Point>)>& visit) {
+    scan_record_range(path, r, 0, r.count, piece_bytes, decode, short_of, visit);
 }
 
 // Streams the rows of an NPY file in pieces.
@@ -196,6 +206,45 @@ std::optional<std::uint64_t> header_count(const std::string& path) {
     return std::nullopt;
 }
 
+// Streams records [begin, end) of an NPY, LAS or binary PLY file in pieces.
+void scan_file_records(const std::string& path, std::uint64_t begin, std::uint64_t end, std::size_t piece_bytes,
+                       const std::function<void(std::span<const Point>)>& visit) {
+    const detail::FileHandle file(path);
+    switch (format_of(path)) {
+        case InputFormat::npy: {
+            const detail::NpyLayout layout = detail::npy_layout(head_of(file, kHeadBytes), path);
+            scan_record_range(
+                path, {layout.data_offset, layout.row_bytes(), layout.rows}, begin, end, piece_bytes,
+                [&](const char* rows, std::size_t n, std::uint64_t first) {
+                    return detail::npy_rows(rows, n, layout, path, first);
+                },
+                [&](std::uint64_t held) { return detail::npy_truncated(layout, held); }, visit);
+            return;
+        }
+        case InputFormat::las: {
+            const detail::LasLayout layout = detail::las_layout(head_of(file, kLasHeadBytes), path);
+            scan_record_range(
+                path, {layout.offset, layout.stride, layout.count}, begin, end, piece_bytes,
+                [&](const char* records, std::size_t n, std::uint64_t first) {
+                    return detail::las_records(records, n, layout, path, first);
+                },
+                [&](std::uint64_t held) { return detail::las_truncated(layout, held); }, visit);
+            return;
+        }
+        default: break;
+    }
+    const std::string head = head_of(file, kPlyHeadBytes);
+    const std::optional<detail::PlyRecords> records = detail::ply_fixed_records(head, detail::regular_file_size(path), path);
+    if (!records) throw IoError(path, 0, "cannot be read by record number");
+    scan_record_range(
+        path, {records->offset, records->stride, records->count}, begin, end, piece_bytes,
+        [&](const char* bytes, std::size_t n, std::uint64_t first) { return detail::ply_records(bytes, n, *records, path, first); },
+        [](std::uint64_t) { return std::string("the file shrank while it was read"); }, visit);
+    if (end < records->count || (begin == end && records->count > 0)) return;
+    if (!records->trailing_error.empty()) throw IoError(path, records->trailing_record, records->trailing_error);
+    detail::ply_check_tail(head, path, *records);
+}
+
 // The text of a NUL-terminated string field (or all of it).
 std::string c_string(std::string_view bytes) { return std::string(bytes.substr(0, bytes.find('\0'))); }
 
@@ -298,6 +347,36 @@ void PointStream::scan(const std::function<void(std::span<const Point>)>& visit)
             case InputFormat::ply: scan_ply(path, piece_bytes_, visit); break;
             default: scan_whole(path, visit); break;
         }
+    }
+}
+
+std::optional<std::vector<std::uint64_t>> PointStream::record_counts() const {
+    std::vector<std::uint64_t> counts;
+    for (const std::string& path : paths_) {
+        try {
+            if (detail::regular_file_size(path) == 0) return std::nullopt;
+            const std::optional<std::uint64_t> count = header_count(path);
+            if (!count) return std::nullopt;
+            counts.push_back(*count);
+        } catch (const IoError&) {
+            return std::nullopt;  // scan() reports it
+        }
+    }
+    return counts;
+}
+
+void PointStream::scan_records(std::uint64_t first, std::uint64_t last,
+                               const std::function<void(std::span<const Point>)>& visit) const {
+    const std::optional<std::vector<std::uint64_t>> counts = record_counts();
+    if (!counts) throw std::logic_error("PointStream::scan_records: a file has no record count in its header");
+    std::uint64_t file_first = 0;  // the sequence's record number of the file's first record
+    for (std::size_t k = 0; k < paths_.size(); ++k) {
+        const std::uint64_t n = (*counts)[k];
+        const std::uint64_t begin = std::clamp(first, file_first, file_first + n) - file_first;
+        const std::uint64_t end = std::clamp(last, file_first, file_first + n) - file_first;
+        const bool touches = begin < end || (n == 0 && first <= file_first && file_first < last);
+        if (touches) scan_file_records(paths_[k], begin, end, piece_bytes_, visit);
+        file_first += n;
     }
 }
 

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -22,6 +23,17 @@ public:
 
     // Calls visit with consecutive chunks of points. Throws IoError naming the file and line or record.
     void scan(const std::function<void(std::span<const Point>)>& visit) const;
+
+    // Per file, its number of point records when every file gives it in its
+    // header and is a regular file (NPY, LAS, binary PLY without list
+    // properties); nothing otherwise (text and ascii PLY are counted by reading them).
+    std::optional<std::vector<std::uint64_t>> record_counts() const;
+
+    // Calls visit with the points of records [first, last) of the files taken
+    // as one sequence, reading only those records (a rank's share); the same
+    // errors as scan() for them (the record numbers are the file's). Needs record_counts().
+    void scan_records(std::uint64_t first, std::uint64_t last,
+                      const std::function<void(std::span<const Point>)>& visit) const;
 
     // The number of points: from the header where the format has one, else
     // from the file size at about 20 bytes a line.
