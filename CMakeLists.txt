@@ -11,7 +11,8 @@ option(PEEL_WITH_GDAL "Write GIS formats (GeoPackage, Shapefile, FlatGeobuf, any
 option(PEEL_WITH_PNG "Write .png pictures through libpng when it is found" ON)
 option(PEEL_WITH_PYTHON "Build the Python module peel (pybind11, NumPy) into build/python when they are found" ON)
 option(PEEL_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang; instruments the whole build)" OFF)
-foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS PEEL_WITH_GDAL PEEL_WITH_PNG PEEL_WITH_PYTHON PEEL_BUILD_FUZZERS)
+option(PEEL_WITH_MPI "Build peel-mpi, the streaming path across MPI ranks, when MPI is found" ON)
+foreach(opt PEEL_BUILD_TESTS PEEL_BUILD_BENCH PEEL_WARNINGS_AS_ERRORS PEEL_WITH_GDAL PEEL_WITH_PNG PEEL_WITH_PYTHON PEEL_BUILD_FUZZERS PEEL_WITH_MPI)
   message(STATUS "${opt}: ${${opt}}")
 endforeach()
 
@@ -219,6 +220,27 @@ else()
   message(STATUS "peel: Python module left out (needs python3-dev, pybind11-dev and python3-numpy)")
 endif()
 target_compile_definitions(peel PRIVATE PEEL_VERSION="${PROJECT_VERSION}")
+
+# ---- peel-mpi: the streaming path across MPI ranks (docs/mpi.md) ------------------
+# MPI is called in engine/mpi/stream_ranks.cpp only; its header names no MPI type.
+set(PEEL_MPI_FOUND FALSE)
+if(PEEL_WITH_MPI AND NOT PEEL_BUILD_FUZZERS)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(PEEL_MPI_FOUND TRUE)
+  endif()
+endif()
+if(PEEL_MPI_FOUND)
+  add_library(peel_mpi STATIC engine/mpi/stream_ranks.cpp)
+  target_include_directories(peel_mpi PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(peel_mpi PUBLIC peel::engine PRIVATE MPI::MPI_CXX TBB::tbb peel_warnings peel_exact_fp)
+  add_executable(peel-mpi tools/peel-mpi/main.cpp tools/peel/outputs.cpp tools/peel/progress.cpp)
+  target_link_libraries(peel-mpi PRIVATE peel_mpi peel_cli peel::engine peel::io peel_warnings)
+  install(TARGETS peel-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  message(STATUS "peel: peel-mpi through MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "peel: peel-mpi left out (no MPI; install libopenmpi-dev and openmpi-bin)")
+endif()
 
 # ---- tests and benchmarks ---------------------------------------------------------
 if(PEEL_BUILD_TESTS)

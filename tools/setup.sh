@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(build-essential cmake libcgal-dev libgmp-dev libmpfr-dev libtbb-dev libflann-dev liblz4-dev
           catch2 libfast-float-dev python3
           libpng-dev  # .png pictures (the tests read them back with GDAL's PNG driver)
+          libopenmpi-dev openmpi-bin  # peel-mpi, the streaming path across MPI ranks
           libgdal-dev gdal-bin  # GIS outputs through GDAL; the tests read them back with ogr2ogr and ogrinfo
           python3-dev pybind11-dev python3-numpy python3-pytest  # the Python module and its tests
           python3-shapely  # examples/python checks its polygon with shapely

@@ -1,0 +1,854 @@
+// peel-mpi's streaming run across ranks (docs/mpi.md): the first pass reduced
+// across ranks, the blocks owned in contiguous runs balanced by point count,
+// points routed to the owners of their block and halo blocks with
+// MPI_Alltoallv, each rank peeling its blocks and fetching the block lists its
+// regrown windows need in request and reply rounds, and rank 0 finishing every
+// block in block order with the streaming path's own code (an ordered gather).
+#include "engine/mpi/stream_ranks.hpp"
+
+#include <mpi.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <memory>
+#include <new>
+#include <sstream>
+
+#include <tbb/parallel_for.h>
+
+#include "engine/pipeline/arena.hpp"
+#include "engine/pipeline/stages.hpp"
+#include "engine/stream/block_peel.hpp"
+#include "engine/stream/blocks.hpp"
+#include "engine/stream/hull_candidates.hpp"
+#include "engine/stream/spill.hpp"
+#include "engine/stream/stream_run.hpp"
+#include "engine/tile/grid.hpp"
+#include "engine/triangulate/hull.hpp"
+
+namespace peel::mpi {
+namespace {
+
+using namespace peel::stream;
+
+constexpr int kTagBlock = 21;
+constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of a rank together
+constexpr std::size_t kRoutePointsMin = std::size_t{1} << 16;    // points buffered before a routing round, at least
+constexpr std::size_t kRoutePointsMax = std::size_t{1} << 22;
+
+// A point on its way to the rank holding list `list` (a block's own list, or blocks.count() + a halo list).
+struct Routed {
+    Point xy;
+    PointId id;
+    std::uint32_t list;
+};
+static_assert(sizeof(Routed) == 24);
+
+// This rank's failure, if any: its message, and whether it is a usage error.
+struct Failure {
+    bool failed = false;
+    bool usage = false;
+    bool degenerate = false;  // NotTileable where only the in-memory path applies
+    std::string message;
+};
+
+// Runs step, recording what it throws (after a failure, steps are skipped).
+template <class Step>
+void guarded(Failure& f, Step step) {
+    if (f.failed) return;
+    try {
+        step();
+    } catch (const NotTileable&) {
+        f.degenerate = true;
+    } catch (const std::invalid_argument& e) {
+        f = Failure{true, true, false, e.what()};
+    } catch (const std::bad_alloc&) {
+        f = Failure{true, false, false, "out of memory"};
+    } catch (const std::exception& e) {
+        f = Failure{true, false, false, e.what()};
+    }
+}
+
+int rank_of_world() {
+    int r = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    return r;
+}
+
+int size_of_world() {
+    int n = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &n);
+    return n;
+}
+
+// Throws RanksFailed on every rank when a rank failed: the message of the lowest failing rank
+// (shares are in input order, so for bad input that is the error peel meets first).
+void agree(const Failure& f) {
+    const int ranks = size_of_world();
+    const int mine = f.failed ? rank_of_world() : ranks;
+    int first = ranks;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    if (first == ranks) return;
+    int head[2] = {f.usage ? 1 : 0, static_cast<int>(f.message.size())};
+    MPI_Bcast(head, 2, MPI_INT, first, MPI_COMM_WORLD);
+    std::string message = f.message;
+    message.resize(static_cast<std::size_t>(head[1]));
+    MPI_Bcast(message.data(), head[1], MPI_CHAR, first, MPI_COMM_WORLD);
+    throw RanksFailed(message, head[0] != 0);
+}
+
+// True on every rank when any rank says so.
+bool any_rank(bool mine) {
+    int in = mine ? 1 : 0;
+    int out = 0;
+    MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return out != 0;
+}
+
+// Sums a count over the ranks.
+std::uint64_t sum_over_ranks(std::uint64_t mine) {
+    std::uint64_t out = 0;
+    MPI_Allreduce(&mine, &out, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    return out;
+}
+
+// The ids [first, last) of one rank's share of n points.
+struct Share {
+    std::uint64_t first = 0, last = 0;
+};
+
+Share share_of(std::uint64_t n, int rank, int ranks) {
+    return {n * std::uint64_t(rank) / std::uint64_t(ranks), n * std::uint64_t(rank + 1) / std::uint64_t(ranks)};
+}
+
+// The first pass over this rank's part of the input: its share where the
+// headers give the count, else every chunk whose index is this rank's (every
+// rank reads the whole input, and counts it).
+void local_first_pass(const ShareInput& input, int rank, int ranks, FirstPass& pass, std::vector<Point>& extremes,
+                      RankStats& mine) {
+    if (input.points) {
+        const Share share = share_of(*input.points, rank, ranks);
+        input.scan(share.first, share.last, [&](std::span<const Point> chunk) { add_to_first_pass(chunk, pass, extremes); });
+        mine.share_points = pass.points;
+        return;
+    }
+    std::uint64_t chunk_index = 0;
+    input.scan(0, std::numeric_limits<std::uint64_t>::max(), [&](std::span<const Point> chunk) {
+        if (chunk_index++ % std::uint64_t(ranks) == std::uint64_t(rank)) add_to_first_pass(chunk, pass, extremes);
+    });
+}
+
+// Reduces the ranks' first passes: the count, the bounds, and the octagon of
+// every rank's extremes (the same on every rank).
+FirstPass reduce_first_pass(const FirstPass& local, const std::vector<Point>& extremes) {
+    FirstPass pass;
+    pass.points = sum_over_ranks(local.points);
+    const double mine[4] = {local.bounds.min_x, local.bounds.min_y, -local.bounds.max_x, -local.bounds.max_y};
+    double all[4];
+    MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    pass.bounds = Bounds{all[0], all[1], -all[2], -all[3]};
+    const int ranks = size_of_world();
+    const int count = static_cast<int>(2 * extremes.size());
+    std::vector<int> counts(ranks), at(ranks, 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int r = 1; r < ranks; ++r) at[r] = at[r - 1] + counts[r - 1];
+    std::vector<Point> every(static_cast<std::size_t>(at[ranks - 1] + counts[ranks - 1]) / 2);
+    MPI_Allgatherv(extremes.data(), count, MPI_DOUBLE, every.data(), counts.data(), at.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+    pass.octagon = convex_ring(extreme_points(every));
+    return pass;
+}
+
+// The input-changed error of a pass that found other points than the first.
+std::runtime_error input_changed() { return std::runtime_error("the input changed between the streaming path's passes"); }
+
+// The counting pass over this rank's share: the points per block, the
+// occupied cells, and the hull candidates.
+void count_pass(const ShareInput& input, Share share, Blocks& blocks, std::vector<std::uint64_t>& counts,
+                HullCandidates& candidates) {
+    const Grid& g = blocks.occupancy.grid;
+    std::vector<std::uint32_t> column, row;
+    std::vector<char> candidate;
+    std::uint64_t next_id = share.first;
+    input.scan(share.first, share.last, [&](std::span<const Point> chunk) {
+        if (chunk.size() > share.last - next_id) throw input_changed();
+        column.resize(chunk.size());
+        row.resize(chunk.size());
+        candidate.resize(chunk.size());
+        tbb::parallel_for(std::size_t{0}, chunk.size(), [&](std::size_t i) {
+            column[i] = g.column(chunk[i].x);
+            row[i] = g.row(chunk[i].y);
+            candidate[i] = candidates.may_be_on_hull(chunk[i]);
+        });
+        for (std::size_t i = 0; i < chunk.size(); ++i, ++next_id) {
+            blocks.occupancy.mark(blocks.occupancy.cell(column[i], row[i]));
+            ++counts[blocks.block_of(column[i], row[i])];
+            if (candidate[i]) candidates.add(chunk[i], static_cast<PointId>(next_id));
+        }
+        candidates.reduce_when_large();
+    });
+    if (next_id != share.last) throw input_changed();
+}
+
+// Makes the occupancy and the block counts the union and sum over the ranks.
+void reduce_occupancy(Blocks& blocks, std::vector<std::uint64_t>& counts) {
+    std::vector<std::uint64_t>& bits = blocks.occupancy.bits;
+    MPI_Allreduce(MPI_IN_PLACE, bits.data(), static_cast<int>(bits.size()), MPI_UINT64_T, MPI_BOR, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, counts.data(), static_cast<int>(counts.size()), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+}
+
+// Gathers every rank's hull candidates (each reduced to its own hull first) on every rank.
+HullCandidates gather_candidates(HullCandidates& local, const std::vector<Point>& octagon) {
+    local.reduce();
+    const int ranks = size_of_world();
+    const int count = static_cast<int>(local.points().size());
+    std::vector<int> counts(ranks), at(ranks, 0), doubles(ranks), double_at(ranks, 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int r = 0; r < ranks; ++r) doubles[r] = 2 * counts[r];
+    for (int r = 1; r < ranks; ++r) {
+        at[r] = at[r - 1] + counts[r - 1];
+        double_at[r] = double_at[r - 1] + doubles[r - 1];
+    }
+    const auto total = static_cast<std::size_t>(at[ranks - 1] + counts[ranks - 1]);
+    std::vector<Point> xy(total);
+    std::vector<PointId> ids(total);
+    MPI_Allgatherv(local.points().data(), 2 * count, MPI_DOUBLE, xy.data(), doubles.data(), double_at.data(), MPI_DOUBLE,
+                   MPI_COMM_WORLD);
+    MPI_Allgatherv(local.ids().data(), count, MPI_UINT32_T, ids.data(), counts.data(), at.data(), MPI_UINT32_T,
+                   MPI_COMM_WORLD);
+    HullCandidates all(octagon);
+    for (std::size_t k = 0; k < total; ++k) all.add(xy[k], ids[k]);
+    return all;
+}
+
+// Which rank owns each block: contiguous runs in block order, each about the same number of points.
+std::vector<int> block_owners(std::span<const std::uint64_t> counts, int ranks) {
+    std::uint64_t total = 0;
+    for (std::uint64_t c : counts) total += c;
+    std::vector<int> owners(counts.size(), 0);
+    std::uint64_t before = 0;
+    for (std::size_t b = 0; b < counts.size(); ++b) {
+        const double middle = double(before) + double(counts[b]) / 2.0;
+        const double at = total ? middle * double(ranks) / double(total) : 0.0;
+        owners[b] = std::min(ranks - 1, static_cast<int>(at));
+        if (b > 0) owners[b] = std::max(owners[b], owners[b - 1]);
+        before += counts[b];
+    }
+    return owners;
+}
+
+// A rank's blocks [first, last) and the page stores of their lists, one a
+// sending rank (lists in id order within each; the stores in rank order hold
+// ascending ids), and the stores of the lists fetched from other ranks.
+class RankLists {
+public:
+    RankLists(const std::string& folder, const Blocks& blocks, const std::vector<int>& owners, int rank, int ranks)
+        : folder_(folder), blocks_(blocks.count()), owners_(owners) {
+        first_ = static_cast<std::size_t>(std::lower_bound(owners.begin(), owners.end(), rank) - owners.begin());
+        last_ = static_cast<std::size_t>(std::upper_bound(owners.begin(), owners.end(), rank) - owners.begin());
+        for (int r = 0; r < ranks; ++r)
+            from_.push_back(std::make_unique<PageStore>(folder, 2 * owned(), kPageBufferBytes / std::size_t(ranks)));
+    }
+
+    std::size_t first() const { return first_; }
+    std::size_t last() const { return last_; }
+    std::size_t owned() const { return last_ - first_; }
+    int owner(std::size_t list) const { return owners_[list < blocks_ ? list : list - blocks_]; }
+    bool local(std::size_t list) const {
+        const std::size_t b = list < blocks_ ? list : list - blocks_;
+        return b >= first_ && b < last_;
+    }
+    // True when a window can read block list `list` here.
+    bool has(std::size_t list) const { return local(list) || fetched_.count(list) > 0; }
+
+    // Adds a point routed from rank `from` to a local list.
+    void add(int from, std::size_t list, const SpilledPoint& p) { from_[std::size_t(from)]->add(local_index(list), p); }
+    // Writes out the routed points' last pages.
+    void flush() {
+        for (auto& store : from_) store->flush();
+    }
+    // Keeps the points of lists fetched in one round (every list requested, even empty).
+    void add_fetched(const std::vector<Routed>& points, const std::vector<std::size_t>& lists) {
+        auto store = std::make_unique<PageStore>(folder_, blocks_, kPageBufferBytes);
+        for (const Routed& r : points) store->add(r.list, SpilledPoint{r.xy, r.id});
+        store->flush();
+        for (std::size_t list : lists) fetched_[list] = fetched_stores_.size();
+        fetched_stores_.push_back(std::move(store));
+    }
+    // The block lists as the windows read them.
+    BlockLists block_lists() {
+        return {[this](std::size_t list) {
+            std::vector<ListPart> parts;
+            if (!local(list)) {
+                parts.push_back({fetched_stores_[fetched_.at(list)].get(), list});
+                return parts;
+            }
+            for (auto& store : from_) parts.push_back({store.get(), local_index(list)});
+            return parts;
+        }};
+    }
+    std::uint64_t bytes() const {
+        std::uint64_t total = 0;
+        for (const auto& store : from_) total += store->bytes();
+        for (const auto& store : fetched_stores_) total += store->bytes();
+        return total;
+    }
+
+private:
+    std::size_t local_index(std::size_t list) const {
+        return list < blocks_ ? list - first_ : owned() + (list - blocks_ - first_);
+    }
+
+    std::string folder_;
+    std::size_t blocks_;
+    const std::vector<int>& owners_;
+    std::size_t first_ = 0, last_ = 0;
+    std::vector<std::unique_ptr<PageStore>> from_;
+    std::map<std::size_t, std::size_t> fetched_;  // list -> its store in fetched_stores_
+    std::vector<std::unique_ptr<PageStore>> fetched_stores_;
+};
+
+// The MPI type of a Routed.
+MPI_Datatype routed_type() {
+    static MPI_Datatype type = [] {
+        MPI_Datatype t;
+        MPI_Type_contiguous(sizeof(Routed), MPI_BYTE, &t);
+        MPI_Type_commit(&t);
+        return t;
+    }();
+    return type;
+}
+
+// Sends out[r] to every rank r and returns what each rank sent here, by rank (one MPI_Alltoallv).
+std::vector<std::vector<Routed>> exchange(std::vector<std::vector<Routed>>& out, RankStats& mine) {
+    const int ranks = size_of_world();
+    std::vector<int> send(ranks), receive(ranks), send_at(ranks, 0), receive_at(ranks, 0);
+    for (int r = 0; r < ranks; ++r) send[r] = static_cast<int>(out[std::size_t(r)].size());
+    MPI_Alltoall(send.data(), 1, MPI_INT, receive.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int r = 1; r < ranks; ++r) {
+        send_at[r] = send_at[r - 1] + send[r - 1];
+        receive_at[r] = receive_at[r - 1] + receive[r - 1];
+    }
+    std::vector<Routed> flat;
+    flat.reserve(static_cast<std::size_t>(send_at[ranks - 1] + send[ranks - 1]));
+    for (auto& part : out) {
+        flat.insert(flat.end(), part.begin(), part.end());
+        part.clear();
+    }
+    std::vector<Routed> got(static_cast<std::size_t>(receive_at[ranks - 1] + receive[ranks - 1]));
+    MPI_Alltoallv(flat.data(), send.data(), send_at.data(), routed_type(), got.data(), receive.data(), receive_at.data(),
+                  routed_type(), MPI_COMM_WORLD);
+    std::vector<std::vector<Routed>> by_rank(static_cast<std::size_t>(ranks));
+    for (int r = 0; r < ranks; ++r) {
+        const auto from = got.begin() + receive_at[r];
+        by_rank[std::size_t(r)].assign(from, from + receive[r]);
+        if (r == rank_of_world()) continue;
+        mine.points_received += std::uint64_t(receive[r]);
+        mine.bytes_received += std::uint64_t(receive[r]) * sizeof(Routed);
+        mine.points_sent += std::uint64_t(send[r]);
+        mine.bytes_sent += std::uint64_t(send[r]) * sizeof(Routed);
+    }
+    return by_rank;
+}
+
+// The route pass: every point of this rank's share goes to the owner of its
+// block and of each block whose halo holds it, in rounds of bounded size.
+// Collective to the end even when this rank fails (the failure is recorded).
+void route_pass(const ShareInput& input, Share share, const Blocks& blocks, RankLists& lists,
+                const StreamOptions& options, Failure& failure, RankStats& mine) {
+    const int rank = rank_of_world();
+    const int ranks = size_of_world();
+    const std::size_t round_points = std::clamp<std::size_t>(options.memory_mb * (std::size_t{1} << 20) / 8 / sizeof(Routed),
+                                                             kRoutePointsMin, kRoutePointsMax);
+    std::vector<std::vector<Routed>> out(static_cast<std::size_t>(ranks));
+    std::size_t buffered = 0;
+    const auto send_to = [&](std::size_t list, const Point& xy, PointId id) {
+        const int owner = lists.owner(list);
+        if (owner == rank) {
+            lists.add(rank, list, SpilledPoint{xy, id});
+            return;
+        }
+        out[std::size_t(owner)].push_back(Routed{xy, id, static_cast<std::uint32_t>(list)});
+        ++buffered;
+    };
+    // One round: what is buffered goes out, what comes in goes to the stores; true when every rank is done.
+    const auto round = [&](bool done) {
+        std::vector<std::vector<Routed>> got = exchange(out, mine);
+        buffered = 0;
+        guarded(failure, [&] {
+            for (int from = 0; from < ranks; ++from)
+                for (const Routed& r : got[std::size_t(from)]) lists.add(from, r.list, SpilledPoint{r.xy, r.id});
+        });
+        return !any_rank(!done);
+    };
+    const Grid& g = blocks.occupancy.grid;
+    const std::size_t n_blocks = blocks.count();
+    std::uint64_t next_id = share.first;
+    guarded(failure, [&] {
+        input.scan(share.first, share.last, [&](std::span<const Point> chunk) {
+            if (chunk.size() > share.last - next_id) throw input_changed();
+            for (const Point& p : chunk) {
+                const std::uint32_t x = g.column(p.x), y = g.row(p.y);
+                const std::size_t own = blocks.block_of(x, y);
+                const auto id = static_cast<PointId>(next_id++);
+                send_to(own, p, id);
+                blocks.for_each_halo_block(x, y, own, [&](std::size_t b) { send_to(n_blocks + b, p, id); });
+            }
+            if (buffered >= round_points) round(false);
+        });
+        if (next_id != share.last) throw input_changed();
+    });
+    while (!round(true)) {
+    }
+    guarded(failure, [&] { lists.flush(); });
+}
+
+// A finished block as rank 0 receives it: its choices and, with curves, its own points.
+std::vector<char> block_record(std::size_t b, const BlockChoices& c, const std::vector<SpilledPoint>& owned) {
+    const std::uint64_t head[8] = {b,
+                                   c.vertices,
+                                   c.duplicates,
+                                   c.edges.size(),
+                                   c.edge_xy.size(),
+                                   c.cross.size(),
+                                   c.duplicates_of_block.size(),
+                                   owned.size()};
+    std::vector<char> bytes(sizeof head);
+    std::memcpy(bytes.data(), head, sizeof head);
+    const auto put = [&](const auto& items) {
+        const std::size_t at = bytes.size();
+        const std::size_t n = items.size() * sizeof(items[0]);
+        bytes.resize(at + n);
+        if (n) std::memcpy(bytes.data() + at, items.data(), n);
+    };
+    put(c.edges);
+    put(c.edge_xy);
+    put(c.cross);
+    put(c.duplicates_of_block);
+    put(owned);
+    return bytes;
+}
+
+// The block, its choices and own points of a record.
+std::size_t read_block_record(const std::vector<char>& bytes, BlockChoices& c, std::vector<SpilledPoint>& owned) {
+    std::uint64_t head[8];
+    if (bytes.size() < sizeof head) throw std::runtime_error("peel-mpi: a block record is cut short");
+    std::memcpy(head, bytes.data(), sizeof head);
+    c.vertices = head[1];
+    c.duplicates = head[2];
+    std::size_t at = sizeof head;
+    const auto take = [&](auto& items, std::uint64_t n) {
+        items.resize(n);
+        const std::size_t size = n * sizeof(items[0]);
+        if (at + size > bytes.size()) throw std::runtime_error("peel-mpi: a block record is cut short");
+        if (size) std::memcpy(items.data(), bytes.data() + at, size);
+        at += size;
+    };
+    take(c.edges, head[3]);
+    take(c.edge_xy, head[4]);
+    take(c.cross, head[5]);
+    take(c.duplicates_of_block, head[6]);
+    take(owned, head[7]);
+    return head[0];
+}
+
+// Block records kept in a spill file until rank 0 takes them, in block order.
+class BlockRecords {
+public:
+    explicit BlockRecords(const std::string& folder) : file_(folder) {}
+    void add(std::size_t b, const std::vector<char>& bytes) {
+        at_[b] = {file_.append(bytes.data(), bytes.size()), bytes.size()};
+    }
+    std::vector<char> take(std::size_t b) const {
+        const auto [offset, size] = at_.at(b);
+        std::vector<char> bytes(size);
+        file_.read(offset, bytes.data(), size);
+        return bytes;
+    }
+    std::uint64_t bytes() const { return file_.size(); }
+
+private:
+    SpillFile file_;
+    std::map<std::size_t, std::pair<std::uint64_t, std::size_t>> at_;
+};
+
+// One rank's peeling: its blocks' states, stepped until each is decided.
+struct RankPeel {
+    const PeelContext& context;
+    RankLists& lists;
+    BlockRecords& records;
+    bool with_curves;
+    StreamStats local;  // windows, regrown, window points
+    std::vector<BlockPeel> waiting;
+    std::map<std::size_t, std::vector<SpilledPoint>> owned;  // with curves: the waiting blocks' own points
+
+    // Steps a block as far as the lists here allow; a finished one goes to the records.
+    void advance(BlockPeel state) {
+        const auto has = [&](std::size_t list) { return lists.has(list); };
+        if (!advance_block_peel(state, context, local, has)) {
+            waiting.push_back(std::move(state));
+            return;
+        }
+        add_mutual_deferred(state.choices);
+        std::vector<SpilledPoint> points;
+        if (with_curves) {
+            points = std::move(owned[state.block]);
+            owned.erase(state.block);
+        }
+        records.add(state.block, block_record(state.block, state.choices, points));
+    }
+
+    // Starts every block this rank owns that holds points.
+    void start(std::span<const std::uint64_t> counts) {
+        for (std::size_t b = lists.first(); b < lists.last(); ++b) {
+            if (counts[b] == 0) continue;
+            Window w = first_window(context.blocks, context.lists, b);
+            if (with_curves) owned[b] = owned_points(w);
+            advance(start_block_peel(context.blocks, b, std::move(w)));
+        }
+    }
+
+    // The lists the waiting blocks need from other ranks, by owner.
+    std::vector<std::vector<std::uint64_t>> wanted(int ranks) const {
+        std::vector<std::vector<std::uint64_t>> by_owner(static_cast<std::size_t>(ranks));
+        for (const BlockPeel& s : waiting)
+            for (std::size_t list : window_lists(context.blocks, s.to_load))
+                if (!lists.has(list)) by_owner[std::size_t(lists.owner(list))].push_back(list);
+        for (auto& part : by_owner) {
+            std::sort(part.begin(), part.end());
+            part.erase(std::unique(part.begin(), part.end()), part.end());
+        }
+        return by_owner;
+    }
+
+    // Steps every waiting block again.
+    void resume() {
+        std::vector<BlockPeel> again;
+        again.swap(waiting);
+        for (BlockPeel& s : again) advance(std::move(s));
+    }
+};
+
+// Sends each rank the block list ids wanted from it; returns what each rank wants from this one.
+std::vector<std::vector<std::uint64_t>> exchange_requests(const std::vector<std::vector<std::uint64_t>>& want,
+                                                          RankStats& mine) {
+    const int ranks = size_of_world();
+    std::vector<int> send(ranks), receive(ranks), send_at(ranks, 0), receive_at(ranks, 0);
+    std::vector<std::uint64_t> flat;
+    for (int r = 0; r < ranks; ++r) {
+        send[r] = static_cast<int>(want[std::size_t(r)].size());
+        flat.insert(flat.end(), want[std::size_t(r)].begin(), want[std::size_t(r)].end());
+    }
+    MPI_Alltoall(send.data(), 1, MPI_INT, receive.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int r = 1; r < ranks; ++r) {
+        send_at[r] = send_at[r - 1] + send[r - 1];
+        receive_at[r] = receive_at[r - 1] + receive[r - 1];
+    }
+    std::vector<std::uint64_t> got(static_cast<std::size_t>(receive_at[ranks - 1] + receive[ranks - 1]));
+    MPI_Alltoallv(flat.data(), send.data(), send_at.data(), MPI_UINT64_T, got.data(), receive.data(), receive_at.data(),
+                  MPI_UINT64_T, MPI_COMM_WORLD);
+    std::vector<std::vector<std::uint64_t>> asked(static_cast<std::size_t>(ranks));
+    for (int r = 0; r < ranks; ++r) {
+        asked[std::size_t(r)].assign(got.begin() + receive_at[r], got.begin() + receive_at[r] + receive[r]);
+        mine.bytes_sent += std::uint64_t(send[r]) * sizeof(std::uint64_t);
+        mine.bytes_received += std::uint64_t(receive[r]) * sizeof(std::uint64_t);
+    }
+    return asked;
+}
+
+// The points of the lists each rank asked for, read from this rank's stores.
+std::vector<std::vector<Routed>> replies(const std::vector<std::vector<std::uint64_t>>& asked, const BlockLists& lists) {
+    std::vector<std::vector<Routed>> out(asked.size());
+    for (std::size_t r = 0; r < asked.size(); ++r)
+        for (std::uint64_t list : asked[r])
+            for (const ListPart& part : lists.parts(list))
+                part.store->read(part.list, 0, part.store->pages(part.list), [&](std::span<const SpilledPoint> page) {
+                    for (const SpilledPoint& p : page) out[r].push_back(Routed{p.xy, p.id, static_cast<std::uint32_t>(list)});
+                });
+    return out;
+}
+
+// Peels this rank's blocks: as far as its own lists allow, then rounds that
+// fetch the lists the waiting windows need from their owners, until no rank
+// waits (windows only grow, so this ends) or a rank failed.
+void peel_rank(RankPeel& peel, std::span<const std::uint64_t> counts, Failure& failure, RankStats& mine) {
+    const int ranks = size_of_world();
+    guarded(failure, [&] { peel.start(counts); });
+    for (;;) {
+        std::vector<std::vector<std::uint64_t>> want(static_cast<std::size_t>(ranks));
+        guarded(failure, [&] { want = peel.wanted(ranks); });
+        bool waits = false;
+        for (const auto& part : want) waits = waits || !part.empty();
+        const bool stop = failure.failed || failure.degenerate;
+        int flags[2] = {waits ? 1 : 0, stop ? 1 : 0};
+        MPI_Allreduce(MPI_IN_PLACE, flags, 2, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+        if (flags[1] || !flags[0]) return;
+        ++mine.fetch_rounds;
+        const std::vector<std::vector<std::uint64_t>> asked = exchange_requests(want, mine);
+        std::vector<std::vector<Routed>> out(static_cast<std::size_t>(ranks));
+        guarded(failure, [&] { out = replies(asked, peel.context.lists); });
+        const std::vector<std::vector<Routed>> got = exchange(out, mine);
+        guarded(failure, [&] {
+            std::vector<Routed> points;
+            std::vector<std::size_t> fetched;
+            for (int r = 0; r < ranks; ++r) {
+                points.insert(points.end(), got[std::size_t(r)].begin(), got[std::size_t(r)].end());
+                fetched.insert(fetched.end(), want[std::size_t(r)].begin(), want[std::size_t(r)].end());
+            }
+            mine.fetched_lists += fetched.size();
+            peel.lists.add_fetched(points, fetched);
+            peel.resume();
+        });
+    }
+}
+
+// Rank 0's end: every block's record in block order (its own from its spill
+// file, the others' as their owners send them), finished with the streaming
+// path's code, then the outputs merged or nested and handed to the sinks.
+// The other ranks send their records in block order. Rank 0 receives every
+// record even after a failure, so no rank waits forever.
+void gather_blocks(const Blocks& blocks, std::span<const std::uint64_t> counts, const RankLists& lists,
+                   const BlockRecords& records, const Sinks& sinks, const StreamOptions& options, StreamStats& stats,
+                   StageClock& laps, Failure& failure, RankStats& mine) {
+    const int rank = rank_of_world();
+    if (rank != 0) {
+        for (std::size_t b = lists.first(); b < lists.last(); ++b) {
+            if (counts[b] == 0) continue;
+            std::vector<char> bytes;
+            guarded(failure, [&] { bytes = records.take(b); });  // an empty record fails on rank 0: no rank waits
+            MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kTagBlock, MPI_COMM_WORLD);
+            mine.bytes_sent += bytes.size();
+        }
+        return;
+    }
+    std::optional<RunOutputs> outputs;
+    guarded(failure, [&] { outputs.emplace(spill_folder(options), sinks, options, blocks, counts, stats.points); });
+    CrossChoices cross(blocks.count());
+    std::uint64_t done = 0;
+    for (std::size_t b = 0; b < blocks.count(); ++b) {
+        if (counts[b] == 0) continue;
+        std::vector<char> bytes;
+        const int owner = lists.owner(b);
+        if (owner == 0) {
+            guarded(failure, [&] { bytes = records.take(b); });
+        } else {
+            MPI_Status status;
+            MPI_Probe(owner, kTagBlock, MPI_COMM_WORLD, &status);
+            int size = 0;
+            MPI_Get_count(&status, MPI_BYTE, &size);
+            bytes.resize(static_cast<std::size_t>(size));
+            MPI_Recv(bytes.data(), size, MPI_BYTE, owner, kTagBlock, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            mine.bytes_received += bytes.size();
+        }
+        ++stats.blocks;
+        guarded(failure, [&] {
+            BlockChoices block;
+            BlockCurveInput input;
+            input.block = read_block_record(bytes, block, input.owned);
+            FinishedBlock finished = match_block_choices(b, block, std::move(input), sinks.curves != nullptr, cross, blocks, stats);
+            hand_on_block(finished, outputs->runs ? &*outputs->runs : nullptr, outputs->feed ? &*outputs->feed : nullptr, stats);
+            done += counts[b];
+            report_progress(options, 0.25 + (sinks.curves ? 0.5 : 0.65) * double(done) / double(stats.points));
+        });
+    }
+    laps.lap("gather");
+    guarded(failure, [&] { finish_outputs(*outputs, sinks, options, stats, laps); });
+}
+
+// Rank 0 runs the in-memory path on the whole input (degenerate input), the others wait.
+void in_memory_on_rank_0(const ShareInput& input, const StreamOptions& options, const Sinks& sinks, StreamStats& stats) {
+    Failure failure;
+    if (rank_of_world() == 0)
+        guarded(failure, [&] {
+            const PointScan whole = [&](const std::function<void(std::span<const Point>)>& visit) {
+                input.scan(0, std::numeric_limits<std::uint64_t>::max(), visit);
+            };
+            const std::size_t points = stats.points;
+            stats = StreamStats{};
+            stats.points = points;
+            run_in_memory(whole, options, sinks, stats);
+        });
+    if (failure.degenerate) failure = Failure{true, false, false, "the in-memory path found the input degenerate"};
+    agree(failure);
+}
+
+// This rank's peak resident memory in KiB.
+std::uint64_t peak_rss_kb() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<std::uint64_t>(usage.ru_maxrss);
+}
+
+// Adds every rank's window counts into rank 0's stats.
+void reduce_window_stats(const StreamStats& local, StreamStats& stats) {
+    std::uint64_t sums[3] = {local.windows, local.regrown, local.window_points};
+    std::uint64_t largest = local.largest_window;
+    MPI_Reduce(rank_of_world() == 0 ? MPI_IN_PLACE : sums, sums, 3, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
+    MPI_Reduce(rank_of_world() == 0 ? MPI_IN_PLACE : &largest, &largest, 1, MPI_UINT64_T, MPI_MAX, 0, MPI_COMM_WORLD);
+    stats.windows = sums[0];
+    stats.regrown = sums[1];
+    stats.window_points = sums[2];
+    stats.largest_window = largest;
+}
+
+// Gathers every rank's numbers on rank 0.
+RanksReport gather_report(const RankStats& mine) {
+    constexpr int kFields = 12;
+    const std::uint64_t fields[kFields] = {std::uint64_t(mine.rank), mine.share_points, mine.block_points,
+                                           mine.blocks,    mine.points_sent,  mine.points_received,
+                                           mine.bytes_sent, mine.bytes_received, mine.fetch_rounds,
+                                           mine.fetched_lists, mine.windows,  peak_rss_kb()};
+    std::ostringstream stages;
+    stages.precision(9);
+    for (const StageTime& t : mine.stages) stages << t.name << ' ' << t.seconds << '\n';
+    const std::string text = stages.str();
+    const int ranks = size_of_world();
+    const bool root = rank_of_world() == 0;
+    std::vector<std::uint64_t> all(root ? std::size_t(kFields * ranks) : 0);
+    MPI_Gather(fields, kFields, MPI_UINT64_T, all.data(), kFields, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+    const int length = static_cast<int>(text.size());
+    std::vector<int> lengths(root ? ranks : 0), at(root ? ranks : 0, 0);
+    MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+    for (int r = 1; root && r < ranks; ++r) at[r] = at[r - 1] + lengths[r - 1];
+    std::string every(root ? std::size_t(at[ranks - 1] + lengths[ranks - 1]) : 0, '\0');
+    MPI_Gatherv(text.data(), length, MPI_CHAR, every.data(), lengths.data(), at.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+    RanksReport report;
+    for (int r = 0; root && r < ranks; ++r) {
+        const std::uint64_t* f = all.data() + r * kFields;
+        RankStats s;
+        s.rank = static_cast<int>(f[0]);
+        s.share_points = f[1];
+        s.block_points = f[2];
+        s.blocks = f[3];
+        s.points_sent = f[4];
+        s.points_received = f[5];
+        s.bytes_sent = f[6];
+        s.bytes_received = f[7];
+        s.fetch_rounds = f[8];
+        s.fetched_lists = f[9];
+        s.windows = f[10];
+        s.peak_rss_kb = f[11];
+        std::istringstream in(every.substr(std::size_t(at[r]), std::size_t(lengths[r])));
+        StageTime t;
+        while (in >> t.name >> t.seconds) s.stages.push_back(t);
+        report.ranks.push_back(std::move(s));
+    }
+    return report;
+}
+
+// The whole run on this rank, inside its arena.
+StreamStats run(const ShareInput& input, const StreamOptions& options, const Sinks& sinks, RanksReport& report) {
+    const int rank = rank_of_world();
+    const int ranks = size_of_world();
+    StreamStats stats;
+    RankStats mine;
+    mine.rank = rank;
+    StageClock laps(mine.stages);
+    Failure failure;
+    FirstPass local_pass;
+    std::vector<Point> extremes;
+    guarded(failure, [&] { local_first_pass(input, rank, ranks, local_pass, extremes, mine); });
+    agree(failure);
+    const FirstPass pass = reduce_first_pass(local_pass, extremes);
+    if (input.points && pass.points != *input.points) agree(Failure{true, false, false, "the input changed while it was read"});
+    if (pass.points >= std::size_t{0xffffffffu}) throw RanksFailed("too many points for 32-bit ids", true);
+    stats.points = pass.points;
+    laps.lap("bounds");
+    report_progress(options, 0.1);
+    std::optional<Blocks> blocks;
+    try {
+        if (pass.points >= 3) blocks = make_blocks(pass, block_points_of(options, sinks.curves != nullptr));
+    } catch (const NotTileable&) {
+    }
+    const auto fall_back = [&] {
+        in_memory_on_rank_0(input, options, sinks, stats);
+        stats.stages = mine.stages;
+        report = gather_report(mine);
+        return stats;
+    };
+    if (!blocks) return fall_back();
+    const Share share = share_of(pass.points, rank, ranks);
+    mine.share_points = share.last - share.first;
+    std::vector<std::uint64_t> counts(blocks->count(), 0);
+    HullCandidates candidates(pass.octagon);
+    guarded(failure, [&] { count_pass(input, share, *blocks, counts, candidates); });
+    agree(failure);
+    reduce_occupancy(*blocks, counts);
+    laps.lap("count");
+    HullCandidates all = gather_candidates(candidates, pass.octagon);
+    GlobalHull hull;
+    try {
+        hull = all.hull();
+    } catch (const NotTileable&) {
+        return fall_back();
+    }
+    stats.hull_vertices = hull.vertices.size();
+    laps.lap("hull");
+    const std::vector<int> owners = block_owners(counts, ranks);
+    const std::string folder = spill_folder(options);
+    std::optional<RankLists> lists;
+    guarded(failure, [&] { lists.emplace(folder, *blocks, owners, rank, ranks); });
+    agree(failure);
+    for (std::size_t b = lists->first(); b < lists->last(); ++b) {
+        mine.block_points += counts[b];
+        mine.blocks += counts[b] > 0;
+    }
+    route_pass(input, share, *blocks, *lists, options, failure, mine);
+    agree(failure);
+    laps.lap("route");
+    report_progress(options, 0.25);
+    std::optional<BlockRecords> records;
+    guarded(failure, [&] { records.emplace(folder); });
+    agree(failure);
+    const BlockLists block_lists = lists->block_lists();
+    const PeelContext context{*blocks, block_lists, hull, options, sinks.curves != nullptr};
+    RankPeel peel{context, *lists, *records, sinks.curves != nullptr, {}, {}, {}};
+    peel_rank(peel, counts, failure, mine);
+    agree(failure);
+    mine.windows = peel.local.windows;
+    mine.regrown = peel.local.regrown;
+    if (any_rank(failure.degenerate)) return fall_back();
+    laps.lap("peel");
+    reduce_window_stats(peel.local, stats);
+    stats.spill_bytes = sum_over_ranks(lists->bytes() + records->bytes());
+    gather_blocks(*blocks, counts, *lists, *records, sinks, options, stats, laps, failure, mine);
+    agree(failure);
+    report_progress(options, 1.0);
+    stats.stages = mine.stages;
+    report = gather_report(mine);
+    return stats;
+}
+
+}  // namespace
+
+Session::Session(int& argc, char**& argv) {
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+}
+
+Session::~Session() { MPI_Finalize(); }
+
+int this_rank() { return rank_of_world(); }
+int rank_count() { return size_of_world(); }
+
+StreamStats reconstruct_streaming_ranks(const ShareInput& input, const StreamOptions& options, const EdgeSink* edges,
+                                        const CurvesSink* curves, RanksReport& report) {
+    const Sinks sinks{edges, curves};
+    return run_in_arena(options.threads, [&] { return run(input, options, sinks, report); });
+}
+
+void on_rank_0_then_agree(const std::function<void()>& step) {
+    Failure failure;
+    if (rank_of_world() == 0) guarded(failure, step);
+    agree(failure);
+}
+
+void abort_ranks(int code) {
+    MPI_Abort(MPI_COMM_WORLD, code);
+    std::abort();
+}
+
+}  // namespace peel::mpi

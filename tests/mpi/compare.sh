@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# peel-mpi against `peel reconstruct --stream` on one generated scene: the
+# .edges and .geojson bytes for 1, 2, 3 and 4 ranks (docs/mpi.md).
+# usage: compare.sh PEEL PEEL_MPI MPIEXEC WORKDIR SCENE
+set -euo pipefail
+peel=$1 peel_mpi=$2 mpiexec=$3 work=$4/$5 scene=$5
+rm -rf "$work" && mkdir -p "$work" && cd "$work"
+
+# Writes the scene's inputs and prints them, with the options the runs share.
+make_scene() {
+    case $scene in
+    outliers)  # noise and outliers: far points, regrown windows reaching other ranks' blocks
+        "$peel" generate mixed -o s --points 16000 --seed 5 --noise 0.3 --outliers 0.05 --npy --no-truth -q
+        echo "s.npy --block-points 300" ;;
+    lattice)  # a grid: cocircular points, points on cell and block borders
+        "$peel" generate lattice -o s --points 12000 --seed 2 --npy --no-truth -q
+        echo "s.npy --block-points 250" ;;
+    duplicates)  # every point twice, in two files: duplicates across ranks, ids continuing across files
+        "$peel" generate circles -o s --points 8000 --seed 7 --npy --no-truth -q
+        echo "s.npy s.npy --block-points 300" ;;
+    collinear)  # collinear runs on integer coordinates (on block borders) and a curve, as text
+        { seq 0 1999 | awk '{ printf "%d 0\n%d 40\n", $1, $1 }'
+          seq 0 399 | awk '{ printf "0 %d\n", $1 / 10 }'; } > runs.xy
+        "$peel" generate nested -o s --points 6000 --seed 3 --no-truth -q
+        echo "runs.xy s.xy --block-points 400" ;;
+    files)  # several files, NPY and text mixed: every rank reads the whole input (the fallback)
+        "$peel" generate arcs -o a --points 5000 --seed 11 --npy --no-truth -q
+        "$peel" generate figure8 -o b --points 5000 --seed 12 --no-truth -q
+        "$peel" generate mixed -o c --points 5000 --seed 13 --outliers 0.02 --npy --no-truth -q
+        echo "a.npy b.xy c.npy --block-points 350" ;;
+    *) echo "unknown scene $scene" >&2; exit 2 ;;
+    esac
+}
+
+read -r -a run_args <<< "$(make_scene)"
+for format in edges geojson; do
+    "$peel" reconstruct "${run_args[@]}" --stream --threads 2 -q -o "peel.$format"
+    for ranks in 1 2 3 4; do
+        "$mpiexec" --oversubscribe -np "$ranks" "$peel_mpi" reconstruct "${run_args[@]}" --threads 1 -q \
+            -o "mpi$ranks.$format" --tmp "$work"
+        if ! cmp "peel.$format" "mpi$ranks.$format"; then
+            echo "FAIL: $scene .$format with $ranks ranks differs from peel --stream" >&2
+            exit 1
+        fi
+        if [ -n "$(find "$work" -maxdepth 1 -name '.*' -newer "peel.$format" -type f)" ]; then
+            echo "FAIL: $scene .$format with $ranks ranks left temporary files" >&2
+            exit 1
+        fi
+    done
+    echo "$scene .$format: 1-4 ranks equal peel --stream ($(wc -c < "peel.$format") bytes)"
+done

@@ -1,0 +1,279 @@
+// peel-mpi: `peel reconstruct --stream` across MPI ranks, writing the same
+// bytes for any number of ranks (docs/mpi.md).
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/mpi/stream_ranks.hpp"
+#include "options.hpp"
+#include "outputs.hpp"
+#include "peel/io/atomic_file.hpp"
+#include "peel/io/error.hpp"
+#include "peel/io/point_stream.hpp"
+#include "peel/io/writers.hpp"
+#include "peel/stream.hpp"
+#include "progress.hpp"
+#include "report.hpp"
+
+namespace {
+
+using namespace peel;
+
+constexpr int kExitOk = 0;
+constexpr int kExitIo = 1;
+constexpr int kExitUsage = 2;
+
+constexpr const char* kHelp =
+    "usage: mpirun -np N peel-mpi reconstruct INPUT... -o OUTPUT [options]\n\n"
+    "The streaming path of `peel reconstruct --stream` across MPI ranks: the same\n"
+    "output bytes for every N. Options are those of peel reconstruct (--threads per rank,\n"
+    "--memory per rank); --report adds every rank's seconds, traffic and memory.\n"
+    "exit codes: 0 success, 1 input/output error, 2 usage error\n";
+
+// The output format: --format if given, else the extension of OUTPUT (as peel reconstruct).
+io::Format output_format(const cli::ReconstructArgs& args) {
+    if (!args.format.empty()) {
+        if (auto f = io::parse_format(args.format)) return *f;
+        throw cli::UsageError("--format: unknown format \"" + args.format + "\"");
+    }
+    if (auto f = io::format_from_path(args.output)) return *f;
+    throw cli::UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");
+}
+
+// Refuses what the streaming path (or running on several ranks) cannot do, as `peel reconstruct --stream` does.
+void check_streamable(const cli::ReconstructArgs& args, io::Format format) {
+    if (!io::StreamWriter::supports(format) && !io::streams_curves(format) && format != io::Format::png)
+        throw cli::UsageError("the streaming path does not write ." + std::string(io::format_name(format)) +
+                              " (it draws every input point)");
+    if (args.mu.on()) throw cli::UsageError("the streaming path has no --mu");
+    if (args.theta.on()) throw cli::UsageError("the streaming path has no --theta");
+    if (args.drop_chains) throw cli::UsageError("the streaming path has no --drop-chains");
+    if (args.jump_ratio > 0.0) throw cli::UsageError("the streaming path has no --jump-ratio");
+    if (args.tiles == 1) throw cli::UsageError("--tiles 1 asks for the global path");
+    if (args.output == "-") throw cli::UsageError("peel-mpi writes a file, not standard output (-)");
+    if (std::count(args.inputs.begin(), args.inputs.end(), "-") > 0)
+        throw cli::UsageError("peel-mpi reads files that every rank opens, not standard input (-)");
+}
+
+// The memory budget of one rank in MiB: --memory, else 80 % of the physical
+// memory shared by the ranks of this node.
+std::size_t memory_budget_mb(const cli::ReconstructArgs& args) {
+    if (args.memory_mb > 0) return args.memory_mb;
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page_size <= 0) return std::size_t{1} << 20;
+    const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+    const double ranks_here = local ? std::max(1.0, std::atof(local)) : 1.0;
+    return static_cast<std::size_t>(double(pages) * double(page_size) * 0.8 / ranks_here / double(1 << 20));
+}
+
+// The inputs as the ranks read them: record ranges where the headers give the counts.
+mpi::ShareInput share_input(const io::PointStream& input) {
+    mpi::ShareInput share;
+    const std::optional<std::vector<std::uint64_t>> counts = input.record_counts();
+    if (counts) {
+        std::uint64_t total = 0;
+        for (std::uint64_t c : *counts) total += c;
+        share.points = total;
+        share.scan = [&input, total](std::uint64_t first, std::uint64_t last, const auto& visit) {
+            input.scan_records(first, std::min(last, total), visit);
+        };
+        return share;
+    }
+    share.scan = [&input](std::uint64_t first, std::uint64_t last, const auto& visit) {
+        std::uint64_t id = 0;
+        input.scan([&](std::span<const Point> chunk) {
+            const std::uint64_t lo = std::max(first, id), hi = std::min(last, id + chunk.size());
+            if (lo < hi) visit(chunk.subspan(lo - id, hi - lo));
+            id += chunk.size();
+        });
+    };
+    return share;
+}
+
+// Writes text to path atomically.
+void write_text_file(const std::string& path, const std::string& text) {
+    io::AtomicFile file(path);
+    file.write(text);
+    file.commit();
+}
+
+// The largest over the mean of the ranks' block points (1: balanced).
+double imbalance(const mpi::RanksReport& report) {
+    double most = 0.0, sum = 0.0;
+    for (const mpi::RankStats& r : report.ranks) {
+        most = std::max(most, double(r.block_points));
+        sum += double(r.block_points);
+    }
+    return sum > 0.0 ? most * double(report.ranks.size()) / sum : 1.0;
+}
+
+// The ranks' part of the JSON report.
+std::string ranks_json(const mpi::RanksReport& report) {
+    std::ostringstream out;
+    out.precision(6);
+    out << "  \"imbalance\": " << imbalance(report) << ",\n  \"ranks\": [";
+    for (std::size_t k = 0; k < report.ranks.size(); ++k) {
+        const mpi::RankStats& r = report.ranks[k];
+        out << (k ? "," : "") << "\n    {\"rank\": " << r.rank << ", \"share_points\": " << r.share_points
+            << ", \"block_points\": " << r.block_points << ", \"blocks\": " << r.blocks
+            << ", \"points_sent\": " << r.points_sent << ", \"points_received\": " << r.points_received
+            << ", \"bytes_sent\": " << r.bytes_sent << ", \"bytes_received\": " << r.bytes_received
+            << ", \"fetch_rounds\": " << r.fetch_rounds << ", \"fetched_lists\": " << r.fetched_lists
+            << ", \"windows\": " << r.windows << ", \"peak_rss_kb\": " << r.peak_rss_kb << ", \"seconds\": {";
+        for (std::size_t s = 0; s < r.stages.size(); ++s)
+            out << (s ? ", " : "") << "\"" << r.stages[s].name << "\": " << r.stages[s].seconds;
+        out << "}}";
+    }
+    out << "\n  ]\n}\n";
+    return out.str();
+}
+
+// peel's streaming report with the ranks added as its last members.
+std::string report_json(const cli::ReconstructArgs& args, const StreamStats& stats, const mpi::RanksReport& report) {
+    std::string json = cli::stream_report_json(args, stats);
+    const std::size_t end = json.find_last_of('}');
+    json.resize(end);
+    while (!json.empty() && (json.back() == '\n' || json.back() == ' ')) json.pop_back();
+    return json + ",\n" + ranks_json(report);
+}
+
+// One line per rank for the summary.
+std::string ranks_text(const mpi::RanksReport& report) {
+    std::ostringstream out;
+    out.precision(3);
+    for (const mpi::RankStats& r : report.ranks) {
+        double seconds = 0.0;
+        for (const StageTime& t : r.stages) seconds += t.seconds;
+        out << "peel-mpi: rank " << r.rank << ": " << r.block_points << " points in " << r.blocks << " blocks, sent "
+            << r.points_sent << " points (" << r.bytes_sent / 1024 << " KiB), received " << r.points_received
+            << " points, " << r.fetch_rounds << " fetch rounds, peak " << r.peak_rss_kb / 1024 << " MiB, " << std::fixed
+            << seconds << " s\n";
+        out.unsetf(std::ios::fixed);
+    }
+    out << "peel-mpi: imbalance " << imbalance(report) << "\n";
+    return out.str();
+}
+
+// Runs the ranks with the sinks of the output format (rank 0 writes the file).
+StreamStats run_ranks(const cli::ReconstructArgs& args, io::Format format, const io::WriteOptions& writing,
+                      const io::PointStream& input, const StreamOptions& options, mpi::RanksReport& report) {
+    const bool root = mpi::this_rank() == 0;
+    const mpi::ShareInput share = share_input(input);
+    if (io::streams_curves(format)) {
+        const CurvesSink sink = [&](const StreamedCurves& curves) { io::write_streamed_curves(args.output, format, curves, writing); };
+        return mpi::reconstruct_streaming_ranks(share, options, nullptr, &sink, report);
+    }
+    if (format == io::Format::png) {  // the two passes PngStreamWriter takes, then the curves
+        std::optional<io::PngStreamWriter> picture;
+        if (root) picture.emplace(args.output, writing);
+        const CurvesSink sink = [&](const StreamedCurves& curves) {
+            for (int pass = 0; pass < 2; ++pass) {
+                input.scan([&](std::span<const Point> chunk) { picture->add_points(chunk); });
+                picture->end_pass();
+            }
+            picture->draw(curves);
+        };
+        const StreamStats stats = mpi::reconstruct_streaming_ranks(share, options, nullptr, &sink, report);
+        mpi::on_rank_0_then_agree([&] { picture->commit(); });
+        return stats;
+    }
+    std::optional<io::StreamWriter> output;
+    if (root) output.emplace(args.output, format, args.tmp, writing.crs);
+    bool points_written = format == io::Format::edges;  // .obj and .ply: every point before the first edge
+    const auto write_points = [&] {
+        if (!points_written) input.scan([&](std::span<const Point> chunk) { output->write_points(chunk); });
+        points_written = true;
+    };
+    const EdgeSink sink = [&](std::span<const Edge> edges) {
+        write_points();
+        output->write_edges(edges);
+    };
+    const StreamStats stats = mpi::reconstruct_streaming_ranks(share, options, &sink, nullptr, report);
+    mpi::on_rank_0_then_agree([&] {
+        write_points();
+        output->commit();
+    });
+    return stats;
+}
+
+// `peel-mpi reconstruct`.
+int run_reconstruct(const std::vector<std::string_view>& argv) {
+    const cli::ReconstructArgs args = cli::parse_reconstruct(argv);
+    const io::Format format = output_format(args);
+    check_streamable(args, format);
+    io::WriteOptions writing = cli::write_options(args, format);
+    const bool root = mpi::this_rank() == 0;
+    mpi::on_rank_0_then_agree([&] {
+        try {
+            std::vector<std::string> outputs{args.output};
+            if (!args.report.empty()) outputs.push_back(args.report);
+            for (const std::string& output : outputs) io::check_output(output);
+            cli::carry_input_crs(args, format, writing);
+        } catch (const cli::UsageError& e) {
+            throw std::invalid_argument(e.what());
+        }
+    });
+    const io::PointStream input(args.inputs);
+    StreamOptions options;
+    options.threads = args.threads;
+    options.tile_points = args.tile_points;
+    options.tmp_dir = args.tmp;
+    options.memory_mb = memory_budget_mb(args);
+    options.block_points = args.block_points;
+    const bool show_progress = root && (args.progress || (!args.quiet && ::isatty(STDERR_FILENO)));
+    cli::ProgressLine progress(show_progress ? stderr : nullptr);
+    if (root) options.progress = [&](double done) { progress.update(done); };
+    mpi::RanksReport report;
+    const StreamStats stats = run_ranks(args, format, writing, input, options, report);
+    progress.finish();
+    if (!args.report.empty()) mpi::on_rank_0_then_agree([&] { write_text_file(args.report, report_json(args, stats, report)); });
+    if (root && !args.quiet) std::cerr << cli::stream_summary_text(args, stats) << ranks_text(report);
+    return kExitOk;
+}
+
+// Dispatches a command line.
+int run(const std::vector<std::string_view>& args) {
+    if (args.empty()) throw cli::UsageError("missing COMMAND (peel-mpi reconstruct INPUT... -o OUTPUT)");
+    const std::vector<std::string_view> rest(args.begin() + 1, args.end());
+    const bool help = std::find(rest.begin(), rest.end(), "--help") != rest.end() ||
+                      std::find(rest.begin(), rest.end(), "-h") != rest.end();
+    if (args[0] == "help" || args[0] == "--help" || args[0] == "-h" || (args[0] == "reconstruct" && help)) {
+        if (mpi::this_rank() == 0) std::cout << kHelp << "\n" << cli::reconstruct_help();
+        return kExitOk;
+    }
+    if (args[0] == "reconstruct") return run_reconstruct(rest);
+    throw cli::UsageError("unknown command \"" + std::string(args[0]) + "\" (peel-mpi has reconstruct)");
+}
+
+// Prints a failure once (rank 0), as peel prints it.
+int fail(const char* message, int code) {
+    if (peel::mpi::this_rank() == 0) std::cerr << "peel-mpi: " << message << "\n";
+    return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const peel::mpi::Session session(argc, argv);
+    try {
+        return run(std::vector<std::string_view>(argv + 1, argv + argc));
+    } catch (const peel::mpi::RanksFailed& e) {
+        return fail(e.what(), e.usage ? kExitUsage : kExitIo);
+    } catch (const peel::cli::UsageError& e) {  // the same arguments on every rank: the same error
+        return fail(e.what(), kExitUsage);
+    } catch (const std::invalid_argument& e) {
+        return fail(e.what(), kExitUsage);
+    } catch (const std::exception& e) {
+        // A rank-local failure outside the agreed steps: no other rank can be told in turn.
+        std::cerr << "peel-mpi: rank " << peel::mpi::this_rank() << ": " << e.what() << "\n";
+        peel::mpi::abort_ranks(kExitIo);
+    }
+}
