@@ -96,3 +96,18 @@ if(PEEL_PNG_LINKED)
     set_tests_properties(client_gdal_reads_png PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   endif()
 endif()
+
+# peel-mpi against peel --stream on 1-4 ranks, and its failures (tests/mpi; CI runs as root).
+if(PEEL_MPI_FOUND)
+  set(peel_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
+  foreach(scene outliers lattice duplicates collinear files)
+    add_test(NAME mpi_equals_stream_${scene}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare.sh $<TARGET_FILE:peel> $<TARGET_FILE:peel-mpi>
+                     ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/tmp/mpi ${scene})
+    set_tests_properties(mpi_equals_stream_${scene} PROPERTIES ENVIRONMENT "${peel_mpi_env}" TIMEOUT 300)
+  endforeach()
+  add_test(NAME mpi_faults
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/faults.sh $<TARGET_FILE:peel> $<TARGET_FILE:peel-mpi>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/tmp/mpi)
+  set_tests_properties(mpi_faults PROPERTIES ENVIRONMENT "${peel_mpi_env}" TIMEOUT 300)
+endif()

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# peel-mpi's failures: a bad value in the last rank's share (NPY, read by
+# record range; text, read whole by every rank) stops every rank with exit 1
+# and peel's message, and a spill folder that one rank cannot use (MPMD: that
+# rank alone gets another --tmp) does too; no output is left behind.
+# usage: faults.sh PEEL PEEL_MPI MPIEXEC WORKDIR
+set -uo pipefail
+peel=$1 peel_mpi=$2 mpiexec=$3 work=$4/faults
+rm -rf "$work" && mkdir -p "$work/tmp" && cd "$work" || exit 1
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# Runs peel --stream and peel-mpi on 3 ranks on the inputs; both must exit 1 with the same message.
+same_failure() {
+    local name=$1
+    shift
+    "$peel" reconstruct "$@" --stream --block-points 300 -q -o "peel_$name.edges" 2> peel.err
+    local peel_rc=$?
+    "$mpiexec" --oversubscribe -np 3 "$peel_mpi" reconstruct "$@" --block-points 300 -q -o "mpi_$name.edges" \
+        2> mpi.err
+    local mpi_rc=$?
+    [ "$peel_rc" = 1 ] || fail "$name: peel exited $peel_rc"
+    [ "$mpi_rc" = 1 ] || fail "$name: peel-mpi exited $mpi_rc: $(cat mpi.err)"
+    local expected
+    expected=$(sed -n 's/^peel: //p' peel.err)
+    [ -n "$expected" ] || fail "$name: peel printed no message"
+    grep -qxF "peel-mpi: $expected" mpi.err || fail "$name: peel-mpi said '$(cat mpi.err)', peel said '$expected'"
+    [ "$(grep -c '^peel-mpi: ' mpi.err)" = 1 ] || fail "$name: peel-mpi printed the message more than once"
+    [ ! -e "mpi_$name.edges" ] || fail "$name: peel-mpi left an output"
+    [ -z "$(ls -A tmp)" ] || fail "$name: peel-mpi left spill files"
+    echo "$name: exit 1, '$expected', no output"
+}
+
+# A NaN x at record 2900 of 3000: in the last of 3 ranks' shares.
+"$peel" generate circles -o npy --points 3000 --seed 4 --npy --no-truth -q
+/usr/bin/env python3 - <<'PY'
+import struct
+with open("npy.npy", "r+b") as f:
+    head = f.read(10)
+    header = 10 + struct.unpack("<H", head[8:10])[0]
+    f.seek(header + 2900 * 16)
+    f.write(struct.pack("<d", float("nan")))
+PY
+same_failure npy npy.npy --tmp tmp
+
+# A line that is no point near the end of a text file, alone and after a good NPY file.
+"$peel" generate mixed -o good --points 3000 --seed 8 --npy --no-truth -q
+"$peel" generate arcs -o text --points 3000 --seed 6 --no-truth -q
+sed -i '2950s/.*/1.5 not-a-number/' text.xy
+same_failure text good.npy text.xy --tmp tmp
+same_failure text_only text.xy --tmp tmp
+
+# One rank's spill folder is missing: every rank stops, no output.
+"$mpiexec" --oversubscribe -np 2 "$peel_mpi" reconstruct good.npy --block-points 300 -q -o mpmd.edges --tmp tmp \
+    : -np 1 "$peel_mpi" reconstruct good.npy --block-points 300 -q -o mpmd.edges --tmp "$work/missing" 2> mpmd.err
+rc=$?
+[ "$rc" = 1 ] || fail "a missing --tmp on one rank: exit $rc: $(cat mpmd.err)"
+grep -q "^peel-mpi: .*$work/missing" mpmd.err || fail "a missing --tmp on one rank: the message does not name it: $(cat mpmd.err)"
+[ ! -e mpmd.edges ] || fail "a missing --tmp on one rank left an output"
+echo "missing --tmp on rank 2: exit 1, '$(grep '^peel-mpi: ' mpmd.err)', no output"
