@@ -40,13 +40,15 @@ constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buf
 constexpr std::size_t kRoutePointsMin = std::size_t{1} << 16;    // points buffered before a routing round, at least
 constexpr std::size_t kRoutePointsMax = std::size_t{1} << 22;
 
-// A point on its way to the rank holding list `list` (a block's own list, or blocks.count() + a halo list).
+// A point on its way to another rank, in 20 bytes: the receiver finds the
+// lists it goes to (its block's, the halo lists of blocks there) from its coordinates.
+#pragma pack(push, 4)
 struct Routed {
     Point xy;
     PointId id;
-    std::uint32_t list;
 };
-static_assert(sizeof(Routed) == 24);
+#pragma pack(pop)
+static_assert(sizeof(Routed) == 20);
 
 // This rank's failure, if any: its message, and whether it is a usage error.
 struct Failure {
@@ -246,7 +248,7 @@ std::vector<int> block_owners(std::span<const std::uint64_t> counts, int ranks) 
 class RankLists {
 public:
     RankLists(const std::string& folder, const Blocks& blocks, const std::vector<int>& owners, int rank, int ranks)
-        : folder_(folder), blocks_(blocks.count()), owners_(owners) {
+        : folder_(folder), grid_(blocks), blocks_(blocks.count()), owners_(owners) {
         first_ = static_cast<std::size_t>(std::lower_bound(owners.begin(), owners.end(), rank) - owners.begin());
         last_ = static_cast<std::size_t>(std::upper_bound(owners.begin(), owners.end(), rank) - owners.begin());
         for (int r = 0; r < ranks; ++r)
@@ -264,8 +266,18 @@ public:
     // True when a window can read block list `list` here.
     bool has(std::size_t list) const { return local(list) || fetched_.count(list) > 0; }
 
-    // Adds a point routed from rank `from` to a local list.
-    void add(int from, std::size_t list, const SpilledPoint& p) { from_[std::size_t(from)]->add(local_index(list), p); }
+    // Adds a point routed from rank `from` to the lists here it belongs to: its block's, and the halo lists
+    // of the blocks here within the halo distance.
+    void add(int from, const Routed& r) {
+        PageStore& store = *from_[std::size_t(from)];
+        const SpilledPoint p{r.xy, r.id};
+        const std::uint32_t x = grid_.occupancy.grid.column(r.xy.x), y = grid_.occupancy.grid.row(r.xy.y);
+        const std::size_t own = grid_.block_of(x, y);
+        if (local(own)) store.add(local_index(own), p);
+        grid_.for_each_halo_block(x, y, own, [&](std::size_t b) {
+            if (local(b)) store.add(local_index(blocks_ + b), p);
+        });
+    }
     // Writes out the routed points' last pages.
     void flush() {
         for (auto& store : from_) store->flush();
@@ -273,7 +285,7 @@ public:
     // Keeps the points of lists fetched in one round (every list requested, even empty).
     void add_fetched(const std::vector<Routed>& points, const std::vector<std::size_t>& lists) {
         auto store = std::make_unique<PageStore>(folder_, blocks_, kPageBufferBytes);
-        for (const Routed& r : points) store->add(r.list, SpilledPoint{r.xy, r.id});
+        for (const Routed& r : points) store->add(grid_.block_of(r.xy), SpilledPoint{r.xy, r.id});
         store->flush();
         for (std::size_t list : lists) fetched_[list] = fetched_stores_.size();
         fetched_stores_.push_back(std::move(store));
@@ -303,6 +315,7 @@ private:
     }
 
     std::string folder_;
+    const Blocks& grid_;
     std::size_t blocks_;
     const std::vector<int>& owners_;
     std::size_t first_ = 0, last_ = 0;
@@ -365,14 +378,16 @@ void route_pass(const ShareInput& input, Share share, const Blocks& blocks, Rank
                                                              kRoutePointsMin, kRoutePointsMax);
     std::vector<std::vector<Routed>> out(static_cast<std::size_t>(ranks));
     std::size_t buffered = 0;
-    const auto send_to = [&](std::size_t list, const Point& xy, PointId id) {
-        const int owner = lists.owner(list);
-        if (owner == rank) {
-            lists.add(rank, list, SpilledPoint{xy, id});
-            return;
+    std::vector<int> to;  // the ranks a point goes to, each once
+    const auto send = [&](const Routed& r) {
+        for (int owner : to) {
+            if (owner == rank) {
+                lists.add(rank, r);
+                continue;
+            }
+            out[std::size_t(owner)].push_back(r);
+            ++buffered;
         }
-        out[std::size_t(owner)].push_back(Routed{xy, id, static_cast<std::uint32_t>(list)});
-        ++buffered;
     };
     // One round: what is buffered goes out, what comes in goes to the stores; true when every rank is done.
     const auto round = [&](bool done) {
@@ -380,12 +395,11 @@ void route_pass(const ShareInput& input, Share share, const Blocks& blocks, Rank
         buffered = 0;
         guarded(failure, [&] {
             for (int from = 0; from < ranks; ++from)
-                for (const Routed& r : got[std::size_t(from)]) lists.add(from, r.list, SpilledPoint{r.xy, r.id});
+                for (const Routed& r : got[std::size_t(from)]) lists.add(from, r);
         });
         return !any_rank(!done);
     };
     const Grid& g = blocks.occupancy.grid;
-    const std::size_t n_blocks = blocks.count();
     std::uint64_t next_id = share.first;
     guarded(failure, [&] {
         input.scan(share.first, share.last, [&](std::span<const Point> chunk) {
@@ -393,9 +407,12 @@ void route_pass(const ShareInput& input, Share share, const Blocks& blocks, Rank
             for (const Point& p : chunk) {
                 const std::uint32_t x = g.column(p.x), y = g.row(p.y);
                 const std::size_t own = blocks.block_of(x, y);
-                const auto id = static_cast<PointId>(next_id++);
-                send_to(own, p, id);
-                blocks.for_each_halo_block(x, y, own, [&](std::size_t b) { send_to(n_blocks + b, p, id); });
+                to.assign(1, lists.owner(own));
+                blocks.for_each_halo_block(x, y, own, [&](std::size_t b) {
+                    const int owner = lists.owner(b);
+                    if (std::find(to.begin(), to.end(), owner) == to.end()) to.push_back(owner);
+                });
+                send(Routed{p, static_cast<PointId>(next_id++)});
             }
             if (buffered >= round_points) round(false);
         });
@@ -566,7 +583,7 @@ std::vector<std::vector<Routed>> replies(const std::vector<std::vector<std::uint
         for (std::uint64_t list : asked[r])
             for (const ListPart& part : lists.parts(list))
                 part.store->read(part.list, 0, part.store->pages(part.list), [&](std::span<const SpilledPoint> page) {
-                    for (const SpilledPoint& p : page) out[r].push_back(Routed{p.xy, p.id, static_cast<std::uint32_t>(list)});
+                    for (const SpilledPoint& p : page) out[r].push_back(Routed{p.xy, p.id});
                 });
     return out;
 }
