@@ -263,8 +263,18 @@ public:
         const std::size_t b = list < blocks_ ? list : list - blocks_;
         return b >= first_ && b < last_;
     }
-    // True when a window can read block list `list` here.
-    bool has(std::size_t list) const { return local(list) || fetched_.count(list) > 0; }
+    // True when every point of the window's cells is here (its blocks' or fetched).
+    bool ready(const LoadedCells& cells) const {
+        bool all = true;
+        for_each_occupied_cell(grid_, cells, [&](std::size_t c, std::size_t b) { all = all && (local(b) || fetched(c)); });
+        return all;
+    }
+    // Adds the occupied cells of the window that are neither in blocks here nor fetched, by the owner of their block.
+    void add_needed(const LoadedCells& cells, std::vector<std::vector<std::uint64_t>>& by_owner) const {
+        for_each_occupied_cell(grid_, cells, [&](std::size_t c, std::size_t b) {
+            if (!local(b) && !fetched(c)) by_owner[std::size_t(owners_[b])].push_back(c);
+        });
+    }
 
     // Adds a point routed from rank `from` to the lists here it belongs to: its block's, and the halo lists
     // of the blocks here within the halo distance.
@@ -282,12 +292,22 @@ public:
     void flush() {
         for (auto& store : from_) store->flush();
     }
-    // Keeps the points of lists fetched in one round (every list requested, even empty).
-    void add_fetched(const std::vector<Routed>& points, const std::vector<std::size_t>& lists) {
+    // Keeps the points of the cells fetched in one round (each block's in id order, as their owners
+    // send them), merged by id with those fetched before from the same blocks.
+    void add_fetched(const std::vector<Routed>& points, const std::vector<std::uint64_t>& cells) {
+        for (std::uint64_t c : cells) fetched_cells_[c / 64] |= std::uint64_t{1} << (c % 64);
+        std::map<std::size_t, std::vector<SpilledPoint>> by_block;
+        for (const Routed& r : points) by_block[grid_.block_of(r.xy)].push_back(SpilledPoint{r.xy, r.id});
+        if (by_block.empty()) return;
         auto store = std::make_unique<PageStore>(folder_, blocks_, kPageBufferBytes);
-        for (const Routed& r : points) store->add(grid_.block_of(r.xy), SpilledPoint{r.xy, r.id});
+        const auto by_id = [](const SpilledPoint& l, const SpilledPoint& r) { return l.id < r.id; };
+        for (auto& [b, fresh] : by_block) {
+            std::vector<SpilledPoint> before = fetched_points(b), merged;
+            std::merge(before.begin(), before.end(), fresh.begin(), fresh.end(), std::back_inserter(merged), by_id);
+            for (const SpilledPoint& p : merged) store->add(b, p);
+        }
         store->flush();
-        for (std::size_t list : lists) fetched_[list] = fetched_stores_.size();
+        for (const auto& entry : by_block) fetched_[entry.first] = fetched_stores_.size();
         fetched_stores_.push_back(std::move(store));
     }
     // The block lists as the windows read them.
@@ -295,7 +315,8 @@ public:
         return {[this](std::size_t list) {
             std::vector<ListPart> parts;
             if (!local(list)) {
-                parts.push_back({fetched_stores_[fetched_.at(list)].get(), list});
+                if (const auto at = fetched_.find(list); at != fetched_.end())
+                    parts.push_back({fetched_stores_[at->second].get(), list});
                 return parts;
             }
             for (auto& store : from_) parts.push_back({store.get(), local_index(list)});
@@ -310,6 +331,17 @@ public:
     }
 
 private:
+    bool fetched(std::size_t c) const { return (fetched_cells_[c / 64] >> (c % 64)) & 1; }
+    // The points fetched so far from block b, ascending id.
+    std::vector<SpilledPoint> fetched_points(std::size_t b) const {
+        std::vector<SpilledPoint> points;
+        const auto at = fetched_.find(b);
+        if (at == fetched_.end()) return points;
+        const PageStore& store = *fetched_stores_[at->second];
+        store.read(b, 0, store.pages(b), [&](std::span<const SpilledPoint> page) { points.insert(points.end(), page.begin(), page.end()); });
+        return points;
+    }
+
     std::size_t local_index(std::size_t list) const {
         return list < blocks_ ? list - first_ : owned() + (list - blocks_ - first_);
     }
@@ -320,7 +352,8 @@ private:
     const std::vector<int>& owners_;
     std::size_t first_ = 0, last_ = 0;
     std::vector<std::unique_ptr<PageStore>> from_;
-    std::map<std::size_t, std::size_t> fetched_;  // list -> its store in fetched_stores_
+    std::vector<std::uint64_t> fetched_cells_ = std::vector<std::uint64_t>(grid_.occupancy.bits.size(), 0);
+    std::map<std::size_t, std::size_t> fetched_;  // block -> the store in fetched_stores_ of its fetched points
     std::vector<std::unique_ptr<PageStore>> fetched_stores_;
 };
 
@@ -504,8 +537,8 @@ struct RankPeel {
 
     // Steps a block as far as the lists here allow; a finished one goes to the records.
     void advance(BlockPeel state) {
-        const auto has = [&](std::size_t list) { return lists.has(list); };
-        if (!advance_block_peel(state, context, local, has)) {
+        const auto ready = [&](const LoadedCells& cells) { return lists.ready(cells); };
+        if (!advance_block_peel(state, context, local, ready)) {
             waiting.push_back(std::move(state));
             return;
         }
@@ -528,12 +561,10 @@ struct RankPeel {
         }
     }
 
-    // The lists the waiting blocks need from other ranks, by owner.
+    // The cells the waiting windows need from other ranks, by owner.
     std::vector<std::vector<std::uint64_t>> wanted(int ranks) const {
         std::vector<std::vector<std::uint64_t>> by_owner(static_cast<std::size_t>(ranks));
-        for (const BlockPeel& s : waiting)
-            for (std::size_t list : window_lists(context.blocks, s.to_load))
-                if (!lists.has(list)) by_owner[std::size_t(lists.owner(list))].push_back(list);
+        for (const BlockPeel& s : waiting) lists.add_needed(s.to_load, by_owner);
         for (auto& part : by_owner) {
             std::sort(part.begin(), part.end());
             part.erase(std::unique(part.begin(), part.end()), part.end());
@@ -549,7 +580,7 @@ struct RankPeel {
     }
 };
 
-// Sends each rank the block list ids wanted from it; returns what each rank wants from this one.
+// Sends each rank the cells wanted from it; returns the cells each rank wants from this one.
 std::vector<std::vector<std::uint64_t>> exchange_requests(const std::vector<std::vector<std::uint64_t>>& want,
                                                           RankStats& mine) {
     const int ranks = size_of_world();
@@ -576,15 +607,25 @@ std::vector<std::vector<std::uint64_t>> exchange_requests(const std::vector<std:
     return asked;
 }
 
-// The points of the lists each rank asked for, read from this rank's stores.
-std::vector<std::vector<Routed>> replies(const std::vector<std::vector<std::uint64_t>>& asked, const BlockLists& lists) {
+// The points of the cells each rank asked for (sorted), read from the lists
+// of this rank's blocks: block by block, each in id order.
+std::vector<std::vector<Routed>> replies(const std::vector<std::vector<std::uint64_t>>& asked, const Blocks& blocks,
+                                         const BlockLists& lists) {
+    const Grid& g = blocks.occupancy.grid;
     std::vector<std::vector<Routed>> out(asked.size());
-    for (std::size_t r = 0; r < asked.size(); ++r)
-        for (std::uint64_t list : asked[r])
-            for (const ListPart& part : lists.parts(list))
+    for (std::size_t r = 0; r < asked.size(); ++r) {
+        std::vector<std::size_t> wanted_blocks;
+        for (std::uint64_t c : asked[r]) wanted_blocks.push_back(blocks.block_of(std::uint32_t(c % g.nx), std::uint32_t(c / g.nx)));
+        std::sort(wanted_blocks.begin(), wanted_blocks.end());
+        wanted_blocks.erase(std::unique(wanted_blocks.begin(), wanted_blocks.end()), wanted_blocks.end());
+        for (std::size_t b : wanted_blocks)
+            for (const ListPart& part : lists.parts(b))
                 part.store->read(part.list, 0, part.store->pages(part.list), [&](std::span<const SpilledPoint> page) {
-                    for (const SpilledPoint& p : page) out[r].push_back(Routed{p.xy, p.id});
+                    for (const SpilledPoint& p : page)
+                        if (std::binary_search(asked[r].begin(), asked[r].end(), std::uint64_t{g.cell_of(p.xy)}))
+                            out[r].push_back(Routed{p.xy, p.id});
                 });
+    }
     return out;
 }
 
@@ -606,16 +647,16 @@ void peel_rank(RankPeel& peel, std::span<const std::uint64_t> counts, Failure& f
         ++mine.fetch_rounds;
         const std::vector<std::vector<std::uint64_t>> asked = exchange_requests(want, mine);
         std::vector<std::vector<Routed>> out(static_cast<std::size_t>(ranks));
-        guarded(failure, [&] { out = replies(asked, peel.context.lists); });
+        guarded(failure, [&] { out = replies(asked, peel.context.blocks, peel.context.lists); });
         const std::vector<std::vector<Routed>> got = exchange(out, mine);
         guarded(failure, [&] {
             std::vector<Routed> points;
-            std::vector<std::size_t> fetched;
+            std::vector<std::uint64_t> fetched;
             for (int r = 0; r < ranks; ++r) {
                 points.insert(points.end(), got[std::size_t(r)].begin(), got[std::size_t(r)].end());
                 fetched.insert(fetched.end(), want[std::size_t(r)].begin(), want[std::size_t(r)].end());
             }
-            mine.fetched_lists += fetched.size();
+            mine.fetched_cells += fetched.size();
             peel.lists.add_fetched(points, fetched);
             peel.resume();
         });
@@ -717,7 +758,7 @@ RanksReport gather_report(const RankStats& mine) {
     const std::uint64_t fields[kFields] = {std::uint64_t(mine.rank), mine.share_points, mine.block_points,
                                            mine.blocks,    mine.points_sent,  mine.points_received,
                                            mine.bytes_sent, mine.bytes_received, mine.fetch_rounds,
-                                           mine.fetched_lists, mine.windows,  peak_rss_kb()};
+                                           mine.fetched_cells, mine.windows,  peak_rss_kb()};
     std::ostringstream stages;
     stages.precision(9);
     for (const StageTime& t : mine.stages) stages << t.name << ' ' << t.seconds << '\n';
@@ -745,7 +786,7 @@ RanksReport gather_report(const RankStats& mine) {
         s.bytes_sent = f[6];
         s.bytes_received = f[7];
         s.fetch_rounds = f[8];
-        s.fetched_lists = f[9];
+        s.fetched_cells = f[9];
         s.windows = f[10];
         s.peak_rss_kb = f[11];
         std::istringstream in(every.substr(std::size_t(at[r]), std::size_t(lengths[r])));

@@ -233,17 +233,12 @@ BlockPeel start_block_peel(const Blocks& blocks, std::size_t b, Window first) {
     return s;
 }
 
-// Peels windows of the block until it is decided, or its next window lacks a list.
+// Peels windows of the block until it is decided, or its next window lacks points.
 bool advance_block_peel(BlockPeel& s, const PeelContext& c, StreamStats& stats,
-                        const std::function<bool(std::size_t list)>& has) {
+                        const std::function<bool(const LoadedCells& cells)>& ready) {
     while (!s.done) {
         if (!s.loaded) {
-            if (has) {
-                LoadedCells cells = s.to_load;
-                drop_extra_in_base(c.blocks, cells);
-                for (std::size_t list : window_lists(c.blocks, cells))
-                    if (!has(list)) return false;
-            }
+            if (ready && !ready(s.to_load)) return false;
             s.window = window_over(c.blocks, c.lists, s.block, std::move(s.to_load));
             s.to_load = LoadedCells{};
             check_failed(s.window, s.pending);

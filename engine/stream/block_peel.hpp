@@ -80,11 +80,25 @@ struct PeelContext {
 // decided (true; state.done): a small window around the stars that reach past
 // the first one, grown by the cells they still need, or a wider rectangle when
 // a window is degenerate. Later windows decide only the stars earlier ones
-// could not. Returns false, leaving the state to resume from, when the next
-// window needs a list that has(list) denies. Throws NotTileable when the
-// whole grid is degenerate.
+// could not. Returns false, leaving the state to resume from, when ready
+// (if set) says the points of the next window's cells are not all at hand
+// (state.to_load). Throws NotTileable when the whole grid is degenerate.
 bool advance_block_peel(BlockPeel& state, const PeelContext& context, StreamStats& stats,
-                        const std::function<bool(std::size_t list)>& has);
+                        const std::function<bool(const LoadedCells& cells)>& ready);
+
+// Calls visit(cell, block) for every occupied cell of the window's cells
+// (its rectangle, then its extra cells outside it), with the block holding it.
+template <class Visit>
+void for_each_occupied_cell(const Blocks& blocks, const LoadedCells& cells, Visit visit) {
+    const Occupancy& o = blocks.occupancy;
+    for (std::uint32_t y = cells.base.y0; y < cells.base.y1; ++y)
+        for (std::uint32_t x = cells.base.x0; x < cells.base.x1; ++x)
+            if (o.occupied(o.cell(x, y))) visit(o.cell(x, y), blocks.block_of(x, y));
+    for (std::size_t c : cells.extra) {
+        const auto x = static_cast<std::uint32_t>(c % o.grid.nx), y = static_cast<std::uint32_t>(c / o.grid.nx);
+        if (!cells.base.contains(x, y) && o.occupied(c)) visit(c, blocks.block_of(x, y));
+    }
+}
 
 // Peels block b to the end from its first window, every list at hand.
 BlockChoices peel_block(const PeelContext& context, std::size_t b, Window w, StreamStats& stats);
