@@ -679,6 +679,7 @@ void gather_blocks(const Blocks& blocks, std::span<const std::uint64_t> counts, 
             guarded(failure, [&] { bytes = records.take(b); });  // an empty record fails on rank 0: no rank waits
             MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kTagBlock, MPI_COMM_WORLD);
             mine.bytes_sent += bytes.size();
+            mine.gather_bytes += bytes.size();
         }
         return;
     }
@@ -700,6 +701,7 @@ void gather_blocks(const Blocks& blocks, std::span<const std::uint64_t> counts, 
             bytes.resize(static_cast<std::size_t>(size));
             MPI_Recv(bytes.data(), size, MPI_BYTE, owner, kTagBlock, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
             mine.bytes_received += bytes.size();
+            mine.gather_bytes += bytes.size();
         }
         ++stats.blocks;
         guarded(failure, [&] {
@@ -754,11 +756,11 @@ void reduce_window_stats(const StreamStats& local, StreamStats& stats) {
 
 // Gathers every rank's numbers on rank 0.
 RanksReport gather_report(const RankStats& mine) {
-    constexpr int kFields = 12;
+    constexpr int kFields = 13;
     const std::uint64_t fields[kFields] = {std::uint64_t(mine.rank), mine.share_points, mine.block_points,
                                            mine.blocks,    mine.points_sent,  mine.points_received,
                                            mine.bytes_sent, mine.bytes_received, mine.fetch_rounds,
-                                           mine.fetched_cells, mine.windows,  peak_rss_kb()};
+                                           mine.fetched_cells, mine.windows,  peak_rss_kb(), mine.gather_bytes};
     std::ostringstream stages;
     stages.precision(9);
     for (const StageTime& t : mine.stages) stages << t.name << ' ' << t.seconds << '\n';
@@ -789,12 +791,22 @@ RanksReport gather_report(const RankStats& mine) {
         s.fetched_cells = f[9];
         s.windows = f[10];
         s.peak_rss_kb = f[11];
+        s.gather_bytes = f[12];
         std::istringstream in(every.substr(std::size_t(at[r]), std::size_t(lengths[r])));
         StageTime t;
         while (in >> t.name >> t.seconds) s.stages.push_back(t);
         report.ranks.push_back(std::move(s));
     }
     return report;
+}
+
+// Points per block: the streaming path's, but at most a share of the points
+// that gives every rank a few blocks to balance (the output does not depend on it).
+std::size_t rank_block_points(const StreamOptions& options, bool curves, std::size_t points, int ranks) {
+    constexpr std::size_t kBlocksPerRank = 4;
+    const std::size_t chosen = block_points_of(options, curves);
+    if (options.block_points > 0 || ranks == 1) return chosen;
+    return std::min(chosen, std::max<std::size_t>(std::size_t{1} << 16, points / (kBlocksPerRank * std::size_t(ranks))));
 }
 
 // The whole run on this rank, inside its arena.
@@ -818,7 +830,7 @@ StreamStats run(const ShareInput& input, const StreamOptions& options, const Sin
     report_progress(options, 0.1);
     std::optional<Blocks> blocks;
     try {
-        if (pass.points >= 3) blocks = make_blocks(pass, block_points_of(options, sinks.curves != nullptr));
+        if (pass.points >= 3) blocks = make_blocks(pass, rank_block_points(options, sinks.curves != nullptr, pass.points, ranks));
     } catch (const NotTileable&) {
     }
     const auto fall_back = [&] {

@@ -40,6 +40,7 @@ struct RankStats {
     std::uint64_t points_received = 0;  // points routed to it or fetched from other ranks
     std::uint64_t bytes_sent = 0;       // every byte it sent (routing, requests, replies, blocks to rank 0)
     std::uint64_t bytes_received = 0;
+    std::uint64_t gather_bytes = 0;     // of those, the block records sent to (received by) rank 0
     std::uint64_t fetch_rounds = 0;     // request and reply rounds for windows reaching past its blocks
     std::uint64_t fetched_cells = 0;    // occupancy cells whose points it fetched from other ranks
     std::uint64_t windows = 0, regrown = 0;

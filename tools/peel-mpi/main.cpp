@@ -126,6 +126,7 @@ std::string ranks_json(const mpi::RanksReport& report) {
             << ", \"block_points\": " << r.block_points << ", \"blocks\": " << r.blocks
             << ", \"points_sent\": " << r.points_sent << ", \"points_received\": " << r.points_received
             << ", \"bytes_sent\": " << r.bytes_sent << ", \"bytes_received\": " << r.bytes_received
+            << ", \"gather_bytes\": " << r.gather_bytes
             << ", \"fetch_rounds\": " << r.fetch_rounds << ", \"fetched_cells\": " << r.fetched_cells
             << ", \"windows\": " << r.windows << ", \"peak_rss_kb\": " << r.peak_rss_kb << ", \"seconds\": {";
         for (std::size_t s = 0; s < r.stages.size(); ++s)
