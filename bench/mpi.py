@@ -72,6 +72,8 @@ def mpi_row(args, source, out, n, ranks, threads, baseline, reference):
            "identical": filecmp.cmp(reference, out, shallow=False)}
     for r in every:
         row[f"rank{r['rank']}_rss_mib"] = round(r["peak_rss_kb"] / 1024)
+    first = next(r for r in every if r["rank"] == 0)
+    row["rank0_block_points"] = first["block_points"]
     for stage, seconds in rep["seconds"].items():
         if stage != "total":
             row[stage + "_s"] = round(seconds, 2)
@@ -116,6 +118,67 @@ def markdown(rows, load_before, load_after):
     for r in mpi:
         lines.append(f"| {r['points']:,} | {r['ranks']} x {r['threads']} | " +
                      " | ".join(f"{r[s]:.2f}" if s in r else "" for s in stages) + " |")
+    return "\n".join(lines)
+
+
+# The model's assumptions about the cluster (stated in the page it writes).
+NODES = 64
+MODEL_POINTS = 10**9
+CORES_PER_NODE = 32
+RANKS_PER_NODE = 4
+NETWORK_BYTES_PER_S = 10e9      # per node, each way (100 Gb/s InfiniBand, about 80 % of it)
+FILESYSTEM_BYTES_PER_S = 50e9   # the shared file system, all nodes together
+INPUT_BYTES_PER_POINT = 16      # NPY float64 x, y
+PASSES = 3                      # peel-mpi reads its share three times: bounds, counts, routing
+
+
+def model(rows):
+    """The 64-node model as a calculation from the measured 2 ranks x 1 thread row of the largest size."""
+    pair = [r for r in rows if r["run"] == "peel-mpi" and r["ranks"] == 2 and r["threads"] == 1]
+    four = [r for r in rows if r["run"] == "peel-mpi" and r["ranks"] == 4]
+    if not pair:
+        return "(no 2 ranks x 1 thread run measured)"
+    m = max(pair, key=lambda r: r["points"])
+    n = m["points"]
+    per_thread = m["rank0_block_points"] / m["peel_s"]  # points a second one thread peels (rank 0)
+    finish = n / (m.get("gather_s", 0) + m.get("merge_s", 0))  # points a second rank 0 finishes
+    exchanged = max(four, key=lambda r: r["points"])["exchange_bytes_per_point"] if four else m["exchange_bytes_per_point"]
+    gathered = m["gather_bytes_per_point"] * 2  # 2 ranks: half the records reach rank 0 by MPI
+    ranks = NODES * RANKS_PER_NODE
+    threads = CORES_PER_NODE // RANKS_PER_NODE
+    t_read = PASSES * INPUT_BYTES_PER_POINT * MODEL_POINTS / FILESYSTEM_BYTES_PER_S
+    # routing: at 4 ranks 3/4 of the points leave their rank; at 256 ranks nearly all do
+    route_bytes = exchanged / (3 / 4) * (ranks - 1) / ranks * MODEL_POINTS
+    t_route = route_bytes / (NODES * NETWORK_BYTES_PER_S)
+    t_peel = MODEL_POINTS / (ranks * threads * per_thread)
+    t_gather = max(MODEL_POINTS / finish, gathered * MODEL_POINTS / NETWORK_BYTES_PER_S)
+    total = t_read + t_route + t_peel + t_gather
+    lines = [
+        f"From the {n:,}-point 2 ranks x 1 thread run above: one thread peels {per_thread:,.0f} points/s "
+        f"(rank 0's block points over its peel seconds), rank 0 finishes {finish:,.0f} points/s (its gather and "
+        f"merge seconds over all points), {exchanged:.2f} bytes a point cross between ranks at 4 ranks and "
+        f"{gathered:.2f} bytes a point of block records go to rank 0.",
+        "",
+        f"Assumptions: {NODES} nodes of {CORES_PER_NODE} cores, {RANKS_PER_NODE} ranks x {threads} threads a node "
+        f"({ranks} ranks); peeling scales with threads as measured per thread (no contention: the machine "
+        f"measured here is shared, so its per-thread figure is low); {NETWORK_BYTES_PER_S / 1e9:.0f} GB/s a node "
+        f"each way; a shared file system of {FILESYSTEM_BYTES_PER_S / 1e9:.0f} GB/s; NPY input "
+        f"({INPUT_BYTES_PER_POINT} bytes a point) read {PASSES} times; `.edges` output.",
+        "",
+        "| stage | calculation | seconds |",
+        "|---|---|---:|",
+        f"| read | {PASSES} x {INPUT_BYTES_PER_POINT} B x 10^9 / {FILESYSTEM_BYTES_PER_S / 1e9:.0f} GB/s | {t_read:.1f} |",
+        f"| route | {exchanged:.2f} / (3/4) x (255/256) B x 10^9 / ({NODES} x {NETWORK_BYTES_PER_S / 1e9:.0f} GB/s) | "
+        f"{t_route:.1f} |",
+        f"| peel | 10^9 / ({ranks} x {threads} x {per_thread:,.0f}) | {t_peel:.1f} |",
+        f"| gather and merge on rank 0 | 10^9 / {finish:,.0f} (its network: {gathered:.2f} B x 10^9 / "
+        f"{NETWORK_BYTES_PER_S / 1e9:.0f} GB/s) | {t_gather:.1f} |",
+        f"| total | | {total:.1f} |",
+        "",
+        f"Rank 0's serial finish is {100 * t_gather / total:.0f} % of the total: the ordered gather, not the "
+        "peeling, bounds a run this wide. 64 x 10^9 points in one run is out of reach for another reason: ids are "
+        "32-bit, so a run holds at most 4.29 x 10^9 points; larger archives run as several regions.",
+    ]
     return "\n".join(lines)
 
 
@@ -168,6 +231,7 @@ def main():
         cmd = (f"python3 bench/mpi.py --sizes {args.sizes}{pair} --ranks {args.ranks} --threads {args.threads} "
                f"--memory {args.memory}")
         replace_doc_section("mpi", machine_line(cmd) + "\n\n" + table)
+        replace_doc_section("mpi-model", model(rows))
 
 
 if __name__ == "__main__":

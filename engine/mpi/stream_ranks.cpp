@@ -809,88 +809,120 @@ std::size_t rank_block_points(const StreamOptions& options, bool curves, std::si
     return std::min(chosen, std::max<std::size_t>(std::size_t{1} << 16, points / (kBlocksPerRank * std::size_t(ranks))));
 }
 
-// The whole run on this rank, inside its arena.
-StreamStats run(const ShareInput& input, const StreamOptions& options, const Sinks& sinks, RanksReport& report) {
-    const int rank = rank_of_world();
-    const int ranks = size_of_world();
-    StreamStats stats;
-    RankStats mine;
-    mine.rank = rank;
-    StageClock laps(mine.stages);
-    Failure failure;
-    FirstPass local_pass;
-    std::vector<Point> extremes;
-    guarded(failure, [&] { local_first_pass(input, rank, ranks, local_pass, extremes, mine); });
-    agree(failure);
-    const FirstPass pass = reduce_first_pass(local_pass, extremes);
-    if (input.points && pass.points != *input.points) agree(Failure{true, false, false, "the input changed while it was read"});
-    if (pass.points >= std::size_t{0xffffffffu}) throw RanksFailed("too many points for 32-bit ids", true);
-    stats.points = pass.points;
-    laps.lap("bounds");
-    report_progress(options, 0.1);
-    std::optional<Blocks> blocks;
-    try {
-        if (pass.points >= 3) blocks = make_blocks(pass, rank_block_points(options, sinks.curves != nullptr, pass.points, ranks));
-    } catch (const NotTileable&) {
+// One rank's run: its stages in order, each ending where the ranks agree
+// that none failed.
+class RankRun {
+public:
+    RankRun(const ShareInput& input, const StreamOptions& options, const Sinks& sinks)
+        : input_(input), options_(options), sinks_(sinks), rank_(rank_of_world()), ranks_(size_of_world()),
+          laps_(mine_.stages) {
+        mine_.rank = rank_;
     }
-    const auto fall_back = [&] {
-        in_memory_on_rank_0(input, options, sinks, stats);
-        stats.stages = mine.stages;
-        report = gather_report(mine);
-        return stats;
-    };
-    if (!blocks) return fall_back();
-    const Share share = share_of(pass.points, rank, ranks);
-    mine.share_points = share.last - share.first;
-    std::vector<std::uint64_t> counts(blocks->count(), 0);
-    HullCandidates candidates(pass.octagon);
-    guarded(failure, [&] { count_pass(input, share, *blocks, counts, candidates); });
-    agree(failure);
-    reduce_occupancy(*blocks, counts);
-    laps.lap("count");
-    HullCandidates all = gather_candidates(candidates, pass.octagon);
-    GlobalHull hull;
-    try {
-        hull = all.hull();
-    } catch (const NotTileable&) {
-        return fall_back();
+
+    // The whole run; rank 0 gets the stats and every rank's report.
+    StreamStats run(RanksReport& report) {
+        const FirstPass pass = first_pass();
+        std::optional<Blocks> blocks;
+        try {
+            if (pass.points >= 3) blocks = make_blocks(pass, rank_block_points(options_, curves(), pass.points, ranks_));
+        } catch (const NotTileable&) {
+        }
+        std::optional<GlobalHull> hull;
+        if (blocks) hull = count_and_hull(pass, *blocks);
+        if (!hull || !route_and_peel(*blocks, *hull)) in_memory_on_rank_0(input_, options_, sinks_, stats_);
+        report_progress(options_, 1.0);
+        stats_.stages = mine_.stages;
+        report = gather_report(mine_);
+        return stats_;
     }
-    stats.hull_vertices = hull.vertices.size();
-    laps.lap("hull");
-    const std::vector<int> owners = block_owners(counts, ranks);
-    const std::string folder = spill_folder(options);
-    std::optional<RankLists> lists;
-    guarded(failure, [&] { lists.emplace(folder, *blocks, owners, rank, ranks); });
-    agree(failure);
-    for (std::size_t b = lists->first(); b < lists->last(); ++b) {
-        mine.block_points += counts[b];
-        mine.blocks += counts[b] > 0;
+
+private:
+    bool curves() const { return sinks_.curves != nullptr; }
+
+    // The first pass of every rank, reduced.
+    FirstPass first_pass() {
+        FirstPass local;
+        std::vector<Point> extremes;
+        guarded(failure_, [&] { local_first_pass(input_, rank_, ranks_, local, extremes, mine_); });
+        agree(failure_);
+        const FirstPass pass = reduce_first_pass(local, extremes);
+        if (input_.points && pass.points != *input_.points)
+            agree(Failure{true, false, false, "the input changed while it was read"});
+        if (pass.points >= std::size_t{0xffffffffu}) throw RanksFailed("too many points for 32-bit ids", true);
+        stats_.points = pass.points;
+        share_ = share_of(pass.points, rank_, ranks_);
+        mine_.share_points = share_.last - share_.first;
+        laps_.lap("bounds");
+        report_progress(options_, 0.1);
+        return pass;
     }
-    route_pass(input, share, *blocks, *lists, options, failure, mine);
-    agree(failure);
-    laps.lap("route");
-    report_progress(options, 0.25);
-    std::optional<BlockRecords> records;
-    guarded(failure, [&] { records.emplace(folder); });
-    agree(failure);
-    const BlockLists block_lists = lists->block_lists();
-    const PeelContext context{*blocks, block_lists, hull, options, sinks.curves != nullptr};
-    RankPeel peel{context, *lists, *records, sinks.curves != nullptr, {}, {}, {}};
-    peel_rank(peel, counts, failure, mine);
-    agree(failure);
-    mine.windows = peel.local.windows;
-    mine.regrown = peel.local.regrown;
-    if (any_rank(failure.degenerate)) return fall_back();
-    laps.lap("peel");
-    reduce_window_stats(peel.local, stats);
-    stats.spill_bytes = sum_over_ranks(lists->bytes() + records->bytes());
-    gather_blocks(*blocks, counts, *lists, *records, sinks, options, stats, laps, failure, mine);
-    agree(failure);
-    report_progress(options, 1.0);
-    stats.stages = mine.stages;
-    report = gather_report(mine);
-    return stats;
-}
+
+    // The counting pass: the block counts and occupancy of all ranks, and the global hull (none: degenerate).
+    std::optional<GlobalHull> count_and_hull(const FirstPass& pass, Blocks& blocks) {
+        counts_.assign(blocks.count(), 0);
+        HullCandidates candidates(pass.octagon);
+        guarded(failure_, [&] { count_pass(input_, share_, blocks, counts_, candidates); });
+        agree(failure_);
+        reduce_occupancy(blocks, counts_);
+        laps_.lap("count");
+        HullCandidates all = gather_candidates(candidates, pass.octagon);
+        std::optional<GlobalHull> hull;
+        try {
+            hull = all.hull();
+        } catch (const NotTileable&) {
+            return std::nullopt;
+        }
+        stats_.hull_vertices = hull->vertices.size();
+        laps_.lap("hull");
+        return hull;
+    }
+
+    // Routes the points to their blocks' owners, peels every rank's blocks and
+    // gathers them on rank 0; false when a window is degenerate on the whole grid.
+    bool route_and_peel(const Blocks& blocks, const GlobalHull& hull) {
+        const std::vector<int> owners = block_owners(counts_, ranks_);
+        const std::string folder = spill_folder(options_);
+        std::optional<RankLists> lists;
+        guarded(failure_, [&] { lists.emplace(folder, blocks, owners, rank_, ranks_); });
+        agree(failure_);
+        for (std::size_t b = lists->first(); b < lists->last(); ++b) {
+            mine_.block_points += counts_[b];
+            mine_.blocks += counts_[b] > 0;
+        }
+        route_pass(input_, share_, blocks, *lists, options_, failure_, mine_);
+        agree(failure_);
+        laps_.lap("route");
+        report_progress(options_, 0.25);
+        std::optional<BlockRecords> records;
+        guarded(failure_, [&] { records.emplace(folder); });
+        agree(failure_);
+        const BlockLists block_lists = lists->block_lists();
+        const PeelContext context{blocks, block_lists, hull, options_, curves()};
+        RankPeel peel{context, *lists, *records, curves(), {}, {}, {}};
+        peel_rank(peel, counts_, failure_, mine_);
+        agree(failure_);
+        mine_.windows = peel.local.windows;
+        mine_.regrown = peel.local.regrown;
+        if (any_rank(failure_.degenerate)) return false;
+        laps_.lap("peel");
+        reduce_window_stats(peel.local, stats_);
+        stats_.spill_bytes = sum_over_ranks(lists->bytes() + records->bytes());
+        gather_blocks(blocks, counts_, *lists, *records, sinks_, options_, stats_, laps_, failure_, mine_);
+        agree(failure_);
+        return true;
+    }
+
+    const ShareInput& input_;
+    const StreamOptions& options_;
+    const Sinks& sinks_;
+    int rank_, ranks_;
+    StreamStats stats_;
+    RankStats mine_;
+    StageClock laps_;
+    Failure failure_;
+    Share share_;
+    std::vector<std::uint64_t> counts_;  // points per block, over all ranks
+};
 
 }  // namespace
 
@@ -907,7 +939,7 @@ int rank_count() { return size_of_world(); }
 StreamStats reconstruct_streaming_ranks(const ShareInput& input, const StreamOptions& options, const EdgeSink* edges,
                                         const CurvesSink* curves, RanksReport& report) {
     const Sinks sinks{edges, curves};
-    return run_in_arena(options.threads, [&] { return run(input, options, sinks, report); });
+    return run_in_arena(options.threads, [&] { return RankRun(input, options, sinks).run(report); });
 }
 
 void on_rank_0_then_agree(const std::function<void()>& step) {
