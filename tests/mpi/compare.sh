@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # peel-mpi against `peel reconstruct --stream` on one generated scene: the
-# .edges and .geojson bytes for 1, 2, 3 and 4 ranks (docs/mpi.md).
+# .edges and .geojson bytes for 1, 2, 3 and 4 ranks; for the scene "formats"
+# every other format the streaming path writes, on 1 and 3 ranks (docs/mpi.md).
 # usage: compare.sh PEEL PEEL_MPI MPIEXEC WORKDIR SCENE
 set -euo pipefail
 peel=$1 peel_mpi=$2 mpiexec=$3 work=$4/$5 scene=$5
@@ -28,14 +29,22 @@ make_scene() {
         "$peel" generate figure8 -o b --points 5000 --seed 12 --no-truth -q
         "$peel" generate mixed -o c --points 5000 --seed 13 --outliers 0.02 --npy --no-truth -q
         echo "a.npy b.xy c.npy --block-points 350" ;;
+    formats)  # a binary PLY input (peel's own .ply: read by record range, its edges after the points)
+        "$peel" generate mixed -o s --points 8000 --seed 9 --outliers 0.03 --npy --no-truth -q
+        "$peel" reconstruct s.npy -o s.ply --stream -q
+        echo "s.ply --block-points 300" ;;
     *) echo "unknown scene $scene" >&2; exit 2 ;;
     esac
 }
 
+formats="edges geojson" rank_counts="1 2 3 4"
+if [ "$scene" = formats ]; then
+    formats="obj ply csv wkt geojsonl png" rank_counts="1 3"
+fi
 read -r -a run_args <<< "$(make_scene)"
-for format in edges geojson; do
+for format in $formats; do
     "$peel" reconstruct "${run_args[@]}" --stream --threads 2 -q -o "peel.$format"
-    for ranks in 1 2 3 4; do
+    for ranks in $rank_counts; do
         "$mpiexec" --oversubscribe -np "$ranks" "$peel_mpi" reconstruct "${run_args[@]}" --threads 1 -q \
             -o "mpi$ranks.$format" --tmp "$work"
         if ! cmp "peel.$format" "mpi$ranks.$format"; then
@@ -47,5 +56,5 @@ for format in edges geojson; do
             exit 1
         fi
     done
-    echo "$scene .$format: 1-4 ranks equal peel --stream ($(wc -c < "peel.$format") bytes)"
+    echo "$scene .$format: $rank_counts ranks equal peel --stream ($(wc -c < "peel.$format") bytes)"
 done
