@@ -2,7 +2,8 @@
 # peel-mpi's failures: a bad value in the last rank's share (NPY, read by
 # record range; text, read whole by every rank) stops every rank with exit 1
 # and peel's message, and a spill folder that one rank cannot use (MPMD: that
-# rank alone gets another --tmp) does too; no output is left behind.
+# rank alone gets another --tmp: a missing folder, and as root a full 1 MB
+# tmpfs) does too; no output is left behind.
 # usage: faults.sh PEEL PEEL_MPI MPIEXEC WORKDIR
 set -uo pipefail
 peel=$1 peel_mpi=$2 mpiexec=$3 work=$4/faults
@@ -57,3 +58,22 @@ rc=$?
 grep -q "^peel-mpi: .*$work/missing" mpmd.err || fail "a missing --tmp on one rank: the message does not name it: $(cat mpmd.err)"
 [ ! -e mpmd.edges ] || fail "a missing --tmp on one rank left an output"
 echo "missing --tmp on rank 2: exit 1, '$(grep '^peel-mpi: ' mpmd.err)', no output"
+
+# One rank's spill folder is a full disk: a 1 MB tmpfs (root only, as test_faults does).
+"$peel" generate mixed -o big --points 300000 --seed 10 --npy --no-truth -q
+mkdir -p full
+if [ "$(id -u)" = 0 ] && mount -t tmpfs -o size=1m tmpfs full 2> /dev/null; then
+    "$mpiexec" --oversubscribe -np 2 "$peel_mpi" reconstruct big.npy --block-points 20000 -q -o full.edges --tmp tmp \
+        : -np 1 "$peel_mpi" reconstruct big.npy --block-points 20000 -q -o full.edges --tmp "$work/full" 2> full.err
+    rc=$?
+    left=$(ls -A full)
+    umount full
+    [ "$rc" = 1 ] || fail "a full --tmp on one rank: exit $rc: $(cat full.err)"
+    grep -q "^peel-mpi: spill file in $work/full: .*No space left on device" full.err ||
+        fail "a full --tmp on one rank: $(cat full.err)"
+    [ ! -e full.edges ] || fail "a full --tmp on one rank left an output"
+    [ -z "$left" ] || fail "a full --tmp on one rank left spill files there"
+    echo "full --tmp on rank 2: exit 1, '$(grep '^peel-mpi: ' full.err)', no output"
+else
+    echo "WARNING: cannot mount a 1 MB tmpfs here (needs root): a full --tmp on one rank not checked"
+fi
