@@ -16,6 +16,7 @@ usage: python3 bench/mpi.py [--sizes 10000000] [--pair-only 100000000] [--ranks 
 """
 
 import argparse
+import csv
 import filecmp
 import json
 import os
@@ -142,7 +143,8 @@ def model(rows):
     n = m["points"]
     per_thread = m["rank0_block_points"] / m["peel_s"]  # points a second one thread peels (rank 0)
     finish = n / (m.get("gather_s", 0) + m.get("merge_s", 0))  # points a second rank 0 finishes
-    exchanged = max(four, key=lambda r: r["points"])["exchange_bytes_per_point"] if four else m["exchange_bytes_per_point"]
+    wide = max(four, key=lambda r: r["points"]) if four else m
+    exchanged = wide["exchange_bytes_per_point"]
     gathered = m["gather_bytes_per_point"] * 2  # 2 ranks: half the records reach rank 0 by MPI
     ranks = NODES * RANKS_PER_NODE
     threads = CORES_PER_NODE // RANKS_PER_NODE
@@ -156,8 +158,9 @@ def model(rows):
     lines = [
         f"From the {n:,}-point 2 ranks x 1 thread run above: one thread peels {per_thread:,.0f} points/s "
         f"(rank 0's block points over its peel seconds), rank 0 finishes {finish:,.0f} points/s (its gather and "
-        f"merge seconds over all points), {exchanged:.2f} bytes a point cross between ranks at 4 ranks and "
-        f"{gathered:.2f} bytes a point of block records go to rank 0.",
+        f"merge seconds over all points) and {gathered:.2f} bytes a point of block records go to rank 0 (twice "
+        f"what rank 1 sent it); from the {wide['points']:,}-point run of {wide['ranks']} ranks, {exchanged:.2f} "
+        "bytes a point cross between ranks.",
         "",
         f"Assumptions: {NODES} nodes of {CORES_PER_NODE} cores, {RANKS_PER_NODE} ranks x {threads} threads a node "
         f"({ranks} ranks); peeling scales with threads as measured per thread (no contention: the machine "
@@ -167,10 +170,10 @@ def model(rows):
         "",
         "| stage | calculation | seconds |",
         "|---|---|---:|",
-        f"| read | {PASSES} x {INPUT_BYTES_PER_POINT} B x 10^9 / {FILESYSTEM_BYTES_PER_S / 1e9:.0f} GB/s | {t_read:.1f} |",
+        f"| read | {PASSES} x {INPUT_BYTES_PER_POINT} B x 10^9 / {FILESYSTEM_BYTES_PER_S / 1e9:.0f} GB/s | {t_read:.2f} |",
         f"| route | {exchanged:.2f} / (3/4) x (255/256) B x 10^9 / ({NODES} x {NETWORK_BYTES_PER_S / 1e9:.0f} GB/s) | "
-        f"{t_route:.1f} |",
-        f"| peel | 10^9 / ({ranks} x {threads} x {per_thread:,.0f}) | {t_peel:.1f} |",
+        f"{t_route:.2f} |",
+        f"| peel | 10^9 / ({ranks} x {threads} x {per_thread:,.0f}) | {t_peel:.2f} |",
         f"| gather and merge on rank 0 | 10^9 / {finish:,.0f} (its network: {gathered:.2f} B x 10^9 / "
         f"{NETWORK_BYTES_PER_S / 1e9:.0f} GB/s) | {t_gather:.1f} |",
         f"| total | | {total:.1f} |",
@@ -180,6 +183,21 @@ def model(rows):
         "32-bit, so a run holds at most 4.29 x 10^9 points; larger archives run as several regions.",
     ]
     return "\n".join(lines)
+
+
+def read_rows(path):
+    """The rows of a CSV this bench wrote, numbers and booleans as such."""
+    def value(text):
+        if text in ("True", "False"):
+            return text == "True"
+        for kind in (int, float):
+            try:
+                return kind(text)
+            except ValueError:
+                pass
+        return text
+    with open(path) as f:
+        return [{k: value(v) for k, v in row.items() if v != ""} for row in csv.DictReader(f)]
 
 
 def load():
@@ -198,7 +216,11 @@ def main():
     ap.add_argument("--peel-mpi", default=str(ROOT / "build" / "bin" / "peel-mpi"))
     ap.add_argument("--mpirun", default=shutil.which("mpirun") or "mpirun")
     ap.add_argument("--no-docs", action="store_true")
+    ap.add_argument("--model-only", action="store_true", help="rewrite only the model, from bench/results/mpi.csv")
     args = ap.parse_args()
+    if args.model_only:
+        replace_doc_section("mpi-model", model(read_rows(RESULTS / "mpi.csv")))
+        return
     if os.geteuid() == 0:  # Open MPI refuses root unless told
         os.environ.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     load_before = load()
