@@ -243,7 +243,9 @@ def main():
               for n in sizes for t in threads]
     series = [s for s in series if len(s[1]) > 1]
     if series:
-        hlines = [(f"peel --stream --threads 2, {r['points']:,}", r["wall_s"]) for r in rows if r["run"] == "peel --stream"]
+        swept = {n for n in sizes for name, _ in series if name.startswith(f"{n:,} ")}
+        hlines = [(f"peel --stream --threads 2, {r['points']:,}", r["wall_s"]) for r in rows
+                  if r["run"] == "peel --stream" and r["points"] in swept]
         line_plot(RESULTS / "mpi.svg", f"peel-mpi on one {os.cpu_count()}-core machine, --memory {args.memory}",
                   "ranks", "wall seconds", series, hlines=hlines)
     table = markdown(rows, load_before, load_after)
