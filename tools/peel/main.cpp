@@ -60,14 +60,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The output format: --format if given, else the extension of OUTPUT.
-io::Format output_format(const cli::ReconstructArgs& args) {
-    if (!args.format.empty()) return cli::format_option(args.format);
-    if (auto f = io::format_from_path(args.output)) return *f;
-    if (args.output == "-") throw cli::UsageError("-o - writes to standard output; name its format with --format");
-    throw cli::UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");
-}
-
 // Refuses outputs that are one of the inputs (same device and inode, links
 // followed) or one another, before anything is read or written.
 void refuse_clobbering(const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
@@ -103,45 +95,16 @@ void check_outputs(const std::vector<std::string>& inputs, const std::vector<std
     for (const std::string& output : outputs) io::check_output(output);
 }
 
-// Writes text to path atomically.
-void write_text_file(const std::string& path, const std::string& text) {
-    io::AtomicFile file(path);
-    file.write(text);
-    file.commit();
-}
-
-// The memory budget in MiB: --memory, else 80 % of the physical memory.
-std::size_t memory_budget_mb(const cli::ReconstructArgs& args) {
-    if (args.memory_mb > 0) return args.memory_mb;
-    const long pages = ::sysconf(_SC_PHYS_PAGES);
-    const long page_size = ::sysconf(_SC_PAGE_SIZE);
-    if (pages <= 0 || page_size <= 0) return std::size_t{1} << 20;
-    return static_cast<std::size_t>(double(pages) * double(page_size) * 0.8 / double(1 << 20));
-}
-
-// Why the streaming path cannot run these arguments; empty when it can.
-std::string streaming_blocker(const cli::ReconstructArgs& args, io::Format format) {
-    if (!io::StreamWriter::supports(format) && !io::streams_curves(format) && format != io::Format::png)
-        return "the streaming path does not write ." + std::string(io::format_name(format)) +
-               " (it draws every input point)";
-    if (args.engine.mu.on()) return "the streaming path has no --mu";
-    if (args.engine.theta.on()) return "the streaming path has no --theta";
-    if (args.engine.drop_chains) return "the streaming path has no --drop-chains";
-    if (args.engine.jump_ratio > 0.0) return "the streaming path has no --jump-ratio";
-    if (args.engine.path == Options::Path::global) return "--tiles 1 asks for the global path";
-    return "";
-}
-
 // True when the run takes the streaming path: asked for, or the input would not fit the budget.
 bool use_streaming(const cli::ReconstructArgs& args, io::Format format) {
-    const std::string blocker = streaming_blocker(args, format);
+    const std::string blocker = cli::streaming_blocker(args, format);
     if (args.stream) {
         if (!blocker.empty()) throw cli::UsageError("--stream: " + blocker);
         return true;
     }
     const std::uint64_t points = io::PointStream(args.inputs).estimated_points();
     const double need_mb = double(points) * double(kInMemoryBytesPerPoint) / double(1 << 20);
-    const std::size_t budget = memory_budget_mb(args);
+    const std::size_t budget = cli::memory_budget_mb(args);
     if (need_mb <= double(budget)) return false;
     if (blocker.empty()) return true;
     if (!args.quiet)
@@ -153,7 +116,7 @@ bool use_streaming(const cli::ReconstructArgs& args, io::Format format) {
 // Ends a streaming run: the progress line, the report and the summary.
 int finish_streaming(const cli::ReconstructArgs& args, const StreamStats& stats, cli::ProgressLine& progress) {
     progress.finish();
-    if (!args.report.empty()) write_text_file(args.report, cli::stream_report_json(args, stats));
+    if (!args.report.empty()) cli::write_text_file(args.report, cli::stream_report_json(args, stats));
     if (!args.quiet) std::cerr << cli::stream_summary_text(args, stats);
     return kExitOk;
 }
@@ -168,7 +131,7 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, const io:
     options.threads = args.engine.threads;
     options.tile_points = args.engine.tile_points;
     options.tmp_dir = args.tmp;
-    options.memory_mb = memory_budget_mb(args);
+    options.memory_mb = cli::memory_budget_mb(args);
     options.block_points = args.block_points;
     options.progress = [&](double done) { progress.update(done); };
     if (io::streams_curves(format)) {
@@ -209,7 +172,7 @@ int run_streaming(const cli::ReconstructArgs& args, io::Format format, const io:
 // `peel reconstruct`.
 int run_reconstruct(const std::vector<std::string_view>& argv) {
     cli::ReconstructArgs args = cli::parse_reconstruct(argv);
-    const io::Format format = output_format(args);
+    const io::Format format = cli::output_format(args);
     io::WriteOptions writing = cli::write_options(args, format);
     std::vector<std::string> outputs{args.output};
     if (!args.report.empty()) outputs.push_back(args.report);
@@ -252,7 +215,7 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     result.stats.stages.push_back(StageTime{"write", write_seconds + seconds_since(t0)});
     progress.finish();
 
-    if (!args.report.empty()) write_text_file(args.report, cli::report_json(args, result.stats));
+    if (!args.report.empty()) cli::write_text_file(args.report, cli::report_json(args, result.stats));
     if (!args.quiet) std::cerr << cli::summary_text(args, result.stats);
     return kExitOk;
 }

@@ -1,10 +1,13 @@
 // The writers' options and the CRS checks of `reconstruct` and `batch`.
 #include "outputs.hpp"
 
+#include <unistd.h>
+
 #include <iostream>
 #include <stdexcept>
 #include <vector>
 
+#include "peel/io/atomic_file.hpp"
 #include "peel/io/gis.hpp"
 #include "peel/io/point_stream.hpp"
 
@@ -70,6 +73,39 @@ io::WriteOptions write_options(const ReconstructArgs& args, io::Format format) {
     if (!args.svg_points.empty() && format != io::Format::svg && !args.quiet)
         std::cerr << "peel: warning: --svg-points applies to .svg; ." << io::format_name(format) << " ignores it\n";
     return options;
+}
+
+io::Format output_format(const ReconstructArgs& args) {
+    if (!args.format.empty()) return format_option(args.format);
+    if (auto f = io::format_from_path(args.output)) return *f;
+    if (args.output == "-") throw UsageError("-o - writes to standard output; name its format with --format");
+    throw UsageError("cannot tell the format of \"" + args.output + "\" from its extension; use --format");
+}
+
+std::size_t memory_budget_mb(const ReconstructArgs& args, double ranks_on_node) {
+    if (args.memory_mb > 0) return args.memory_mb;
+    const long pages = ::sysconf(_SC_PHYS_PAGES);
+    const long page_size = ::sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page_size <= 0) return std::size_t{1} << 20;
+    return static_cast<std::size_t>(double(pages) * double(page_size) * 0.8 / ranks_on_node / double(1 << 20));
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+    io::AtomicFile file(path);
+    file.write(text);
+    file.commit();
+}
+
+std::string streaming_blocker(const ReconstructArgs& args, io::Format format) {
+    if (!io::StreamWriter::supports(format) && !io::streams_curves(format) && format != io::Format::png)
+        return "the streaming path does not write ." + std::string(io::format_name(format)) +
+               " (it draws every input point)";
+    if (args.engine.mu.on()) return "the streaming path has no --mu";
+    if (args.engine.theta.on()) return "the streaming path has no --theta";
+    if (args.engine.drop_chains) return "the streaming path has no --drop-chains";
+    if (args.engine.jump_ratio > 0.0) return "the streaming path has no --jump-ratio";
+    if (args.engine.path == Options::Path::global) return "--tiles 1 asks for the global path";
+    return "";
 }
 
 }  // namespace peel::cli

@@ -3,6 +3,7 @@
 // that fail before anything is read.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "options.hpp"
@@ -12,6 +13,19 @@ namespace peel::cli {
 
 // The format --format names. Throws UsageError listing every format when it names none.
 io::Format format_option(const std::string& name);
+
+// The output format: --format if given, else the extension of OUTPUT. Throws UsageError.
+io::Format output_format(const ReconstructArgs& args);
+
+// The memory budget in MiB: --memory, else 80 % of the physical memory
+// shared by ranks_on_node runs (peel-mpi's ranks on one node).
+std::size_t memory_budget_mb(const ReconstructArgs& args, double ranks_on_node = 1.0);
+
+// Why the streaming path cannot run these arguments; empty when it can.
+std::string streaming_blocker(const ReconstructArgs& args, io::Format format);
+
+// Writes text to path atomically (a temporary file renamed into place).
+void write_text_file(const std::string& path, const std::string& text);
 
 // True for the formats that carry a CRS given by the inputs (GeoJSON only takes one given by --crs).
 bool carries_crs(io::Format format);
