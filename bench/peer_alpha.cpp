@@ -62,7 +62,8 @@ PeerOutput sweep(AlphaShape& as, const PeerInput& in) {
             if (f1 < best_f1) continue;  // distances only for contenders: they cost more
             const double rms = score_against_truth(in, edges, true).rms;
             if (f1 == best_f1 && !(rms < best_rms)) continue;
-            best_f1 = f1, best_rms = rms;
+            best_f1 = f1;
+            best_rms = rms;
             best = {std::move(edges), describe(as.get_alpha(), mode, true)};
         }
     }

@@ -42,7 +42,10 @@ PeerOutput run_otr(const PeerInput& in, const std::vector<double>& keep) {
     std::size_t vertices = pts.size();
     for (double f : order) {
         const auto target = std::max<std::size_t>(2, static_cast<std::size_t>(std::llround(f * static_cast<double>(pts.size()))));
-        if (target < vertices) otr.run(static_cast<unsigned>(vertices - target)), vertices = target;
+        if (target < vertices) {
+            otr.run(static_cast<unsigned>(vertices - target));
+            vertices = target;
+        }
         std::vector<Edge> edges = current_edges(otr, in.points);
         const double rms = in.truth ? score_against_truth(in, edges, true).rms : 0.0;
         if (!best.parameters.empty() && !(rms < best_rms)) continue;

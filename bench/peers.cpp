@@ -75,7 +75,8 @@ Args parse(int argc, char** argv) {
         else positional.push_back(arg);
     }
     if (positional.size() != 2) throw UsageError("expected a METHOD and one INPUT");
-    a.method = positional[0], a.input = positional[1];
+    a.method = positional[0];
+    a.input = positional[1];
     if (a.method != "otr" && a.method != "alpha") throw UsageError("unknown method \"" + a.method + "\"");
     if (a.output.empty()) throw UsageError("needs -o OUTPUT");
     return a;
@@ -86,7 +87,12 @@ class PointGrid {
 public:
     explicit PointGrid(const std::vector<Point>& points) : points_(points) {
         double x1 = -kInf, y1 = -kInf;
-        for (const Point& p : points) x0_ = std::min(x0_, p.x), y0_ = std::min(y0_, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+        for (const Point& p : points) {
+            x0_ = std::min(x0_, p.x);
+            y0_ = std::min(y0_, p.y);
+            x1 = std::max(x1, p.x);
+            y1 = std::max(y1, p.y);
+        }
         const double side = std::max({x1 - x0_, y1 - y0_, 1e-300});
         n_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::sqrt(static_cast<double>(points.size()) / 2.0)));
         cell_ = side / static_cast<double>(n_) * (1.0 + 1e-9);
@@ -124,7 +130,10 @@ private:
         for (std::size_t k = start_[cell]; k < start_[cell + 1]; ++k) {
             const Point& p = points_[ids_[k]];
             const double d = std::hypot(p.x - x.x, p.y - x.y);
-            if (d < best || (d == best && ids_[k] < id)) best = d, id = ids_[k];
+            if (d < best || (d == best && ids_[k] < id)) {
+                best = d;
+                id = ids_[k];
+            }
         }
     }
 

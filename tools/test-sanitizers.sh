@@ -5,7 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 flags="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DPEEL_BUILD_BENCH=OFF -DPEEL_WITH_PYTHON=OFF \
+# peel-mpi is left out here: LeakSanitizer reports Open MPI's own allocations
+# (MPI_Init keeps them to the end); the MPI tests run in the Release suite.
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DPEEL_BUILD_BENCH=OFF -DPEEL_WITH_PYTHON=OFF -DPEEL_WITH_MPI=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" > build-asan.log 2>&1 \
   || { cat build-asan.log; exit 1; }
 cmake --build build-asan -j"$(nproc)" >> build-asan.log 2>&1 || { tail -50 build-asan.log; exit 1; }

@@ -26,7 +26,8 @@ void CurveFeed::add(const BlockCurveInput& in) {
     for (std::size_t i = 0; i < in.edges.size(); ++i) {
         const Edge& e = in.edges[i];
         pieces_.add_edge(e.a, in.edge_xy[2 * i], e.b, in.edge_xy[2 * i + 1]);
-        count_edge_end(e.a), count_edge_end(e.b);
+        count_edge_end(e.a);
+        count_edge_end(e.b);
     }
     std::vector<PointId> waiting;
     for (const auto& [v, block] : in.waiting) {

@@ -50,7 +50,8 @@ void CurveStore::add_curve(CurveKind kind, std::span<PointId> ids, std::span<Poi
         std::rotate(ids.begin(), ids.begin() + first, ids.end());
         std::rotate(xy.begin(), xy.begin() + first, xy.end());
     } else if (lex_less(xy.back(), xy.front())) {
-        std::reverse(ids.begin(), ids.end()), std::reverse(xy.begin(), xy.end());
+        std::reverse(ids.begin(), ids.end());
+        std::reverse(xy.begin(), xy.end());
     }
     Entry e{xy[0], curves_.size() + buffer_.size(), static_cast<std::uint32_t>(n), kNone, false};
     if (kind == CurveKind::closed) {
@@ -124,7 +125,8 @@ void CurveStore::nest_band(const std::vector<NestRecord>& edges, std::vector<Nes
 }
 
 void CurveStore::read(const Entry& e, std::vector<PointId>& ids, std::vector<Point>& xy) const {
-    ids.resize(e.count), xy.resize(e.count);
+    ids.resize(e.count);
+    xy.resize(e.count);
     curves_.read(e.offset, ids.data(), e.count * sizeof(PointId));
     curves_.read(e.offset + e.count * sizeof(PointId), xy.data(), e.count * sizeof(Point));
     if (e.closed != kNone && e.ccw != (depth(e.closed) % 2 == 0)) {
@@ -183,7 +185,10 @@ void CurveStore::for_each_shape(const std::function<void(const Curve&, std::span
         }
         std::size_t count = 0;
         for (; next_hole < holes.size() && holes[next_hole].first == k; ++next_hole, ++count) {
-            if (hole_ids.size() <= count) hole_ids.emplace_back(), hole_xy.emplace_back();
+            if (hole_ids.size() <= count) {
+                hole_ids.emplace_back();
+                hole_xy.emplace_back();
+            }
             const Entry& h = index_[order_[holes[next_hole].second]];
             read(h, hole_ids[count], hole_xy[count]);
         }
@@ -204,8 +209,12 @@ void CurveStore::for_each_isolated(
         std::vector<SpilledPoint> points = isolated_lists_.read(k);
         if (points.empty()) continue;
         std::sort(points.begin(), points.end(), [](const SpilledPoint& l, const SpilledPoint& r) { return l.id < r.id; });
-        ids.resize(points.size()), xy.resize(points.size());
-        for (std::size_t i = 0; i < points.size(); ++i) ids[i] = points[i].id, xy[i] = points[i].xy;
+        ids.resize(points.size());
+        xy.resize(points.size());
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            ids[i] = points[i].id;
+            xy[i] = points[i].xy;
+        }
         visit(ids, xy);
     }
 }

@@ -42,7 +42,9 @@ void pack(std::span<const SpilledPoint> points, std::vector<char>& bytes) {
     bytes.resize(points.size() * kRecordBytes);
     char* out = bytes.data();
     for (const SpilledPoint& p : points) {
-        std::memcpy(out, &p.xy.x, 8), std::memcpy(out + 8, &p.xy.y, 8), std::memcpy(out + 16, &p.id, 4);
+        std::memcpy(out, &p.xy.x, 8);
+        std::memcpy(out + 8, &p.xy.y, 8);
+        std::memcpy(out + 16, &p.id, 4);
         out += kRecordBytes;
     }
 }
@@ -52,7 +54,9 @@ void unpack(const std::vector<char>& bytes, std::vector<SpilledPoint>& points) {
     points.resize(bytes.size() / kRecordBytes);
     const char* in = bytes.data();
     for (SpilledPoint& p : points) {
-        std::memcpy(&p.xy.x, in, 8), std::memcpy(&p.xy.y, in + 8, 8), std::memcpy(&p.id, in + 16, 4);
+        std::memcpy(&p.xy.x, in, 8);
+        std::memcpy(&p.xy.y, in + 8, 8);
+        std::memcpy(&p.id, in + 16, 4);
         in += kRecordBytes;
     }
 }

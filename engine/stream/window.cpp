@@ -30,7 +30,9 @@ struct ByPosition {
     ByPosition(const CellBins& bins, const Window& window)
         : id(bins.xy.size()), own(bins.xy.size()), check(bins.xy.size()) {
         tbb::parallel_for(std::size_t{0}, bins.xy.size(), [&](std::size_t k) {
-            id[k] = window.id[bins.id[k]], own[k] = window.own[bins.id[k]], check[k] = window.check[bins.id[k]];
+            id[k] = window.id[bins.id[k]];
+            own[k] = window.own[bins.id[k]];
+            check[k] = window.check[bins.id[k]];
         });
     }
 };
@@ -189,7 +191,8 @@ std::size_t run_tiles(const CellBins& bins, const HullEdges& hull, const std::ve
 
 // Appends the coordinates of p and q in the id order of their edge.
 void push_ends(std::vector<Point>& xy, PointId p, const Point& p_xy, PointId q, const Point& q_xy) {
-    xy.push_back(p < q ? p_xy : q_xy), xy.push_back(p < q ? q_xy : p_xy);
+    xy.push_back(p < q ? p_xy : q_xy);
+    xy.push_back(p < q ? q_xy : p_xy);
 }
 
 // Sorts the choices of the decided vertices at bin positions [begin, end)
@@ -213,7 +216,10 @@ void collect_range(const CellBins& bins, const ByPosition& at, const WindowCheck
                 if (with_xy) push_ends(out.deferred_xy, at.id[k], bins.xy[k], at.id[c], bins.xy[c]);
             } else if (at.id[k] < at.id[c] && shortest.keeps(c, k)) {
                 out.edges.push_back(Edge{at.id[k], at.id[c]});
-                if (with_xy) out.edge_xy.push_back(bins.xy[k]), out.edge_xy.push_back(bins.xy[c]);
+                if (with_xy) {
+                    out.edge_xy.push_back(bins.xy[k]);
+                    out.edge_xy.push_back(bins.xy[c]);
+                }
             }
         }
     }
