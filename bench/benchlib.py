@@ -47,3 +47,12 @@ def write_rows_csv(path, rows):
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
+
+
+def mixed_npy_scene(peel, tmp, n):
+    """The NPY file of a generated mixed scene of n points (5 % outliers, seed 1), made once per folder."""
+    prefix = os.path.join(tmp, f"mixed{n}")
+    if not os.path.exists(prefix + ".npy"):
+        subprocess.run([peel, "generate", "mixed", "--points", str(n), "--outliers", "0.05", "--seed", "1",
+                        "--npy", "--no-truth", "-o", prefix, "-q"], check=True)
+    return prefix + ".npy"

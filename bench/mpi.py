@@ -28,20 +28,11 @@ import tempfile
 
 sys.dont_write_bytecode = True  # no bench/__pycache__
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from benchlib import machine_line, replace_doc_section, run_measured, write_rows_csv  # noqa: E402
+from benchlib import machine_line, mixed_npy_scene, replace_doc_section, run_measured, write_rows_csv  # noqa: E402
 from svgplot import line_plot  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "bench" / "results"
-
-
-def scene(peel, tmp, n):
-    """The NPY file of a generated mixed scene of n points."""
-    prefix = os.path.join(tmp, f"mixed{n}")
-    if not os.path.exists(prefix + ".npy"):
-        subprocess.run([peel, "generate", "mixed", "--points", str(n), "--outliers", "0.05", "--seed", "1",
-                        "--npy", "--no-truth", "-o", prefix, "-q"], check=True)
-    return prefix + ".npy"
 
 
 def peel_row(peel, source, out, n, memory_mb):
@@ -84,7 +75,7 @@ def mpi_row(args, source, out, n, ranks, threads, baseline, reference):
 
 def sweep(args, tmp, n, ranks_list, threads_list):
     """The rows of one size."""
-    source = scene(args.peel, tmp, n)
+    source = mixed_npy_scene(args.peel, tmp, n)
     reference = os.path.join(tmp, f"peel{n}.edges")
     base = peel_row(args.peel, source, reference, n, args.memory)
     print(base, flush=True)

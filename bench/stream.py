@@ -24,25 +24,16 @@ import tempfile
 
 sys.dont_write_bytecode = True  # no bench/__pycache__
 sys.path.insert(0, str(pathlib.Path(__file__).parent))
-from benchlib import machine_line, replace_doc_section, run_measured  # noqa: E402
+from benchlib import machine_line, mixed_npy_scene, replace_doc_section, run_measured  # noqa: E402
 from svgplot import line_plot  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "bench" / "results"
 
 
-def scene(peel, tmp, n):
-    """The NPY file of a generated mixed scene of n points."""
-    prefix = os.path.join(tmp, f"mixed{n}")
-    if not os.path.exists(prefix + ".npy"):
-        subprocess.run([peel, "generate", "mixed", "--points", str(n), "--outliers", "0.05", "--seed", "1",
-                        "--npy", "--no-truth", "-o", prefix, "-q"], check=True)
-    return prefix + ".npy"
-
-
 def run(peel, tmp, n, path, fmt, options):
     """One reconstruct run; returns its result row and output path."""
-    source = scene(peel, tmp, n)
+    source = mixed_npy_scene(peel, tmp, n)
     out = os.path.join(tmp, f"mixed{n}.{path}.{fmt}")
     report = os.path.join(tmp, "report.json")
     wall, rss = run_measured([peel, "reconstruct", source, "-o", out, "--report", report, "-q"] + options)
