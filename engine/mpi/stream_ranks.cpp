@@ -18,7 +18,6 @@
 #include <new>
 #include <sstream>
 
-#include <tbb/parallel_for.h>
 
 #include "engine/pipeline/arena.hpp"
 #include "engine/pipeline/stages.hpp"
@@ -172,23 +171,15 @@ std::runtime_error input_changed() { return std::runtime_error("the input change
 void count_pass(const ShareInput& input, Share share, Blocks& blocks, std::vector<std::uint64_t>& counts,
                 HullCandidates& candidates) {
     const Grid& g = blocks.occupancy.grid;
-    std::vector<std::uint32_t> column, row;
-    std::vector<char> candidate;
+    ChunkCells cells;
     std::uint64_t next_id = share.first;
     input.scan(share.first, share.last, [&](std::span<const Point> chunk) {
         if (chunk.size() > share.last - next_id) throw input_changed();
-        column.resize(chunk.size());
-        row.resize(chunk.size());
-        candidate.resize(chunk.size());
-        tbb::parallel_for(std::size_t{0}, chunk.size(), [&](std::size_t i) {
-            column[i] = g.column(chunk[i].x);
-            row[i] = g.row(chunk[i].y);
-            candidate[i] = candidates.may_be_on_hull(chunk[i]);
-        });
+        cells.locate(g, candidates, chunk);
         for (std::size_t i = 0; i < chunk.size(); ++i, ++next_id) {
-            blocks.occupancy.mark(blocks.occupancy.cell(column[i], row[i]));
-            ++counts[blocks.block_of(column[i], row[i])];
-            if (candidate[i]) candidates.add(chunk[i], static_cast<PointId>(next_id));
+            blocks.occupancy.mark(blocks.occupancy.cell(cells.column[i], cells.row[i]));
+            ++counts[blocks.block_of(cells.column[i], cells.row[i])];
+            if (cells.candidate[i]) candidates.add(chunk[i], static_cast<PointId>(next_id));
         }
         candidates.reduce_when_large();
     });

@@ -168,7 +168,10 @@ PointIndex::PointIndex(std::vector<Point> points, double cell_side) : impl_(std:
     impl_->points = std::move(points);
     if (impl_->points.empty()) return;
     if (cell_side > 0.0 && std::isfinite(cell_side)) impl_->grid = Grid::build(impl_->points, cell_side);
-    if (impl_->grid) return;
+    if (impl_->grid) {
+        std::vector<Point>().swap(impl_->points);  // the grid holds its own copy, in cell order
+        return;
+    }
     // Point is two packed doubles: the copy doubles as FLANN's row-major N x 2 matrix.
     static_assert(sizeof(Point) == 2 * sizeof(double));
     flann::Matrix<double> data(reinterpret_cast<double*>(impl_->points.data()), impl_->points.size(), 2);

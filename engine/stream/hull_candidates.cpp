@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include <tbb/parallel_for.h>
+
 #include "engine/tile/grid.hpp"
 
 namespace peel::stream {
@@ -79,6 +81,17 @@ void HullCandidates::reduce() {
         // collinear so far: nothing to drop yet
     }
     cap_ = std::max(cap_, 2 * xy_.size());
+}
+
+void ChunkCells::locate(const Grid& g, const HullCandidates& candidates, std::span<const Point> chunk) {
+    column.resize(chunk.size());
+    row.resize(chunk.size());
+    candidate.resize(chunk.size());
+    tbb::parallel_for(std::size_t{0}, chunk.size(), [&](std::size_t i) {
+        column[i] = g.column(chunk[i].x);
+        row[i] = g.row(chunk[i].y);
+        candidate[i] = candidates.may_be_on_hull(chunk[i]);
+    });
 }
 
 }  // namespace peel::stream

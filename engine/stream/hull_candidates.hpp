@@ -3,10 +3,12 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
 #include "engine/stream/window.hpp"
+#include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
 #include "peel/types.hpp"
 
@@ -55,6 +57,17 @@ private:
     std::vector<Point> xy_;
     std::vector<PointId> id_;
     std::size_t cap_;
+};
+
+// Where each point of a chunk of the input falls (its occupancy cell's column
+// and row) and whether it may be a hull point: the per-point work of the
+// passes that spill or route the input, done in parallel before their serial loop.
+struct ChunkCells {
+    std::vector<std::uint32_t> column, row;
+    std::vector<char> candidate;
+
+    // Fills the three for chunk, cells of grid g.
+    void locate(const Grid& g, const HullCandidates& candidates, std::span<const Point> chunk);
 };
 
 }  // namespace peel::stream

@@ -9,7 +9,6 @@
 #include <optional>
 #include <stdexcept>
 
-#include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
 #include "engine/pipeline/arena.hpp"
@@ -34,27 +33,19 @@ void second_pass(const PointScan& scan, std::size_t points, Blocks& blocks, Page
     const auto changed = [] { return std::runtime_error("the input changed between the streaming path's two passes"); };
     const Grid& g = blocks.occupancy.grid;
     const std::size_t n_blocks = blocks.count();
-    std::vector<std::uint32_t> column, row;
-    std::vector<char> candidate;
+    ChunkCells cells;
     PointId next_id = 0;
     scan([&](std::span<const Point> chunk) {
         if (chunk.size() > points - next_id) throw changed();
-        column.resize(chunk.size());
-        row.resize(chunk.size());
-        candidate.resize(chunk.size());
-        tbb::parallel_for(std::size_t{0}, chunk.size(), [&](std::size_t i) {
-            column[i] = g.column(chunk[i].x);
-            row[i] = g.row(chunk[i].y);
-            candidate[i] = candidates.may_be_on_hull(chunk[i]);
-        });
+        cells.locate(g, candidates, chunk);
         for (std::size_t i = 0; i < chunk.size(); ++i, ++next_id) {
-            const std::uint32_t x = column[i], y = row[i];
+            const std::uint32_t x = cells.column[i], y = cells.row[i];
             blocks.occupancy.mark(blocks.occupancy.cell(x, y));
             const SpilledPoint p{chunk[i], next_id};
             const std::size_t own = blocks.block_of(x, y);
             store.add(own, p);
             blocks.for_each_halo_block(x, y, own, [&](std::size_t b) { store.add(n_blocks + b, p); });
-            if (candidate[i]) candidates.add(chunk[i], next_id);
+            if (cells.candidate[i]) candidates.add(chunk[i], next_id);
         }
         candidates.reduce_when_large();
     });
