@@ -186,6 +186,38 @@ TEST_CASE("mu: the centres follow the greedy rule and the retained set rule", "[
     }
 }
 
+TEST_CASE("mu: the net is the greedy rule over the flowers, then over the other vertices", "[noise]") {
+    const auto s = scene("circles", 2500, 1.0, 0.0, 7);
+    const auto adjacent = delaunay_neighbours(s.points);
+    std::vector<PointId> flowers, others;
+    for (PointId v = 0; v < s.points.size(); ++v)
+        (is_flower(s.points, v, adjacent[v]) ? flowers : others).push_back(v);
+    REQUIRE(!flowers.empty());
+    for (double mu : {0.5, 2.0, 6.0}) {
+        INFO("mu " << mu);
+        Options options = with({Mode::value, mu}, {});
+        const std::vector<PointId> flower_centres = simplify(s.points, options).centres;
+        options.net = true;
+        const Simplification r = simplify(s.points, options);
+        // The flowers' centres first; then each other vertex farther than μ from every centre so far, in greedy order.
+        std::vector<PointId> open;
+        for (PointId p : others)
+            if (std::none_of(flower_centres.begin(), flower_centres.end(),
+                             [&](PointId c) { return squared_length(s.points[p], s.points[c]) <= mu * mu; }))
+                open.push_back(p);
+        std::vector<PointId> expected = brute_centres(s.points, open, mu);
+        CHECK(r.stats.net_centres == expected.size());
+        expected.insert(expected.end(), flower_centres.begin(), flower_centres.end());
+        std::sort(expected.begin(), expected.end());
+        REQUIRE(r.centres == expected);
+        // A μ-net: every vertex within μ of a centre, the centres more than μ apart.
+        for (PointId p = 0; p < s.points.size(); ++p)
+            REQUIRE(std::any_of(r.centres.begin(), r.centres.end(),
+                                [&](PointId c) { return squared_length(s.points[p], s.points[c]) <= mu * mu; }));
+        CHECK(r.removed.size() == s.points.size() - r.centres.size());
+    }
+}
+
 TEST_CASE("mu: reconstruct runs Steps 1-2 on the retained set only", "[noise]") {
     const auto s = scene("mixed", 3000, 2.0, 0.0, 3);
     const Reconstruction r = reconstruct(s.points, with({Mode::value, 1.5}, {}));
@@ -526,6 +558,25 @@ TEST_CASE("theta: a figure eight's lobes are faces, a ring inside a lobe its hol
 // Regression: a band of half-width 1.5 around a ring of radius 50, 4000 points
 // (about 19 sample spacings thick): --mu auto stopped at 4x with 34 fragments
 // when it required each larger μ to cut the fragments by a quarter.
+// Regression: the flowers of a band one spacing thin are sparse, so the centres
+// alone left its stretches without flowers out, and --mu auto returned 6 of the
+// 18 rings of this scene with 46 fragments (bridges between nested rings); the
+// net's centres cover the band.
+TEST_CASE("mu auto: a thin band around nested rings comes back as every ring", "[noise][regression]") {
+    const auto s = scene("mixed", 10000, 1.0, 0.0, 1);
+    const Reconstruction global = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 1));
+    verify_reconstruction(s.points, global);
+    INFO(global.stats.mu_choice);
+    CHECK(global.stats.net_centres > 0);
+    CHECK(global.stats.closed_curves == s.closed_curves);
+    CHECK(global.stats.open_curves + global.stats.isolated_points == 0);
+    for (unsigned threads : {1u, 2u})
+        REQUIRE(same_result(global, reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0, 700, threads))));
+    Options fixed = with({Mode::value, global.stats.mu}, {}, 0, 700);
+    fixed.net = true;  // --mu Nx --net repeats auto's choice
+    REQUIRE(reconstruct(s.points, fixed).edges == global.edges);
+}
+
 TEST_CASE("mu auto: a thick band around a ring comes out as one ring", "[noise][regression]") {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> angle(0.0, 2.0 * std::acos(-1.0)), across(-1.5, 1.5);

@@ -23,7 +23,7 @@ constexpr double kMaxReach = 4.0;
 
 // The fit's windows: Gaussians of these σ (in μ) along the curve, cut at
 // kFitReach σ; a window needs a weight of kFitMinWeight; kFitAgreement: see fitted().
-constexpr std::array<double, 3> kFitSigmas{0.75, 0.75 * 1.4142135623730951, 1.5};
+constexpr std::array<double, 6> kFitSigmas{0.75, 0.75 * 1.4142135623730951, 1.5, 1.5 * 1.4142135623730951, 3.0, 3.0 * 1.4142135623730951};
 constexpr double kFitReach = 2.5;
 constexpr double kFitMinWeight = 6.0;
 constexpr double kFitAgreement = 2.0;
@@ -62,12 +62,15 @@ std::vector<Point> resampled(std::span<const Point> points, std::span<const Poin
     return out;
 }
 
-// The unit normal at vertex i of a resampled curve (from its neighbours; an
-// open curve's ends use their one edge); (0, 0) where the neighbours coincide.
+// The unit normal at vertex i of a resampled curve, from the vertices
+// kRefineSubdivision steps before and after it (about a coarse edge each way,
+// so that a coarse vertex where the centres' polygon folds back gets the
+// band's direction, not the fold's; an open curve's ends take what there is);
+// (0, 0) where those vertices coincide.
 Point normal_at(std::span<const Point> curve, std::size_t i, bool closed) {
-    const std::size_t n = curve.size();
-    const Point& before = closed ? curve[(i + n - 1) % n] : curve[i == 0 ? 0 : i - 1];
-    const Point& after = closed ? curve[(i + 1) % n] : curve[i + 1 == n ? i : i + 1];
+    const std::size_t n = curve.size(), k = std::min(kRefineSubdivision, (n - 1) / 2 + 1);
+    const Point& before = closed ? curve[(i + n - k % n) % n] : curve[i < k ? 0 : i - k];
+    const Point& after = closed ? curve[(i + k) % n] : curve[std::min(n - 1, i + k)];
     const double tx = after.x - before.x, ty = after.y - before.y, length = std::hypot(tx, ty);
     if (!(length > 0.0) || !std::isfinite(length)) return {0.0, 0.0};
     return {-ty / length, tx / length};
@@ -247,7 +250,8 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
                             double mu) {
     std::vector<Point> indexed(vertices.size());
     for (std::size_t i = 0; i < vertices.size(); ++i) indexed[i] = points[vertices[i]];
-    const PointIndex index(indexed, mu);  // cells of side μ: the mean's first disc, a ninth of the fit's
+    const PointIndex index(indexed, mu);  // cells of side μ: the mean's first disc
+    const PointIndex wide(indexed, fit_reach(mu));  // cells of a fit's reach: the blocks' queries
     RefinedCurves refined = resampled_curves(points, coarse, mu);
     const std::vector<VertexRun> runs = vertex_runs(refined.curves);
     std::vector<Point> pulled_points(refined.points.size());
@@ -263,7 +267,7 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
         const VertexRun& run = runs[k];
         const std::span<const Point> curve = run.curve(pulled_points);
         std::vector<std::uint32_t>& candidates = candidate_scratch.local();
-        nearby_points(index, curve.subspan(run.first, run.last - run.first), mu, candidates);
+        nearby_points(wide, curve.subspan(run.first, run.last - run.first), mu, candidates);
         for (std::size_t i = run.first; i < run.last; ++i)
             refined.points[run.start + i] =
                 fitted(index, indexed, candidates, curve[i], normal_at(curve, i, run.closed), mu, scratch.local());

@@ -19,7 +19,7 @@
 namespace peel {
 
 // Vertices each coarse edge becomes at least.
-constexpr std::size_t kRefineSubdivision = 4;
+constexpr std::size_t kRefineSubdivision = 2;
 
 // The curves moved onto the band's middle. vertices: the input ids the mean
 // is taken over (duplicates left out), ascending. Deterministic: every vertex

@@ -20,23 +20,14 @@ namespace {
 // isolated points); see choose_mu.
 constexpr double kAutoMuMultiples[] = {2, 3, 4, 6, 8, 12, 16, 24, 32};
 
-// A μ is only a candidate of `--mu auto` when its centres cover the input: at
-// most kMaxFarFraction of the vertices lies farther than kCoverReach μ from
-// every centre. A clean stretch of curve has no flowers, so the centres alone
-// would drop it; inside a noise band every point is that close to a centre.
-constexpr double kCoverReach = 4.0;
-constexpr double kMaxFarFraction = 0.02;
-
-// `--mu auto` goes on to a larger μ while it cuts the fragments and keeps the
-// curves' length: a larger μ that mends a broken band joins pieces and
-// straightens the zig-zag of the centres a little (Figure 20c: 3675, 3019,
-// 2820 from 2x to 4x), one that merges nearby curves or rubs out small ones
-// loses a curve's length at once. It stops where a try keeps less than this
-// share of the last one's length. A try is kept only when it cuts the kept
-// one's fragments by kMinFragmentCut (a μ past the band's width merges curves
-// more than it mends them: on the mixed scene at 2·10^4 points, 82, 78, 71
-// fragments from 8x to 16x while rings merge; a thick ring's 44, 34, 11, 8, 0).
-constexpr double kMinLengthKept = 0.8;
+// `--mu auto` goes on to a larger μ while it cuts the fragments: a try is kept
+// only when it cuts the kept one's fragments by kMinFragmentCut (a μ past the
+// band's width merges curves more than it mends them: on the mixed scene at
+// 4·10^4 points and half-width 4, 169, 76, 161, 183 fragments from 4x to 12x).
+// (A rule on the curves' length as well, to stop where nearby curves merge,
+// stopped the net's tries early: the net of a thick band at a small μ fills
+// it in two dimensions, and its length falls fast as μ grows, 818, 668, 578,
+// 456 from 2x to 6x on a ring of half-width 1.5.)
 constexpr double kMinFragmentCut = 0.2;
 // Tries in a row that may cut less before `--mu auto` stops: the fragments of
 // the smaller μ are few and noisy (a thick ring's 40, 33, then 11).
@@ -102,35 +93,19 @@ Reconstruction plain_try(std::span<const Point> points, const Options& options, 
 // The pieces a reconstruction breaks into: open curves and isolated points.
 std::size_t fragments(const Stats& s) { return s.open_curves + s.isolated_points; }
 
-// The total length of edges.
-double edge_length(std::span<const Point> points, std::span<const Edge> edges) {
-    double length = 0.0;
-    for (const Edge& e : edges) length += std::sqrt(squared_length(points[e.a], points[e.b]));
-    return length;
-}
-
-// The vertices farther than kCoverReach μ from every centre.
-std::size_t far_vertices(std::span<const Point> points, const Stars& stars, const Selection& s) {
-    const std::vector<std::uint8_t> near = covered_by_centres(points, stars.vertices, s.centres, kCoverReach * s.mu);
-    std::size_t n = 0;
-    for (PointId p : stars.vertices) n += near[p];
-    return stars.vertices.size() - s.centres.size() - n;
-}
-
 // A number in the shortest form that reads back, for the reasons.
 std::string shortest(double v) {
     char text[32];
     return std::string(text, std::to_chars(text, text + sizeof text, v).ptr);
 }
 
-// `--mu auto`: the plain output, then the centres at each multiple of the
-// spacing that covers the input, smallest first: a try is kept when it cuts
-// the kept one's fragments by kMinFragmentCut, and the tries stop after
-// kWeakTries in a row that do not or at one that keeps less than
-// kMinLengthKept of the last one's length; the last try kept wins when it
-// has fewer fragments than the plain output. (The fewest
-// fragments outright would favour the largest μ, which merges nearby curves
-// and rubs out small ones.) Says why in stats.mu_choice.
+// `--mu auto`: the plain output, then the net at each multiple of the
+// spacing, smallest first: a try is kept when it cuts the kept one's
+// fragments by kMinFragmentCut, and the tries stop at one without fragments
+// or after kWeakTries in a row that cut less; the last try kept wins when it
+// has fewer fragments than the plain output. (The fewest fragments outright
+// would favour the largest μ, which merges nearby curves and rubs out small
+// ones.) Says why in stats.mu_choice.
 std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, const Options& options,
                                                const Stars& stars) {
     const Stats& input = stars.base.stats;
@@ -141,26 +116,19 @@ std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, co
         best.second.stats.mu_choice = input.noise_detected ? "plain: 0 fragments" : "no noise detected";
         return best;
     }
+    const Retain retain = retain_of(options);
     std::optional<std::pair<Selection, Reconstruction>> kept;
-    double kept_multiple = 0.0, last_length = 0.0;
+    double kept_multiple = 0.0;
     int weak_tries = 0;
     std::string tried;
     for (double multiple : kAutoMuMultiples) {
         const auto t0 = std::chrono::steady_clock::now();
-        Selection s = select(points, stars, multiple * input.median_spacing, options.keep_uncovered);
-        const std::size_t far = options.keep_uncovered ? 0 : far_vertices(points, stars, s);
+        Selection s = select(points, stars, multiple * input.median_spacing, retain);
         const double seconds = seconds_since(t0);
         tried += "; " + shortest(multiple) + "x: ";
-        if (double(far) > kMaxFarFraction * double(stars.vertices.size())) {
-            tried += std::to_string(far) + " points far from the centres";
-            continue;
-        }
         Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
         const std::size_t now = fragments(r.stats);
-        const double length = edge_length(points, r.edges);
-        tried += std::to_string(now) + " fragments, length " + shortest(std::round(length));
-        if (kept && length < kMinLengthKept * last_length) break;
-        last_length = length;
+        tried += std::to_string(now) + " fragments";
         if (kept && double(now) > (1.0 - kMinFragmentCut) * double(fragments(kept->second.stats))) {
             if (++weak_tries == kWeakTries) break;
             continue;
@@ -181,11 +149,19 @@ std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, co
 
 }  // namespace
 
-Selection select(std::span<const Point> points, const Stars& stars, double mu, bool keep_uncovered) {
+Retain retain_of(const Options& options) {
+    if (options.keep_uncovered) return Retain::uncovered;
+    return options.net || options.mu.mode == StageParameter::Mode::automatic ? Retain::net : Retain::centres;
+}
+
+Selection select(std::span<const Point> points, const Stars& stars, double mu, Retain retain) {
     Selection s;
     s.mu = mu;
-    s.centres = select_centres(points, stars.flowers_by_priority, mu);
-    if (!keep_uncovered) {
+    // The net's greedy pass takes the flowers first, so its flower centres are the centres'.
+    s.centres = select_centres(points, retain == Retain::net ? stars.net_order : stars.flowers_by_priority, mu);
+    if (retain == Retain::net)
+        for (PointId c : s.centres) s.net_centres += !stars.summary.flower[c];
+    if (retain != Retain::uncovered) {
         s.retained = s.centres;
         s.removed = ids_minus(stars.vertices, s.centres);
         return s;
@@ -215,6 +191,7 @@ void record_selection(const Stars& stars, const Selection& s, Reconstruction& r)
     st.centres = s.centres.size();
     st.simplified_away = s.removed.size();
     st.uncovered = s.uncovered;
+    st.net_centres = s.net_centres;
 }
 
 double mu_distance(const StageParameter& mu, double spacing) {
@@ -225,7 +202,7 @@ std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Po
                                                               const Stars& stars) {
     if (options.mu.mode == StageParameter::Mode::automatic) return choose_mu(points, options, stars);
     const auto t0 = std::chrono::steady_clock::now();
-    Selection s = select(points, stars, mu_distance(options.mu, stars.base.stats.median_spacing), options.keep_uncovered);
+    Selection s = select(points, stars, mu_distance(options.mu, stars.base.stats.median_spacing), retain_of(options));
     const double seconds = seconds_since(t0);
     Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
     return {std::move(s), std::move(r)};
@@ -240,6 +217,14 @@ Stars stars_with_spacing(std::span<const Point> points, const Options& options) 
     for (PointId p : stars.vertices)
         if (stars.summary.flower[p]) flowers.push_back(p);
     stars.flowers_by_priority = in_priority_order(points, flowers);
+    if (retain_of(options) == Retain::net) {
+        std::vector<PointId> others;
+        for (PointId p : stars.vertices)
+            if (!stars.summary.flower[p]) others.push_back(p);
+        stars.net_order = stars.flowers_by_priority;
+        const std::vector<PointId> rest = in_priority_order(points, others);
+        stars.net_order.insert(stars.net_order.end(), rest.begin(), rest.end());
+    }
     stars.base.stats.stages.push_back({"mu-order", seconds_since(t0)});
     return stars;
 }

@@ -18,6 +18,7 @@ struct Stars {
     StarSummary summary;   // by id
     std::vector<PointId> vertices;
     std::vector<PointId> flowers_by_priority;  // the flower vertices in greedy order (in_priority_order)
+    std::vector<PointId> net_order;  // for the net: flowers_by_priority, then the other vertices in greedy order
 };
 
 // The selected centres and the vertices they cover, for one μ.
@@ -27,12 +28,21 @@ struct Selection {
     std::vector<PointId> removed;   // ascending
     std::vector<PointId> retained;  // ascending: the centres (and the uncovered vertices when kept)
     std::size_t uncovered = 0;      // uncovered vertices kept
+    std::size_t net_centres = 0;    // centres the net added (not flower vertices)
 };
 
-// Runs the greedy selection and splits the vertices (docs/design.md §7): the
-// centres are the simplified set; keep_uncovered adds the vertices that no
-// centre's disc covers, as the paper's text does.
-Selection select(std::span<const Point> points, const Stars& stars, double mu, bool keep_uncovered);
+// What a selection keeps: the flower centres alone (docs/design.md §7), with
+// the vertices within μ of no centre (the paper's text), or the centres
+// completed to a μ-net of every vertex (beyond the paper).
+enum class Retain { centres, uncovered, net };
+
+// The retained set the options ask for: uncovered with keep_uncovered, else
+// the net under `--mu auto` or with Options::net, else the centres.
+Retain retain_of(const Options& options);
+
+// Runs the greedy selection and splits the vertices (docs/design.md §7) into
+// the retained set `retain` names and the vertices simplified away.
+Selection select(std::span<const Point> points, const Stars& stars, double mu, Retain retain);
 
 // Copies the facts of the μ stage into a result.
 void record_selection(const Stars& stars, const Selection& s, Reconstruction& r);

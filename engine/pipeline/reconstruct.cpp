@@ -210,7 +210,7 @@ Simplification simplify(std::span<const Point> points, const Options& options) {
         const double mu = mu_distance(options.mu, stars.base.stats.median_spacing);
         Reconstruction r;
         r.stats.stages = stars.base.stats.stages;
-        record_selection(stars, select(points, stars, mu, options.keep_uncovered), r);
+        record_selection(stars, select(points, stars, mu, retain_of(options)), r);
         return simplification_of(std::move(r));
     });
 }

@@ -195,6 +195,17 @@ OptionSpec<A> keep_uncovered_option() {
         [](auto& a) -> auto& { return a.engine.keep_uncovered; }, Scope::engine);
 }
 
+// --net.
+template <class A>
+OptionSpec<A> net_option() {
+    return flag_option<A>(
+        "--net", "",
+        "with --mu X: complete the centres to a mu-net, the points within mu of no centre taken as candidates "
+        "too, after the flower vertices (beyond the paper; --mu auto always does, so --mu Nx --net repeats "
+        "its choice)",
+        [](auto& a) -> auto& { return a.engine.net; }, Scope::engine);
+}
+
 // --quiet, with the command's help.
 template <class A>
 OptionSpec<A> quiet_option(std::string help) {
@@ -381,6 +392,7 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
         tile_points_option<A>(),
         mu_option<A>(),
         keep_uncovered_option<A>(),
+        net_option<A>(),
         flag_option<A>("--no-refine", "",
                        "with --mu: write the polygon through the centres, not the curve moved onto the middle of the "
                        "noisy band (the curve formats show the refined curve by default; .edges, .obj and .ply "
@@ -421,6 +433,7 @@ const std::vector<OptionSpec<SimplifyArgs>>& simplify_options() {
                        [](auto& a) -> auto& { return a.output; }),
         mu_option<A>(),
         keep_uncovered_option<A>(),
+        net_option<A>(),
         tiles_option<A>(),
         threads_option<A>(),
         tile_points_option<A>(),

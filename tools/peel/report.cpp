@@ -58,6 +58,7 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
             {"centres", std::to_string(s.centres)},
             {"simplified_away", std::to_string(s.simplified_away)},
             {"uncovered_kept", std::to_string(s.uncovered)},
+            {"net_centres", std::to_string(s.net_centres)},
             {"mu_choice", json_string(s.mu_choice)},
             {"refined_vertices", std::to_string(s.refined_vertices)},
             {"retained_flower_vertices", std::to_string(s.retained_flower_vertices)},
@@ -178,6 +179,7 @@ std::string noise_text(const Stats& stats) {
         out << "; mu " << stats.mu << ": " << stats.centres << " centres, " << stats.simplified_away
             << " points simplified away";
     if (stats.uncovered > 0) out << ", " << stats.uncovered << " uncovered kept";
+    if (stats.net_centres > 0) out << " (" << stats.net_centres << " of the centres from the net)";
     if (!stats.mu_choice.empty()) out << "; mu auto: " << stats.mu_choice;
     if (stats.refined_vertices > 0) out << "; curves refined onto the band's middle (" << stats.refined_vertices << " vertices)";
     out << "\n";

@@ -48,6 +48,9 @@ struct Options {
     StageParameter mu;            // noise simplification with the μ-disc (docs/design.md §7)
     bool keep_uncovered = false;  // μ: keep the vertices within μ of no centre beside the centres (the
                                   // paper's text); by default the simplified set is the centres alone
+    bool net = false;             // μ: complete the centres to a μ-net of the vertices: those within μ of no
+                                  // centre are candidates too, after the flowers (beyond the paper; --mu auto
+                                  // always does, unless keep_uncovered)
     bool refine = true;           // μ: also give the curves moved onto the middle of the noisy band
                                   // (Reconstruction::refined; beyond the paper)
     StageParameter theta;         // self-intersection restoration with ϑ (docs/design.md §6)
@@ -105,6 +108,7 @@ struct Stats {
     std::size_t simplified_away = 0;  // vertices other than the centres (and, with keep_uncovered, the
                                       // vertices within μ of no centre), dropped before Steps 1-2
     std::size_t uncovered = 0;        // with keep_uncovered: the vertices within μ of no centre, kept
+    std::size_t net_centres = 0;      // with the net: the centres that are not flower vertices
     std::size_t retained_flower_vertices = 0;  // flower vertices of the simplified set
     std::string mu_choice;            // --mu auto: the μ chosen and why, with every try's fragments
     std::size_t refined_vertices = 0; // vertices of the refined curves (0: not refined)
