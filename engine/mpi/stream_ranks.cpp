@@ -117,30 +117,37 @@ std::uint64_t sum_over_ranks(std::uint64_t mine) {
     return out;
 }
 
-// The ids [first, last) of one rank's share of n points.
+using Visit = std::function<void(std::span<const Point>)>;
+
+// One rank's share: ids [first, last), and the scan that visits their points in order.
 struct Share {
     std::uint64_t first = 0, last = 0;
+    std::function<void(const Visit&)> scan;
 };
 
-Share share_of(std::uint64_t n, int rank, int ranks) {
-    return {n * std::uint64_t(rank) / std::uint64_t(ranks), n * std::uint64_t(rank + 1) / std::uint64_t(ranks)};
+// The share of ids [r·n/N, (r+1)·n/N) of n points, read by record range.
+Share share_of(const ShareInput& input, std::uint64_t n, int rank, int ranks) {
+    const std::uint64_t first = n * std::uint64_t(rank) / std::uint64_t(ranks);
+    const std::uint64_t last = n * std::uint64_t(rank + 1) / std::uint64_t(ranks);
+    return {first, last, [&input, first, last](const Visit& visit) { input.scan(first, last, visit); }};
 }
 
-// The first pass over this rank's part of the input: its share where the
-// headers give the count, else every chunk whose index is this rank's (every
-// rank reads the whole input, and counts it).
-void local_first_pass(const ShareInput& input, int rank, int ranks, FirstPass& pass, std::vector<Point>& extremes,
-                      RankStats& mine) {
-    if (input.points) {
-        const Share share = share_of(*input.points, rank, ranks);
-        input.scan(share.first, share.last, [&](std::span<const Point> chunk) { add_to_first_pass(chunk, pass, extremes); });
-        mine.share_points = pass.points;
-        return;
-    }
-    std::uint64_t chunk_index = 0;
-    input.scan(0, std::numeric_limits<std::uint64_t>::max(), [&](std::span<const Point> chunk) {
-        if (chunk_index++ % std::uint64_t(ranks) == std::uint64_t(rank)) add_to_first_pass(chunk, pass, extremes);
-    });
+// The share of this rank's part of inputs split by bytes: the parts count
+// their lines and units, an exclusive scan over the ranks places each after
+// the lower ranks' (line numbers and ids continue as in one reading), and its
+// points follow theirs.
+Share share_of_part(SharePart& part) {
+    std::vector<std::uint64_t> counts = part.count();
+    std::vector<std::uint64_t> before(counts.size(), 0), totals(counts.size(), 0);
+    const int size = static_cast<int>(counts.size());
+    MPI_Exscan(counts.data(), before.data(), size, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    if (rank_of_world() == 0) std::fill(before.begin(), before.end(), 0);  // MPI_Exscan leaves rank 0's undefined
+    MPI_Allreduce(counts.data(), totals.data(), size, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    const std::uint64_t points = part.place(before, totals);
+    std::uint64_t first = 0;
+    MPI_Exscan(&points, &first, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    if (rank_of_world() == 0) first = 0;
+    return {first, first + points, [&part](const Visit& visit) { part.scan(visit); }};
 }
 
 // Reduces the ranks' first passes: the count, the bounds, and the octagon of
@@ -168,12 +175,12 @@ std::runtime_error input_changed() { return std::runtime_error("the input change
 
 // The counting pass over this rank's share: the points per block, the
 // occupied cells, and the hull candidates.
-void count_pass(const ShareInput& input, Share share, Blocks& blocks, std::vector<std::uint64_t>& counts,
+void count_pass(const Share& share, Blocks& blocks, std::vector<std::uint64_t>& counts,
                 HullCandidates& candidates) {
     const Grid& g = blocks.occupancy.grid;
     ChunkCells cells;
     std::uint64_t next_id = share.first;
-    input.scan(share.first, share.last, [&](std::span<const Point> chunk) {
+    share.scan([&](std::span<const Point> chunk) {
         if (chunk.size() > share.last - next_id) throw input_changed();
         cells.locate(g, candidates, chunk);
         for (std::size_t i = 0; i < chunk.size(); ++i, ++next_id) {
@@ -394,7 +401,7 @@ std::vector<std::vector<Routed>> exchange(std::vector<std::vector<Routed>>& out,
 // The route pass: every point of this rank's share goes to the owner of its
 // block and of each block whose halo holds it, in rounds of bounded size.
 // Collective to the end even when this rank fails (the failure is recorded).
-void route_pass(const ShareInput& input, Share share, const Blocks& blocks, RankLists& lists,
+void route_pass(const Share& share, const Blocks& blocks, RankLists& lists,
                 const StreamOptions& options, Failure& failure, RankStats& mine) {
     const int rank = rank_of_world();
     const int ranks = size_of_world();
@@ -426,7 +433,7 @@ void route_pass(const ShareInput& input, Share share, const Blocks& blocks, Rank
     const Grid& g = blocks.occupancy.grid;
     std::uint64_t next_id = share.first;
     guarded(failure, [&] {
-        input.scan(share.first, share.last, [&](std::span<const Point> chunk) {
+        share.scan([&](std::span<const Point> chunk) {
             if (chunk.size() > share.last - next_id) throw input_changed();
             for (const Point& p : chunk) {
                 const std::uint32_t x = g.column(p.x), y = g.row(p.y);
@@ -830,19 +837,31 @@ public:
 private:
     bool curves() const { return sinks_.curves != nullptr; }
 
-    // The first pass of every rank, reduced.
+    // This rank's share: by record range, or its part of the inputs' bytes placed after the lower ranks'.
+    void open_share() {
+        if (input_.points) {
+            share_ = share_of(input_, *input_.points, rank_, ranks_);
+            return;
+        }
+        part_ = input_.part(rank_, ranks_);
+        share_ = share_of_part(*part_);
+        laps_.lap("split");
+    }
+
+    // The first pass of every rank over its share, reduced.
     FirstPass first_pass() {
+        open_share();
+        mine_.share_points = share_.last - share_.first;
         FirstPass local;
         std::vector<Point> extremes;
-        guarded(failure_, [&] { local_first_pass(input_, rank_, ranks_, local, extremes, mine_); });
+        guarded(failure_, [&] {
+            share_.scan([&](std::span<const Point> chunk) { add_to_first_pass(chunk, local, extremes); });
+            if (local.points != mine_.share_points) throw std::runtime_error("the input changed while it was read");
+        });
         agree(failure_);
         const FirstPass pass = reduce_first_pass(local, extremes);
-        if (input_.points && pass.points != *input_.points)
-            agree(Failure{true, false, false, "the input changed while it was read"});
         if (pass.points > kMaxPoints) throw RanksFailed(TooManyPoints(pass.points, kMaxPoints).what(), true);
         stats_.points = pass.points;
-        share_ = share_of(pass.points, rank_, ranks_);
-        mine_.share_points = share_.last - share_.first;
         laps_.lap("bounds");
         report_progress(options_, 0.1);
         return pass;
@@ -852,7 +871,7 @@ private:
     std::optional<GlobalHull> count_and_hull(const FirstPass& pass, Blocks& blocks) {
         counts_.assign(blocks.count(), 0);
         HullCandidates candidates(pass.octagon);
-        guarded(failure_, [&] { count_pass(input_, share_, blocks, counts_, candidates); });
+        guarded(failure_, [&] { count_pass(share_, blocks, counts_, candidates); });
         agree(failure_);
         reduce_occupancy(blocks, counts_);
         laps_.lap("count");
@@ -880,7 +899,7 @@ private:
             mine_.block_points += counts_[b];
             mine_.blocks += counts_[b] > 0;
         }
-        route_pass(input_, share_, blocks, *lists, options_, failure_, mine_);
+        route_pass(share_, blocks, *lists, options_, failure_, mine_);
         agree(failure_);
         laps_.lap("route");
         report_progress(options_, 0.25);
@@ -911,6 +930,7 @@ private:
     RankStats mine_;
     StageClock laps_;
     Failure failure_;
+    std::unique_ptr<SharePart> part_;  // inputs split by bytes: this rank's part
     Share share_;
     std::vector<std::uint64_t> counts_;  // points per block, over all ranks
 };

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -17,17 +18,35 @@
 
 namespace peel::mpi {
 
-// The input as the ranks read it: ids [first, last) of the point files taken
-// as one sequence, each rank its own share.
+// One rank's part of inputs split by bytes (io::InputPart: text and ascii
+// PLY in line-aligned byte ranges), placed after the counts of the parts before it.
+class SharePart {
+public:
+    virtual ~SharePart() = default;
+    // Two numbers a file, lines and units (text data lines, PLY records,
+    // points), summed over ranks to place the parts. Does not throw.
+    virtual std::vector<std::uint64_t> count() = 0;
+    // Places the part (before: the sums of the lower ranks' counts, totals: of
+    // all ranks'); returns its points, which follow those of the lower ranks.
+    virtual std::uint64_t place(std::span<const std::uint64_t> before, std::span<const std::uint64_t> totals) = 0;
+    // Calls visit with its points in id order; throws what the readers throw,
+    // with the file's line and record numbers.
+    virtual void scan(const std::function<void(std::span<const Point>)>& visit) const = 0;
+};
+
+// The input as the ranks read it: the point files taken as one sequence, each
+// rank its own share of ids [first, last).
 struct ShareInput {
     // The number of points, when the headers give it (NPY, LAS, binary PLY):
-    // then each rank reads only its share. Otherwise each rank reads the whole
-    // input and keeps its share (text, ascii PLY: the slower fallback).
+    // then each rank reads the records of ids [r·n/N, (r+1)·n/N).
     std::optional<std::uint64_t> points;
     // Calls visit with the points of ids [first, last) in id order (last may
     // be past the end). Throws what the readers throw (IoError naming the file and line or record).
     std::function<void(std::uint64_t first, std::uint64_t last, const std::function<void(std::span<const Point>)>& visit)>
         scan;
+    // Without points (text or ascii PLY among the inputs): rank r of N reads
+    // part(r, N), whose ids follow from the counts of the parts before it.
+    std::function<std::unique_ptr<SharePart>(int rank, int ranks)> part;
 };
 
 // What one rank did, for --report.

@@ -116,6 +116,28 @@ void PlyAsciiPieces::finish() const {
     body.truncated_after(state_->header.elements[state_->element], state_->record);
 }
 
+void PlyAsciiPieces::resume(std::uint64_t records_before, std::size_t lines_before) {
+    State& st = *state_;
+    st.element = 0;
+    st.record = records_before;
+    while (st.element < st.header.elements.size() && st.record >= st.header.elements[st.element].count) {
+        st.record -= st.header.elements[st.element].count;
+        ++st.element;
+    }
+    if (st.element == st.header.elements.size()) st.record = 0;
+    st.line = lines_before;
+}
+
+std::size_t PlyAsciiPieces::body_line() const { return state_->header.body_line; }
+
+std::uint64_t PlyAsciiPieces::vertices_among(std::uint64_t first, std::uint64_t count) const {
+    std::uint64_t vertex_first = 0;
+    for (std::size_t e = 0; e < state_->columns.element; ++e) vertex_first += state_->header.elements[e].count;
+    const std::uint64_t vertex_last = vertex_first + state_->header.elements[state_->columns.element].count;
+    const std::uint64_t lo = std::max(first, vertex_first), hi = std::min(first + count, vertex_last);
+    return hi > lo ? hi - lo : 0;
+}
+
 namespace {
 
 // A file read from an offset on through a buffer, for records of any length.

@@ -71,6 +71,14 @@ public:
     // Throws the truncation error of the first record missing, if any (after the last piece).
     void finish() const;
 
+    // Goes on in the middle of the body: the next piece starts after
+    // records_before records (of all elements, in order) and lines_before lines of the file.
+    void resume(std::uint64_t records_before, std::size_t lines_before);
+    // The lines before the body (the header's).
+    std::size_t body_line() const;
+    // How many of records [first, first + count) (of all elements, in order) are vertices.
+    std::uint64_t vertices_among(std::uint64_t first, std::uint64_t count) const;
+
 private:
     struct State;
     std::string name_;

@@ -24,6 +24,7 @@ constexpr std::size_t kHeadBytes = std::size_t{1} << 16;    // enough for any NP
 constexpr std::size_t kLasHeadBytes = std::size_t{1} << 20;  // a LAS header and its variable length records
 constexpr std::size_t kPlyHeadBytes = std::size_t{1} << 20;  // longer PLY headers are read with their file
 constexpr std::uint64_t kTextBytesPerPoint = 20;
+constexpr std::uint64_t kNoEnd = std::numeric_limits<std::uint64_t>::max();  // read to the end of the file
 
 // The first bytes of a file.
 std::string head_of(const detail::FileHandle& file, std::size_t bytes) {
@@ -118,15 +119,18 @@ std::size_t whole_lines(std::string_view text) {
     return last == std::string_view::npos ? 0 : last + 1;
 }
 
-// Hands the file from offset on to take() in pieces of about piece_bytes that
-// end at line breaks (the last piece: at the end of the file), until take() says stop.
+// Hands the file's bytes [offset, end) to take() in pieces of about
+// piece_bytes that end at line breaks (the last piece: at end, or the end of
+// the file), until take() says stop.
 template <class Take>
-void for_each_line_piece(const detail::FileHandle& file, std::uint64_t offset, std::size_t piece_bytes, Take take) {
+void for_each_line_piece(const detail::FileHandle& file, std::uint64_t offset, std::uint64_t end, std::size_t piece_bytes,
+                         Take take) {
     std::string buffer;
     for (;;) {
         const std::size_t kept = buffer.size();
-        buffer.resize(kept + piece_bytes);
-        const std::size_t got = file.read_at(offset, buffer.data() + kept, piece_bytes);
+        const auto want = static_cast<std::size_t>(std::min<std::uint64_t>(piece_bytes, end - std::min(offset, end)));
+        buffer.resize(kept + want);
+        const std::size_t got = want ? file.read_at(offset, buffer.data() + kept, want) : 0;
         offset += got;
         buffer.resize(kept + got);
         const bool at_end = got == 0;
@@ -142,7 +146,7 @@ void for_each_line_piece(const detail::FileHandle& file, std::uint64_t offset, s
 void scan_ply_ascii(const std::string& path, std::string_view head, std::size_t piece_bytes,
                     const std::function<void(std::span<const Point>)>& visit) {
     detail::PlyAsciiPieces pieces(head, path);
-    for_each_line_piece(detail::FileHandle(path), pieces.body_offset(), piece_bytes, [&](std::string_view text) {
+    for_each_line_piece(detail::FileHandle(path), pieces.body_offset(), kNoEnd, piece_bytes, [&](std::string_view text) {
         const std::vector<Point> points = pieces.parse(text);
         if (!points.empty()) visit(points);
         return !pieces.done();
@@ -178,7 +182,7 @@ void scan_ply(const std::string& path, std::size_t piece_bytes,
 void scan_text(const std::string& path, std::size_t piece_bytes,
                const std::function<void(std::span<const Point>)>& visit) {
     detail::TextPieces pieces(path);
-    for_each_line_piece(detail::FileHandle(path), 0, piece_bytes, [&](std::string_view text) {
+    for_each_line_piece(detail::FileHandle(path), 0, kNoEnd, piece_bytes, [&](std::string_view text) {
         const std::vector<Point> points = pieces.parse(text);
         if (!points.empty()) visit(points);
         return true;
@@ -200,6 +204,38 @@ std::optional<std::uint64_t> header_count(const std::string& path) {
         case InputFormat::las: return detail::las_layout(head_of(detail::FileHandle(path), kLasHeadBytes), path).count;
         case InputFormat::ply:
             if (const std::optional<detail::PlyRecords> records = ply_records_of(path)) return records->count;
+            return std::nullopt;
+        case InputFormat::text: return std::nullopt;
+    }
+    return std::nullopt;
+}
+
+// Streams one file as scan() does.
+void scan_file(const std::string& path, std::size_t piece_bytes, const std::function<void(std::span<const Point>)>& visit) {
+    switch (format_of(path)) {
+        case InputFormat::npy: scan_npy(path, piece_bytes, visit); break;
+        case InputFormat::text: scan_text(path, piece_bytes, visit); break;
+        case InputFormat::las: scan_las(path, piece_bytes, visit); break;
+        case InputFormat::ply: scan_ply(path, piece_bytes, visit); break;
+        default: scan_whole(path, visit); break;
+    }
+}
+
+// Where a file's fixed-size records lie (NPY, LAS, binary PLY without lists), else nothing.
+std::optional<Records> records_of(const std::string& path) {
+    const detail::FileHandle file(path);
+    switch (format_of(path)) {
+        case InputFormat::npy: {
+            const detail::NpyLayout layout = detail::npy_layout(head_of(file, kHeadBytes), path);
+            return Records{layout.data_offset, layout.row_bytes(), layout.rows};
+        }
+        case InputFormat::las: {
+            const detail::LasLayout layout = detail::las_layout(head_of(file, kLasHeadBytes), path);
+            return Records{layout.offset, layout.stride, layout.count};
+        }
+        case InputFormat::ply:
+            if (const std::optional<detail::PlyRecords> records = ply_records_of(path))
+                return Records{records->offset, records->stride, records->count};
             return std::nullopt;
         case InputFormat::text: return std::nullopt;
     }
@@ -319,7 +355,241 @@ std::string ply_crs(const std::string& path) {
     return "";
 }
 
+// The first line start in [at, end) of the file (0 < at < end), else end.
+std::uint64_t next_line_start(const detail::FileHandle& file, std::uint64_t at, std::uint64_t end, bool cr_breaks) {
+    constexpr std::size_t kWindow = 4096;
+    char window[kWindow + 1];  // one byte more: the one after a CR
+    for (std::uint64_t from = at - 1; from < end;) {
+        const std::size_t got = file.read_at(from, window, sizeof window);
+        if (got == 0) return end;
+        const std::size_t look = std::min(got, kWindow);
+        for (std::size_t i = 0; i < look; ++i) {
+            if (window[i] == '\n') return std::min(end, from + i + 1);
+            if (!cr_breaks || window[i] != '\r') continue;
+            const bool crlf = i + 1 < got && window[i + 1] == '\n';
+            return std::min(end, from + i + (crlf ? 2 : 1));
+        }
+        from += look;
+    }
+    return end;
+}
+
+// The lines ('\n') and records (lines not blank, as an ascii PLY body counts them) of a piece of whole lines.
+std::pair<std::uint64_t, std::uint64_t> ply_line_counts(std::string_view piece) {
+    std::uint64_t lines = 0, records = 0;
+    for (std::size_t at = 0; at < piece.size();) {
+        const std::size_t stop = std::min(piece.find('\n', at), piece.size());
+        if (piece.substr(at, stop - at).find_first_not_of(" \t\r") != std::string_view::npos) ++records;
+        lines += stop < piece.size();
+        at = stop + 1;
+    }
+    return {lines, records};
+}
+
+// The first record whose first byte lies at or after byte at of the file.
+std::uint64_t record_at_or_after(const Records& r, std::uint64_t at) {
+    if (at <= r.offset) return 0;
+    return std::min(r.count, (at - r.offset + r.stride - 1) / r.stride);
+}
+
 }  // namespace
+
+std::uint64_t line_start_at_or_after(const std::string& path, std::uint64_t at, std::uint64_t begin, std::uint64_t end,
+                                     bool cr_breaks) {
+    if (at <= begin) return begin;
+    if (at >= end) return end;
+    return next_line_start(detail::FileHandle(path), at, end, cr_breaks);
+}
+
+std::pair<std::uint64_t, std::uint64_t> byte_part(std::uint64_t total, int k, int n) {
+    const auto parts = static_cast<std::uint64_t>(n);
+    const auto at = [&](int part) {  // total · part / n without overflow
+        const auto p = static_cast<std::uint64_t>(part);
+        return total / parts * p + total % parts * p / parts;
+    };
+    return {at(k), at(k + 1)};
+}
+
+// One input file as a part holds it.
+struct InputPart::File {
+    enum class Kind { none, text, ply, records, whole };
+    std::string path;
+    Kind kind = Kind::none;
+    std::uint64_t begin = 0, end = 0;  // text, ply: the part's bytes; records: its records
+    bool first = false;                // the part holds the file's first byte (an empty file: its place)
+    bool last = false;                 // the part holds the file's last byte
+    std::string head;                  // text: the bytes before the body; ply: the header
+    std::uint64_t head_lines = 0;      // text: the lines before the body
+    std::uint64_t lines = 0, units = 0;                                // count()
+    std::uint64_t lines_before = 0, units_before = 0, all_units = 0;  // place()
+
+    // Finds what the part holds of a file of size bytes whose bytes [a, b) are the part's.
+    void divide(std::uint64_t size, std::uint64_t a, std::uint64_t b) {
+        if (size == 0) {
+            kind = Kind::whole;
+            return;
+        }
+        const detail::FileHandle file(path);
+        const InputFormat format = format_of(path);
+        if (format == InputFormat::text) {
+            const detail::TextBody body = detail::text_body_of(file, size);
+            head.resize(static_cast<std::size_t>(body.offset));
+            head.resize(file.read_at(0, head.data(), head.size()));
+            head_lines = body.lines_before;
+            kind = Kind::text;
+            begin = a <= body.offset ? body.offset : next_line_start(file, a, size, true);
+            end = b <= body.offset ? body.offset : b >= size ? size : next_line_start(file, b, size, true);
+            return;
+        }
+        if (const std::optional<Records> records = records_of(path)) {
+            kind = Kind::records;
+            begin = record_at_or_after(*records, a);
+            end = b >= size ? records->count : record_at_or_after(*records, b);
+            return;
+        }
+        kind = Kind::whole;
+        if (format != InputFormat::ply) return;
+        head = head_of(file, kPlyHeadBytes);
+        if (!detail::ply_ascii_body(head, path)) return;
+        const std::uint64_t body = detail::PlyAsciiPieces(head, path).body_offset();
+        kind = Kind::ply;
+        begin = a <= body ? body : next_line_start(file, a, size, false);
+        end = b <= body ? body : b >= size ? size : next_line_start(file, b, size, false);
+    }
+
+    // Counts the part's lines and units (see InputPart::count).
+    void count(std::size_t piece_bytes) {
+        if (kind == Kind::records) units = end - begin;
+        if (kind == Kind::whole && first)
+            scan_file(path, piece_bytes, [&](std::span<const Point> chunk) { units += chunk.size(); });
+        if ((kind != Kind::text && kind != Kind::ply) || begin == end) return;
+        for_each_line_piece(detail::FileHandle(path), begin, end, piece_bytes, [&](std::string_view text) {
+            if (kind == Kind::text) {
+                const detail::TextLineCounts counts = detail::count_text_lines(text);
+                lines += counts.lines;
+                units += counts.data_lines;
+            } else {
+                const auto [piece_lines, records] = ply_line_counts(text);
+                lines += piece_lines;
+                units += records;
+            }
+            return true;
+        });
+    }
+
+    // The points of the part, once placed.
+    std::uint64_t points() const {
+        if (kind == Kind::ply) return detail::PlyAsciiPieces(head, path).vertices_among(units_before, units);
+        return units;
+    }
+
+    // Visits the part's points (see InputPart::scan).
+    void scan(std::size_t piece_bytes, const std::function<void(std::span<const Point>)>& visit) const {
+        switch (kind) {
+            case Kind::none: return;
+            case Kind::whole:
+                if (first) scan_file(path, piece_bytes, visit);
+                return;
+            case Kind::records:
+                if (begin < end || first) scan_file_records(path, begin, end, piece_bytes, visit);
+                return;
+            case Kind::text: return scan_text_part(piece_bytes, visit);
+            case Kind::ply: return scan_ply_part(piece_bytes, visit);
+        }
+    }
+
+    // The part's text lines. A file with no point line in any part is read
+    // whole by the part holding its end: peel's reading of it says why (or
+    // nothing, for an empty one).
+    void scan_text_part(std::size_t piece_bytes, const std::function<void(std::span<const Point>)>& visit) const {
+        if (all_units == 0) {
+            if (last) scan_file(path, piece_bytes, visit);
+            return;
+        }
+        if (begin == end) return;
+        detail::TextPieces pieces(path);
+        pieces.resume(head, static_cast<std::size_t>(head_lines + lines_before));
+        for_each_line_piece(detail::FileHandle(path), begin, end, piece_bytes, [&](std::string_view text) {
+            const std::vector<Point> points = pieces.parse(text);
+            if (!points.empty()) visit(points);
+            return true;
+        });
+    }
+
+    // The part's ascii PLY lines; the part holding the file's end reports missing records.
+    void scan_ply_part(std::size_t piece_bytes, const std::function<void(std::span<const Point>)>& visit) const {
+        if (begin == end && !last) return;
+        detail::PlyAsciiPieces pieces(head, path);
+        pieces.resume(units_before, pieces.body_line() + static_cast<std::size_t>(lines_before));
+        if (begin < end && !pieces.done())
+            for_each_line_piece(detail::FileHandle(path), begin, end, piece_bytes, [&](std::string_view text) {
+                const std::vector<Point> points = pieces.parse(text);
+                if (!points.empty()) visit(points);
+                return !pieces.done();
+            });
+        if (last) pieces.finish();
+    }
+};
+
+InputPart::InputPart(std::vector<std::string> paths, int k, int n, std::size_t piece_bytes)
+    : piece_bytes_(std::max<std::size_t>(piece_bytes, 64)) {
+    std::vector<std::uint64_t> sizes;
+    std::uint64_t total = 0;
+    for (const std::string& path : paths) {
+        sizes.push_back(detail::regular_file_size(path));
+        total += sizes.back();
+    }
+    const auto [lo, hi] = byte_part(total, k, n);
+    const auto holds = [&](std::uint64_t at) { return (lo <= at && at < hi) || (at == total && k == n - 1); };
+    std::uint64_t start = 0;
+    for (std::size_t f = 0; f < paths.size(); ++f) {
+        File& file = files_.emplace_back();
+        file.path = std::move(paths[f]);
+        const std::uint64_t size = sizes[f];
+        file.first = holds(start);
+        file.last = size ? holds(start + size - 1) : file.first;
+        if (file.first || (lo < start + size && start < hi)) {
+            try {
+                file.divide(size, std::clamp(lo, start, start + size) - start, std::clamp(hi, start, start + size) - start);
+            } catch (const std::exception&) {
+                file.kind = File::Kind::whole;  // its reading, by the part holding its first byte, says why
+            }
+        }
+        start += size;
+    }
+}
+
+InputPart::~InputPart() = default;
+
+std::vector<std::uint64_t> InputPart::count() {
+    std::vector<std::uint64_t> counts(2 * files_.size(), 0);
+    for (std::size_t f = 0; f < files_.size(); ++f) {
+        try {
+            files_[f].count(piece_bytes_);
+        } catch (const std::exception&) {
+            return counts;  // scan() meets the error there
+        }
+        counts[2 * f] = files_[f].lines;
+        counts[2 * f + 1] = files_[f].units;
+    }
+    return counts;
+}
+
+std::uint64_t InputPart::place(std::span<const std::uint64_t> before, std::span<const std::uint64_t> totals) {
+    std::uint64_t points = 0;
+    for (std::size_t f = 0; f < files_.size(); ++f) {
+        File& file = files_[f];
+        file.lines_before = before[2 * f];
+        file.units_before = before[2 * f + 1];
+        file.all_units = totals[2 * f + 1];
+        points += file.points();
+    }
+    return points;
+}
+
+void InputPart::scan(const std::function<void(std::span<const Point>)>& visit) const {
+    for (const File& file : files_) file.scan(piece_bytes_, visit);
+}
 
 std::string inputs_crs(const std::vector<std::string>& paths) {
     std::string crs, named_by;
@@ -340,15 +610,7 @@ PointStream::PointStream(std::vector<std::string> paths, std::size_t piece_bytes
     : paths_(std::move(paths)), piece_bytes_(std::max<std::size_t>(piece_bytes, 64)) {}
 
 void PointStream::scan(const std::function<void(std::span<const Point>)>& visit) const {
-    for (const std::string& path : paths_) {
-        switch (format_of(path)) {
-            case InputFormat::npy: scan_npy(path, piece_bytes_, visit); break;
-            case InputFormat::text: scan_text(path, piece_bytes_, visit); break;
-            case InputFormat::las: scan_las(path, piece_bytes_, visit); break;
-            case InputFormat::ply: scan_ply(path, piece_bytes_, visit); break;
-            default: scan_whole(path, visit); break;
-        }
-    }
+    for (const std::string& path : paths_) scan_file(path, piece_bytes_, visit);
 }
 
 std::optional<std::vector<std::uint64_t>> PointStream::record_counts() const {

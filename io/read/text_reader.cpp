@@ -517,6 +517,32 @@ std::vector<Point> TextPieces::parse(std::string_view piece) {
     return points;
 }
 
+void TextPieces::resume(std::string_view head, std::size_t lines_before) {
+    parse(head);  // no point line in it: a header there names the columns
+    state_->at_file_start = false;
+    state_->body_found = true;
+    state_->lines_before = lines_before;
+}
+
+TextLineCounts count_text_lines(std::string_view piece) {
+    TextLineCounts counts;
+    for_each_data_line({piece}, [&](std::string_view, std::size_t) { ++counts.data_lines; });
+    counts.lines = line_breaks(piece);
+    return counts;
+}
+
+TextBody text_body_of(const FileHandle& file, std::uint64_t size) {
+    std::string prefix;
+    for (std::uint64_t want = kHeaderWindow;; want *= 2) {
+        prefix.resize(static_cast<std::size_t>(std::min(want, size)));
+        prefix.resize(file.read_at(0, prefix.data(), prefix.size()));
+        const std::string_view data = skip_bom(prefix);
+        const std::size_t bom = prefix.size() - data.size();
+        if (const std::optional<Body> body = find_body_in(data, want >= size || prefix.size() < want))
+            return {bom + body->begin, body->lines_before};
+    }
+}
+
 void TextPieces::finish() const {
     const State& st = *state_;
     if (!st.any_points && st.any_bytes) fail_no_points(st.header ? st.header_line : st.first_line, st.header, name_);

@@ -52,8 +52,23 @@ double ranks_on_this_node() {
     return local ? std::max(1.0, std::atof(local)) : 1.0;
 }
 
-// The inputs as the ranks read them: record ranges where the headers give the counts.
-mpi::ShareInput share_input(const io::PointStream& input) {
+// A rank's part of the inputs split by bytes (text and ascii PLY by lines).
+class BytePart : public mpi::SharePart {
+public:
+    BytePart(const std::vector<std::string>& paths, int rank, int ranks) : part_(paths, rank, ranks) {}
+    std::vector<std::uint64_t> count() override { return part_.count(); }
+    std::uint64_t place(std::span<const std::uint64_t> before, std::span<const std::uint64_t> totals) override {
+        return part_.place(before, totals);
+    }
+    void scan(const std::function<void(std::span<const Point>)>& visit) const override { part_.scan(visit); }
+
+private:
+    io::InputPart part_;
+};
+
+// The inputs as the ranks read them: record ranges where the headers give the
+// counts, else byte ranges; a whole reading for rank 0's in-memory fallback.
+mpi::ShareInput share_input(const io::PointStream& input, const std::vector<std::string>& paths) {
     mpi::ShareInput share;
     const std::optional<std::vector<std::uint64_t>> counts = input.record_counts();
     if (counts) {
@@ -65,6 +80,7 @@ mpi::ShareInput share_input(const io::PointStream& input) {
         };
         return share;
     }
+    share.part = [&paths](int rank, int ranks) { return std::make_unique<BytePart>(paths, rank, ranks); };
     share.scan = [&input](std::uint64_t first, std::uint64_t last, const auto& visit) {
         std::uint64_t id = 0;
         input.scan([&](std::span<const Point> chunk) {
@@ -138,7 +154,7 @@ std::string ranks_text(const mpi::RanksReport& report) {
 StreamStats run_ranks(const cli::ReconstructArgs& args, io::Format format, const io::WriteOptions& writing,
                       const io::PointStream& input, const StreamOptions& options, mpi::RanksReport& report) {
     const bool root = mpi::this_rank() == 0;
-    const mpi::ShareInput share = share_input(input);
+    const mpi::ShareInput share = share_input(input, args.inputs);
     if (io::streams_curves(format)) {
         const CurvesSink sink = [&](const StreamedCurves& curves) { io::write_streamed_curves(args.output, format, curves, writing); };
         return mpi::reconstruct_streaming_ranks(share, options, nullptr, &sink, report);
