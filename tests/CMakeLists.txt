@@ -110,7 +110,7 @@ peel_add_test(test_mpi_shares test_mpi_shares.cpp test_support.cpp binary_fixtur
 # peel-mpi against peel --stream on 1-4 ranks, and its failures (tests/mpi; CI runs as root).
 if(PEEL_MPI_FOUND)
   set(peel_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1)
-  foreach(scene outliers lattice duplicates collinear files formats)
+  foreach(scene outliers lattice duplicates collinear files formats text ply_ascii tiny)
     add_test(NAME mpi_equals_stream_${scene}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare.sh $<TARGET_FILE:peel> $<TARGET_FILE:peel-mpi>
                      ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/tmp/mpi ${scene})

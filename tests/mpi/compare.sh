@@ -24,7 +24,7 @@ make_scene() {
           seq 0 399 | awk '{ printf "0 %d\n", $1 / 10 }'; } > runs.xy
         "$peel" generate nested -o s --points 6000 --seed 3 --no-truth -q
         echo "runs.xy s.xy --block-points 400" ;;
-    files)  # several files, NPY and text mixed: every rank reads the whole input (the fallback)
+    files)  # several files, NPY and text mixed: ids continue across record ranges and byte ranges
         "$peel" generate arcs -o a --points 5000 --seed 11 --npy --no-truth -q
         "$peel" generate figure8 -o b --points 5000 --seed 12 --no-truth -q
         "$peel" generate mixed -o c --points 5000 --seed 13 --outliers 0.02 --npy --no-truth -q
@@ -33,6 +33,29 @@ make_scene() {
         "$peel" generate mixed -o s --points 8000 --seed 9 --outliers 0.03 --npy --no-truth -q
         "$peel" reconstruct s.npy -o s.ply --stream -q
         echo "s.ply --block-points 300" ;;
+    text)  # text split by line-aligned byte ranges: a header, comments, blank lines, CRLF and CR breaks, no last break
+        "$peel" generate mixed -o g --points 9000 --seed 14 --outliers 0.03 --no-truth -q
+        awk 'BEGIN { printf "# generated\r\n\n x , y # the header\n" }
+             { end = NR % 5 ? "\n" : "\r\n"; if (NR % 17 == 0) end = "\r"
+               printf "%s, %s%s%s", $1, $2, NR % 7 ? "" : " # note", end
+               if (NR % 13 == 0) printf "\n   \n# between\n" }' g.xy > s.csv
+        printf '500.25, 500.5' >> s.csv  # the last line without a line break
+        echo "s.csv --block-points 300" ;;
+    ply_ascii)  # an ascii PLY file (byte ranges of its body) between two text files, a face element after the vertices
+        "$peel" generate circles -o a --points 3000 --seed 15 --no-truth -q
+        "$peel" generate nested -o b --points 6000 --seed 16 --no-truth -q
+        "$peel" generate arcs -o c --points 3000 --seed 17 --no-truth -q
+        { printf 'ply\nformat ascii 1.0\ncomment made by compare.sh\nelement vertex %d\n' "$(wc -l < b.xy)"
+          printf 'property double x\nproperty double y\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n'
+          awk '{ print; if (NR % 11 == 0) print "" }' b.xy
+          printf '3 0 1 2\n'; } > b.ply
+        echo "a.xy b.ply c.xy --block-points 300" ;;
+    tiny)  # files smaller than the ranks: 3 bytes, empty, two CRLF lines, then a scene; every rank's range but one falls in a line
+        printf '1 2' > t.xy
+        : > e.xy
+        printf '3 4\r\n5 6\r\n' > u.xy
+        "$peel" generate figure8 -o s --points 4000 --seed 18 --no-truth -q
+        echo "t.xy e.xy u.xy s.xy --block-points 300" ;;
     *) echo "unknown scene $scene" >&2; exit 2 ;;
     esac
 }

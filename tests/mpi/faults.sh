@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # peel-mpi's failures: a bad value in the last rank's share (NPY, read by
-# record range; text, read whole by every rank) stops every rank with exit 1
+# record range; text and ascii PLY, read by line-aligned byte range) stops every rank with exit 1
 # and peel's message, and a spill folder that one rank cannot use (MPMD: that
 # rank alone gets another --tmp: a missing folder, and as root a full 1 MB
 # tmpfs) does too; no output is left behind.
@@ -45,10 +45,23 @@ same_failure npy npy.npy --tmp tmp
 
 # A line that is no point near the end of a text file, alone and after a good NPY file.
 "$peel" generate mixed -o good --points 3000 --seed 8 --npy --no-truth -q
+"$peel" generate mixed -o good --points 3000 --seed 8 --no-truth -q
 "$peel" generate arcs -o text --points 3000 --seed 6 --no-truth -q
 sed -i '2950s/.*/1.5 not-a-number/' text.xy
 same_failure text good.npy text.xy --tmp tmp
 same_failure text_only text.xy --tmp tmp
+
+# Text whose line numbers are not its point numbers (a header, comments, blank lines, CRLF): a bad
+# line in the last rank's byte range; a file of comments alone before it (peel's "no points" comes first).
+awk 'BEGIN { printf "x y\r\n" } { printf "%s %s%s", $1, $2, NR % 4 ? "\r\n" : " # c\n\n" }' text.xy > crlf.xy
+sed -i '3100s/.*/2.5 3.5 # fine\r/; 3300s/.*/nan 1\r/' crlf.xy
+same_failure crlf crlf.xy --tmp tmp
+printf '# nothing\n\n# here\n' > comments.xy
+same_failure no_points good.npy comments.xy crlf.xy --tmp tmp
+# An ascii PLY file whose vertex line near the end has a word too many.
+{ printf 'ply\nformat ascii 1.0\nelement vertex 3000\nproperty float x\nproperty float y\nend_header\n'
+  awk '{ print $1, $2 (NR == 2900 ? " 7" : "") }' good.xy; } > bad.ply
+same_failure ply_ascii bad.ply --tmp tmp
 
 # One rank's spill folder is missing: every rank stops, no output.
 "$mpiexec" --oversubscribe -np 2 "$peel_mpi" reconstruct good.npy --block-points 300 -q -o mpmd.edges --tmp tmp \
