@@ -3,7 +3,8 @@
 # record range; text and ascii PLY, read by line-aligned byte range) stops every rank with exit 1
 # and peel's message, and a spill folder that one rank cannot use (MPMD: that
 # rank alone gets another --tmp: a missing folder, and as root a full 1 MB
-# tmpfs) does too; no output is left behind.
+# tmpfs) does too; no output is left behind. A rank killed mid-run makes
+# mpirun fail and leaves nothing behind.
 # usage: faults.sh PEEL PEEL_MPI MPIEXEC WORKDIR
 set -uo pipefail
 peel=$1 peel_mpi=$2 mpiexec=$3 work=$4/faults
@@ -71,6 +72,20 @@ rc=$?
 grep -q "^peel-mpi: .*$work/missing" mpmd.err || fail "a missing --tmp on one rank: the message does not name it: $(cat mpmd.err)"
 [ ! -e mpmd.edges ] || fail "a missing --tmp on one rank left an output"
 echo "missing --tmp on rank 2: exit 1, '$(grep '^peel-mpi: ' mpmd.err)', no output"
+
+# A rank that dies once its points are routed (PEEL_MPI_TEST_KILL_RANK, test only: SIGKILL): mpirun
+# exits non-zero, and neither the output, nor a temporary beside it, nor a spill file is left.
+mkdir -p out
+for rank in 1 0; do
+    PEEL_MPI_TEST_KILL_RANK=$rank "$mpiexec" --oversubscribe -np 3 "$peel_mpi" reconstruct good.npy good.xy \
+        --block-points 300 -q -o out/killed.edges --tmp tmp > /dev/null 2> killed.err
+    rc=$?
+    [ "$rc" != 0 ] || fail "rank $rank killed: mpirun exited 0"
+    grep -q "signal 9" killed.err || fail "rank $rank killed: mpirun did not report it: $(cat killed.err)"
+    [ -z "$(ls -A out)" ] || fail "rank $rank killed: left $(ls -A out) in the output folder"
+    [ -z "$(ls -A tmp)" ] || fail "rank $rank killed: left spill files $(ls -A tmp)"
+    echo "rank $rank killed after routing: mpirun exit $rc, nothing left in the output or spill folder"
+done
 
 # One rank's spill folder is a full disk: a 1 MB tmpfs (root only, as test_faults does).
 "$peel" generate mixed -o big --points 300000 --seed 10 --npy --no-truth -q

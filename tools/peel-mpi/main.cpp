@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -50,6 +51,18 @@ void check_streamable(const cli::ReconstructArgs& args, io::Format format) {
 double ranks_on_this_node() {
     const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
     return local ? std::max(1.0, std::atof(local)) : 1.0;
+}
+
+// The progress every rank reports once its points are routed (engine/mpi/stream_ranks.cpp).
+constexpr double kRoutedProgress = 0.25;
+
+// TEST ONLY (tests/mpi/faults.sh): the rank named by PEEL_MPI_TEST_KILL_RANK
+// kills itself with SIGKILL once its points are routed, so that the test can
+// check what a rank that dies leaves behind. -1 (no rank) without it. Not an
+// option for users: nothing else reads it.
+int test_rank_to_kill() {
+    const char* rank = std::getenv("PEEL_MPI_TEST_KILL_RANK");
+    return rank && *rank ? std::atoi(rank) : -1;
 }
 
 // A rank's part of the inputs split by bytes (text and ascii PLY by lines).
@@ -218,7 +231,12 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.block_points = args.block_points;
     const bool show_progress = root && (args.progress || (!args.quiet && ::isatty(STDERR_FILENO)));
     cli::ProgressLine progress(show_progress ? stderr : nullptr);
-    if (root) options.progress = [&](double done) { progress.update(done); };
+    const bool dies = mpi::this_rank() == test_rank_to_kill();
+    if (root || dies)
+        options.progress = [&progress, root, dies](double done) {
+            if (dies && done >= kRoutedProgress) std::raise(SIGKILL);  // test only, see test_rank_to_kill
+            if (root) progress.update(done);
+        };
     mpi::RanksReport report;
     const StreamStats stats = run_ranks(args, format, writing, input, options, report);
     progress.finish();
