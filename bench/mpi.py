@@ -11,8 +11,14 @@ run only peel and 2 ranks x 1 thread (the issue's 1.3x target). Writes
 bench/results/mpi.{csv,svg} and the docs section between the bench:mpi markers, with the
 load average before and after (the machine is shared).
 
+With --text the scene is a text file (.xy, split by line-aligned byte ranges) instead, every
+rank's reading seconds (split, bounds and count stages of its report) are tabled, and
+--before PEEL_MPI runs another peel-mpi build beside each run (the same command); it writes
+bench/results/mpi_text.csv and the bench:mpi-text section only.
+
 usage: python3 bench/mpi.py [--sizes 10000000] [--pair-only 100000000] [--ranks 1,2,3,4]
                             [--threads 1,2] [--memory 1024] [--tmp DIR]
+       python3 bench/mpi.py --text --sizes 10000000 --ranks 1,2 --threads 1 [--before OLD/peel-mpi]
 """
 
 import argparse
@@ -45,10 +51,14 @@ def peel_row(peel, source, out, n, memory_mb):
             "max_rank_rss_mib": round(rss), "imbalance": 1.0, "fetch_rounds": 0, "identical": True}
 
 
-def mpi_row(args, source, out, n, ranks, threads, baseline, reference):
+# The stages in which a rank reads its share: counting its part's lines (text), the first pass, the counting pass.
+READ_STAGES = ("split", "bounds", "count")
+
+
+def mpi_row(args, source, out, n, ranks, threads, baseline, reference, peel_mpi=None, run="peel-mpi"):
     """mpirun -np ranks peel-mpi --threads threads, compared with peel's output."""
     report = out + ".json"
-    wall, _ = run_measured([args.mpirun, "--oversubscribe", "-np", str(ranks), args.peel_mpi, "reconstruct", source,
+    wall, _ = run_measured([args.mpirun, "--oversubscribe", "-np", str(ranks), peel_mpi or args.peel_mpi, "reconstruct", source,
                             "-o", out, "--threads", str(threads), "--memory", str(args.memory), "--report", report,
                             "-q", "--tmp", os.path.dirname(out)])
     with open(report) as f:
@@ -56,7 +66,7 @@ def mpi_row(args, source, out, n, ranks, threads, baseline, reference):
     every = rep["ranks"]
     exchanged = sum(r["bytes_sent"] - r["gather_bytes"] for r in every)
     gathered = sum(r["gather_bytes"] for r in every if r["rank"] != 0)
-    row = {"points": n, "run": "peel-mpi", "ranks": ranks, "threads": threads, "wall_s": round(wall, 2),
+    row = {"points": n, "run": run, "ranks": ranks, "threads": threads, "wall_s": round(wall, 2),
            "vs_peel": round(wall / baseline, 2), "exchange_bytes_per_point": round(exchanged / n, 2),
            "gather_bytes_per_point": round(gathered / n, 2),
            "max_rank_rss_mib": round(max(r["peak_rss_kb"] for r in every) / 1024),
@@ -64,6 +74,7 @@ def mpi_row(args, source, out, n, ranks, threads, baseline, reference):
            "identical": filecmp.cmp(reference, out, shallow=False)}
     for r in every:
         row[f"rank{r['rank']}_rss_mib"] = round(r["peak_rss_kb"] / 1024)
+        row[f"rank{r['rank']}_read_seconds"] = round(sum(r["seconds"].get(k, 0.0) for k in READ_STAGES), 2)
     first = next(r for r in every if r["rank"] == 0)
     row["rank0_block_points"] = first["block_points"]
     for stage, seconds in rep["seconds"].items():
@@ -75,19 +86,45 @@ def mpi_row(args, source, out, n, ranks, threads, baseline, reference):
 
 def sweep(args, tmp, n, ranks_list, threads_list):
     """The rows of one size."""
-    source = mixed_npy_scene(args.peel, tmp, n)
+    source = mixed_text_scene(args.peel, tmp, n) if args.text else mixed_npy_scene(args.peel, tmp, n)
     reference = os.path.join(tmp, f"peel{n}.edges")
     base = peel_row(args.peel, source, reference, n, args.memory)
     print(base, flush=True)
     rows = [base]
     for ranks in ranks_list:
         for threads in threads_list:
+            if args.before:
+                rows.append(mpi_row(args, source, os.path.join(tmp, f"mpi{n}.edges"), n, ranks, threads, base["wall_s"],
+                                    reference, args.before, "peel-mpi before"))
+                print(rows[-1], flush=True)
             rows.append(mpi_row(args, source, os.path.join(tmp, f"mpi{n}.edges"), n, ranks, threads, base["wall_s"],
                                 reference))
             print(rows[-1], flush=True)
     os.remove(reference)
     os.remove(source)
     return rows
+
+
+def mixed_text_scene(peel, tmp, n):
+    """The text file (.xy) of a generated mixed scene of n points (5 % outliers, seed 1), made once per folder."""
+    prefix = os.path.join(tmp, f"mixed{n}")
+    if not os.path.exists(prefix + ".xy"):
+        subprocess.run([peel, "generate", "mixed", "--points", str(n), "--outliers", "0.05", "--seed", "1",
+                        "--no-truth", "-o", prefix, "-q"], check=True)
+    return prefix + ".xy"
+
+
+def reading_table(rows):
+    """Every rank's reading seconds (split + bounds + count) of each peel-mpi run."""
+    mpi = [r for r in rows if r["run"] != "peel --stream"]
+    most = max(r["ranks"] for r in mpi)
+    lines = ["", "Seconds each rank spent reading its share (its report's " + " + ".join(READ_STAGES) + " stages):", "",
+             "| points | run | ranks x threads | " + " | ".join(f"rank {k}" for k in range(most)) + " |",
+             "|---:|---|---|" + "---:|" * most]
+    for r in mpi:
+        cells = [f"{r[f'rank{k}_read_seconds']:.2f}" if f"rank{k}_read_seconds" in r else "" for k in range(most)]
+        lines.append(f"| {r['points']:,} | {r['run']} | {r['ranks']} x {r['threads']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
 
 
 def markdown(rows, load_before, load_after):
@@ -100,15 +137,15 @@ def markdown(rows, load_before, load_after):
                      f"{r['vs_peel']:.2f} | {r['exchange_bytes_per_point']:.2f} | {r['gather_bytes_per_point']:.2f} | "
                      f"{r['max_rank_rss_mib']} | {r['imbalance']:.3f} | {r['fetch_rounds']} | "
                      f"{'yes' if r['identical'] else 'NO'} |")
-    mpi = [r for r in rows if r["run"] == "peel-mpi"]
+    mpi = [r for r in rows if r["run"] != "peel --stream"]
     stages = []
     for r in mpi:
         stages += [k for k in r if k.endswith("_s") and k != "wall_s" and k not in stages]
     lines += ["", "Rank 0's seconds per stage:", "",
-              "| points | ranks x threads | " + " | ".join(s[:-2] for s in stages) + " |",
-              "|---:|---|" + "---:|" * len(stages)]
+              "| points | run | ranks x threads | " + " | ".join(s[:-2] for s in stages) + " |",
+              "|---:|---|---|" + "---:|" * len(stages)]
     for r in mpi:
-        lines.append(f"| {r['points']:,} | {r['ranks']} x {r['threads']} | " +
+        lines.append(f"| {r['points']:,} | {r['run']} | {r['ranks']} x {r['threads']} | " +
                      " | ".join(f"{r[s]:.2f}" if s in r else "" for s in stages) + " |")
     return "\n".join(lines)
 
@@ -207,6 +244,8 @@ def main():
     ap.add_argument("--peel-mpi", default=str(ROOT / "build" / "bin" / "peel-mpi"))
     ap.add_argument("--mpirun", default=shutil.which("mpirun") or "mpirun")
     ap.add_argument("--no-docs", action="store_true")
+    ap.add_argument("--text", action="store_true", help="a text scene (.xy) instead of NPY; bench/results/mpi_text.csv")
+    ap.add_argument("--before", default="", help="with --text: another peel-mpi build run beside each run")
     ap.add_argument("--model-only", action="store_true", help="rewrite only the model, from bench/results/mpi.csv")
     args = ap.parse_args()
     if args.model_only:
@@ -226,7 +265,16 @@ def main():
     keys = []
     for r in rows:
         keys += [k for k in r if k not in keys]
-    write_rows_csv(RESULTS / "mpi.csv", [{k: r.get(k, "") for k in keys} for r in rows])
+    write_rows_csv(RESULTS / ("mpi_text.csv" if args.text else "mpi.csv"), [{k: r.get(k, "") for k in keys} for r in rows])
+    if args.text:
+        table = markdown(rows, load_before, load_after) + "\n" + reading_table(rows)
+        print(table)
+        before = " --before OLD/peel-mpi" if args.before else ""
+        cmd = (f"python3 bench/mpi.py --text --sizes {args.sizes} --ranks {args.ranks} --threads {args.threads} "
+               f"--memory {args.memory}{before}")
+        if not args.no_docs:
+            replace_doc_section("mpi-text", machine_line(cmd) + "\n\n" + table)
+        return
     sizes = sorted({r["points"] for r in rows})
     threads = sorted({r["threads"] for r in rows if r["run"] == "peel-mpi"})
     series = [(f"{n:,} points, {t} thread{'s' if t > 1 else ''}/rank",

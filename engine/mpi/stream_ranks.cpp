@@ -119,6 +119,8 @@ std::uint64_t sum_over_ranks(std::uint64_t mine) {
 
 using Visit = std::function<void(std::span<const Point>)>;
 
+constexpr std::uint64_t kWholeInput = std::numeric_limits<std::uint64_t>::max();  // a share's end before its count is known
+
 // One rank's share: ids [first, last), and the scan that visits their points in order.
 struct Share {
     std::uint64_t first = 0, last = 0;
@@ -722,7 +724,7 @@ void in_memory_on_rank_0(const ShareInput& input, const StreamOptions& options, 
     if (rank_of_world() == 0)
         guarded(failure, [&] {
             const PointScan whole = [&](const std::function<void(std::span<const Point>)>& visit) {
-                input.scan(0, std::numeric_limits<std::uint64_t>::max(), visit);
+                input.scan(0, kWholeInput, visit);
             };
             const std::size_t points = stats.points;
             stats = StreamStats{};
@@ -837,10 +839,16 @@ public:
 private:
     bool curves() const { return sinks_.curves != nullptr; }
 
-    // This rank's share: by record range, or its part of the inputs' bytes placed after the lower ranks'.
+    // This rank's share: by record range, or its part of the inputs' bytes
+    // placed after the lower ranks' (a single rank: the whole input, whose
+    // count its first pass finds, without counting lines first).
     void open_share() {
         if (input_.points) {
             share_ = share_of(input_, *input_.points, rank_, ranks_);
+            return;
+        }
+        if (ranks_ == 1) {
+            share_ = {0, kWholeInput, [this](const Visit& visit) { input_.scan(0, kWholeInput, visit); }};
             return;
         }
         part_ = input_.part(rank_, ranks_);
@@ -851,14 +859,15 @@ private:
     // The first pass of every rank over its share, reduced.
     FirstPass first_pass() {
         open_share();
-        mine_.share_points = share_.last - share_.first;
         FirstPass local;
         std::vector<Point> extremes;
         guarded(failure_, [&] {
             share_.scan([&](std::span<const Point> chunk) { add_to_first_pass(chunk, local, extremes); });
-            if (local.points != mine_.share_points) throw std::runtime_error("the input changed while it was read");
+            if (share_.last == kWholeInput) share_.last = local.points;
+            if (local.points != share_.last - share_.first) throw std::runtime_error("the input changed while it was read");
         });
         agree(failure_);
+        mine_.share_points = share_.last - share_.first;
         const FirstPass pass = reduce_first_pass(local, extremes);
         if (pass.points > kMaxPoints) throw RanksFailed(TooManyPoints(pass.points, kMaxPoints).what(), true);
         stats_.points = pass.points;
