@@ -119,7 +119,8 @@ std::uint64_t sum_over_ranks(std::uint64_t mine) {
 
 using Visit = std::function<void(std::span<const Point>)>;
 
-constexpr std::uint64_t kWholeInput = std::numeric_limits<std::uint64_t>::max();  // a share's end before its count is known
+// A share's end before its count is known: the whole input.
+constexpr std::uint64_t kWholeInput = std::numeric_limits<std::uint64_t>::max();
 
 // One rank's share: ids [first, last), and the scan that visits their points in order.
 struct Share {
@@ -177,8 +178,7 @@ std::runtime_error input_changed() { return std::runtime_error("the input change
 
 // The counting pass over this rank's share: the points per block, the
 // occupied cells, and the hull candidates.
-void count_pass(const Share& share, Blocks& blocks, std::vector<std::uint64_t>& counts,
-                HullCandidates& candidates) {
+void count_pass(const Share& share, Blocks& blocks, std::vector<std::uint64_t>& counts, HullCandidates& candidates) {
     const Grid& g = blocks.occupancy.grid;
     ChunkCells cells;
     std::uint64_t next_id = share.first;

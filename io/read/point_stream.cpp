@@ -123,8 +123,8 @@ std::size_t whole_lines(std::string_view text) {
 // piece_bytes that end at line breaks (the last piece: at end, or the end of
 // the file), until take() says stop.
 template <class Take>
-void for_each_line_piece(const detail::FileHandle& file, std::uint64_t offset, std::uint64_t end, std::size_t piece_bytes,
-                         Take take) {
+void for_each_line_piece(const detail::FileHandle& file, std::uint64_t offset, std::uint64_t end,
+                         std::size_t piece_bytes, Take take) {
     std::string buffer;
     for (;;) {
         const std::size_t kept = buffer.size();
