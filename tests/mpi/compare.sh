@@ -41,15 +41,15 @@ make_scene() {
                if (NR % 13 == 0) printf "\n   \n# between\n" }' g.xy > s.csv
         printf '500.25, 500.5' >> s.csv  # the last line without a line break
         echo "s.csv --block-points 300" ;;
-    ply_ascii)  # an ascii PLY file (byte ranges of its body) between two text files, a face element after the vertices
-        "$peel" generate circles -o a --points 3000 --seed 15 --no-truth -q
+    ply_ascii)  # NPY, ascii PLY (byte ranges of its body; a face element after the vertices) and text in one run
+        "$peel" generate circles -o a --points 3000 --seed 15 --npy --no-truth -q
         "$peel" generate nested -o b --points 6000 --seed 16 --no-truth -q
         "$peel" generate arcs -o c --points 3000 --seed 17 --no-truth -q
         { printf 'ply\nformat ascii 1.0\ncomment made by compare.sh\nelement vertex %d\n' "$(wc -l < b.xy)"
           printf 'property double x\nproperty double y\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n'
           awk '{ print; if (NR % 11 == 0) print "" }' b.xy
           printf '3 0 1 2\n'; } > b.ply
-        echo "a.xy b.ply c.xy --block-points 300" ;;
+        echo "a.npy b.ply c.xy --block-points 300" ;;
     tiny)  # files smaller than the ranks: 3 bytes, empty, two CRLF lines, then a scene; every rank's range but one falls in a line
         printf '1 2' > t.xy
         : > e.xy
