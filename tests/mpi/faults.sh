@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # peel-mpi's failures: a bad value in the last rank's share (NPY, read by
-# record range; text, read whole by every rank) stops every rank with exit 1
+# record range; text and ascii PLY, read by line-aligned byte range) stops every rank with exit 1
 # and peel's message, and a spill folder that one rank cannot use (MPMD: that
 # rank alone gets another --tmp: a missing folder, and as root a full 1 MB
-# tmpfs) does too; no output is left behind.
+# tmpfs) does too; no output is left behind. A rank killed mid-run makes
+# mpirun fail and leaves nothing behind.
 # usage: faults.sh PEEL PEEL_MPI MPIEXEC WORKDIR
 set -uo pipefail
 peel=$1 peel_mpi=$2 mpiexec=$3 work=$4/faults
@@ -45,10 +46,23 @@ same_failure npy npy.npy --tmp tmp
 
 # A line that is no point near the end of a text file, alone and after a good NPY file.
 "$peel" generate mixed -o good --points 3000 --seed 8 --npy --no-truth -q
+"$peel" generate mixed -o good --points 3000 --seed 8 --no-truth -q
 "$peel" generate arcs -o text --points 3000 --seed 6 --no-truth -q
 sed -i '2950s/.*/1.5 not-a-number/' text.xy
 same_failure text good.npy text.xy --tmp tmp
 same_failure text_only text.xy --tmp tmp
+
+# Text whose line numbers are not its point numbers (a header, comments, blank lines, CRLF): a bad
+# line in the last rank's byte range; a file of comments alone before it (peel's "no points" comes first).
+awk 'BEGIN { printf "x y\r\n" } { printf "%s %s%s", $1, $2, NR % 4 ? "\r\n" : " # c\n\n" }' text.xy > crlf.xy
+sed -i '3100s/.*/2.5 3.5 # fine\r/; 3300s/.*/nan 1\r/' crlf.xy
+same_failure crlf crlf.xy --tmp tmp
+printf '# nothing\n\n# here\n' > comments.xy
+same_failure no_points good.npy comments.xy crlf.xy --tmp tmp
+# An ascii PLY file whose vertex line near the end has a word too many.
+{ printf 'ply\nformat ascii 1.0\nelement vertex 3000\nproperty float x\nproperty float y\nend_header\n'
+  awk '{ print $1, $2 (NR == 2900 ? " 7" : "") }' good.xy; } > bad.ply
+same_failure ply_ascii bad.ply --tmp tmp
 
 # One rank's spill folder is missing: every rank stops, no output.
 "$mpiexec" --oversubscribe -np 2 "$peel_mpi" reconstruct good.npy --block-points 300 -q -o mpmd.edges --tmp tmp \
@@ -58,6 +72,20 @@ rc=$?
 grep -q "^peel-mpi: .*$work/missing" mpmd.err || fail "a missing --tmp on one rank: the message does not name it: $(cat mpmd.err)"
 [ ! -e mpmd.edges ] || fail "a missing --tmp on one rank left an output"
 echo "missing --tmp on rank 2: exit 1, '$(grep '^peel-mpi: ' mpmd.err)', no output"
+
+# A rank that dies once its points are routed (PEEL_MPI_TEST_KILL_RANK, test only: SIGKILL): mpirun
+# exits non-zero, and neither the output, nor a temporary beside it, nor a spill file is left.
+mkdir -p out
+for rank in 1 0; do
+    PEEL_MPI_TEST_KILL_RANK=$rank "$mpiexec" --oversubscribe -np 3 "$peel_mpi" reconstruct good.npy good.xy \
+        --block-points 300 -q -o out/killed.edges --tmp tmp > /dev/null 2> killed.err
+    rc=$?
+    [ "$rc" != 0 ] || fail "rank $rank killed: mpirun exited 0"
+    grep -q "signal 9" killed.err || fail "rank $rank killed: mpirun did not report it: $(cat killed.err)"
+    [ -z "$(ls -A out)" ] || fail "rank $rank killed: left $(ls -A out) in the output folder"
+    [ -z "$(ls -A tmp)" ] || fail "rank $rank killed: left spill files $(ls -A tmp)"
+    echo "rank $rank killed after routing: mpirun exit $rc, nothing left in the output or spill folder"
+done
 
 # One rank's spill folder is a full disk: a 1 MB tmpfs (root only, as test_faults does).
 "$peel" generate mixed -o big --points 300000 --seed 10 --npy --no-truth -q

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -52,8 +53,35 @@ double ranks_on_this_node() {
     return local ? std::max(1.0, std::atof(local)) : 1.0;
 }
 
-// The inputs as the ranks read them: record ranges where the headers give the counts.
-mpi::ShareInput share_input(const io::PointStream& input) {
+// The progress every rank reports once its points are routed (engine/mpi/stream_ranks.cpp).
+constexpr double kRoutedProgress = 0.25;
+
+// TEST ONLY (tests/mpi/faults.sh): the rank named by PEEL_MPI_TEST_KILL_RANK
+// kills itself with SIGKILL once its points are routed, so that the test can
+// check what a rank that dies leaves behind. -1 (no rank) without it. Not an
+// option for users: nothing else reads it.
+int test_rank_to_kill() {
+    const char* rank = std::getenv("PEEL_MPI_TEST_KILL_RANK");
+    return rank && *rank ? std::atoi(rank) : -1;
+}
+
+// A rank's part of the inputs split by bytes (text and ascii PLY by lines).
+class BytePart : public mpi::SharePart {
+public:
+    BytePart(const std::vector<std::string>& paths, int rank, int ranks) : part_(paths, rank, ranks) {}
+    std::vector<std::uint64_t> count() override { return part_.count(); }
+    std::uint64_t place(std::span<const std::uint64_t> before, std::span<const std::uint64_t> totals) override {
+        return part_.place(before, totals);
+    }
+    void scan(const std::function<void(std::span<const Point>)>& visit) const override { part_.scan(visit); }
+
+private:
+    io::InputPart part_;
+};
+
+// The inputs as the ranks read them: record ranges where the headers give the
+// counts, else byte ranges; a whole reading for rank 0's in-memory fallback.
+mpi::ShareInput share_input(const io::PointStream& input, const std::vector<std::string>& paths) {
     mpi::ShareInput share;
     const std::optional<std::vector<std::uint64_t>> counts = input.record_counts();
     if (counts) {
@@ -65,6 +93,7 @@ mpi::ShareInput share_input(const io::PointStream& input) {
         };
         return share;
     }
+    share.part = [&paths](int rank, int ranks) { return std::make_unique<BytePart>(paths, rank, ranks); };
     share.scan = [&input](std::uint64_t first, std::uint64_t last, const auto& visit) {
         std::uint64_t id = 0;
         input.scan([&](std::span<const Point> chunk) {
@@ -138,7 +167,7 @@ std::string ranks_text(const mpi::RanksReport& report) {
 StreamStats run_ranks(const cli::ReconstructArgs& args, io::Format format, const io::WriteOptions& writing,
                       const io::PointStream& input, const StreamOptions& options, mpi::RanksReport& report) {
     const bool root = mpi::this_rank() == 0;
-    const mpi::ShareInput share = share_input(input);
+    const mpi::ShareInput share = share_input(input, args.inputs);
     if (io::streams_curves(format)) {
         const CurvesSink sink = [&](const StreamedCurves& curves) { io::write_streamed_curves(args.output, format, curves, writing); };
         return mpi::reconstruct_streaming_ranks(share, options, nullptr, &sink, report);
@@ -202,7 +231,12 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     options.block_points = args.block_points;
     const bool show_progress = root && (args.progress || (!args.quiet && ::isatty(STDERR_FILENO)));
     cli::ProgressLine progress(show_progress ? stderr : nullptr);
-    if (root) options.progress = [&](double done) { progress.update(done); };
+    const bool dies = mpi::this_rank() == test_rank_to_kill();
+    if (root || dies)
+        options.progress = [&progress, root, dies](double done) {
+            if (dies && done >= kRoutedProgress) std::raise(SIGKILL);  // test only, see test_rank_to_kill
+            if (root) progress.update(done);
+        };
     mpi::RanksReport report;
     const StreamStats stats = run_ranks(args, format, writing, input, options, report);
     progress.finish();
