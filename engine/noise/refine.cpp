@@ -23,13 +23,21 @@ constexpr double kMaxReach = 4.0;
 
 // The fit's windows: Gaussians of these σ (in μ) along the curve, cut at
 // kFitReach σ; a window needs a weight of kFitMinWeight; kFitAgreement: see fitted().
-constexpr std::array<double, 6> kFitSigmas{0.75, 0.75 * 1.4142135623730951, 1.5, 1.5 * 1.4142135623730951, 3.0, 3.0 * 1.4142135623730951};
+constexpr std::array<double, 6> kFitSigmas{0.75, 0.75 * 1.4142135623730951, 1.5,
+                                           1.5 * 1.4142135623730951, 3.0, 3.0 * 1.4142135623730951};
 constexpr double kFitReach = 2.5;
+// The first kFitBaseWindows windows always take part; a wider one only while
+// its σ is at most kFitMaxSpacings median spacings. A thin band's μ is a few
+// spacings and its windows need more of them to average enough points; a
+// thick band's μ is many, and windows that wide lose its bends (half-width 4:
+// median Hausdorff 2.2 spacings with three windows, 2.8 with six).
+constexpr std::size_t kFitBaseWindows = 3;
+constexpr double kFitMaxSpacings = 9.5;
 constexpr double kFitMinWeight = 6.0;
 constexpr double kFitAgreement = 2.0;
 
 // Vertices a coarse edge from a to b becomes: kRefineSubdivision, or more on
-// an edge longer than kRefineSubdivision μ / 4, so that no refined edge is longer than μ / 4.
+// an edge longer than kRefineSubdivision μ / 2, so that no refined edge is longer than μ / 2.
 std::size_t pieces(const Point& a, const Point& b, double mu) {
     const double steps = std::ceil(std::hypot(b.x - a.x, b.y - a.y) * double(kRefineSubdivision) / mu);
     return std::isfinite(steps) && steps > double(kRefineSubdivision) ? static_cast<std::size_t>(steps)
@@ -125,21 +133,33 @@ private:
     }
 };
 
-// How far fitted() looks from a vertex: its widest window's cut.
-double fit_reach(double mu) { return kFitReach * kFitSigmas.back() * mu; }
+// The fit's windows at one μ: the first `count` of kFitSigmas.
+struct FitWindows {
+    double mu = 0.0;
+    std::size_t count = kFitBaseWindows;
+
+    // The windows for μ and the input's median spacing (0: unknown, the base windows).
+    FitWindows(double mu_, double spacing) : mu(mu_) {
+        while (count < kFitSigmas.size() && kFitSigmas[count] * mu <= kFitMaxSpacings * spacing) ++count;
+    }
+
+    // How far fitted() looks from a vertex: the widest window's cut.
+    double reach() const { return kFitReach * kFitSigmas[count - 1] * mu; }
+};
 
 // The vertices fitted() moves at once from one index query: a run of
 // consecutive vertices of a curve, which lie within about 2 μ of each other.
 constexpr std::size_t kFitBlock = 8;
 
-// The ascending indices of the indexed points within fit_reach(mu) of some
+// The ascending indices of the indexed points within windows.reach() of some
 // vertex of block: one query around its middle vertex, wide enough for all
 // (fitted() then keeps each vertex's own disc, the set one query each gives).
-void nearby_points(const PointIndex& index, std::span<const Point> block, double mu, std::vector<std::uint32_t>& out) {
+void nearby_points(const PointIndex& index, std::span<const Point> block, const FitWindows& windows,
+                   std::vector<std::uint32_t>& out) {
     const Point& middle = block[block.size() / 2];
     double extent = 0.0;
     for (const Point& p : block) extent = std::max(extent, std::sqrt(squared_length(middle, p)));
-    const double reach = (fit_reach(mu) + extent) * (1.0 + 1e-9) + 1e-300;  // rounding: never narrower than the discs
+    const double reach = (windows.reach() + extent) * (1.0 + 1e-9) + 1e-300;  // rounding: never narrower than the discs
     out.clear();
     index.within(middle, reach * reach, out);
     std::sort(out.begin(), out.end());
@@ -149,17 +169,18 @@ void nearby_points(const PointIndex& index, std::span<const Point> block, double
 // input points within μ of q across the curve, weighted by a Gaussian of their
 // distance along it, give the offset across as a + b s + c s² of the distance s
 // along; q moves by a. The window is chosen per vertex (Lepski's rule): the
-// widest of kFitSigmas whose a lies within kFitAgreement standard errors of
+// widest of the windows whose a lies within kFitAgreement standard errors of
 // every narrower window's a, so that a straight stretch averages many points
 // and a bend keeps the window that still follows it. Where no window holds
 // enough points: the mean of pulled().
 // candidates: ascending indices of indexed points, among them every one within
-// fit_reach(mu) of q (see nearby_points).
+// windows.reach() of q (see nearby_points).
 Point fitted(const PointIndex& index, std::span<const Point> indexed, std::span<const std::uint32_t> candidates,
-             const Point& q, const Point& normal, double mu, std::vector<std::uint32_t>& near) {
+             const Point& q, const Point& normal, const FitWindows& windows, std::vector<std::uint32_t>& near) {
     if (normal.x == 0.0 && normal.y == 0.0) return q;
     const Point tangent{normal.y, -normal.x};
-    const double reach = fit_reach(mu);
+    const double mu = windows.mu, reach = windows.reach();
+    const std::size_t count = windows.count;
     std::array<QuadraticFit, kFitSigmas.size()> fits;
     for (std::uint32_t k : candidates) {
         if (squared_length(q, indexed[k]) > reach * reach) continue;  // the disc test of PointIndex::within
@@ -169,7 +190,7 @@ Point fitted(const PointIndex& index, std::span<const Point> indexed, std::span<
         const double along = (dx * tangent.x + dy * tangent.y) / mu;
         // Each window's σ is √2 times the last: its weight is the square root of the last one's.
         double w = std::exp(-0.5 * (along / kFitSigmas[0]) * (along / kFitSigmas[0]));
-        for (std::size_t j = 0; j < fits.size(); ++j) {
+        for (std::size_t j = 0; j < count; ++j) {
             if (j > 0) w = std::sqrt(w);
             const double s = along / kFitSigmas[j];
             if (std::abs(s) <= kFitReach) fits[j].add(s, o, w);
@@ -177,7 +198,7 @@ Point fitted(const PointIndex& index, std::span<const Point> indexed, std::span<
     }
     std::optional<double> chosen;
     std::array<std::pair<double, double>, kFitSigmas.size()> estimates;
-    for (std::size_t j = 0; j < fits.size(); ++j) {
+    for (std::size_t j = 0; j < count; ++j) {
         if (fits[j].m[0] < kFitMinWeight) continue;
         estimates[j] = fits[j].offset();
         const double a = estimates[j].first;
@@ -247,11 +268,12 @@ std::vector<VertexRun> vertex_runs(const Curves& curves) {
 }  // namespace
 
 RefinedCurves refine_curves(std::span<const Point> points, std::span<const PointId> vertices, const Curves& coarse,
-                            double mu) {
+                            double mu, double spacing) {
     std::vector<Point> indexed(vertices.size());
     for (std::size_t i = 0; i < vertices.size(); ++i) indexed[i] = points[vertices[i]];
+    const FitWindows windows(mu, spacing);
     const PointIndex index(indexed, mu);  // cells of side μ: the mean's first disc
-    const PointIndex wide(indexed, fit_reach(mu));  // cells of a fit's reach: the blocks' queries
+    const PointIndex wide(indexed, windows.reach());  // cells of a fit's reach: the blocks' queries
     RefinedCurves refined = resampled_curves(points, coarse, mu);
     const std::vector<VertexRun> runs = vertex_runs(refined.curves);
     std::vector<Point> pulled_points(refined.points.size());
@@ -267,10 +289,10 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
         const VertexRun& run = runs[k];
         const std::span<const Point> curve = run.curve(pulled_points);
         std::vector<std::uint32_t>& candidates = candidate_scratch.local();
-        nearby_points(wide, curve.subspan(run.first, run.last - run.first), mu, candidates);
+        nearby_points(wide, curve.subspan(run.first, run.last - run.first), windows, candidates);
         for (std::size_t i = run.first; i < run.last; ++i)
             refined.points[run.start + i] =
-                fitted(index, indexed, candidates, curve[i], normal_at(curve, i, run.closed), mu, scratch.local());
+                fitted(index, indexed, candidates, curve[i], normal_at(curve, i, run.closed), windows, scratch.local());
     });
     return refined;
 }

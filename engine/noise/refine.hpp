@@ -1,7 +1,7 @@
 // The refined curve (beyond the paper): the polygon through the μ centres is
 // coarse, its vertices anywhere across the noisy band. Each curve is
 // resampled at least kRefineSubdivision times denser (no refined edge longer
-// than μ / 4); every vertex is moved along the curve's normal to the mean of
+// than μ / 2); every vertex is moved along the curve's normal to the mean of
 // the input points within μ of it, then onto a local quadratic fit of the
 // points within μ across the curve, in a window along it chosen per vertex
 // (the widest that agrees with the narrower ones): the middle of the band.
@@ -25,7 +25,9 @@ constexpr std::size_t kRefineSubdivision = 2;
 // is taken over (duplicates left out), ascending. Deterministic: every vertex
 // is a function of the coarse curve and those points alone, so every path,
 // tile size and thread count gives the same bytes.
+// spacing: the input's median nearest-neighbour spacing (0 if unknown), which
+// bounds how wide the fit's windows grow.
 RefinedCurves refine_curves(std::span<const Point> points, std::span<const PointId> vertices, const Curves& coarse,
-                            double mu);
+                            double mu, double spacing);
 
 }  // namespace peel

@@ -43,7 +43,7 @@ Stars triangulate_stars(std::span<const Point> points, const Options& options) {
     first.edges_ready = {};
     PathPlan plan = automatic ? full_plan(first) : PathPlan{};
     plan.needs.flowers = true;
-    plan.needs.nearest = options.mu.mode != StageParameter::Mode::value;
+    plan.needs.nearest = options.mu.mode != StageParameter::Mode::value || options.refine;  // the fit's windows
     plan.curves = automatic;
     Stars stars;
     stars.base = run_path(points, options, plan, stars.summary);

@@ -60,7 +60,7 @@ Reconstruction run_plain(std::span<const Point> points, const Options& options) 
 void refine_stage(std::span<const Point> points, Reconstruction& r) {
     if (!(r.stats.mu > 0.0) || r.curves.size() == 0) return;
     const auto t0 = std::chrono::steady_clock::now();
-    r.refined = refine_curves(points, ids_except(points.size(), r.duplicates), r.curves, r.stats.mu);
+    r.refined = refine_curves(points, ids_except(points.size(), r.duplicates), r.curves, r.stats.mu, r.stats.median_spacing);
     r.stats.refined_vertices = r.refined.points.size();
     r.stats.stages.push_back({"refine", seconds_since(t0)});
 }
