@@ -184,10 +184,7 @@ void check_same(const Reconstruction& a, const Reconstruction& b) {
         require(l.kind == r.kind && l.first == r.first && l.count == r.count && l.depth == r.depth &&
                 l.parent == r.parent);
     }
-    const peel::Stats &s = a.stats, &t = b.stats;
-    require(s.vertices == t.vertices && s.delaunay_edges == t.delaunay_edges && s.step1_edges == t.step1_edges &&
-            s.output_edges == t.output_edges && s.closed_curves == t.closed_curves &&
-            s.open_curves == t.open_curves && s.holes == t.holes);
+    require(a.stats.input == b.stats.input && a.stats.edges == b.stats.edges && a.stats.curves == b.stats.curves);
 }
 
 // The tiled runs compared with the global one: tiny tiles and several thread counts.

@@ -271,9 +271,9 @@ public:
     py::object geo_interface() const { return py::module_::import("json").attr("loads")(to_geojson()); }
 
     std::string repr() const {
-        return "<peel.Result: " + std::to_string(r_.stats.output_edges) + " edges, " +
-               std::to_string(r_.stats.closed_curves) + " closed and " + std::to_string(r_.stats.open_curves) +
-               " open curves, " + std::to_string(r_.stats.isolated_points) + " isolated points>";
+        return "<peel.Result: " + std::to_string(r_.stats.edges.output) + " edges, " +
+               std::to_string(r_.stats.curves.closed) + " closed and " + std::to_string(r_.stats.curves.open) +
+               " open curves, " + std::to_string(r_.stats.curves.isolated_points) + " isolated points>";
     }
 
 private:

@@ -46,7 +46,7 @@ TEST_CASE("chains: clean generated curves lose nothing", "[chains]") {
         const auto s = generate::generate_scene({kind, 20000, 2, 0.0, 0.0});
         const Reconstruction r = reconstruct(s.points, filtered(0));
         testing::verify_reconstruction(s.points, r);
-        CHECK(r.stats.dropped_curves == 0);
+        CHECK(r.stats.filtered.dropped_curves == 0);
         CHECK(r.outliers.empty());
         CHECK(r.edges == s.truth);
     }
@@ -59,8 +59,8 @@ TEST_CASE("chains: theta auto after the filter restores the crossings of clean f
     o.theta = {StageParameter::Mode::automatic, 0.0};
     const Reconstruction r = reconstruct(s.points, o);
     testing::verify_reconstruction(s.points, r);
-    CHECK(r.stats.junctions >= 40);
-    CHECK(r.stats.loose_ends <= 2);
+    CHECK(r.stats.crossings.junctions >= 40);
+    CHECK(r.stats.crossings.loose_ends <= 2);
     CHECK(precision(r.edges, s.truth) >= 0.99);
     CHECK(recall(r.edges, s.truth) >= 0.99);
     Options global = o;
@@ -80,7 +80,7 @@ TEST_CASE("chains: theta auto with the filter is no worse than the filter alone"
         both.theta = {StageParameter::Mode::automatic, 0.0};
         const Reconstruction r = reconstruct(s.points, both);
         testing::verify_reconstruction(s.points, r);
-        CHECK(r.stats.closed_curves >= alone.stats.closed_curves);
+        CHECK(r.stats.curves.closed >= alone.stats.curves.closed);
         CHECK(precision(r.edges, s.truth) >= precision(alone.edges, s.truth) - 0.005);
         CHECK(recall(r.edges, s.truth) >= recall(alone.edges, s.truth) - 0.005);
     }
@@ -104,7 +104,7 @@ TEST_CASE("chains: outlier chains go, the curves stay, and every path agrees", "
         const Reconstruction plain = reconstruct(s.points, Options{});
         const Reconstruction global = reconstruct(s.points, filtered(1));
         testing::verify_reconstruction(s.points, global);
-        CHECK(global.stats.dropped_curves > 0);
+        CHECK(global.stats.filtered.dropped_curves > 0);
         CHECK(precision(global.edges, s.truth) > precision(plain.edges, s.truth) + 0.1);
         CHECK(recall(global.edges, s.truth) >= recall(plain.edges, s.truth));
         for (std::size_t tile_points : {300, 3000})
@@ -178,9 +178,9 @@ TEST_CASE("chains: an outlier that broke a circle is taken out and the circle cl
     REQUIRE(unfiltered_edges(points) != circle);  // the outlier took one of sample 0's edges
     const Reconstruction global = check_filtered(points, circle, {outlier});
     CHECK(global.isolated == std::vector<PointId>{outlier});
-    CHECK(global.stats.outliers == 1);
-    CHECK(global.stats.outlier_rounds == 1);
-    CHECK(global.stats.closed_curves == 1);
+    CHECK(global.stats.outliers.taken_out == 1);
+    CHECK(global.stats.outliers.rounds == 1);
+    CHECK(global.stats.curves.closed == 1);
 }
 
 TEST_CASE("chains: a tail of two outliers that broke a circle is taken out", "[chains][tiled]") {
@@ -201,7 +201,7 @@ TEST_CASE("chains: an outlier between two samples that the circle detoured throu
     const std::vector<Edge> plain = unfiltered_edges(points);
     REQUIRE(std::binary_search(plain.begin(), plain.end(), make_edge(0, kSamples)));
     REQUIRE(std::binary_search(plain.begin(), plain.end(), make_edge(1, kSamples)));
-    CHECK(check_filtered(points, circle, {kSamples}).stats.closed_curves == 1);
+    CHECK(check_filtered(points, circle, {kSamples}).stats.curves.closed == 1);
 }
 
 TEST_CASE("chains: a long tail of outliers far apart that broke a circle is taken out", "[chains][tiled]") {
@@ -294,8 +294,8 @@ TEST_CASE("jumps: the edge across a gap between two arcs goes, and every path ag
     const Reconstruction r = reconstruct(points, jumps(6.0));
     testing::verify_reconstruction(points, r);
     CHECK(r.edges == arcs);
-    CHECK(r.stats.jump_edges == 1);
-    CHECK(r.stats.open_curves == 2);
+    CHECK(r.stats.filtered.jump_edges == 1);
+    CHECK(r.stats.curves.open == 2);
     CHECK(testing::same_result(r, reconstruct(points, jumps(6.0, 0, 8, 2))));
     CHECK(reconstruct(points, jumps(12.0)).edges == with_jump);  // the gap is about 10 spacings
 }
@@ -306,12 +306,12 @@ TEST_CASE("jumps: clean curves keep every edge, noisy ones agree on every path",
         const Reconstruction r = reconstruct(s.points, jumps(6.0, 0));
         testing::verify_reconstruction(s.points, r);
         CHECK(r.edges == reconstruct(s.points, Options{}).edges);
-        CHECK(r.stats.jump_edges == 0);
+        CHECK(r.stats.filtered.jump_edges == 0);
     }
     const auto noisy = generate::generate_scene({"mixed", 20000, 3, 1.5, 0.05});
     const Reconstruction global = reconstruct(noisy.points, jumps(6.0));
     testing::verify_reconstruction(noisy.points, global);
-    CHECK(global.stats.jump_edges > 0);
+    CHECK(global.stats.filtered.jump_edges > 0);
     for (std::size_t tile_points : {300, 3000})
         for (unsigned threads : {1u, 3u})
             REQUIRE(testing::same_result(global, reconstruct(noisy.points, jumps(6.0, 0, tile_points, threads))));
@@ -347,8 +347,8 @@ TEST_CASE("auto chains: no outlier chains on noise bands and clean curves, so th
         const auto s = generate::generate_scene({kind, std::size_t(points), 1, noise, 0.0});
         const Reconstruction with_verdict = reconstruct(s.points, automatic_modes(true));
         testing::verify_reconstruction(s.points, with_verdict);
-        CHECK(!with_verdict.stats.outlier_chains);
-        CHECK(with_verdict.stats.dropped_curves == 0);
+        CHECK(!with_verdict.stats.outliers.chains);
+        CHECK(with_verdict.stats.filtered.dropped_curves == 0);
         const Reconstruction without_filter = reconstruct(s.points, automatic_modes(false));
         CHECK(with_verdict.edges == without_filter.edges);
         CHECK(with_verdict.curves.ids == without_filter.curves.ids);
@@ -366,7 +366,7 @@ TEST_CASE("auto chains: outlier chains are detected and filtered as --drop-chain
         when_detected.drop_chains_when_outliers = true;
         const Reconstruction global = reconstruct(s.points, when_detected);
         testing::verify_reconstruction(s.points, global);
-        CHECK(global.stats.outlier_chains);
+        CHECK(global.stats.outliers.chains);
         REQUIRE(testing::same_result(global, reconstruct(s.points, forced)));
         for (std::size_t tile_points : {300, 3000}) {
             set_tiles(when_detected, 0);

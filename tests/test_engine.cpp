@@ -68,7 +68,7 @@ TEST_CASE("empty, single and two-point inputs", "[engine][degenerate]") {
     CHECK(two.edges == std::vector<Edge>{{0, 1}});
     CHECK(two.curves.size() == 1);
     CHECK(two.curves.info[0].kind == CurveKind::open);
-    CHECK(two.stats.delaunay_edges == 1);
+    CHECK(two.stats.edges.delaunay == 1);
 }
 
 TEST_CASE("all duplicates are one isolated vertex with the smallest id", "[engine][degenerate][duplicates]") {
@@ -76,15 +76,15 @@ TEST_CASE("all duplicates are one isolated vertex with the smallest id", "[engin
     CHECK(r.edges.empty());
     CHECK(r.isolated == std::vector<PointId>{0});
     CHECK(r.duplicates.size() == 49);
-    CHECK(r.stats.vertices == 1);
+    CHECK(r.stats.input.vertices == 1);
 }
 
 TEST_CASE("collinear points give one path and Step 1 removes nothing", "[engine][degenerate][collinear]") {
     std::vector<Point> line;
     for (int i = 0; i < 200; ++i) line.push_back({static_cast<double>((i * 37) % 200), 0.5 * ((i * 37) % 200)});
     const auto r = checked(line);
-    CHECK(r.stats.delaunay_edges == 199);
-    CHECK(r.stats.step1_edges == 199);
+    CHECK(r.stats.edges.delaunay == 199);
+    CHECK(r.stats.edges.step1 == 199);
     CHECK(r.edges.size() == 199);
     REQUIRE(r.curves.size() == 1);
     CHECK(r.curves.info[0].kind == CurveKind::open);
@@ -100,7 +100,7 @@ TEST_CASE("a triangle keeps its two shorter edges", "[engine][degenerate]") {
 TEST_CASE("a square of four cocircular points becomes one closed curve", "[engine][ties]") {
     const auto r = checked({{0, 0}, {1, 0}, {1, 1}, {0, 1}});
     CHECK(r.edges == ring_edges(0, 4));
-    REQUIRE(r.stats.closed_curves == 1);
+    REQUIRE(r.stats.curves.closed == 1);
     CHECK(r.curves.vertices(0)[0] == 0);  // lex-smallest vertex first
 }
 
@@ -122,8 +122,8 @@ TEST_CASE("nested circles become polygons with holes", "[engine][nesting]") {
     }
     for (const Point& p : circle(30, 5.0, {0, -70})) pts.push_back(p);  // between rings 80 and 60
     const auto r = checked(pts);
-    REQUIRE(r.stats.closed_curves == 5);
-    CHECK(r.stats.holes == 2);
+    REQUIRE(r.stats.curves.closed == 5);
+    CHECK(r.stats.curves.holes == 2);
     const auto polygons = polygons_of(r.curves);
     CHECK(polygons.size() == 3);
     std::vector<int> depths;
@@ -184,8 +184,8 @@ TEST_CASE("densely sampled generated scenes are recovered exactly", "[engine][tr
             INFO(kind << " seed " << seed);
             const auto r = checked(scene.points);
             CHECK(r.edges == scene.truth);
-            CHECK(r.stats.closed_curves == scene.closed_curves);
-            CHECK(r.stats.open_curves == scene.open_curves);
+            CHECK(r.stats.curves.closed == scene.closed_curves);
+            CHECK(r.stats.curves.open == scene.open_curves);
         }
     }
 }
@@ -199,8 +199,8 @@ TEST_CASE("shuffled input gives the same geometry", "[engine][order]") {
         const auto rs = checked(shuffled);
         INFO(kind);
         CHECK(testing::edge_geometry(shuffled, rs.edges) == testing::edge_geometry(scene.points, r.edges));
-        CHECK(rs.stats.closed_curves == r.stats.closed_curves);
-        CHECK(rs.stats.holes == r.stats.holes);
+        CHECK(rs.stats.curves.closed == r.stats.curves.closed);
+        CHECK(rs.stats.curves.holes == r.stats.curves.holes);
     }
 }
 
@@ -251,11 +251,11 @@ TEST_CASE("the path: --tiles N maps onto Options::path and tile_count", "[engine
     Options global;
     global.path = Options::Path::global;
     const Reconstruction g = reconstruct(s.points, global);
-    CHECK(g.stats.tiles == 0);
+    CHECK(g.stats.tiling.tiles == 0);
     Options tiled;
     tiled.path = Options::Path::tiled;
     tiled.tile_count = 6;
     const Reconstruction t = reconstruct(s.points, tiled);
-    CHECK(t.stats.tiles >= 2);
+    CHECK(t.stats.tiling.tiles >= 2);
     CHECK(testing::same_result(g, t));
 }

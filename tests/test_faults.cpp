@@ -55,7 +55,7 @@ void require_tiled_equals_global(const std::vector<Point>& points) {
     testing::verify_reconstruction(points, global);
     for (const Options& tiled : {paths(0, 1, 200), paths(0, 2, 2000), paths(0, 4, 8192)}) {
         const Reconstruction r = reconstruct(points, tiled);
-        INFO(tiled.tile_points << " points a tile, " << tiled.threads << " threads, " << r.stats.tiles << " tiles");
+        INFO(tiled.tile_points << " points a tile, " << tiled.threads << " threads, " << r.stats.tiling.tiles << " tiles");
         testing::verify_reconstruction(points, r);
         REQUIRE(testing::same_result(global, r));
     }
@@ -160,7 +160,7 @@ TEST_CASE("ten million copies of one point are one vertex and ten million minus 
     const std::vector<Point> points(10'000'000, Point{1.5, -2.5});
     {
         const Reconstruction r = reconstruct(points);  // the tiled path hands this to the global path
-        CHECK(r.stats.vertices == 1);
+        CHECK(r.stats.input.vertices == 1);
         CHECK(r.edges.empty());
         CHECK(r.curves.size() == 0);
         CHECK(r.isolated == std::vector<PointId>{0});

@@ -161,7 +161,7 @@ TEST_CASE("mu: the centres follow the greedy rule and the retained set rule", "[
             Options options = with({Mode::value, mu}, {});
             options.keep_uncovered = keep_uncovered;
             const Simplification r = simplify(s.points, options);
-            CHECK(r.stats.flower_vertices == flowers.size());
+            CHECK(r.stats.noise.flower_vertices == flowers.size());
             // The centres are exactly the plain greedy selection over the flower vertices.
             REQUIRE(r.centres == brute_centres(s.points, flowers, mu));
             for (std::size_t i = 0; i < r.centres.size(); ++i)
@@ -180,8 +180,8 @@ TEST_CASE("mu: the centres follow the greedy rule and the retained set rule", "[
                     (!keep_uncovered || near_a_centre(p)))
                     expected_removed.push_back(p);
             REQUIRE(r.removed == expected_removed);
-            CHECK(r.stats.simplified_away == expected_removed.size());
-            CHECK(r.stats.uncovered == (keep_uncovered ? r.stats.vertices - r.centres.size() - r.removed.size() : 0));
+            CHECK(r.stats.mu.simplified_away == expected_removed.size());
+            CHECK(r.stats.mu.uncovered == (keep_uncovered ? r.stats.input.vertices - r.centres.size() - r.removed.size() : 0));
         }
     }
 }
@@ -213,8 +213,8 @@ TEST_CASE("mu: a multiple of the spacing is that multiple of the median nearest-
         nearest.push_back(best);
     }
     std::nth_element(nearest.begin(), nearest.begin() + long(nearest.size() / 2), nearest.end());
-    REQUIRE(r.stats.median_spacing == std::sqrt(nearest[nearest.size() / 2]));
-    REQUIRE(r.stats.mu == 4.0 * r.stats.median_spacing);
+    REQUIRE(r.stats.noise.median_spacing == std::sqrt(nearest[nearest.size() / 2]));
+    REQUIRE(r.stats.mu.distance == 4.0 * r.stats.noise.median_spacing);
 }
 
 TEST_CASE("theta: the restored edges match a brute-force implementation", "[crossings]") {
@@ -225,17 +225,17 @@ TEST_CASE("theta: the restored edges match a brute-force implementation", "[cros
             const Reconstruction r = reconstruct(s.points, with({}, {Mode::value, theta}));
             verify_reconstruction(s.points, r);
             REQUIRE(r.edges == brute_theta(s.points, step2.edges, theta));
-            CHECK(r.stats.crossing_edges == r.edges.size() - step2.edges.size());
+            CHECK(r.stats.crossings.added_edges == r.edges.size() - step2.edges.size());
         }
     }
 }
 
 TEST_CASE("noise verdict: clean curves and sparse outliers read clean, noise bands read noisy", "[noise]") {
-    CHECK_FALSE(reconstruct(scene("mixed", 20000, 0.0, 0.0).points).stats.noise_detected);
-    CHECK_FALSE(reconstruct(scene("mixed", 20000, 0.0, 0.6).points).stats.noise_detected);
-    CHECK_FALSE(reconstruct(scene("arcs", 20000, 0.0, 0.0).points).stats.noise_detected);
-    CHECK(reconstruct(scene("circles", 20000, 1.0, 0.0).points).stats.noise_detected);
-    CHECK(reconstruct(scene("mixed", 20000, 3.0, 0.3).points).stats.noise_detected);
+    CHECK_FALSE(reconstruct(scene("mixed", 20000, 0.0, 0.0).points).stats.noise.detected);
+    CHECK_FALSE(reconstruct(scene("mixed", 20000, 0.0, 0.6).points).stats.noise.detected);
+    CHECK_FALSE(reconstruct(scene("arcs", 20000, 0.0, 0.0).points).stats.noise.detected);
+    CHECK(reconstruct(scene("circles", 20000, 1.0, 0.0).points).stats.noise.detected);
+    CHECK(reconstruct(scene("mixed", 20000, 3.0, 0.3).points).stats.noise.detected);
 }
 
 TEST_CASE("mu and theta: tiled == global at every tile size and thread count", "[noise][crossings][tiled]") {
@@ -277,8 +277,8 @@ TEST_CASE("theta auto: figure-eight crossings are restored", "[crossings]") {
         std::size_t n = 0;
         good += curves_closed_up(s, r.edges, n);
         curves += n;
-        CHECK(r.stats.theta > 1.0);
-        CHECK(r.stats.theta <= 3.0);
+        CHECK(r.stats.crossings.theta > 1.0);
+        CHECK(r.stats.crossings.theta <= 3.0);
     }
     // bench/noise.py measures the rate over more seeds; here it must not regress far.
     CHECK(double(good) >= 0.9 * double(curves));
@@ -291,11 +291,11 @@ TEST_CASE("mu auto: a noisy band comes back as its closed curves, close to them"
         const auto s = scene("circles", 20000, noise, 0.0, 1);
         const Reconstruction r = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
         verify_reconstruction(s.points, r);
-        REQUIRE(r.stats.noise_detected);
-        REQUIRE(r.stats.mu > 0.0);
-        CHECK(r.stats.mu_choice.find("x (plain ") != std::string::npos);
-        CHECK(r.stats.closed_curves == s.closed_curves);
-        CHECK(r.stats.open_curves + r.stats.isolated_points == 0);
+        REQUIRE(r.stats.noise.detected);
+        REQUIRE(r.stats.mu.distance > 0.0);
+        CHECK(r.stats.mu.choice.find("x (plain ") != std::string::npos);
+        CHECK(r.stats.curves.closed == s.closed_curves);
+        CHECK(r.stats.curves.open + r.stats.curves.isolated_points == 0);
         // The simplified set is the centres; every sample lies near one of them: the output follows the band.
         std::vector<Point> used;
         for (const Edge& e : r.edges) {
@@ -304,7 +304,7 @@ TEST_CASE("mu auto: a noisy band comes back as its closed curves, close to them"
         }
         const PointIndex index(used);
         std::size_t far = 0;
-        const double reach = 4 * r.stats.mu;
+        const double reach = 4 * r.stats.mu.distance;
         for (const Point& p : s.points) far += !index.any_within(p, reach * reach);
         CHECK(far <= s.points.size() / 50);
     }
@@ -325,9 +325,9 @@ TEST_CASE("mu: the refined curves are the curves, denser and on the middle of th
     const auto s = scene("circles", 8000, 3.0, 0.0, 2);
     const auto clean = scene("circles", 8000, 0.0, 0.0, 2);  // the same samples, not displaced
     const Reconstruction r = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
-    REQUIRE(r.stats.mu > 0.0);
+    REQUIRE(r.stats.mu.distance > 0.0);
     REQUIRE(!r.refined.empty());
-    CHECK(r.stats.refined_vertices == r.refined.points.size());
+    CHECK(r.stats.mu.refined_vertices == r.refined.points.size());
     REQUIRE(r.refined.curves.size() == r.curves.size());
     std::vector<Point> coarse;
     for (std::size_t c = 0; c < r.curves.size(); ++c) {
@@ -341,7 +341,7 @@ TEST_CASE("mu: the refined curves are the curves, denser and on the middle of th
         // No refined vertex lies farther than μ from the coarse curve's vertices... and their edges' reach.
         const auto refined_curve = r.refined.curves.vertices(c);
         CHECK(squared_length(s.points[r.curves.vertices(c)[0]], r.refined.points[refined_curve[0]]) <=
-              4 * r.stats.mu * r.stats.mu);
+              4 * r.stats.mu.distance * r.stats.mu.distance);
     }
     const double before = mean_distance_to(clean.points, coarse);
     const double after = mean_distance_to(clean.points, r.refined.points);
@@ -361,7 +361,7 @@ TEST_CASE("mu auto: where the plain output has no fragments it is the output, by
         const auto s = scene(kind, 20000, std::string(kind) == "circles" ? 0.5 : 0.0, 0.0, 1);
         const Reconstruction plain = reconstruct(s.points, with({}, {}, 0));
         const Reconstruction automatic = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
-        CHECK(automatic.stats.mu == 0.0);
+        CHECK(automatic.stats.mu.distance == 0.0);
         CHECK(automatic.edges == plain.edges);
         CHECK(automatic.curves.ids == plain.curves.ids);
     }
@@ -376,10 +376,10 @@ TEST_CASE("noise verdict: clean scenes, integer lattices included, read clean an
                 INFO(kind << " seed " << seed << " n " << n);
                 const auto s = scene(std::string(kind), n, 0.0, 0.0, seed);
                 const Reconstruction plain = reconstruct(s.points, with({}, {}, 0));
-                CHECK_FALSE(plain.stats.noise_detected);
-                CHECK(plain.stats.dense_same_side_vertices < plain.stats.dense_vertices / 50);
+                CHECK_FALSE(plain.stats.noise.detected);
+                CHECK(plain.stats.noise.dense_same_side_vertices < plain.stats.noise.dense_vertices / 50);
                 const Reconstruction automatic = reconstruct(s.points, with({Mode::automatic, 0.0}, {}, 0));
-                CHECK(automatic.stats.mu == 0.0);
+                CHECK(automatic.stats.mu.distance == 0.0);
                 CHECK(automatic.edges == plain.edges);
             }
         }
@@ -402,7 +402,7 @@ TEST_CASE("noise verdict: the paper's Reconstruct inputs read clean, its Noise_R
             INFO(entry.path().string());
             const std::vector<Point> points = io::read_text_points(entry.path().string());
             const Reconstruction plain = reconstruct(points, with({}, {}, 0));
-            CHECK(plain.stats.noise_detected == noisy);
+            CHECK(plain.stats.noise.detected == noisy);
             if (!noisy) CHECK(reconstruct(points, with({Mode::automatic, 0.0}, {}, 0)).edges == plain.edges);
             ++files;
         }
@@ -418,10 +418,10 @@ TEST_CASE("noise verdict: the same-side count is equal on the global and tiled p
         for (unsigned tiles : {1u, 4u, 16u}) {
             INFO("noise " << noise << " tiles " << tiles);
             const Reconstruction tiled = reconstruct(s.points, with({}, {}, tiles, 1024));
-            CHECK(tiled.stats.dense_same_side_vertices == global.stats.dense_same_side_vertices);
-            CHECK(tiled.stats.noise_detected == global.stats.noise_detected);
+            CHECK(tiled.stats.noise.dense_same_side_vertices == global.stats.noise.dense_same_side_vertices);
+            CHECK(tiled.stats.noise.detected == global.stats.noise.detected);
         }
-        CHECK(global.stats.noise_detected == (noise >= 1.0));
+        CHECK(global.stats.noise.detected == (noise >= 1.0));
     }
 }
 
@@ -434,13 +434,13 @@ TEST_CASE("noise verdict: collinear points and fewer than 4 points never read as
         for (unsigned tiles : {0u, 1u}) {
             const Reconstruction r = reconstruct(line, with({Mode::automatic, 0.0}, {}, tiles));
             INFO(n << " points, tiles " << tiles);
-            CHECK(r.stats.flower_vertices > 0);
-            CHECK_FALSE(r.stats.noise_detected);
-            CHECK(r.stats.mu == 0.0);
+            CHECK(r.stats.noise.flower_vertices > 0);
+            CHECK_FALSE(r.stats.noise.detected);
+            CHECK(r.stats.mu.distance == 0.0);
         }
     }
     const std::vector<Point> triangle{{0, 0}, {1, 0}, {0.5, 0.8}};
-    CHECK_FALSE(reconstruct(triangle, with({}, {})).stats.noise_detected);
+    CHECK_FALSE(reconstruct(triangle, with({}, {})).stats.noise.detected);
 }
 
 TEST_CASE("mu and theta: bad parameters are refused", "[noise]") {
@@ -508,7 +508,7 @@ TEST_CASE("theta: a figure eight's lobes are faces, a ring inside a lobe its hol
     CHECK(left(lobes[0]) != left(lobes[1]));
     REQUIRE(right.holes.size() == 1);
     CHECK(right.holes[0].size() == 160);  // the small ring, clockwise (verify_reconstruction)
-    CHECK(global.stats.closed_curves == 2);  // the two rings stay polygons of their own
+    CHECK(global.stats.curves.closed == 2);  // the two rings stay polygons of their own
     for (std::size_t tile_points : {300, 2000})
         for (unsigned threads : {1u, 4u})
             REQUIRE(same_result(global, reconstruct(points, with({}, {Mode::automatic, 0.0}, 0, tile_points, threads))));
@@ -536,9 +536,9 @@ TEST_CASE("mu auto: a thick band around a ring comes out as one ring", "[noise][
     }
     const Reconstruction global = reconstruct(points, with({Mode::automatic, 0.0}, {}, 1));
     verify_reconstruction(points, global);
-    CHECK(global.stats.closed_curves == 1);
-    CHECK(global.stats.open_curves == 0);
-    INFO(global.stats.mu_choice);
-    CHECK(global.stats.mu_choice.starts_with("12x"));
+    CHECK(global.stats.curves.closed == 1);
+    CHECK(global.stats.curves.open == 0);
+    INFO(global.stats.mu.choice);
+    CHECK(global.stats.mu.choice.starts_with("12x"));
     REQUIRE(same_result(global, reconstruct(points, with({Mode::automatic, 0.0}, {}, 0, 500, 2))));
 }

@@ -108,8 +108,8 @@ void require_streamed_curves_equal(const std::vector<Point>& points, const Recon
     INFO("curves: " << stats.closed_curves << " closed (" << stats.holes << " holes), " << stats.open_curves
                     << " open, " << stats.isolated_points << " isolated");
     CHECK(stats.output_edges == memory.edges.size());
-    CHECK(stats.closed_curves == memory.stats.closed_curves);
-    CHECK(stats.holes == memory.stats.holes);
+    CHECK(stats.closed_curves == memory.stats.curves.closed);
+    CHECK(stats.holes == memory.stats.curves.holes);
     for (std::size_t k = 0; k < kCurveFormats.size(); ++k) {
         INFO(io::format_name(kCurveFormats[k]));
         REQUIRE(got[k] == expected[k]);
@@ -131,8 +131,8 @@ void require_streaming_equals_memory(const std::vector<Point>& points, std::init
             require_streamed_curves_equal(points, memory, curve_files, block_points, threads);
             CHECK(stats.points == points.size());
             CHECK(stats.output_edges == memory.edges.size());
-            CHECK(stats.duplicates == memory.stats.duplicates);
-            CHECK(stats.vertices == memory.stats.vertices);
+            CHECK(stats.duplicates == memory.stats.input.duplicates);
+            CHECK(stats.vertices == memory.stats.input.vertices);
         }
     }
 }

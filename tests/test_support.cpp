@@ -69,7 +69,7 @@ void verify_edges(std::span<const Point> points, const Reconstruction& r) {
     };
     REQUIRE(std::none_of(r.edges.begin(), r.edges.end(), bad_edge));
     const auto degree = degrees(points.size(), r.edges);
-    if (r.stats.theta == 0.0) REQUIRE(std::all_of(degree.begin(), degree.end(), [](int d) { return d <= 2; }));
+    if (r.stats.crossings.theta == 0.0) REQUIRE(std::all_of(degree.begin(), degree.end(), [](int d) { return d <= 2; }));
     if (points.size() <= 200000) {
         const auto dt = retained_delaunay_edges(points, r);
         REQUIRE(std::includes(dt.begin(), dt.end(), r.edges.begin(), r.edges.end()));
@@ -168,32 +168,32 @@ void verify_faces(std::span<const Point> points, const Reconstruction& r) {
     std::size_t vertices = 0;
     for (PointId v = 0; v < points.size(); ++v) vertices += degree[v] > 0;
     const std::size_t bounded = r.edges.size() + components.size() - vertices;
-    REQUIRE(r.faces.size() == bounded - r.stats.closed_curves);
+    REQUIRE(r.faces.size() == bounded - r.stats.curves.closed);
 }
 
 // Checks the counts in the stats.
 void verify_stats(std::span<const Point> points, const Reconstruction& r) {
     const Stats& s = r.stats;
-    REQUIRE(s.points == points.size());
-    REQUIRE(s.duplicates == r.duplicates.size());
-    REQUIRE(s.vertices + s.duplicates == s.points);
-    REQUIRE(s.output_edges == r.edges.size());
-    REQUIRE(s.step1_edges <= s.delaunay_edges);
-    REQUIRE(s.output_edges - s.crossing_edges <= s.step1_edges);
-    REQUIRE(s.dropped_edges <= s.step1_edges);
-    REQUIRE(s.simplified_away == r.removed.size());
-    REQUIRE(s.centres == r.centres.size());
+    REQUIRE(s.input.points == points.size());
+    REQUIRE(s.input.duplicates == r.duplicates.size());
+    REQUIRE(s.input.vertices + s.input.duplicates == s.input.points);
+    REQUIRE(s.edges.output == r.edges.size());
+    REQUIRE(s.edges.step1 <= s.edges.delaunay);
+    REQUIRE(s.edges.output - s.crossings.added_edges <= s.edges.step1);
+    REQUIRE(s.filtered.dropped_edges <= s.edges.step1);
+    REQUIRE(s.mu.simplified_away == r.removed.size());
+    REQUIRE(s.mu.centres == r.centres.size());
     REQUIRE(std::is_sorted(r.removed.begin(), r.removed.end()));
     REQUIRE(std::is_sorted(r.centres.begin(), r.centres.end()));
-    REQUIRE(s.outliers == r.outliers.size());
+    REQUIRE(s.outliers.taken_out == r.outliers.size());
     REQUIRE(std::adjacent_find(r.outliers.begin(), r.outliers.end(), std::greater_equal<>()) == r.outliers.end());
     REQUIRE(std::includes(r.isolated.begin(), r.isolated.end(), r.outliers.begin(), r.outliers.end()));
-    REQUIRE((s.outlier_rounds == 0) == r.outliers.empty());
-    REQUIRE(s.flower_vertices <= s.vertices);
-    REQUIRE(s.dense_flower_vertices <= s.dense_vertices);
-    REQUIRE(s.dense_same_side_vertices <= s.dense_vertices);
-    REQUIRE(s.isolated_points == r.isolated.size());
-    REQUIRE(s.closed_curves + s.open_curves == r.curves.size());
+    REQUIRE((s.outliers.rounds == 0) == r.outliers.empty());
+    REQUIRE(s.noise.flower_vertices <= s.input.vertices);
+    REQUIRE(s.noise.dense_flower_vertices <= s.noise.dense_vertices);
+    REQUIRE(s.noise.dense_same_side_vertices <= s.noise.dense_vertices);
+    REQUIRE(s.curves.isolated_points == r.isolated.size());
+    REQUIRE(s.curves.closed + s.curves.open == r.curves.size());
 }
 
 }  // namespace
@@ -214,28 +214,18 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
     const auto same_face = [](const Face& l, const Face& r) {
         return l.shell == r.shell && l.holes == r.holes && l.component == r.component;
     };
-    const Stats &s = a.stats, &t = b.stats;
-    return a.edges == b.edges && a.curves.ids == b.curves.ids &&
+    // Every count but the tiling work, which differs between paths that give the same bytes.
+    const Stats& s = a.stats;
+    const Stats& t = b.stats;
+    const bool same_counts = s.input == t.input && s.edges == t.edges && s.curves == t.curves &&
+                             s.noise == t.noise && s.mu == t.mu && s.crossings == t.crossings &&
+                             s.filtered == t.filtered && s.outliers == t.outliers;
+    return same_counts && a.edges == b.edges && a.curves.ids == b.curves.ids &&
            std::equal(a.curves.info.begin(), a.curves.info.end(), b.curves.info.begin(), b.curves.info.end(),
                       same_info) &&
            a.isolated == b.isolated && a.duplicates == b.duplicates && a.junctions == b.junctions &&
            std::equal(a.faces.begin(), a.faces.end(), b.faces.begin(), b.faces.end(), same_face) &&
-           s.points == t.points &&
-           s.duplicates == t.duplicates && s.vertices == t.vertices && s.delaunay_edges == t.delaunay_edges &&
-           s.step1_edges == t.step1_edges && s.output_edges == t.output_edges &&
-           s.closed_curves == t.closed_curves && s.open_curves == t.open_curves && s.holes == t.holes &&
-           s.isolated_points == t.isolated_points && a.centres == b.centres && a.removed == b.removed &&
-           s.flower_vertices == t.flower_vertices && s.dense_vertices == t.dense_vertices &&
-           s.dense_flower_vertices == t.dense_flower_vertices &&
-           s.dense_same_side_vertices == t.dense_same_side_vertices && s.noise_detected == t.noise_detected &&
-           s.mu == t.mu && s.median_spacing == t.median_spacing && s.theta == t.theta &&
-           s.curve_ends == t.curve_ends && s.crossing_edges == t.crossing_edges && s.junctions == t.junctions && s.faces == t.faces &&
-           s.loose_ends == t.loose_ends && s.retained_flower_vertices == t.retained_flower_vertices &&
-           s.dropped_curves == t.dropped_curves && s.dropped_edges == t.dropped_edges && a.outliers == b.outliers &&
-           s.jump_edges == t.jump_edges && s.outlier_chains == t.outlier_chains &&
-           s.outlier_edge_ratio == t.outlier_edge_ratio &&
-           s.outliers == t.outliers && s.outlier_rounds == t.outlier_rounds && s.uncovered == t.uncovered &&
-           s.mu_choice == t.mu_choice && s.refined_vertices == t.refined_vertices &&
+           a.centres == b.centres && a.removed == b.removed && a.outliers == b.outliers &&
            a.refined.points == b.refined.points && a.refined.curves.ids == b.refined.curves.ids &&
            std::equal(a.refined.curves.info.begin(), a.refined.curves.info.end(), b.refined.curves.info.begin(),
                       b.refined.curves.info.end(), same_info);

@@ -28,7 +28,7 @@ void require_tiled_equals_global(const std::vector<Point>& points, std::initiali
             tiled.threads = threads;
             const Reconstruction t = reconstruct(points, tiled);
             INFO(points.size() << " points, " << tile_points << " points a tile, " << threads << " threads, "
-                               << t.stats.tiles << " tiles");
+                               << t.stats.tiling.tiles << " tiles");
             testing::verify_reconstruction(points, t);
             REQUIRE(testing::same_result(g, t));
         }
@@ -143,7 +143,7 @@ TEST_CASE("edges_ready is handed the final edges once on every path, and what it
         };
         const Reconstruction r = reconstruct(points, options);
         INFO("run " << k);
-        if (options.mu.mode == StageParameter::Mode::spacing_multiple) CHECK(r.stats.simplified_away > 0);
+        if (options.mu.mode == StageParameter::Mode::spacing_multiple) CHECK(r.stats.mu.simplified_away > 0);
         CHECK(calls == 1);
         CHECK(handed == r.edges);
         CHECK(std::is_sorted(handed.begin(), handed.end()));

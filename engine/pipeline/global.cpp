@@ -45,14 +45,14 @@ void run_global(std::span<const Point> points, const PathPlan& plan, Reconstruct
     needs.nearest |= plan.theta.on();
     summary.prepare(needs, points.size());
     PeeledTriangulation peeled = triangulate_and_peel(points, all, summary);
-    r.stats.delaunay_edges = peeled.delaunay_edges;
-    r.stats.step1_edges = peeled.graph.size();
-    r.stats.triangulated_points = peeled.vertex_count;
-    r.stats.flower_vertices = peeled.flower_vertices;
+    r.stats.edges.delaunay = peeled.delaunay_edges;
+    r.stats.edges.step1 = peeled.graph.size();
+    r.stats.tiling.triangulated_points = peeled.vertex_count;
+    r.stats.noise.flower_vertices = peeled.flower_vertices;
     const FlowerCensus flowers = census(peeled.spacing);
-    r.stats.dense_vertices = flowers.dense;
-    r.stats.dense_flower_vertices = flowers.dense_flowers;
-    r.stats.dense_same_side_vertices = flowers.dense_same_side;
+    r.stats.noise.dense_vertices = flowers.dense;
+    r.stats.noise.dense_flower_vertices = flowers.dense_flowers;
+    r.stats.noise.dense_same_side_vertices = flowers.dense_same_side;
     clock.lap("triangulate+step1");
 
     if (peeled.vertex_count != points.size()) {
@@ -61,8 +61,8 @@ void run_global(std::span<const Point> points, const PathPlan& plan, Reconstruct
         summary_to_representatives(summary, unique.representative, unique.duplicates);
         r.duplicates = std::move(unique.duplicates);
     }
-    r.stats.duplicates = r.duplicates.size();
-    r.stats.vertices = points.size() - r.duplicates.size();
+    r.stats.input.duplicates = r.duplicates.size();
+    r.stats.input.vertices = points.size() - r.duplicates.size();
     clock.lap("deduplicate");
     if (!plan.curves) return;
 

@@ -82,8 +82,8 @@ Reconstruction reconstruct_selection(std::span<const Point> points, const Option
     stages.push_back({"mu-select", select_seconds});
     stages.insert(stages.end(), r.stats.stages.begin(), r.stats.stages.end());
     r.stats.stages = std::move(stages);
-    r.stats.triangulated_points += stars.base.stats.triangulated_points;
-    r.stats.retained_flower_vertices = r.stats.flower_vertices;
+    r.stats.tiling.triangulated_points += stars.base.stats.tiling.triangulated_points;
+    r.stats.mu.retained_flower_vertices = r.stats.noise.flower_vertices;
     record_selection(stars, s, r);
     return r;
 }
@@ -94,13 +94,13 @@ Reconstruction plain_try(std::span<const Point> points, const Options& options, 
                          const Selection& plain) {
     Reconstruction r = stars.base;
     finish_plain(points, options, stars.vertices, r);
-    r.stats.retained_flower_vertices = r.stats.flower_vertices;
+    r.stats.mu.retained_flower_vertices = r.stats.noise.flower_vertices;
     record_selection(stars, plain, r);
     return r;
 }
 
 // The pieces a reconstruction breaks into: open curves and isolated points.
-std::size_t fragments(const Stats& s) { return s.open_curves + s.isolated_points; }
+std::size_t fragments(const Stats& s) { return s.curves.open + s.curves.isolated_points; }
 
 // The total length of edges.
 double edge_length(std::span<const Point> points, std::span<const Edge> edges) {
@@ -130,15 +130,15 @@ std::string shortest(double v) {
 // kMinLengthKept of the last one's length; the last try kept wins when it
 // has fewer fragments than the plain output. (The fewest
 // fragments outright would favour the largest μ, which merges nearby curves
-// and rubs out small ones.) Says why in stats.mu_choice.
+// and rubs out small ones.) Says why in stats.mu.choice.
 std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, const Options& options,
                                                const Stars& stars) {
     const Stats& input = stars.base.stats;
     Selection plain{0.0, {}, {}, stars.vertices, 0};
     std::pair<Selection, Reconstruction> best{plain, plain_try(points, options, stars, plain)};
     const std::size_t plain_fragments = fragments(best.second.stats);
-    if (!input.noise_detected || input.median_spacing <= 0.0 || plain_fragments == 0) {
-        best.second.stats.mu_choice = input.noise_detected ? "plain: 0 fragments" : "no noise detected";
+    if (!input.noise.detected || input.noise.median_spacing <= 0.0 || plain_fragments == 0) {
+        best.second.stats.mu.choice = input.noise.detected ? "plain: 0 fragments" : "no noise detected";
         return best;
     }
     std::optional<std::pair<Selection, Reconstruction>> kept;
@@ -147,7 +147,7 @@ std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, co
     std::string tried;
     for (double multiple : kAutoMuMultiples) {
         const auto t0 = std::chrono::steady_clock::now();
-        Selection s = select(points, stars, multiple * input.median_spacing, options.keep_uncovered);
+        Selection s = select(points, stars, multiple * input.noise.median_spacing, options.keep_uncovered);
         const std::size_t far = options.keep_uncovered ? 0 : far_vertices(points, stars, s);
         const double seconds = seconds_since(t0);
         tried += "; " + shortest(multiple) + "x: ";
@@ -175,7 +175,7 @@ std::pair<Selection, Reconstruction> choose_mu(std::span<const Point> points, co
         best = std::move(*kept);
         why = shortest(kept_multiple) + "x";
     }
-    best.second.stats.mu_choice = why + " (plain " + std::to_string(plain_fragments) + " fragments" + tried + ")";
+    best.second.stats.mu.choice = why + " (plain " + std::to_string(plain_fragments) + " fragments" + tried + ")";
     return best;
 }
 
@@ -202,19 +202,12 @@ void record_selection(const Stars& stars, const Selection& s, Reconstruction& r)
     r.removed = s.removed;
     Stats& st = r.stats;
     const Stats& in = stars.base.stats;
-    st.points = in.points;
-    st.duplicates = in.duplicates;
-    st.vertices = in.vertices;
-    st.flower_vertices = in.flower_vertices;
-    st.noise_detected = in.noise_detected;
-    st.dense_vertices = in.dense_vertices;
-    st.dense_flower_vertices = in.dense_flower_vertices;
-    st.dense_same_side_vertices = in.dense_same_side_vertices;
-    st.median_spacing = in.median_spacing;
-    st.mu = s.mu;
-    st.centres = s.centres.size();
-    st.simplified_away = s.removed.size();
-    st.uncovered = s.uncovered;
+    st.input = in.input;
+    st.noise = in.noise;
+    st.mu.distance = s.mu;
+    st.mu.centres = s.centres.size();
+    st.mu.simplified_away = s.removed.size();
+    st.mu.uncovered = s.uncovered;
 }
 
 double mu_distance(const StageParameter& mu, double spacing) {
@@ -225,7 +218,7 @@ std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Po
                                                               const Stars& stars) {
     if (options.mu.mode == StageParameter::Mode::automatic) return choose_mu(points, options, stars);
     const auto t0 = std::chrono::steady_clock::now();
-    Selection s = select(points, stars, mu_distance(options.mu, stars.base.stats.median_spacing), options.keep_uncovered);
+    Selection s = select(points, stars, mu_distance(options.mu, stars.base.stats.noise.median_spacing), options.keep_uncovered);
     const double seconds = seconds_since(t0);
     Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
     return {std::move(s), std::move(r)};
@@ -234,7 +227,7 @@ std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Po
 Stars stars_with_spacing(std::span<const Point> points, const Options& options) {
     Stars stars = triangulate_stars(points, options);
     if (!stars.summary.nearest.empty())
-        stars.base.stats.median_spacing = median_spacing(points, stars.vertices, stars.summary.nearest);
+        stars.base.stats.noise.median_spacing = median_spacing(points, stars.vertices, stars.summary.nearest);
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<PointId> flowers;
     for (PointId p : stars.vertices)

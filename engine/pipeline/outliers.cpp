@@ -88,11 +88,11 @@ void remove_outliers(std::span<const Point> points, const Options& options, std:
         ids = ids_minus(ids, found);
         outliers = ids_union(outliers, found);
         adopt_later_pass(r, reconstruct_ids(points, options, ids));
-        ++r.stats.outlier_rounds;
+        ++r.stats.outliers.rounds;
     }
     r.isolated = ids_union(r.isolated, outliers);
-    r.stats.isolated_points = r.isolated.size();
-    r.stats.outliers = outliers.size();
+    r.stats.curves.isolated_points = r.isolated.size();
+    r.stats.outliers.taken_out = outliers.size();
     r.outliers = std::move(outliers);
 }
 
@@ -115,16 +115,16 @@ void restore_among_curves(std::span<const Point> points, const Options& options,
     Options last = options;
     last.drop_chains = false;
     Reconstruction joined = reconstruct_ids(points, last, on_curves, centres);
-    const std::size_t dropped_curves = r.stats.dropped_curves, dropped_edges = r.stats.dropped_edges;
+    const std::size_t dropped_curves = r.stats.filtered.dropped_curves, dropped_edges = r.stats.filtered.dropped_edges;
     std::vector<PointId> isolated = ids_union(r.isolated, joined.isolated);
     adopt_later_pass(r, std::move(joined));
     // Every vertex the last pass left out is one the final Steps 1-2 did not see: an outlier.
     r.outliers = ids_minus(ids, on_curves);
     r.isolated = std::move(isolated);
-    r.stats.isolated_points = r.isolated.size();
-    r.stats.outliers = r.outliers.size();
-    r.stats.dropped_curves = dropped_curves;
-    r.stats.dropped_edges = dropped_edges;
+    r.stats.curves.isolated_points = r.isolated.size();
+    r.stats.outliers.taken_out = r.outliers.size();
+    r.stats.filtered.dropped_curves = dropped_curves;
+    r.stats.filtered.dropped_edges = dropped_edges;
 }
 
 void finish_plain(std::span<const Point> points, const Options& options, std::span<const PointId> vertices,
@@ -132,7 +132,7 @@ void finish_plain(std::span<const Point> points, const Options& options, std::sp
     if (options.drop_chains && options.drop_chains_when_outliers) {
         Options decided = options;  // the first pass's verdict holds for every later pass
         decided.drop_chains_when_outliers = false;
-        decided.drop_chains = r.stats.outlier_chains;
+        decided.drop_chains = r.stats.outliers.chains;
         if (decided.drop_chains) {
             finish_plain(points, decided, vertices, r);
         } else if (theta_after_filter(options)) {

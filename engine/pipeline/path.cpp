@@ -43,20 +43,20 @@ PathPlan full_plan(const Options& options) {
 Reconstruction run_path(std::span<const Point> points, const Options& options, const PathPlan& plan,
                         StarSummary& summary) {
     Reconstruction r;
-    r.stats.points = points.size();
+    r.stats.input.points = points.size();
     StageClock clock(r.stats.stages);
     if (options.path != Options::Path::global) {
         try {
             run_tiled(points, options, plan, r, clock, summary);
-            r.stats.noise_detected = noise_verdict(r.stats);
+            r.stats.noise.detected = noise_verdict(r.stats);
             return r;
         } catch (const NotTileable&) {
             r = Reconstruction{};  // degenerate input: the global path is exact for anything
-            r.stats.points = points.size();
+            r.stats.input.points = points.size();
         }
     }
     run_global(points, plan, r, clock, summary);
-    r.stats.noise_detected = noise_verdict(r.stats);
+    r.stats.noise.detected = noise_verdict(r.stats);
     return r;
 }
 
@@ -100,8 +100,8 @@ std::vector<PointId> ids_union(std::span<const PointId> a, std::span<const Point
 }
 
 void add_pass_time(Stats& s, const Stats& pass) {
-    s.triangulated_points += pass.triangulated_points;
-    s.certification_rounds += pass.certification_rounds;
+    s.tiling.triangulated_points += pass.tiling.triangulated_points;
+    s.tiling.certification_rounds += pass.tiling.certification_rounds;
     double seconds = 0.0;
     for (const StageTime& t : pass.stages) seconds += t.seconds;
     if (s.stages.empty() || s.stages.back().name != "outliers") s.stages.push_back({"outliers", 0.0});
@@ -114,20 +114,11 @@ void adopt_later_pass(Reconstruction& r, Reconstruction&& pass) {
     r.isolated = std::move(pass.isolated);
     Stats& s = r.stats;
     const Stats& p = pass.stats;
-    s.delaunay_edges = p.delaunay_edges;
-    s.step1_edges = p.step1_edges;
-    s.output_edges = p.output_edges;
-    s.closed_curves = p.closed_curves;
-    s.open_curves = p.open_curves;
-    s.holes = p.holes;
-    s.theta = p.theta;
-    s.curve_ends = p.curve_ends;
-    s.crossing_edges = p.crossing_edges;
-    s.junctions = p.junctions;
-    s.loose_ends = p.loose_ends;
-    s.dropped_curves = p.dropped_curves;
-    s.dropped_edges = p.dropped_edges;
-    s.jump_edges = p.jump_edges;
+    // The input, noise, μ and outlier facts stay the first pass's.
+    s.edges = p.edges;
+    s.curves = p.curves;
+    s.crossings = p.crossings;
+    s.filtered = p.filtered;
     add_pass_time(s, p);
 }
 

@@ -34,17 +34,17 @@ constexpr std::size_t kNoiseMinDenseVertices = 200;
 
 // Fills the curve counts of the stats from the assembled curves.
 void count_curves(Reconstruction& r) {
-    Stats& stats = r.stats;
+    CurveStats& counts = r.stats.curves;
     for (const CurveInfo& info : r.curves.info) {
         if (info.kind == CurveKind::open) {
-            ++stats.open_curves;
+            ++counts.open;
         } else {
-            ++stats.closed_curves;
-            stats.holes += info.depth % 2;
+            ++counts.closed;
+            counts.holes += info.depth % 2;
         }
     }
-    stats.isolated_points = r.isolated.size();
-    stats.output_edges = r.edges.size();
+    counts.isolated_points = r.isolated.size();
+    r.stats.edges.output = r.edges.size();
 }
 
 // The pipeline without μ; with the flower count of the input.
@@ -58,10 +58,10 @@ Reconstruction run_plain(std::span<const Point> points, const Options& options) 
 
 // Moves the curves of a run that simplified noise onto the band's middle.
 void refine_stage(std::span<const Point> points, Reconstruction& r) {
-    if (!(r.stats.mu > 0.0) || r.curves.size() == 0) return;
+    if (!(r.stats.mu.distance > 0.0) || r.curves.size() == 0) return;
     const auto t0 = std::chrono::steady_clock::now();
-    r.refined = refine_curves(points, ids_except(points.size(), r.duplicates), r.curves, r.stats.mu);
-    r.stats.refined_vertices = r.refined.points.size();
+    r.refined = refine_curves(points, ids_except(points.size(), r.duplicates), r.curves, r.stats.mu.distance);
+    r.stats.mu.refined_vertices = r.refined.points.size();
     r.stats.stages.push_back({"refine", seconds_since(t0)});
 }
 
@@ -89,8 +89,8 @@ Simplification simplification_of(Reconstruction&& r) {
     s.centres = std::move(r.centres);
     s.removed = std::move(r.removed);
     s.duplicates = std::move(r.duplicates);
-    s.mu = r.stats.mu;
-    s.mu_choice = r.stats.mu_choice;
+    s.mu = r.stats.mu.distance;
+    s.mu_choice = r.stats.mu.choice;
     s.stats = std::move(r.stats);
     return s;
 }
@@ -102,15 +102,15 @@ void restore_stage(std::span<const Point> points, const PathPlan& plan, const St
     const StageParameter& theta = plan.theta;
     if (!theta.on()) return;
     std::vector<CurveEnd> ends = curve_ends(points.size(), r.edges, summary);
-    r.stats.curve_ends = ends.size();
+    r.stats.crossings.curve_ends = ends.size();
     const bool automatic = theta.mode == StageParameter::Mode::automatic;
     if (automatic && plan.theta_real_pieces) ends = ends_of_real_curves(points, r.edges, ends);
     const double used = automatic ? automatic_theta(points, ends) : theta.value;
-    r.stats.theta = used;
-    if (used > 0.0) r.edges = restore_crossings(points, r.edges, ends, used, r.stats.crossing_edges);
+    r.stats.crossings.theta = used;
+    if (used > 0.0) r.edges = restore_crossings(points, r.edges, ends, used, r.stats.crossings.added_edges);
     const DegreeCounts degrees = count_degrees(points.size(), r.edges);
-    r.stats.junctions = degrees.junctions;
-    r.stats.loose_ends = degrees.ends;
+    r.stats.crossings.junctions = degrees.junctions;
+    r.stats.crossings.loose_ends = degrees.ends;
     clock.lap("theta");
 }
 
@@ -119,21 +119,21 @@ void finish_curves(std::span<const Point> points, std::span<const PointId> skipp
     if (plan.jump_ratio > 0.0) {
         const std::size_t before = r.edges.size();
         r.edges = edges_without_jumps(points, r.edges, plan.jump_ratio);
-        r.stats.jump_edges = before - r.edges.size();
+        r.stats.filtered.jump_edges = before - r.edges.size();
         clock.lap("jumps");
     }
     Assembled assembled =
         assemble_curves(points, skipped, r.edges, plan.drop_chains ? std::function<void()>{} : edges_read);
     if (plan.drop_chains) {
         std::vector<char> drop = spurious_curves(assembled.curves, points);
-        r.stats.outlier_edge_ratio = outlier_edge_ratio(assembled.curves, points, drop);
-        r.stats.outlier_chains = r.stats.outlier_edge_ratio >= kOutlierEdgeRatio;
-        if (plan.drop_chains_when_outliers && !r.stats.outlier_chains) drop.assign(drop.size(), 0);
-        r.stats.dropped_curves = static_cast<std::size_t>(std::count(drop.begin(), drop.end(), char{1}));
-        if (r.stats.dropped_curves > 0) {
+        r.stats.outliers.edge_ratio = outlier_edge_ratio(assembled.curves, points, drop);
+        r.stats.outliers.chains = r.stats.outliers.edge_ratio >= kOutlierEdgeRatio;
+        if (plan.drop_chains_when_outliers && !r.stats.outliers.chains) drop.assign(drop.size(), 0);
+        r.stats.filtered.dropped_curves = static_cast<std::size_t>(std::count(drop.begin(), drop.end(), char{1}));
+        if (r.stats.filtered.dropped_curves > 0) {
             const std::size_t before = r.edges.size();
             r.edges = edges_without(r.edges, assembled.curves, drop);
-            r.stats.dropped_edges = before - r.edges.size();
+            r.stats.filtered.dropped_edges = before - r.edges.size();
             assembled = assemble_curves(points, skipped, r.edges);
         }
         clock.lap("chains");
@@ -151,11 +151,11 @@ void finish_curves(std::span<const Point> points, std::span<const PointId> skipp
 // 200 dense vertices, a drawing's ends and corners read like noise (the 16
 // ends among the 112 dense vertices of the paper's clean Figure 14e).
 bool noise_verdict(const Stats& stats) {
-    if (stats.vertices < 4 || stats.delaunay_edges + 1 <= stats.vertices) return false;
-    const double dense = double(stats.dense_vertices);
-    return stats.dense_vertices >= kNoiseMinDenseVertices &&
-           double(stats.dense_flower_vertices) >= kNoiseFlowerFraction * dense &&
-           double(stats.dense_same_side_vertices) >= kNoiseSameSideFraction * dense;
+    if (stats.input.vertices < 4 || stats.edges.delaunay + 1 <= stats.input.vertices) return false;
+    const double dense = double(stats.noise.dense_vertices);
+    return stats.noise.dense_vertices >= kNoiseMinDenseVertices &&
+           double(stats.noise.dense_flower_vertices) >= kNoiseFlowerFraction * dense &&
+           double(stats.noise.dense_same_side_vertices) >= kNoiseSameSideFraction * dense;
 }
 
 namespace {
@@ -167,7 +167,7 @@ void faces_stage(std::span<const Point> points, Reconstruction& r) {
     if (r.junctions.empty()) return;
     const auto t0 = std::chrono::steady_clock::now();
     r.faces = junction_faces(points, r.curves);
-    r.stats.faces = r.faces.size();
+    r.stats.crossings.faces = r.faces.size();
     r.stats.stages.push_back({"faces", seconds_since(t0)});
 }
 
@@ -207,7 +207,7 @@ Simplification simplify(std::span<const Point> points, const Options& options) {
         const Stars stars = stars_with_spacing(points, options);
         if (options.mu.mode == StageParameter::Mode::automatic)
             return simplification_of(simplify_and_reconstruct(points, options, stars).second);
-        const double mu = mu_distance(options.mu, stars.base.stats.median_spacing);
+        const double mu = mu_distance(options.mu, stars.base.stats.noise.median_spacing);
         Reconstruction r;
         r.stats.stages = stars.base.stats.stages;
         record_selection(stars, select(points, stars, mu, options.keep_uncovered), r);

@@ -157,19 +157,19 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     clock.lap("ids");
 
     r.duplicates = bins.duplicates;
-    r.stats.points = points.size();
-    r.stats.duplicates = r.duplicates.size();
-    r.stats.vertices = bins.xy.size();
-    r.stats.tiles = tiles.size();
-    r.stats.delaunay_edges = totals.delaunay_edges;
-    r.stats.step1_edges = totals.step1_edges;
-    r.stats.triangulated_points = totals.triangulated;
-    r.stats.certification_rounds = totals.rounds;
-    r.stats.flower_vertices = totals.flowers;
+    r.stats.input.points = points.size();
+    r.stats.input.duplicates = r.duplicates.size();
+    r.stats.input.vertices = bins.xy.size();
+    r.stats.tiling.tiles = tiles.size();
+    r.stats.edges.delaunay = totals.delaunay_edges;
+    r.stats.edges.step1 = totals.step1_edges;
+    r.stats.tiling.triangulated_points = totals.triangulated;
+    r.stats.tiling.certification_rounds = totals.rounds;
+    r.stats.noise.flower_vertices = totals.flowers;
     const FlowerCensus flowers = census(spacing);
-    r.stats.dense_vertices = flowers.dense;
-    r.stats.dense_flower_vertices = flowers.dense_flowers;
-    r.stats.dense_same_side_vertices = flowers.dense_same_side;
+    r.stats.noise.dense_vertices = flowers.dense;
+    r.stats.noise.dense_flower_vertices = flowers.dense_flowers;
+    r.stats.noise.dense_same_side_vertices = flowers.dense_same_side;
 }
 
 }  // namespace peel

@@ -192,8 +192,8 @@ void run_in_memory(const PointScan& scan, const StreamOptions& options, const Si
     in_memory.tile_points = options.tile_points;
     const Reconstruction r = reconstruct(points, in_memory);
     stats.fell_back = true;
-    stats.vertices = r.stats.vertices;
-    stats.duplicates = r.stats.duplicates;
+    stats.vertices = r.stats.input.vertices;
+    stats.duplicates = r.stats.input.duplicates;
     stats.output_edges = r.edges.size();
     if (sinks.edges) (*sinks.edges)(r.edges);
     if (!sinks.curves) return;

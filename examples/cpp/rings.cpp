@@ -21,9 +21,9 @@ int run(const char* output) {
     peel::io::write_result(output, peel::io::Format::geojson, points, r);
 
     std::printf("%zu edges, %zu closed curves (%zu holes), %zu isolated points; wrote %s\n", r.edges.size(),
-                r.stats.closed_curves, r.stats.holes, r.isolated.size(), output);
+                r.stats.curves.closed, r.stats.curves.holes, r.isolated.size(), output);
     // Two closed curves, the inner one a hole of the outer: one polygon with a hole.
-    return r.stats.closed_curves == 2 && r.stats.holes == 1 ? 0 : 1;
+    return r.stats.curves.closed == 2 && r.stats.curves.holes == 1 ? 0 : 1;
 }
 
 int main(int argc, char** argv) {

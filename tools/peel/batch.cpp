@@ -127,9 +127,9 @@ std::string batch_report(const std::vector<JobResult>& results, const Sharing& s
             << ", \"status\": " << json_string(j.status);
         if (!j.message.empty()) out << ", \"message\": " << json_string(j.message);
         if (j.status == "ok")
-            out << ", \"points\": " << j.stats.points << ", \"output_edges\": " << j.stats.output_edges
-                << ", \"closed_curves\": " << j.stats.closed_curves << ", \"open_curves\": " << j.stats.open_curves
-                << ", \"isolated_points\": " << j.stats.isolated_points;
+            out << ", \"points\": " << j.stats.input.points << ", \"output_edges\": " << j.stats.edges.output
+                << ", \"closed_curves\": " << j.stats.curves.closed << ", \"open_curves\": " << j.stats.curves.open
+                << ", \"isolated_points\": " << j.stats.curves.isolated_points;
         out << ", \"seconds\": " << j.seconds << "}";
     }
     out << "\n  ]\n}\n";

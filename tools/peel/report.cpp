@@ -27,15 +27,24 @@ namespace {
 
 // The counts of a run as (name, value) pairs, in report order.
 std::vector<std::pair<const char*, std::size_t>> counts(const Stats& s) {
-    return {{"points_read", s.points},       {"duplicates", s.duplicates},
-            {"vertices", s.vertices},        {"delaunay_edges", s.delaunay_edges},
-            {"step1_edges", s.step1_edges},  {"output_edges", s.output_edges},
-            {"closed_curves", s.closed_curves}, {"open_curves", s.open_curves},
-            {"holes", s.holes},              {"isolated_points", s.isolated_points},
-            {"tiles", s.tiles},              {"triangulated_points", s.triangulated_points},
-            {"certification_rounds", s.certification_rounds}, {"dropped_curves", s.dropped_curves},
-            {"dropped_edges", s.dropped_edges}, {"jump_edges", s.jump_edges}, {"outliers", s.outliers},
-            {"outlier_rounds", s.outlier_rounds}};
+    return {{"points_read", s.input.points},
+            {"duplicates", s.input.duplicates},
+            {"vertices", s.input.vertices},
+            {"delaunay_edges", s.edges.delaunay},
+            {"step1_edges", s.edges.step1},
+            {"output_edges", s.edges.output},
+            {"closed_curves", s.curves.closed},
+            {"open_curves", s.curves.open},
+            {"holes", s.curves.holes},
+            {"isolated_points", s.curves.isolated_points},
+            {"tiles", s.tiling.tiles},
+            {"triangulated_points", s.tiling.triangulated_points},
+            {"certification_rounds", s.tiling.certification_rounds},
+            {"dropped_curves", s.filtered.dropped_curves},
+            {"dropped_edges", s.filtered.dropped_edges},
+            {"jump_edges", s.filtered.jump_edges},
+            {"outliers", s.outliers.taken_out},
+            {"outlier_rounds", s.outliers.rounds}};
 }
 
 // The noise and crossing facts as (name, JSON value) pairs, in report order.
@@ -46,36 +55,39 @@ std::vector<std::pair<const char*, std::string>> stage_facts(const Stats& s) {
         out << v;
         return out.str();
     };
-    const double fraction = s.vertices ? double(s.flower_vertices) / double(s.vertices) : 0.0;
-    return {{"flower_vertices", std::to_string(s.flower_vertices)},
+    const NoiseStats& noise = s.noise;
+    const MuStats& mu = s.mu;
+    const CrossingStats& crossings = s.crossings;
+    const double fraction = s.input.vertices ? double(noise.flower_vertices) / double(s.input.vertices) : 0.0;
+    return {{"flower_vertices", std::to_string(noise.flower_vertices)},
             {"flower_fraction", number(fraction)},
-            {"dense_vertices", std::to_string(s.dense_vertices)},
-            {"dense_flower_vertices", std::to_string(s.dense_flower_vertices)},
-            {"dense_same_side_vertices", std::to_string(s.dense_same_side_vertices)},
-            {"noise_detected", s.noise_detected ? "true" : "false"},
-            {"median_spacing", number(s.median_spacing)},
-            {"mu", number(s.mu)},
-            {"centres", std::to_string(s.centres)},
-            {"simplified_away", std::to_string(s.simplified_away)},
-            {"uncovered_kept", std::to_string(s.uncovered)},
-            {"mu_choice", json_string(s.mu_choice)},
-            {"refined_vertices", std::to_string(s.refined_vertices)},
-            {"retained_flower_vertices", std::to_string(s.retained_flower_vertices)},
-            {"theta", number(s.theta)},
-            {"curve_ends", std::to_string(s.curve_ends)},
-            {"crossing_edges", std::to_string(s.crossing_edges)},
-            {"junctions", std::to_string(s.junctions)},
-            {"faces", std::to_string(s.faces)},
-            {"loose_ends", std::to_string(s.loose_ends)},
-            {"outlier_edge_ratio", number(s.outlier_edge_ratio)},
-            {"outlier_chains", s.outlier_chains ? "true" : "false"}};
+            {"dense_vertices", std::to_string(noise.dense_vertices)},
+            {"dense_flower_vertices", std::to_string(noise.dense_flower_vertices)},
+            {"dense_same_side_vertices", std::to_string(noise.dense_same_side_vertices)},
+            {"noise_detected", noise.detected ? "true" : "false"},
+            {"median_spacing", number(noise.median_spacing)},
+            {"mu", number(mu.distance)},
+            {"centres", std::to_string(mu.centres)},
+            {"simplified_away", std::to_string(mu.simplified_away)},
+            {"uncovered_kept", std::to_string(mu.uncovered)},
+            {"mu_choice", json_string(mu.choice)},
+            {"refined_vertices", std::to_string(mu.refined_vertices)},
+            {"retained_flower_vertices", std::to_string(mu.retained_flower_vertices)},
+            {"theta", number(crossings.theta)},
+            {"curve_ends", std::to_string(crossings.curve_ends)},
+            {"crossing_edges", std::to_string(crossings.added_edges)},
+            {"junctions", std::to_string(crossings.junctions)},
+            {"faces", std::to_string(crossings.faces)},
+            {"loose_ends", std::to_string(crossings.loose_ends)},
+            {"outlier_edge_ratio", number(s.outliers.edge_ratio)},
+            {"outlier_chains", s.outliers.chains ? "true" : "false"}};
 }
 
 // The outlier note of the summary: how many isolated points --drop-chains took out, in how many rounds.
-std::string outlier_text(const Stats& s) {
-    if (s.outlier_rounds == 0) return "";
-    return " (" + std::to_string(s.outliers) + " of the isolated points taken out as outliers in " +
-           std::to_string(s.outlier_rounds) + (s.outlier_rounds == 1 ? " round)" : " rounds)");
+std::string outlier_text(const OutlierStats& s) {
+    if (s.rounds == 0) return "";
+    return " (" + std::to_string(s.taken_out) + " of the isolated points taken out as outliers in " +
+           std::to_string(s.rounds) + (s.rounds == 1 ? " round)" : " rounds)");
 }
 
 // The streaming run's counts as (name, value) pairs, in report order.
@@ -169,38 +181,38 @@ std::string noise_text(const Stats& stats) {
     std::ostringstream out;
     out.precision(3);
     const auto percent_of_dense = [&](std::size_t n) {
-        return stats.dense_vertices ? 100.0 * double(n) / double(stats.dense_vertices) : 0.0;
+        return stats.noise.dense_vertices ? 100.0 * double(n) / double(stats.noise.dense_vertices) : 0.0;
     };
-    out << "peel: noise: " << stats.flower_vertices << " flower vertices (" << percent_of_dense(stats.dense_flower_vertices)
-        << " % of the dense ones), " << percent_of_dense(stats.dense_same_side_vertices)
-        << " % with their nearest two on one side, " << (stats.noise_detected ? "noise detected" : "no noise detected");
-    if (stats.mu > 0.0)
-        out << "; mu " << stats.mu << ": " << stats.centres << " centres, " << stats.simplified_away
+    out << "peel: noise: " << stats.noise.flower_vertices << " flower vertices (" << percent_of_dense(stats.noise.dense_flower_vertices)
+        << " % of the dense ones), " << percent_of_dense(stats.noise.dense_same_side_vertices)
+        << " % with their nearest two on one side, " << (stats.noise.detected ? "noise detected" : "no noise detected");
+    if (stats.mu.distance > 0.0)
+        out << "; mu " << stats.mu.distance << ": " << stats.mu.centres << " centres, " << stats.mu.simplified_away
             << " points simplified away";
-    if (stats.uncovered > 0) out << ", " << stats.uncovered << " uncovered kept";
-    if (!stats.mu_choice.empty()) out << "; mu auto: " << stats.mu_choice;
-    if (stats.refined_vertices > 0) out << "; curves refined onto the band's middle (" << stats.refined_vertices << " vertices)";
+    if (stats.mu.uncovered > 0) out << ", " << stats.mu.uncovered << " uncovered kept";
+    if (!stats.mu.choice.empty()) out << "; mu auto: " << stats.mu.choice;
+    if (stats.mu.refined_vertices > 0) out << "; curves refined onto the band's middle (" << stats.mu.refined_vertices << " vertices)";
     out << "\n";
-    if (stats.theta > 0.0 || stats.curve_ends > 0)
-        out << "peel: crossings: theta " << stats.theta << ", " << stats.curve_ends << " curve ends, "
-            << stats.crossing_edges << " edges added, " << stats.junctions << " junctions, " << stats.loose_ends
-            << " loose ends, " << stats.faces << " faces through junctions\n";
+    if (stats.crossings.theta > 0.0 || stats.crossings.curve_ends > 0)
+        out << "peel: crossings: theta " << stats.crossings.theta << ", " << stats.crossings.curve_ends << " curve ends, "
+            << stats.crossings.added_edges << " edges added, " << stats.crossings.junctions << " junctions, " << stats.crossings.loose_ends
+            << " loose ends, " << stats.crossings.faces << " faces through junctions\n";
     return out.str();
 }
 
 std::string summary_text(const ReconstructArgs& args, const Stats& stats) {
     std::ostringstream out;
     out.precision(3);
-    out << "peel: " << stats.points << " points (" << stats.duplicates << " duplicates), "
-        << stats.delaunay_edges << " Delaunay edges, " << stats.step1_edges << " after step 1, "
-        << stats.output_edges << " output edges\n"
-        << "peel: " << stats.closed_curves << " closed curves (" << stats.holes << " holes), "
-        << stats.open_curves << " open curves, " << stats.isolated_points << " isolated points"
-        << (stats.dropped_curves ? ", " + std::to_string(stats.dropped_curves) + " chains dropped" : std::string())
-        << (stats.jump_edges ? ", " + std::to_string(stats.jump_edges) + " jumps dropped" : std::string())
-        << outlier_text(stats)
+    out << "peel: " << stats.input.points << " points (" << stats.input.duplicates << " duplicates), "
+        << stats.edges.delaunay << " Delaunay edges, " << stats.edges.step1 << " after step 1, "
+        << stats.edges.output << " output edges\n"
+        << "peel: " << stats.curves.closed << " closed curves (" << stats.curves.holes << " holes), "
+        << stats.curves.open << " open curves, " << stats.curves.isolated_points << " isolated points"
+        << (stats.filtered.dropped_curves ? ", " + std::to_string(stats.filtered.dropped_curves) + " chains dropped" : std::string())
+        << (stats.filtered.jump_edges ? ", " + std::to_string(stats.filtered.jump_edges) + " jumps dropped" : std::string())
+        << outlier_text(stats.outliers)
         << "\n" << noise_text(stats)
-        << "peel: " << (stats.tiles ? std::to_string(stats.tiles) + " tiles, " : std::string("global path, "))
+        << "peel: " << (stats.tiling.tiles ? std::to_string(stats.tiling.tiles) + " tiles, " : std::string("global path, "))
         << std::fixed << sum_of(stats.stages) << " s;";
     for (const StageTime& t : stats.stages) out << " " << t.name << " " << t.seconds;
     out << "\npeel: wrote " << output_name(args.output) << "\n";

@@ -79,50 +79,105 @@ struct StageTime {
     double seconds = 0.0;
 };
 
-// Counts that describe one run; they feed the report and the summary.
-struct Stats {
-    std::size_t points = 0;          // input points
-    std::size_t duplicates = 0;      // points that repeat an earlier point's coordinates
-    std::size_t vertices = 0;        // distinct points
-    std::size_t delaunay_edges = 0;  // finite Delaunay edges
-    std::size_t step1_edges = 0;     // edges left after Step 1 (the graph G)
-    std::size_t output_edges = 0;    // edges after Step 2
-    std::size_t closed_curves = 0;
-    std::size_t open_curves = 0;
-    std::size_t holes = 0;           // closed curves at odd depth
-    std::size_t isolated_points = 0;
-    std::size_t tiles = 0;                // tiles processed (0: the global path ran)
-    std::size_t triangulated_points = 0;  // points in all local triangulations (halo overhead included)
+// The input: points read and how many are distinct.
+struct InputStats {
+    std::size_t points = 0;      // input points
+    std::size_t duplicates = 0;  // points that repeat an earlier point's coordinates
+    std::size_t vertices = 0;    // distinct points
+    bool operator==(const InputStats&) const = default;
+};
+
+// The edges of Steps 1-2.
+struct EdgeStats {
+    std::size_t delaunay = 0;  // finite Delaunay edges
+    std::size_t step1 = 0;     // edges left after Step 1 (the graph G)
+    std::size_t output = 0;    // final edges (after Step 2 and every later stage)
+    bool operator==(const EdgeStats&) const = default;
+};
+
+// The work of the tiled path; it differs between paths that give the same bytes.
+struct TilingStats {
+    std::size_t tiles = 0;                 // tiles processed (0: the global path ran)
+    std::size_t triangulated_points = 0;   // points in all local triangulations (halo overhead included)
     std::size_t certification_rounds = 0;  // tile rounds that inserted points to certify stars
-    std::size_t flower_vertices = 0;  // input vertices with a valid flower (before any simplification)
-    std::size_t dense_vertices = 0;         // vertices whose shortest edge is <= 1.5 x the median spacing
-    std::size_t dense_flower_vertices = 0;  // of those, the flower vertices
+    bool operator==(const TilingStats&) const = default;
+};
+
+// The final curves.
+struct CurveStats {
+    std::size_t closed = 0;
+    std::size_t open = 0;
+    std::size_t holes = 0;            // closed curves at odd depth
+    std::size_t isolated_points = 0;  // vertices with no final edge
+    bool operator==(const CurveStats&) const = default;
+};
+
+// The flower test on the input and the noise verdict it gives (noise_verdict).
+struct NoiseStats {
+    std::size_t flower_vertices = 0;           // input vertices with a valid flower (before any simplification)
+    std::size_t dense_vertices = 0;            // vertices whose shortest edge is <= 1.5 x the median spacing
+    std::size_t dense_flower_vertices = 0;     // of those, the flower vertices
     std::size_t dense_same_side_vertices = 0;  // of those, the ones whose two nearest neighbours lie < 90° apart
-    bool noise_detected = false;      // the flower verdict (see noise_verdict)
-    double mu = 0.0;                  // the μ distance used; 0: no simplification
-    double median_spacing = 0.0;      // median nearest-neighbour distance (when μ needed it)
-    std::size_t centres = 0;          // selected flower centres
+    bool detected = false;                     // the flower verdict (see noise_verdict)
+    double median_spacing = 0.0;               // median nearest-neighbour distance (when μ needed it)
+    bool operator==(const NoiseStats&) const = default;
+};
+
+// The μ stage (docs/design.md §7).
+struct MuStats {
+    double distance = 0.0;          // the μ distance used; 0: no simplification
+    std::size_t centres = 0;        // selected flower centres
     std::size_t simplified_away = 0;  // vertices other than the centres (and, with keep_uncovered, the
                                       // vertices within μ of no centre), dropped before Steps 1-2
-    std::size_t uncovered = 0;        // with keep_uncovered: the vertices within μ of no centre, kept
+    std::size_t uncovered = 0;      // with keep_uncovered: the vertices within μ of no centre, kept
     std::size_t retained_flower_vertices = 0;  // flower vertices of the simplified set
-    std::string mu_choice;            // --mu auto: the μ chosen and why, with every try's fragments
-    std::size_t refined_vertices = 0; // vertices of the refined curves (0: not refined)
-    double theta = 0.0;               // the ϑ used; 0: no restoration
-    std::size_t curve_ends = 0;       // vertices of degree 1 after Step 2 (when ϑ ran)
-    std::size_t crossing_edges = 0;   // edges added by ϑ
-    std::size_t junctions = 0;        // vertices of degree >= 3 (made by ϑ)
-    std::size_t faces = 0;            // faces through junctions (Reconstruction::faces)
-    std::size_t loose_ends = 0;       // vertices of degree 1 left after ϑ
-    double outlier_edge_ratio = 0.0;  // the chain filter on the first pass: the median edge of the curves it
-                                      // would drop over that of the curves it keeps (0: either is empty)
-    bool outlier_chains = false;      // that ratio is at least 3 (kOutlierEdgeRatio): outlier chains
-    std::size_t dropped_curves = 0;   // curves the spurious-chain filter removed
-    std::size_t dropped_edges = 0;    // their edges
-    std::size_t jump_edges = 0;       // edges the jump filter removed
-    std::size_t outliers = 0;         // vertices taken out as outliers (--drop-chains)
-    std::size_t outlier_rounds = 0;   // reconstructions after the first, each without the outliers found so far
-    std::vector<StageTime> stages;
+    std::string choice;             // --mu auto: the μ chosen and why, with every try's fragments
+    std::size_t refined_vertices = 0;  // vertices of the refined curves (0: not refined)
+    bool operator==(const MuStats&) const = default;
+};
+
+// The ϑ stage (docs/design.md §6) and the faces through its junctions.
+struct CrossingStats {
+    double theta = 0.0;            // the ϑ used; 0: no restoration
+    std::size_t curve_ends = 0;    // vertices of degree 1 after Step 2 (when ϑ ran)
+    std::size_t added_edges = 0;   // edges added by ϑ
+    std::size_t junctions = 0;     // vertices of degree >= 3 (made by ϑ)
+    std::size_t faces = 0;         // faces through junctions (Reconstruction::faces)
+    std::size_t loose_ends = 0;    // vertices of degree 1 left after ϑ
+    bool operator==(const CrossingStats&) const = default;
+};
+
+// What the edge filters of the last pass removed (beyond the paper).
+struct FilterStats {
+    std::size_t dropped_curves = 0;  // curves the spurious-chain filter removed
+    std::size_t dropped_edges = 0;   // their edges
+    std::size_t jump_edges = 0;      // edges the jump filter removed
+    bool operator==(const FilterStats&) const = default;
+};
+
+// The outlier chains the first pass shows and the outliers --drop-chains takes out.
+struct OutlierStats {
+    double edge_ratio = 0.0;  // the chain filter on the first pass: the median edge of the curves it
+                              // would drop over that of the curves it keeps (0: either is empty)
+    bool chains = false;      // that ratio is at least kChainOutlierEdgeRatio: outlier chains
+    std::size_t taken_out = 0;  // vertices taken out as outliers (--drop-chains)
+    std::size_t rounds = 0;     // reconstructions after the first, each without the outliers found so far
+    bool operator==(const OutlierStats&) const = default;
+};
+
+// Counts that describe one run, by stage; they feed the report and the
+// summary. Each group compares with ==; the stage times stay apart.
+struct Stats {
+    InputStats input;
+    EdgeStats edges;
+    TilingStats tiling;
+    CurveStats curves;
+    NoiseStats noise;
+    MuStats mu;
+    CrossingStats crossings;
+    FilterStats filtered;
+    OutlierStats outliers;
+    std::vector<StageTime> stages;  // wall time per stage, in run order
 };
 
 // The curves of a μ run moved onto the middle of the noisy band: each coarse
