@@ -55,7 +55,8 @@ void require_tiled_equals_global(const std::vector<Point>& points) {
     testing::verify_reconstruction(points, global);
     for (const Options& tiled : {paths(0, 1, 200), paths(0, 2, 2000), paths(0, 4, 8192)}) {
         const Reconstruction r = reconstruct(points, tiled);
-        INFO(tiled.tile_points << " points a tile, " << tiled.threads << " threads, " << r.stats.tiling.tiles << " tiles");
+        INFO(tiled.tile_points << " points a tile, " << tiled.threads << " threads, " << r.stats.tiling.tiles
+                               << " tiles");
         testing::verify_reconstruction(points, r);
         REQUIRE(testing::same_result(global, r));
     }

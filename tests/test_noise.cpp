@@ -181,7 +181,8 @@ TEST_CASE("mu: the centres follow the greedy rule and the retained set rule", "[
                     expected_removed.push_back(p);
             REQUIRE(r.removed == expected_removed);
             CHECK(r.stats.mu.simplified_away == expected_removed.size());
-            CHECK(r.stats.mu.uncovered == (keep_uncovered ? r.stats.input.vertices - r.centres.size() - r.removed.size() : 0));
+            CHECK(r.stats.mu.uncovered ==
+                  (keep_uncovered ? r.stats.input.vertices - r.centres.size() - r.removed.size() : 0));
         }
     }
 }

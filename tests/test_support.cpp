@@ -69,7 +69,8 @@ void verify_edges(std::span<const Point> points, const Reconstruction& r) {
     };
     REQUIRE(std::none_of(r.edges.begin(), r.edges.end(), bad_edge));
     const auto degree = degrees(points.size(), r.edges);
-    if (r.stats.crossings.theta == 0.0) REQUIRE(std::all_of(degree.begin(), degree.end(), [](int d) { return d <= 2; }));
+    if (r.stats.crossings.theta == 0.0)
+        REQUIRE(std::all_of(degree.begin(), degree.end(), [](int d) { return d <= 2; }));
     if (points.size() <= 200000) {
         const auto dt = retained_delaunay_edges(points, r);
         REQUIRE(std::includes(dt.begin(), dt.end(), r.edges.begin(), r.edges.end()));
@@ -217,9 +218,9 @@ bool same_result(const Reconstruction& a, const Reconstruction& b) {
     // Every count but the tiling work, which differs between paths that give the same bytes.
     const Stats& s = a.stats;
     const Stats& t = b.stats;
-    const bool same_counts = s.input == t.input && s.edges == t.edges && s.curves == t.curves &&
-                             s.noise == t.noise && s.mu == t.mu && s.crossings == t.crossings &&
-                             s.filtered == t.filtered && s.outliers == t.outliers;
+    const bool same_counts = s.input == t.input && s.edges == t.edges && s.curves == t.curves && s.noise == t.noise &&
+                             s.mu == t.mu && s.crossings == t.crossings && s.filtered == t.filtered &&
+                             s.outliers == t.outliers;
     return same_counts && a.edges == b.edges && a.curves.ids == b.curves.ids &&
            std::equal(a.curves.info.begin(), a.curves.info.end(), b.curves.info.begin(), b.curves.info.end(),
                       same_info) &&

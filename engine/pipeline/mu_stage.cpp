@@ -218,7 +218,8 @@ std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Po
                                                               const Stars& stars) {
     if (options.mu.mode == StageParameter::Mode::automatic) return choose_mu(points, options, stars);
     const auto t0 = std::chrono::steady_clock::now();
-    Selection s = select(points, stars, mu_distance(options.mu, stars.base.stats.noise.median_spacing), options.keep_uncovered);
+    Selection s =
+        select(points, stars, mu_distance(options.mu, stars.base.stats.noise.median_spacing), options.keep_uncovered);
     const double seconds = seconds_since(t0);
     Reconstruction r = reconstruct_selection(points, options, stars, s, seconds);
     return {std::move(s), std::move(r)};

@@ -183,20 +183,23 @@ std::string noise_text(const Stats& stats) {
     const auto percent_of_dense = [&](std::size_t n) {
         return stats.noise.dense_vertices ? 100.0 * double(n) / double(stats.noise.dense_vertices) : 0.0;
     };
-    out << "peel: noise: " << stats.noise.flower_vertices << " flower vertices (" << percent_of_dense(stats.noise.dense_flower_vertices)
-        << " % of the dense ones), " << percent_of_dense(stats.noise.dense_same_side_vertices)
-        << " % with their nearest two on one side, " << (stats.noise.detected ? "noise detected" : "no noise detected");
+    out << "peel: noise: " << stats.noise.flower_vertices << " flower vertices ("
+        << percent_of_dense(stats.noise.dense_flower_vertices) << " % of the dense ones), "
+        << percent_of_dense(stats.noise.dense_same_side_vertices) << " % with their nearest two on one side, "
+        << (stats.noise.detected ? "noise detected" : "no noise detected");
     if (stats.mu.distance > 0.0)
         out << "; mu " << stats.mu.distance << ": " << stats.mu.centres << " centres, " << stats.mu.simplified_away
             << " points simplified away";
     if (stats.mu.uncovered > 0) out << ", " << stats.mu.uncovered << " uncovered kept";
     if (!stats.mu.choice.empty()) out << "; mu auto: " << stats.mu.choice;
-    if (stats.mu.refined_vertices > 0) out << "; curves refined onto the band's middle (" << stats.mu.refined_vertices << " vertices)";
+    if (stats.mu.refined_vertices > 0)
+        out << "; curves refined onto the band's middle (" << stats.mu.refined_vertices << " vertices)";
     out << "\n";
     if (stats.crossings.theta > 0.0 || stats.crossings.curve_ends > 0)
-        out << "peel: crossings: theta " << stats.crossings.theta << ", " << stats.crossings.curve_ends << " curve ends, "
-            << stats.crossings.added_edges << " edges added, " << stats.crossings.junctions << " junctions, " << stats.crossings.loose_ends
-            << " loose ends, " << stats.crossings.faces << " faces through junctions\n";
+        out << "peel: crossings: theta " << stats.crossings.theta << ", " << stats.crossings.curve_ends
+            << " curve ends, " << stats.crossings.added_edges << " edges added, " << stats.crossings.junctions
+            << " junctions, " << stats.crossings.loose_ends << " loose ends, " << stats.crossings.faces
+            << " faces through junctions\n";
     return out.str();
 }
 
@@ -204,15 +207,17 @@ std::string summary_text(const ReconstructArgs& args, const Stats& stats) {
     std::ostringstream out;
     out.precision(3);
     out << "peel: " << stats.input.points << " points (" << stats.input.duplicates << " duplicates), "
-        << stats.edges.delaunay << " Delaunay edges, " << stats.edges.step1 << " after step 1, "
-        << stats.edges.output << " output edges\n"
+        << stats.edges.delaunay << " Delaunay edges, " << stats.edges.step1 << " after step 1, " << stats.edges.output
+        << " output edges\n"
         << "peel: " << stats.curves.closed << " closed curves (" << stats.curves.holes << " holes), "
         << stats.curves.open << " open curves, " << stats.curves.isolated_points << " isolated points"
-        << (stats.filtered.dropped_curves ? ", " + std::to_string(stats.filtered.dropped_curves) + " chains dropped" : std::string())
-        << (stats.filtered.jump_edges ? ", " + std::to_string(stats.filtered.jump_edges) + " jumps dropped" : std::string())
-        << outlier_text(stats.outliers)
-        << "\n" << noise_text(stats)
-        << "peel: " << (stats.tiling.tiles ? std::to_string(stats.tiling.tiles) + " tiles, " : std::string("global path, "))
+        << (stats.filtered.dropped_curves ? ", " + std::to_string(stats.filtered.dropped_curves) + " chains dropped"
+                                          : std::string())
+        << (stats.filtered.jump_edges ? ", " + std::to_string(stats.filtered.jump_edges) + " jumps dropped"
+                                      : std::string())
+        << outlier_text(stats.outliers) << "\n"
+        << noise_text(stats) << "peel: "
+        << (stats.tiling.tiles ? std::to_string(stats.tiling.tiles) + " tiles, " : std::string("global path, "))
         << std::fixed << sum_of(stats.stages) << " s;";
     for (const StageTime& t : stats.stages) out << " " << t.name << " " << t.seconds;
     out << "\npeel: wrote " << output_name(args.output) << "\n";

@@ -125,25 +125,25 @@ struct NoiseStats {
 
 // The μ stage (docs/design.md §7).
 struct MuStats {
-    double distance = 0.0;          // the μ distance used; 0: no simplification
-    std::size_t centres = 0;        // selected flower centres
+    double distance = 0.0;            // the μ distance used; 0: no simplification
+    std::size_t centres = 0;          // selected flower centres
     std::size_t simplified_away = 0;  // vertices other than the centres (and, with keep_uncovered, the
                                       // vertices within μ of no centre), dropped before Steps 1-2
-    std::size_t uncovered = 0;      // with keep_uncovered: the vertices within μ of no centre, kept
+    std::size_t uncovered = 0;        // with keep_uncovered: the vertices within μ of no centre, kept
     std::size_t retained_flower_vertices = 0;  // flower vertices of the simplified set
-    std::string choice;             // --mu auto: the μ chosen and why, with every try's fragments
-    std::size_t refined_vertices = 0;  // vertices of the refined curves (0: not refined)
+    std::string choice;                        // --mu auto: the μ chosen and why, with every try's fragments
+    std::size_t refined_vertices = 0;          // vertices of the refined curves (0: not refined)
     bool operator==(const MuStats&) const = default;
 };
 
 // The ϑ stage (docs/design.md §6) and the faces through its junctions.
 struct CrossingStats {
-    double theta = 0.0;            // the ϑ used; 0: no restoration
-    std::size_t curve_ends = 0;    // vertices of degree 1 after Step 2 (when ϑ ran)
-    std::size_t added_edges = 0;   // edges added by ϑ
-    std::size_t junctions = 0;     // vertices of degree >= 3 (made by ϑ)
-    std::size_t faces = 0;         // faces through junctions (Reconstruction::faces)
-    std::size_t loose_ends = 0;    // vertices of degree 1 left after ϑ
+    double theta = 0.0;           // the ϑ used; 0: no restoration
+    std::size_t curve_ends = 0;   // vertices of degree 1 after Step 2 (when ϑ ran)
+    std::size_t added_edges = 0;  // edges added by ϑ
+    std::size_t junctions = 0;    // vertices of degree >= 3 (made by ϑ)
+    std::size_t faces = 0;        // faces through junctions (Reconstruction::faces)
+    std::size_t loose_ends = 0;   // vertices of degree 1 left after ϑ
     bool operator==(const CrossingStats&) const = default;
 };
 
@@ -157,9 +157,9 @@ struct FilterStats {
 
 // The outlier chains the first pass shows and the outliers --drop-chains takes out.
 struct OutlierStats {
-    double edge_ratio = 0.0;  // the chain filter on the first pass: the median edge of the curves it
-                              // would drop over that of the curves it keeps (0: either is empty)
-    bool chains = false;      // that ratio is at least kChainOutlierEdgeRatio: outlier chains
+    double edge_ratio = 0.0;    // the chain filter on the first pass: the median edge of the curves it
+                                // would drop over that of the curves it keeps (0: either is empty)
+    bool chains = false;        // that ratio is at least kChainOutlierEdgeRatio: outlier chains
     std::size_t taken_out = 0;  // vertices taken out as outliers (--drop-chains)
     std::size_t rounds = 0;     // reconstructions after the first, each without the outliers found so far
     bool operator==(const OutlierStats&) const = default;
