@@ -414,11 +414,9 @@ PYBIND11_MODULE(peel, m) {
             if (p) std::rethrow_exception(p);
         } catch (const peel::FileError& e) {  // io::IoError among them
             PyErr_SetString(PyExc_OSError, e.what());
-        } catch (const peel::InvalidOption& e) {
+        } catch (const peel::InvalidOption& e) {  // peel::cli::UsageError among them
             PyErr_SetString(PyExc_ValueError, e.what());
         } catch (const peel::TooManyPoints& e) {
-            PyErr_SetString(PyExc_ValueError, e.what());
-        } catch (const peel::cli::UsageError& e) {
             PyErr_SetString(PyExc_ValueError, e.what());
         }
     });

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "peel/errors.hpp"
 #include "peel/generate/scenes.hpp"
 
 using peel::Edge;
@@ -417,23 +418,45 @@ TEST_CASE("tiny scenes work", "[generate]") {
 
 TEST_CASE("invalid specs are rejected", "[generate]") {
     using Catch::Matchers::Contains;
-    REQUIRE_THROWS_AS(generate_scene(spec("squares", 100)), std::invalid_argument);
+    REQUIRE_THROWS_AS(generate_scene(spec("squares", 100)), peel::InvalidOption);
     REQUIRE_THROWS_WITH(generate_scene(spec("squares", 100)), Contains("squares") && Contains("circles") &&
                                                                   Contains("nested") && Contains("arcs") &&
                                                                   Contains("mixed") && Contains("lattice") &&
                                                                   Contains("figure8"));
-    REQUIRE_THROWS_AS(generate_scene(spec("", 100)), std::invalid_argument);
-    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, 0.0, 1.0)), std::invalid_argument);
-    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, 0.0, -0.1)), std::invalid_argument);
-    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, 0.0, std::nan(""))), std::invalid_argument);
-    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, -0.5)), std::invalid_argument);
-    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, std::nan(""))), std::invalid_argument);
+    REQUIRE_THROWS_AS(generate_scene(spec("", 100)), peel::InvalidOption);
+    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, 0.0, 1.0)), peel::InvalidOption);
+    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, 0.0, -0.1)), peel::InvalidOption);
+    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, 0.0, std::nan(""))), peel::InvalidOption);
+    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, -0.5)), peel::InvalidOption);
+    REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, std::nan(""))), peel::InvalidOption);
     REQUIRE_THROWS_AS(generate_scene(spec("mixed", 100, 1, std::numeric_limits<double>::infinity())),
-                      std::invalid_argument);
-    REQUIRE_THROWS_AS(generate_scene(spec("mixed", std::size_t{1} << 33)), std::invalid_argument);
+                      peel::InvalidOption);
+    REQUIRE_THROWS_AS(generate_scene(spec("mixed", std::size_t{1} << 33)), peel::InvalidOption);
     REQUIRE_THROWS_WITH(generate_scene(spec("mixed", 100, 1, 0.0, 1.5)), Contains("outlier"));
     REQUIRE_THROWS_WITH(generate_scene(spec("mixed", 100, 1, -1.0)), Contains("noise"));
     REQUIRE_NOTHROW(generate_scene(spec("mixed", 100, 1, 0.0, 0.999)));
+}
+
+TEST_CASE("a rejected spec names its field and value", "[generate]") {
+    // Returns the InvalidOption that generating the spec throws.
+    const auto rejection = [](const SceneSpec& s) {
+        try {
+            generate_scene(s);
+        } catch (const peel::InvalidOption& e) {
+            return e;
+        }
+        FAIL("the spec was accepted");
+        return peel::InvalidOption("", "", "");
+    };
+    const peel::InvalidOption kind = rejection(spec("squares", 100));
+    CHECK(kind.name() == "kind");
+    CHECK(kind.value() == "squares");
+    CHECK(std::string(kind.what()).starts_with("unknown scene kind 'squares' (valid kinds: circles, "));
+    const peel::InvalidOption outliers = rejection(spec("mixed", 100, 1, 0.0, 1.5));
+    CHECK(outliers.name() == "outliers");
+    CHECK(std::string(outliers.what()) == "scene outlier fraction must be in [0, 1), got 1.500000");
+    CHECK(rejection(spec("mixed", 100, 1, -1.0)).name() == "noise");
+    CHECK(rejection(spec("mixed", std::size_t{1} << 33)).name() == "points");
 }
 
 TEST_CASE("noisy scenes keep every point's noise-free position; clean ones do not", "[generate][noise]") {

@@ -162,6 +162,14 @@ TEST_CASE("the values of --size are read strictly", "[png][size]") {
                             "800x600x2", "abc", "800 x 600", " 800", "800.5", "15x100", "32769", "99999999999999999999",
                             "32768x32768", "20000x20000"})
         CHECK_THROWS_WITH(io::parse_picture_size(bad), Catch::StartsWith("--size: ") && Catch::Contains(bad));
+    try {
+        io::parse_picture_size("15x100");
+        FAIL("15x100 was accepted");
+    } catch (const InvalidOption& e) {
+        CHECK(e.name() == "--size");
+        CHECK(e.value() == "15x100");
+        CHECK(e.why() == "each side must be 16 to 32768 pixels");
+    }
 }
 
 // ---------------------------------------------------------------- the picture

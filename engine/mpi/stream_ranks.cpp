@@ -65,7 +65,7 @@ void guarded(Failure& f, Step step) {
         step();
     } catch (const NotTileable&) {
         f.degenerate = true;
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidOption& e) {  // a usage error (the CLI's UsageError is one)
         f = Failure{true, true, false, e.what()};
     } catch (const std::bad_alloc&) {
         f = Failure{true, false, false, "out of memory"};

@@ -84,7 +84,7 @@ StreamStats reconstruct_streaming_ranks(const ShareInput& input, const StreamOpt
                                         const CurvesSink* curves, RanksReport& report);
 
 // Runs step on rank 0 only, then throws RanksFailed on every rank when it
-// threw (std::invalid_argument: a usage error): for checks before the run.
+// threw (InvalidOption: a usage error): for checks before the run.
 void on_rank_0_then_agree(const std::function<void()>& step);
 
 // Ends every rank at once with the exit code (MPI_Abort): for a failure no

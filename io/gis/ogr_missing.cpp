@@ -1,5 +1,4 @@
 // The GIS outputs in a build without GDAL: every use says what is missing.
-#include <stdexcept>
 
 #include "gis/ogr_output.hpp"
 #include "peel/io/error.hpp"
@@ -14,7 +13,9 @@ constexpr const char* kWithout = "peel was built without GDAL (install libgdal-d
 
 bool gdal_available() { return false; }
 
-CrsInfo read_crs(const std::string&) { throw std::invalid_argument(std::string("--crs: ") + kWithout); }
+CrsInfo read_crs(const std::string& user_input) {
+    throw InvalidOption("--crs", user_input, kWithout, std::string("--crs: ") + kWithout);
+}
 
 bool ogr_driver_writes(const std::string&) { return false; }
 

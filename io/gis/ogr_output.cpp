@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
-#include <stdexcept>
 #include <vector>
 
 #include <cpl_conv.h>
@@ -58,7 +57,8 @@ auto quietly(F f) {
 OGRSpatialReference read_spatial_reference(const std::string& text) {
     OGRSpatialReference srs;
     if (quietly([&] { return srs.SetFromUserInput(text.c_str()); }) != OGRERR_NONE)
-        throw std::invalid_argument("--crs: GDAL cannot read \"" + text + "\": " + gdal_reason());
+        throw InvalidOption("--crs", text, "GDAL cannot read it: " + gdal_reason(),
+                            "--crs: GDAL cannot read \"" + text + "\": " + gdal_reason());
     srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
     return srs;
 }
@@ -114,7 +114,9 @@ CrsInfo read_crs(const std::string& user_input) {
     char* wkt = nullptr;
     if (srs.exportToWkt(&wkt, options) == OGRERR_NONE && wkt) info.text = wkt;
     CPLFree(wkt);
-    if (info.text.empty()) throw std::invalid_argument("--crs: GDAL cannot write \"" + user_input + "\" as WKT");
+    if (info.text.empty())
+        throw InvalidOption("--crs", user_input, "GDAL cannot write it as WKT",
+                            "--crs: GDAL cannot write \"" + user_input + "\" as WKT");
     return info;
 }
 

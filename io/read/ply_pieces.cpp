@@ -5,7 +5,6 @@
 #include "read/ply_pieces.hpp"
 
 #include <algorithm>
-#include <stdexcept>
 
 #include "peel/io/error.hpp"
 #include "read/binary.hpp"
@@ -91,7 +90,7 @@ struct PlyAsciiPieces::State {
 PlyAsciiPieces::PlyAsciiPieces(std::string_view head, std::string name) : name_(std::move(name)) {
     Header h = parse_header(head, name_);
     const VertexColumns c = vertex_columns(h, name_);
-    if (h.encoding != Encoding::ascii) throw std::invalid_argument("PlyAsciiPieces: not an ascii PLY file");
+    if (h.encoding != Encoding::ascii) throw IoError(name_, 0, "PlyAsciiPieces: not an ascii PLY file");
     state_ = std::make_unique<State>(State{std::move(h), c, 0, 0, 0});
     state_->line = state_->header.body_line;
 }

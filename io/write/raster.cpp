@@ -7,7 +7,6 @@
 #include <atomic>
 #include <charconv>
 #include <optional>
-#include <stdexcept>
 #include <utility>
 
 #include <tbb/blocked_range.h>
@@ -137,8 +136,8 @@ Raster::Raster(const PictureBounds& bounds, unsigned width, unsigned height) {
     }
     if (width < kPngMinSide || width > kPngMaxSide || (height != 0 && (height < kPngMinSide || height > kPngMaxSide)) ||
         std::uint64_t{width} * std::max(height, 1u) > kPngMaxPixels)
-        throw std::invalid_argument("picture size " + std::to_string(width) + "x" + std::to_string(height) +
-                                    " out of range");
+        throw InvalidOption("size", std::to_string(width) + "x" + std::to_string(height), "out of range",
+                            "picture size " + std::to_string(width) + "x" + std::to_string(height) + " out of range");
     if (height == 0) {
         // The layout at a square size gives the margin and the strip; the plot's aspect then gives the height.
         layout(width, width);
@@ -396,7 +395,7 @@ void write_png(const std::string& path, std::span<const Point> points, const Rec
 
 std::pair<unsigned, unsigned> parse_picture_size(std::string_view text) {
     const auto bad = [&](const std::string& why) {
-        return std::invalid_argument("--size: " + why + ", got \"" + std::string(text) + "\"");
+        return InvalidOption("--size", std::string(text), why, "--size: " + why + ", got \"" + std::string(text) + "\"");
     };
     const std::size_t x = text.find_first_of("xX");
     const auto side = [&](std::string_view digits) {

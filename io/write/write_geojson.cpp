@@ -174,7 +174,7 @@ std::string geojson_head(const std::string& path, const std::string& crs) {
     std::string urn;
     try {
         urn = geojson_crs_urn(crs);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidOption& e) {
         throw IoError(path, 0, e.what());
     }
     return "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":{\"name\":\"" + urn +
@@ -188,8 +188,9 @@ namespace peel::io {
 std::string geojson_crs_urn(const std::string& crs) {
     std::string urn = read_crs(crs).urn;
     if (urn.empty())
-        throw std::invalid_argument("--crs: GeoJSON names a CRS by authority and code, and \"" + crs +
-                                    "\" has none; write .gpkg or .fgb, which carry any CRS");
+        throw InvalidOption("--crs", crs, "it has no authority and code, by which GeoJSON names a CRS",
+                            "--crs: GeoJSON names a CRS by authority and code, and \"" + crs +
+                                "\" has none; write .gpkg or .fgb, which carry any CRS");
     return urn;
 }
 

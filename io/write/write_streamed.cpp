@@ -2,9 +2,9 @@
 // come one at a time and are gathered into batches, which are formatted in
 // parallel pieces like the in-memory writers' (and to their bytes).
 #include <numeric>
-#include <stdexcept>
 
 #include "gis/ogr_output.hpp"
+#include "peel/errors.hpp"
 #include "peel/io/writers.hpp"
 #include "write/writers_internal.hpp"
 
@@ -165,7 +165,9 @@ void write_streamed_curves(const std::string& path, Format f, const StreamedCurv
             out.write(detail::geojson_tail(write_features_streamed(out, curves, detail::kGeojsonSeparators)));
             break;
         case Format::wkt: write_wkt_streamed(out, curves); break;
-        default: throw std::invalid_argument("write_streamed_curves: not a curve format a streaming run writes");
+        default:
+            throw InvalidOption("format", std::string(format_name(f)), "not a curve format a streaming run writes",
+                                "write_streamed_curves: not a curve format a streaming run writes");
     }
     out.commit();
 }

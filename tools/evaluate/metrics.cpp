@@ -2,12 +2,12 @@
 #include "peel/evaluate/metrics.hpp"
 
 #include <algorithm>
-#include <stdexcept>
 #include <string>
 #include <cmath>
 #include <limits>
 #include <numeric>
 
+#include "peel/errors.hpp"
 #include "segment_grid.hpp"
 
 namespace peel::evaluate {
@@ -150,8 +150,10 @@ Evaluation score(std::span<const Point> points, std::span<const Point> clean, st
                  std::span<const Point> result_points, std::span<const Edge> result,
                  std::optional<std::span<const Edge>> id_result) {
     if (clean.size() != points.size())
-        throw std::invalid_argument("the clean points are " + std::to_string(clean.size()) + ", the points " +
-                                    std::to_string(points.size()));
+        throw InvalidOption("clean", std::to_string(clean.size()) + " points",
+                            "not as many as the points (" + std::to_string(points.size()) + ")",
+                            "the clean points are " + std::to_string(clean.size()) + ", the points " +
+                                std::to_string(points.size()));
     const std::vector<Edge> t = normalized_edges(truth, canonical_ids(clean));
     const std::vector<Edge> r = normalized_edges(result, canonical_ids(result_points));
     // Both point sets in one array: clean point i is point m + i, m the result points.

@@ -20,7 +20,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,6 +32,7 @@
 #include "sampling.hpp"
 #include "sink.hpp"
 #include "write_points.hpp"
+#include "peel/errors.hpp"
 
 namespace peel::generate {
 namespace {
@@ -46,25 +46,29 @@ using detail::Layout;
 using detail::Rng;
 using detail::Sink;
 
-// The kind named by a spec, or std::invalid_argument.
+// The kind named by a spec; InvalidOption ("kind") for a name no kind has.
 Kind parse_kind(const std::string& name) {
     for (std::size_t i = 0; i < kKindNames.size(); ++i)
         if (kKindNames[i] == name) return static_cast<Kind>(i);
     std::string valid;
     for (const auto k : kKindNames) valid += (valid.empty() ? "" : ", ") + std::string(k);
-    throw std::invalid_argument("unknown scene kind '" + name + "' (valid kinds: " + valid + ")");
+    throw InvalidOption("kind", name, "unknown scene kind (valid kinds: " + valid + ")",
+                        "unknown scene kind '" + name + "' (valid kinds: " + valid + ")");
+}
+
+// Throws InvalidOption for the spec field `name` at `value`: "scene <what>, got <value>".
+[[noreturn]] void bad_field(const std::string& name, const std::string& value, const std::string& what) {
+    throw InvalidOption(name, value, what, "scene " + what + ", got " + value);
 }
 
 // Checks the numeric fields of a spec.
 void check_spec(const SceneSpec& spec) {
     if (spec.points >= static_cast<std::size_t>(kNone))
-        throw std::invalid_argument("scene points must be below " + std::to_string(kNone) + ", got " +
-                                    std::to_string(spec.points));
+        bad_field("points", std::to_string(spec.points), "points must be below " + std::to_string(kNone));
     if (!(spec.outliers >= 0.0 && spec.outliers < 1.0))
-        throw std::invalid_argument("scene outlier fraction must be in [0, 1), got " +
-                                    std::to_string(spec.outliers));
+        bad_field("outliers", std::to_string(spec.outliers), "outlier fraction must be in [0, 1)");
     if (!(spec.noise >= 0.0) || !std::isfinite(spec.noise))
-        throw std::invalid_argument("scene noise must be finite and >= 0, got " + std::to_string(spec.noise));
+        bad_field("noise", std::to_string(spec.noise), "noise must be finite and >= 0");
 }
 
 // The laid-out, allocated and guarded curves of a spec, with their noise-free samples.

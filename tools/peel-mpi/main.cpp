@@ -183,15 +183,11 @@ int run_reconstruct(const std::vector<std::string_view>& argv) {
     check_streamable(args, format);
     io::WriteOptions writing = cli::write_options(args, format);
     const bool root = mpi::this_rank() == 0;
-    mpi::on_rank_0_then_agree([&] {
-        try {
-            std::vector<std::string> outputs{args.output};
-            if (!args.report.empty()) outputs.push_back(args.report);
-            for (const std::string& output : outputs) io::check_output(output);
-            cli::carry_input_crs(args, format, writing);
-        } catch (const cli::UsageError& e) {
-            throw std::invalid_argument(e.what());
-        }
+    mpi::on_rank_0_then_agree([&] {  // a UsageError is an InvalidOption: every rank exits 2
+        std::vector<std::string> outputs{args.output};
+        if (!args.report.empty()) outputs.push_back(args.report);
+        for (const std::string& output : outputs) io::check_output(output);
+        cli::carry_input_crs(args, format, writing);
     });
     const io::PointStream input(args.inputs);
     StreamOptions options;
@@ -239,9 +235,7 @@ int main(int argc, char** argv) {
         return run(std::vector<std::string_view>(argv + 1, argv + argc));
     } catch (const peel::mpi::RanksFailed& e) {
         return fail(e.what(), e.usage ? kExitUsage : kExitIo);
-    } catch (const peel::cli::UsageError& e) {  // the same arguments on every rank: the same error
-        return fail(e.what(), kExitUsage);
-    } catch (const std::invalid_argument& e) {
+    } catch (const peel::InvalidOption& e) {  // cli::UsageError among them: the same arguments on every rank
         return fail(e.what(), kExitUsage);
     } catch (const std::exception& e) {
         // A rank-local failure outside the agreed steps: no other rank can be told in turn.

@@ -99,7 +99,7 @@ void check_outputs(const std::vector<std::string>& inputs, const std::vector<std
 bool use_streaming(const cli::ReconstructArgs& args, io::Format format) {
     const std::string blocker = cli::streaming_blocker(args, format);
     if (args.stream) {
-        if (!blocker.empty()) throw cli::UsageError("--stream: " + blocker);
+        if (!blocker.empty()) throw cli::UsageError("--stream", "--stream: " + blocker);
         return true;
     }
     const std::uint64_t points = io::PointStream(args.inputs).estimated_points();
@@ -238,8 +238,8 @@ int run_generate(const std::vector<std::string_view>& argv) {
     generate::Scene scene;
     try {
         scene = generate::generate_scene(spec);
-    } catch (const std::invalid_argument& e) {
-        throw cli::UsageError(e.what());
+    } catch (const InvalidOption& e) {  // a bad scene spec: exit 2 with the generator's message
+        throw cli::UsageError(e.name(), e.value(), e.what());
     }
     const std::string points_path = args.prefix + (args.npy ? ".npy" : ".xy");
     if (args.npy) io::write_points_npy(points_path, scene.points);
@@ -305,19 +305,13 @@ int run(const std::vector<std::string_view>& args) {
 int main(int argc, char** argv) {
     try {
         return run(std::vector<std::string_view>(argv + 1, argv + argc));
-    } catch (const cli::UsageError& e) {
-        std::cerr << "peel: " << e.what() << "\n";
-        return kExitUsage;
     } catch (const FileError& e) {  // io::IoError among them
         std::cerr << "peel: " << e.what() << "\n";
         return kExitIo;
-    } catch (const InvalidOption& e) {
+    } catch (const InvalidOption& e) {  // cli::UsageError, the generator's and the scorer's checks among them
         std::cerr << "peel: " << e.what() << "\n";
         return kExitUsage;
     } catch (const TooManyPoints& e) {  // exit 2 as when it was a std::invalid_argument
-        std::cerr << "peel: " << e.what() << "\n";
-        return kExitUsage;
-    } catch (const std::invalid_argument& e) {  // the generator's and the scorer's checks
         std::cerr << "peel: " << e.what() << "\n";
         return kExitUsage;
     } catch (const std::bad_alloc&) {

@@ -19,7 +19,8 @@ T parse_unsigned(std::string_view name, std::string_view text) {
     T value{};
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (ec != std::errc() || end != text.data() + text.size())
-        throw UsageError(std::string(name) + ": expected a non-negative integer, got \"" + std::string(text) + "\"");
+        throw UsageError(std::string(name), std::string(text),
+                         std::string(name) + ": expected a non-negative integer, got \"" + std::string(text) + "\"");
     return value;
 }
 
@@ -28,7 +29,8 @@ double parse_double(std::string_view name, std::string_view text) {
     double value = 0.0;
     const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
-        throw UsageError(std::string(name) + ": expected a number, got \"" + std::string(text) + "\"");
+        throw UsageError(std::string(name), std::string(text),
+                         std::string(name) + ": expected a number, got \"" + std::string(text) + "\"");
     return value;
 }
 
@@ -66,14 +68,15 @@ std::vector<std::string_view> parse_options(const std::vector<OptionSpec<Args>>&
             continue;
         }
         const OptionSpec<Args>* spec = find_option(table, arg);
-        if (!spec) throw UsageError("unknown option " + std::string(arg));
+        if (!spec) throw UsageError(std::string(arg), "unknown option " + std::string(arg));
         if (spec->value_name.empty()) {
-            if (has_inline) throw UsageError(std::string(arg) + " takes no value");
+            if (has_inline) throw UsageError(std::string(arg), std::string(arg) + " takes no value");
             spec->set(args, "");
         } else if (has_inline) {
             spec->set(args, inline_value);
         } else {
-            if (i + 1 >= argv.size()) throw UsageError(std::string(arg) + " needs a value (" + std::string(spec->value_name) + ")");
+            if (i + 1 >= argv.size())
+                throw UsageError(std::string(arg), std::string(arg) + " needs a value (" + std::string(spec->value_name) + ")");
             spec->set(args, argv[++i]);
         }
     }
@@ -170,7 +173,7 @@ OptionSpec<A> tile_points_option() {
     return {"--tile-points", "", "N", "target points per tile of the tiled path",
             [](A& a, std::string_view v) {
                 a.engine.tile_points = parse_unsigned<std::size_t>("--tile-points", v);
-                if (a.engine.tile_points == 0) throw UsageError("--tile-points: must be at least 1");
+                if (a.engine.tile_points == 0) throw UsageError("--tile-points", "0", "--tile-points: must be at least 1");
             },
             [](const A& a) { return std::to_string(a.engine.tile_points); }, Scope::engine};
 }
@@ -224,8 +227,9 @@ StageParameter parse_stage_parameter(std::string_view name, std::string_view tex
     double value = 0.0;
     const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), value);
     if (ec != std::errc() || end != number.data() + number.size() || !std::isfinite(value) || value < 0.0)
-        throw UsageError(std::string(name) + ": expected a non-negative number" + (spacing_allowed ? ", Nx" : "") +
-                         " or auto, got \"" + std::string(text) + "\"");
+        throw UsageError(std::string(name), std::string(text),
+                         std::string(name) + ": expected a non-negative number" + (spacing_allowed ? ", Nx" : "") +
+                             " or auto, got \"" + std::string(text) + "\"");
     if (value == 0.0) return {};
     return {multiple ? Mode::spacing_multiple : Mode::value, value};
 }
@@ -286,8 +290,8 @@ OptionSpec<ReconstructArgs> size_option() {
             [](A& a, std::string_view v) {
                 try {
                     std::tie(a.width, a.height) = io::parse_picture_size(v);
-                } catch (const std::invalid_argument& e) {
-                    throw UsageError(e.what());
+                } catch (const InvalidOption& e) {
+                    throw UsageError(e.name(), e.value(), e.what());
                 }
             },
             [](const A& a) {
@@ -346,7 +350,8 @@ OptionSpec<ReconstructArgs> jump_ratio_option() {
             [](A& a, std::string_view v) {
                 a.engine.jump_ratio = parse_double("--jump-ratio", v);
                 if (a.engine.jump_ratio != 0.0 && a.engine.jump_ratio < 1.0)
-                    throw UsageError("--jump-ratio: expected 0 or a number of at least 1, got \"" + std::string(v) + "\"");
+                    throw UsageError("--jump-ratio", std::string(v),
+                                     "--jump-ratio: expected 0 or a number of at least 1, got \"" + std::string(v) + "\"");
             },
             [](const A& a) { return a.engine.jump_ratio > 0.0 ? show_double(a.engine.jump_ratio) : std::string("off"); },
             Scope::engine};
@@ -372,7 +377,8 @@ const std::vector<OptionSpec<ReconstructArgs>>& reconstruct_options() {
          "k-th), isolated points as crosses up to 500 of them, as small dots beyond; none: no input points",
          [](A& a, std::string_view v) {
              if (v != "all" && v != "sample" && v != "none")
-                 throw UsageError("--svg-points: expected all, sample or none, got \"" + std::string(v) + "\"");
+                 throw UsageError("--svg-points", std::string(v),
+                                  "--svg-points: expected all, sample or none, got \"" + std::string(v) + "\"");
              a.svg_points = v;
          },
          [](const A& a) { return a.svg_points.empty() ? std::string("sample") : a.svg_points; }, Scope::writing},

@@ -4,11 +4,12 @@
 
 #include <cstdint>
 #include <functional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "peel/errors.hpp"
 #include "peel/reconstruct.hpp"
 #include "peel/stream.hpp"
 
@@ -17,9 +18,16 @@ namespace peel::cli {
 using peel::Options;
 using peel::StreamOptions;
 
-// A command line the user got wrong (exit code 2).
-struct UsageError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+// A command line the user got wrong (exit code 2): an InvalidOption whose
+// name() is the flag at fault ("--size"; empty for a missing command or
+// input) and whose what() is the message printed after "peel: ".
+class UsageError : public InvalidOption {
+public:
+    explicit UsageError(const std::string& message) : InvalidOption("", "", message, message) {}
+    UsageError(std::string option, const std::string& message)
+        : InvalidOption(std::move(option), "", message, message) {}
+    UsageError(std::string option, std::string value, const std::string& message)
+        : InvalidOption(std::move(option), std::move(value), message, message) {}
 };
 
 // Arguments of `peel reconstruct`.

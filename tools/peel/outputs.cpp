@@ -17,7 +17,7 @@ io::Format format_option(const std::string& name) {
     if (const auto format = io::parse_format(name)) return *format;
     std::vector<std::string> names = format_names(false);
     for (std::string& gis : format_names(true)) names.push_back(std::move(gis));
-    throw UsageError("--format: unknown format \"" + name + "\" (" + join_words(names, ", ") + ")");
+    throw UsageError("--format", name, "--format: unknown format \"" + name + "\" (" + join_words(names, ", ") + ")");
 }
 
 bool carries_crs(io::Format format) { return io::is_gis_format(format) || format == io::Format::ply; }
@@ -27,8 +27,8 @@ std::string check_crs(const ReconstructArgs& args, io::Format format) {
     try {
         crs = io::read_crs(args.crs);
         if (format == io::Format::geojson) io::geojson_crs_urn(args.crs);
-    } catch (const std::invalid_argument& e) {
-        throw UsageError(e.what());
+    } catch (const InvalidOption& e) {
+        throw UsageError(e.name(), e.value(), e.what());
     }
     if (!carries_crs(format) && format != io::Format::geojson && !args.quiet)
         std::cerr << "peel: warning: ." << io::format_name(format) << " carries no CRS; --crs is not written\n";
@@ -41,8 +41,8 @@ void carry_input_crs(const ReconstructArgs& args, io::Format format, io::WriteOp
     if (named.empty()) return;
     try {
         writing.crs = io::read_crs(named).text;
-    } catch (const std::invalid_argument& e) {
-        throw UsageError("the inputs name a CRS GDAL cannot read (" + named + "); give one with --crs");
+    } catch (const InvalidOption&) {
+        throw UsageError("--crs", named, "the inputs name a CRS GDAL cannot read (" + named + "); give one with --crs");
     }
 }
 
@@ -54,7 +54,8 @@ io::WriteOptions write_options(const ReconstructArgs& args, io::Format format) {
         throw UsageError("." + std::string(io::format_name(format)) + " is written through GDAL, and this peel "
                          "was built without it (install libgdal-dev, rerun tools/build.sh)");
     if (io::is_gis_format(format) && !io::ogr_driver_writes(options.ogr_driver))
-        throw UsageError("--format: GDAL has no driver \"" + options.ogr_driver + "\" that writes vector data "
+        throw UsageError("--format", options.ogr_driver,
+                         "--format: GDAL has no driver \"" + options.ogr_driver + "\" that writes vector data "
                          "(ogrinfo --formats lists them)");
     if (format == io::Format::shp && (args.output == "-" || args.output.starts_with("/dev/")))
         throw UsageError("a Shapefile is several files; -o must name a .shp file in a folder");

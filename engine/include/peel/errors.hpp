@@ -59,19 +59,24 @@ inline void check_point_count(std::size_t count) {
     if (count > kMaxPoints) throw TooManyPoints(count, kMaxPoints);
 }
 
-// An option value the engine cannot take: the option's name, the value as
-// text, and why.
+// An option value peel cannot take: the option's name, the value as text,
+// and why. what() reads "name = value: why" unless the message is given whole
+// (the CLI's wording, which names the flag its own way).
 class InvalidOption : public Error {
 public:
-    InvalidOption(std::string name, std::string value, const std::string& why)
-        : Error(name + " = " + value + ": " + why), name_(std::move(name)), value_(std::move(value)) {}
+    InvalidOption(std::string name, std::string value, std::string why)
+        : InvalidOption(name, value, why, name + " = " + value + ": " + why) {}
+    InvalidOption(std::string name, std::string value, std::string why, const std::string& message)
+        : Error(message), name_(std::move(name)), value_(std::move(value)), why_(std::move(why)) {}
 
-    const std::string& name() const { return name_; }
-    const std::string& value() const { return value_; }
+    const std::string& name() const { return name_; }    // empty where no one option is at fault
+    const std::string& value() const { return value_; }  // empty where no one value is at fault
+    const std::string& why() const { return why_; }
 
 private:
     std::string name_;
     std::string value_;
+    std::string why_;
 };
 
 }  // namespace peel

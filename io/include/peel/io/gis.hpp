@@ -16,11 +16,11 @@ struct CrsInfo {
     std::string text;  // one line GDAL reads back as this CRS: "EPSG:25832", else its WKT2 on one line
 };
 
-// Reads a CRS; throws std::invalid_argument with GDAL's reason when it cannot.
+// Reads a CRS; throws peel::InvalidOption ("--crs") with GDAL's reason when it cannot.
 CrsInfo read_crs(const std::string& user_input);
 
-// The URN a GeoJSON "crs" member names a CRS by; throws std::invalid_argument
-// when GDAL cannot read it or it has no authority code to name it by.
+// The URN a GeoJSON "crs" member names a CRS by; throws peel::InvalidOption
+// ("--crs") when GDAL cannot read it or it has no authority code to name it by.
 std::string geojson_crs_urn(const std::string& crs);
 
 // True when an OGR driver of that name exists and can create vector datasets.

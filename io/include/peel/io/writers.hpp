@@ -60,7 +60,7 @@ bool png_available();
 
 // Reads a --size value: "WxH" or "W" (the height then from the data), each side
 // kPngMinSide to kPngMaxSide pixels, at most kPngMaxPixels in all. Throws
-// std::invalid_argument with a message naming the value.
+// peel::InvalidOption ("--size") with a message naming the value.
 std::pair<unsigned, unsigned> parse_picture_size(std::string_view text);
 
 // The format implied by a path's extension, if any.

@@ -112,7 +112,8 @@ Evaluation score(std::span<const Point> points, std::span<const Edge> truth, std
 // points' clean (noise-free) positions, result edges the result points (the
 // points themselves, or the vertices of a curve table, refined ones included);
 // edges match by id when id_result is given (the result as input id pairs),
-// distances, rings and the truth's topology are taken on clean.
+// distances, rings and the truth's topology are taken on clean. Throws
+// peel::InvalidOption ("clean") when clean and points differ in size.
 Evaluation score(std::span<const Point> points, std::span<const Point> clean, std::span<const Edge> truth,
                  std::span<const Point> result_points, std::span<const Edge> result,
                  std::optional<std::span<const Edge>> id_result);

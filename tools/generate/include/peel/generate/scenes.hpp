@@ -34,8 +34,9 @@ struct Scene {
 // The names of the scene kinds, in a stable order.
 std::vector<std::string_view> scene_kinds();
 
-// Generates a scene; deterministic for a given spec. Throws std::invalid_argument
-// for an unknown kind or out-of-range parameters.
+// Generates a scene; deterministic for a given spec. Throws peel::InvalidOption
+// (name: the spec field, "kind", "points", "outliers" or "noise") for an unknown
+// kind or out-of-range parameters.
 Scene generate_scene(const SceneSpec& spec);
 
 }  // namespace peel::generate
