@@ -285,5 +285,6 @@ TEST_CASE("with clean positions, the truth is measured there and edges still mat
     CHECK(two.rings->recovered == 0);
     CHECK_FALSE(two.edges_scored);
     CHECK(peel::evaluate::score(noisy, clean, truth, noisy, open, open).rings->fragments == 1);
-    CHECK_THROWS_AS(peel::evaluate::score(noisy, std::vector<Point>(3), truth, noisy, truth, truth), peel::InvalidOption);
+    CHECK_THROWS_AS(peel::evaluate::score(noisy, std::vector<Point>(3), truth, noisy, truth, truth),
+                    peel::InvalidOption);
 }

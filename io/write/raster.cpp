@@ -395,7 +395,8 @@ void write_png(const std::string& path, std::span<const Point> points, const Rec
 
 std::pair<unsigned, unsigned> parse_picture_size(std::string_view text) {
     const auto bad = [&](const std::string& why) {
-        return InvalidOption("--size", std::string(text), why, "--size: " + why + ", got \"" + std::string(text) + "\"");
+        return InvalidOption("--size", std::string(text), why,
+                             "--size: " + why + ", got \"" + std::string(text) + "\"");
     };
     const std::size_t x = text.find_first_of("xX");
     const auto side = [&](std::string_view digits) {

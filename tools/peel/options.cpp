@@ -76,7 +76,8 @@ std::vector<std::string_view> parse_options(const std::vector<OptionSpec<Args>>&
             spec->set(args, inline_value);
         } else {
             if (i + 1 >= argv.size())
-                throw UsageError(std::string(arg), std::string(arg) + " needs a value (" + std::string(spec->value_name) + ")");
+                throw UsageError(std::string(arg),
+                                 std::string(arg) + " needs a value (" + std::string(spec->value_name) + ")");
             spec->set(args, argv[++i]);
         }
     }
@@ -173,7 +174,8 @@ OptionSpec<A> tile_points_option() {
     return {"--tile-points", "", "N", "target points per tile of the tiled path",
             [](A& a, std::string_view v) {
                 a.engine.tile_points = parse_unsigned<std::size_t>("--tile-points", v);
-                if (a.engine.tile_points == 0) throw UsageError("--tile-points", "0", "--tile-points: must be at least 1");
+                if (a.engine.tile_points == 0)
+                    throw UsageError("--tile-points", "0", "--tile-points: must be at least 1");
             },
             [](const A& a) { return std::to_string(a.engine.tile_points); }, Scope::engine};
 }
@@ -351,7 +353,8 @@ OptionSpec<ReconstructArgs> jump_ratio_option() {
                 a.engine.jump_ratio = parse_double("--jump-ratio", v);
                 if (a.engine.jump_ratio != 0.0 && a.engine.jump_ratio < 1.0)
                     throw UsageError("--jump-ratio", std::string(v),
-                                     "--jump-ratio: expected 0 or a number of at least 1, got \"" + std::string(v) + "\"");
+                                     "--jump-ratio: expected 0 or a number of at least 1, got \"" + std::string(v) +
+                                         "\"");
             },
             [](const A& a) { return a.engine.jump_ratio > 0.0 ? show_double(a.engine.jump_ratio) : std::string("off"); },
             Scope::engine};
