@@ -54,7 +54,7 @@ struct Options {
     bool drop_chains = false;     // drop short or zig-zag curves (outlier chains; beyond the paper), take
                                   // the vertices left isolated out as outliers and reconstruct the rest again
     bool drop_chains_when_outliers = false;  // with drop_chains: only where the first pass shows
-                                             // outlier chains (Stats::outlier_chains; --auto)
+                                             // outlier chains (Stats::outliers.chains; --auto)
     double jump_ratio = 0.0;      // > 0 (at least 1): drop every edge more than this many times longer than
                                   // every other edge at both its ends (a jump across a gap; beyond the paper)
     std::function<void(double)> progress;  // if set: the fraction of tiles done, from the calling thread
