@@ -7,6 +7,7 @@
 #include "engine/prune/edge_sort.hpp"
 
 using namespace peel;
+using namespace peel::detail;  // the engine internals under test
 
 namespace {
 

@@ -20,6 +20,7 @@
 #include "test_support.hpp"
 
 using namespace peel;
+using namespace peel::detail;  // the engine internals under test
 using testing::same_result;
 using testing::verify_reconstruction;
 

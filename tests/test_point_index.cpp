@@ -11,6 +11,7 @@
 #include "engine/noise/point_index.hpp"
 
 using namespace peel;
+using namespace peel::detail;  // the engine internals under test
 
 namespace {
 

@@ -26,6 +26,7 @@
 #include "test_support.hpp"
 
 using namespace peel;
+using namespace peel::detail;  // the engine internals under test
 using testing::scene;
 namespace fs = std::filesystem;
 

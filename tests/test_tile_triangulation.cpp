@@ -16,6 +16,7 @@
 #include "test_support.hpp"
 
 using namespace peel;
+using namespace peel::detail;  // the engine internals under test
 
 namespace {
 

@@ -12,7 +12,7 @@
 #include "engine/prune/degree_constraint.hpp"
 #include "engine/geometry/edge_order.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // An end takes part in the automatic ϑ when, within this many of its own edge
@@ -168,4 +168,4 @@ DegreeCounts count_degrees(std::size_t point_count, std::span<const Edge> edges)
     return counts;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

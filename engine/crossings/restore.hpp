@@ -10,7 +10,7 @@
 #include "engine/triangulate/star_summary.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // A degree-1 vertex, its one neighbour and the Delaunay edge it would propose.
 struct CurveEnd {
@@ -49,4 +49,4 @@ struct DegreeCounts {
 };
 DegreeCounts count_degrees(std::size_t point_count, std::span<const Edge> edges);
 
-}  // namespace peel
+}  // namespace peel::detail

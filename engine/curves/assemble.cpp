@@ -7,7 +7,7 @@
 
 #include "engine/curves/assemble.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // Neighbour lists of the final graph, compressed (CSR) over point ids, each
@@ -200,4 +200,4 @@ Assembled assemble_curves(std::span<const Point> points, std::span<const PointId
     return result;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -8,7 +8,7 @@
 #include "peel/curves.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // The curves of a final edge set and its vertices without edges.
 struct Assembled {
@@ -29,4 +29,4 @@ Assembled assemble_curves(std::span<const Point> points, std::span<const PointId
 // at even depth, clockwise at odd depth. Curves must not cross (DT edges never do).
 void nest_closed_curves(Curves& curves, std::span<const Point> points);
 
-}  // namespace peel
+}  // namespace peel::detail

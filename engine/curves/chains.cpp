@@ -12,7 +12,7 @@
 
 #include "engine/geometry/edge_order.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // Turning angle at b between edges ab and bc, counter-clockwise positive (NaN
@@ -319,4 +319,4 @@ std::vector<PointId> confirmed_detours(std::span<const DetourCandidate> candidat
     return out;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -18,7 +18,7 @@
 #include "peel/reconstruct.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 constexpr std::size_t kMinChainVertices = kChainMinVertices;  // declared in peel/reconstruct.hpp for the help texts
 constexpr double kMaxMeanTurn = kChainMaxMeanTurn;
@@ -130,4 +130,4 @@ std::vector<DetourCandidate> detour_candidates(std::span<const Point> points, co
 // reconstruction without every candidate) a and b are joined and keep p and q.
 std::vector<PointId> confirmed_detours(std::span<const DetourCandidate> candidates, const NeighbourTable& probe);
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -15,7 +15,7 @@
 #include "engine/geometry/orientation.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 constexpr std::uint32_t kNoEdge = ~std::uint32_t{0};
 
@@ -111,4 +111,4 @@ private:
     std::vector<std::uint32_t> edge_;
 };
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -18,7 +18,7 @@
 #include "engine/curves/columns.hpp"
 #include "engine/geometry/orientation.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 constexpr std::uint32_t kNoCycle = ~std::uint32_t{0};
@@ -248,4 +248,4 @@ std::vector<Face> junction_faces(std::span<const Point> points, const Curves& cu
     return faces;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

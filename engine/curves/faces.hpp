@@ -7,7 +7,7 @@
 #include "peel/curves.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // The bounded faces of the planar graph of the curves' edges whose outer ring
 // runs through a junction (a vertex of degree 3 or more), each with the pieces
@@ -21,4 +21,4 @@ std::vector<Face> junction_faces(std::span<const Point> points, const Curves& cu
 // loop counting twice), ascending.
 std::vector<PointId> junctions_of(const Curves& curves);
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -22,7 +22,7 @@
 #include "engine/curves/columns.hpp"
 #include "engine/geometry/orientation.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // One closed-curve edge, by its lex-smaller (lo) and lex-larger (hi) end.
@@ -90,4 +90,4 @@ void nest_closed_curves(Curves& curves, std::span<const Point> points) {
         if (is_ccw(curves, c, points) != (curves.info[c].depth % 2 == 0)) reverse_closed(curves, c);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

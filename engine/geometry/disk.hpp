@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace peel {
+namespace peel::detail {
 
 // A circumdisk: centre and radius, padded by a bound on its rounding error.
 struct Disk {
@@ -31,4 +31,4 @@ inline bool disk_reaches_box(const Disk& d, double min_x, double min_y, double m
     return disk_reaches(d, std::max({0.0, min_x - d.cx, d.cx - max_x}), std::max({0.0, min_y - d.cy, d.cy - max_y}));
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -3,7 +3,7 @@
 
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // Squared Euclidean length; the engine and the tests are compiled with
 // -ffp-contract=off (peel_exact_fp) so this is the same bit pattern on every code path.
@@ -37,4 +37,4 @@ inline bool shorter(const Point& p1, const Point& q1, const Point& p2, const Poi
     return shorter(edge_key(p1, q1), edge_key(p2, q2));
 }
 
-}  // namespace peel
+}  // namespace peel::detail

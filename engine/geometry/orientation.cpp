@@ -3,7 +3,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
-namespace peel {
+namespace peel::detail {
 
 int orientation_exact(const Point& a, const Point& b, const Point& c) {
     using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -11,4 +11,4 @@ int orientation_exact(const Point& a, const Point& b, const Point& c) {
     return static_cast<int>(orient(K::Point_2(a.x, a.y), K::Point_2(b.x, b.y), K::Point_2(c.x, c.y)));
 }
 
-}  // namespace peel
+}  // namespace peel::detail

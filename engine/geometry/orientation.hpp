@@ -6,7 +6,7 @@
 
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // The exact orientation of a, b, c (CGAL); called when the filter cannot decide.
 int orientation_exact(const Point& a, const Point& b, const Point& c);
@@ -43,4 +43,4 @@ inline bool beyond_hull_edge(const Point& p, const Point& q, const Point& s) {
     return lex_less(p, q) ? lex_less(p, s) && lex_less(s, q) : lex_less(q, s) && lex_less(s, p);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -29,10 +29,10 @@
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
 
-namespace peel::mpi {
+namespace peel::detail::mpi {
 namespace {
 
-using namespace peel::stream;
+using namespace peel::detail::stream;
 
 constexpr int kTagBlock = 21;
 constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of a rank together
@@ -944,4 +944,4 @@ void abort_ranks(int code) {
     std::abort();
 }
 
-}  // namespace peel::mpi
+}  // namespace peel::detail::mpi

@@ -15,7 +15,7 @@
 #include "peel/stream.hpp"
 #include "peel/types.hpp"
 
-namespace peel::mpi {
+namespace peel::detail::mpi {
 
 // The input as the ranks read it: ids [first, last) of the point files taken
 // as one sequence, each rank its own share.
@@ -91,4 +91,4 @@ void on_rank_0_then_agree(const std::function<void()>& step);
 // other rank can be told about in turn.
 [[noreturn]] void abort_ranks(int code);
 
-}  // namespace peel::mpi
+}  // namespace peel::detail::mpi

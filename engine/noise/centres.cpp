@@ -17,7 +17,7 @@
 #include "engine/prune/degree_constraint.hpp"
 #include "engine/geometry/edge_order.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // The bits of a coordinate, with -0.0 read as 0.0 (they are the same coordinate).
@@ -139,4 +139,4 @@ double median_spacing(std::span<const Point> points, std::span<const PointId> ve
     return std::sqrt(*middle);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

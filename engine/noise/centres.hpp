@@ -9,7 +9,7 @@
 
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // The priority key of a point: a 64-bit hash of its coordinates (smaller first).
 std::uint64_t priority_hash(const Point& p);
@@ -34,4 +34,4 @@ std::vector<std::uint8_t> covered_by_centres(std::span<const Point> points, std:
 double median_spacing(std::span<const Point> points, std::span<const PointId> vertices,
                       std::span<const PointId> nearest);
 
-}  // namespace peel
+}  // namespace peel::detail

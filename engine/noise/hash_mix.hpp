@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace peel {
+namespace peel::detail {
 
 // The mixed value of z.
 inline std::uint64_t mix(std::uint64_t z) {
@@ -13,4 +13,4 @@ inline std::uint64_t mix(std::uint64_t z) {
     return z ^ (z >> 31);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -14,7 +14,7 @@
 #include "engine/geometry/edge_order.hpp"
 #include "engine/noise/hash_mix.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 using Tree = flann::KDTreeSingleIndex<flann::L2_Simple<double>>;
@@ -211,4 +211,4 @@ bool PointIndex::any_within(const Point& q, double r2) const {
     return set.found();
 }
 
-}  // namespace peel
+}  // namespace peel::detail

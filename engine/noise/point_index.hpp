@@ -10,7 +10,7 @@
 
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // An exact closed-disc index: "within r2" means squared_length(q, p) <= r2,
 // the one double formula of the edge order; the grid or the tree only narrows the search.
@@ -37,4 +37,4 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace peel
+}  // namespace peel::detail

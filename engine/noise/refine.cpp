@@ -15,7 +15,7 @@
 #include "engine/geometry/edge_order.hpp"
 #include "engine/noise/point_index.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // Where no input point lies within μ, the mean is taken over 2 μ, then up to this many μ.
@@ -271,4 +271,4 @@ RefinedCurves refine_curves(std::span<const Point> points, std::span<const Point
     return refined;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -16,7 +16,7 @@
 #include "peel/reconstruct.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // Vertices each coarse edge becomes at least.
 constexpr std::size_t kRefineSubdivision = 4;
@@ -28,4 +28,4 @@ constexpr std::size_t kRefineSubdivision = 4;
 RefinedCurves refine_curves(std::span<const Point> points, std::span<const PointId> vertices, const Curves& coarse,
                             double mu);
 
-}  // namespace peel
+}  // namespace peel::detail

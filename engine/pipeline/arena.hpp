@@ -7,7 +7,7 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
-namespace peel {
+namespace peel::detail {
 
 // Runs f inside an arena of `threads` threads (0: the default arena, all cores).
 // More threads than cores is allowed (oversubscription), as in the oneTBB examples.
@@ -22,4 +22,4 @@ auto run_in_arena(unsigned threads, F f) {
     return arena.execute(f);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

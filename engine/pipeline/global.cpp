@@ -6,7 +6,7 @@
 #include "engine/prune/degree_constraint.hpp"
 #include "engine/triangulate/global_dt.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 namespace {
 
@@ -72,4 +72,4 @@ void run_global(std::span<const Point> points, const PathPlan& plan, Reconstruct
     finish_curves(points, r.duplicates, plan, r, clock);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

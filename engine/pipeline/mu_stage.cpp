@@ -12,7 +12,7 @@
 #include "engine/pipeline/path.hpp"
 #include "engine/pipeline/stages.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // `--mu auto` weighs the plain output against the centres at these multiples
@@ -238,4 +238,4 @@ Stars stars_with_spacing(std::span<const Point> points, const Options& options) 
     return stars;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -10,7 +10,7 @@
 #include "engine/triangulate/star_summary.hpp"
 #include "peel/reconstruct.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // The first pass of the μ stage: the input's stars, without Steps 1-2.
 struct Stars {
@@ -47,4 +47,4 @@ std::pair<Selection, Reconstruction> simplify_and_reconstruct(std::span<const Po
 // Reads the input's stars, its spacing when μ needs it, and the flowers' greedy order.
 Stars stars_with_spacing(std::span<const Point> points, const Options& options);
 
-}  // namespace peel
+}  // namespace peel::detail

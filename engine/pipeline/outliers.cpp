@@ -8,7 +8,7 @@
 #include "engine/curves/chains.hpp"
 #include "engine/pipeline/path.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // Rounds of the outlier loop (--drop-chains): each finds the outliers of the
@@ -144,4 +144,4 @@ void finish_plain(std::span<const Point> points, const Options& options, std::sp
     restore_among_curves(points, options, vertices, r, false);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

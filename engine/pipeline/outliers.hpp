@@ -7,7 +7,7 @@
 
 #include "peel/reconstruct.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // With the chain filter: takes outliers (spurs and tails hanging off curves,
 // detours in them) out and reconstructs the rest of r's vertices (ids,
@@ -38,4 +38,4 @@ void restore_among_curves(std::span<const Point> points, const Options& options,
 void finish_plain(std::span<const Point> points, const Options& options, std::span<const PointId> vertices,
                   Reconstruction& r);
 
-}  // namespace peel
+}  // namespace peel::detail

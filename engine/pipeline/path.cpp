@@ -8,7 +8,7 @@
 
 #include "engine/tile/grid.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // The points with the given ids, in that order.
@@ -122,4 +122,4 @@ void adopt_later_pass(Reconstruction& r, Reconstruction&& pass) {
     add_pass_time(s, p);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -8,7 +8,7 @@
 #include "engine/pipeline/stages.hpp"
 #include "peel/reconstruct.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // The plan of a run through Steps 1-2 to the curves, with the options' ϑ and chain filter.
 PathPlan full_plan(const Options& options);
@@ -39,4 +39,4 @@ void add_pass_time(Stats& s, const Stats& pass);
 // keeps the counts of its input (points, vertices, flowers, noise verdict).
 void adopt_later_pass(Reconstruction& r, Reconstruction&& pass);
 
-}  // namespace peel
+}  // namespace peel::detail

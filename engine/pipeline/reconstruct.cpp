@@ -23,7 +23,7 @@
 #include "engine/triangulate/global_dt.hpp"
 #include "peel/delaunay.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // Noise is detected when at least this fraction of the dense vertices has a
@@ -146,18 +146,6 @@ void finish_curves(std::span<const Point> points, std::span<const PointId> skipp
     count_curves(r);
 }
 
-// Fewer than 4 vertices, or all of them on a line (the triangulation a path:
-// as many edges as vertices less one), have no fan to read noise from; under
-// 200 dense vertices, a drawing's ends and corners read like noise (the 16
-// ends among the 112 dense vertices of the paper's clean Figure 14e).
-bool noise_verdict(const Stats& stats) {
-    if (stats.input.vertices < 4 || stats.edges.delaunay + 1 <= stats.input.vertices) return false;
-    const double dense = double(stats.noise.dense_vertices);
-    return stats.noise.dense_vertices >= kNoiseMinDenseVertices &&
-           double(stats.noise.dense_flower_vertices) >= kNoiseFlowerFraction * dense &&
-           double(stats.noise.dense_same_side_vertices) >= kNoiseSameSideFraction * dense;
-}
-
 namespace {
 
 // The junctions and the faces through them, from the final curves (in input
@@ -172,6 +160,37 @@ void faces_stage(std::span<const Point> points, Reconstruction& r) {
 }
 
 }  // namespace
+
+}  // namespace peel::detail
+
+namespace peel {
+
+using detail::check_request;
+using detail::deduplicate;
+using detail::faces_stage;
+using detail::mu_distance;
+using detail::record_selection;
+using detail::refine_stage;
+using detail::run_in_arena;
+using detail::run_plain;
+using detail::select;
+using detail::simplification_of;
+using detail::simplify_and_reconstruct;
+using detail::Stars;
+using detail::stars_with_spacing;
+using detail::triangulate_edges;
+
+// Fewer than 4 vertices, or all of them on a line (the triangulation a path:
+// as many edges as vertices less one), have no fan to read noise from; under
+// 200 dense vertices, a drawing's ends and corners read like noise (the 16
+// ends among the 112 dense vertices of the paper's clean Figure 14e).
+bool noise_verdict(const Stats& stats) {
+    if (stats.input.vertices < 4 || stats.edges.delaunay + 1 <= stats.input.vertices) return false;
+    const double dense = double(stats.noise.dense_vertices);
+    return stats.noise.dense_vertices >= detail::kNoiseMinDenseVertices &&
+           double(stats.noise.dense_flower_vertices) >= detail::kNoiseFlowerFraction * dense &&
+           double(stats.noise.dense_same_side_vertices) >= detail::kNoiseSameSideFraction * dense;
+}
 
 void with_threads(unsigned threads, const std::function<void()>& work) {
     run_in_arena(threads, [&] {

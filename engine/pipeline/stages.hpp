@@ -9,7 +9,7 @@
 #include "engine/triangulate/star_summary.hpp"
 #include "peel/reconstruct.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // Measures the wall time of consecutive stages into a list of stage times.
 class StageClock {
@@ -66,4 +66,4 @@ void restore_stage(std::span<const Point> points, const PathPlan& plan, const St
 void finish_curves(std::span<const Point> points, std::span<const PointId> skipped, const PathPlan& plan,
                    Reconstruction& r, StageClock& clock, const std::function<void()>& edges_read = {});
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -17,7 +17,7 @@
 #include "engine/triangulate/certified_tile.hpp"
 #include "engine/triangulate/hull.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // The target tile size implied by the options.
@@ -172,4 +172,4 @@ void run_tiled(std::span<const Point> points, const Options& options, const Path
     r.stats.noise.dense_same_side_vertices = flowers.dense_same_side;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -5,7 +5,7 @@
 
 #include <tbb/parallel_sort.h>
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 struct Keyed {
@@ -49,4 +49,4 @@ UniquePoints deduplicate(std::span<const Point> points) {
     return unique;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -6,7 +6,7 @@
 
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // The distinct vertices of a point set and the ids that repeat an earlier point.
 struct UniquePoints {
@@ -18,4 +18,4 @@ struct UniquePoints {
 // Splits the ids of points into distinct vertices and duplicates.
 UniquePoints deduplicate(std::span<const Point> points);
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -9,7 +9,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // Calls emit(p, q) for each surviving edge (p, q) with p in [begin, end) and q > p, in order.
@@ -66,4 +66,4 @@ std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<cons
     return degree;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

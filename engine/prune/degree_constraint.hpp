@@ -10,7 +10,7 @@
 #include "engine/geometry/edge_order.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // The two shortest G-neighbours of every vertex, by the edge order.
 class ShortestTwo {
@@ -57,4 +57,4 @@ std::vector<std::uint8_t> capped_degrees(std::size_t point_count, std::span<cons
 // Keeps the edges of graph that are among the two shortest at both endpoints; sorted.
 std::vector<Edge> apply_degree_constraint(std::span<const Point> points, std::span<const Edge> graph);
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -15,7 +15,7 @@
 
 #include <tbb/parallel_for.h>
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 constexpr int kDigitBits = 8;
@@ -102,4 +102,4 @@ void sort_edges_by_smaller(std::vector<Edge>& edges, PointId first, PointId end)
     edges.swap(sorted);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

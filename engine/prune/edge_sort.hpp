@@ -6,7 +6,7 @@
 
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // Sorts edges by (a, b) in place: a radix sort on the bits of (a, b), in parallel.
 void sort_edges(std::span<Edge> edges);
@@ -16,4 +16,4 @@ void sort_edges(std::span<Edge> edges);
 // larger. Takes a second array of the edges' size; end - first counters.
 void sort_edges_by_smaller(std::vector<Edge>& edges, PointId first, PointId end);
 
-}  // namespace peel
+}  // namespace peel::detail

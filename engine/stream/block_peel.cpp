@@ -10,7 +10,7 @@
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/certified_tile.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 namespace {
 
 constexpr std::size_t kPagesAPiece = 16;
@@ -286,4 +286,4 @@ std::vector<SpilledPoint> owned_points(const Window& w) {
     return owned;
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -16,7 +16,7 @@
 #include "peel/stream.hpp"
 #include "peel/types.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // One page store's list: a part of a block list.
 struct ListPart {
@@ -110,4 +110,4 @@ void add_mutual_deferred(BlockChoices& block);
 // The block's own points (ascending id: the list is in input order), for the curves.
 std::vector<SpilledPoint> owned_points(const Window& w);
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

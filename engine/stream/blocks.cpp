@@ -6,7 +6,7 @@
 
 #include "engine/triangulate/hull.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 namespace {
 
 constexpr double kPointsPerOccupancyCell = 32.0;
@@ -97,4 +97,4 @@ std::size_t band_points_of(const StreamOptions& options) {
     return std::max<std::size_t>(band_points, 1024);
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -12,7 +12,7 @@
 #include "peel/stream.hpp"
 #include "peel/types.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // What the first pass learns.
 struct FirstPass {
@@ -70,4 +70,4 @@ std::vector<double> band_cuts(const Blocks& blocks, std::span<const std::uint64_
 // Points per nesting band of a curves run from the memory budget.
 std::size_t band_points_of(const StreamOptions& options);
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // Matches block b's choices towards other blocks with those made before.
 void CrossChoices::match_block(std::size_t b, const std::vector<CrossChoice>& choices, const Blocks& blocks,
@@ -28,4 +28,4 @@ void CrossChoices::match_block(std::size_t b, const std::vector<CrossChoice>& ch
     done_[b] = 1;
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -10,7 +10,7 @@
 #include "engine/stream/window.hpp"
 #include "peel/types.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // Two-shortest choices across blocks, waiting for the other block.
 class CrossChoices {
@@ -29,4 +29,4 @@ private:
     std::vector<char> done_;
 };
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 CurveFeed::CurveFeed(std::size_t points, std::size_t blocks, CurveStore& store)
     : store_(store),
@@ -60,4 +60,4 @@ void CurveFeed::finish() const {
         throw std::logic_error("curve feed: curves left unfinished after the last block");
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -12,7 +12,7 @@
 #include "engine/stream/curve_store.hpp"
 #include "engine/stream/spill.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // What a block adds to the curves once its edges are final.
 struct BlockCurveInput {
@@ -55,4 +55,4 @@ private:
     std::vector<std::vector<PointId>> waiting_on_;  // per block: vertices with a choice into it
 };
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -5,7 +5,7 @@
 #include <bit>
 #include <stdexcept>
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 void IdMap::rehash(std::size_t capacity) {
     std::vector<Slot> old(capacity, Slot{kEmpty, 0});
@@ -142,4 +142,4 @@ void CurvePieces::finish(std::uint32_t p, CurveKind kind) {
     out_(kind, ids_, xy_);
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

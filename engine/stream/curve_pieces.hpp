@@ -11,7 +11,7 @@
 #include "peel/curves.hpp"
 #include "peel/types.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // A map from point ids to 32-bit values, open addressing with linear probing
 // (the curve pieces look up two ends an edge: std::unordered_map's nodes were
@@ -91,4 +91,4 @@ private:
     std::vector<Point> xy_;
 };
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

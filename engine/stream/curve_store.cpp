@@ -19,7 +19,7 @@
 #include "engine/curves/columns.hpp"
 #include "engine/geometry/orientation.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 namespace {
 
 constexpr std::size_t kSliceIds = std::size_t{1} << 20;          // isolated points: ids a list
@@ -219,4 +219,4 @@ void CurveStore::for_each_isolated(
     }
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

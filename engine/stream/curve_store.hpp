@@ -11,7 +11,7 @@
 #include "engine/stream/spill.hpp"
 #include "peel/stream.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // Finished curves and isolated points, kept in spill files; nest() once after
 // the last add, then the StreamedCurves visits.
@@ -96,4 +96,4 @@ private:
     std::size_t closed_count_ = 0, holes_ = 0, isolated_ = 0;
 };
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -9,7 +9,7 @@
 
 #include "engine/prune/edge_sort.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 EdgeRuns::EdgeRuns(const std::string& folder, std::size_t points)
     : file_(folder), points_(points), slices_(std::max<std::size_t>(1, (points + kSliceIds - 1) / kSliceIds)) {}
@@ -81,4 +81,4 @@ std::vector<Edge> EdgeRuns::slice(std::size_t j) const {
     return edges;
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

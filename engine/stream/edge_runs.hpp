@@ -11,7 +11,7 @@
 #include "peel/stream.hpp"
 #include "peel/types.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // Runs of final edges, one per block, in one spill file, each grouped into
 // slices by the smaller id: slice j of every run holds the edges whose
@@ -56,4 +56,4 @@ private:
     std::size_t total_ = 0;
 };
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -8,7 +8,7 @@
 
 #include "engine/tile/grid.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 namespace {
 
 constexpr std::size_t kCandidatesFirstCap = std::size_t{1} << 20;  // hull candidates kept before reducing
@@ -94,4 +94,4 @@ void ChunkCells::locate(const Grid& g, const HullCandidates& candidates, std::sp
     });
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

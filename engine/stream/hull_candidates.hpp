@@ -12,7 +12,7 @@
 #include "engine/triangulate/hull.hpp"
 #include "peel/types.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // Hull candidates: the points not strictly inside the filter polygon (the
 // octagon of extremes, then the hull of the candidates kept so far), with
@@ -70,4 +70,4 @@ struct ChunkCells {
     void locate(const Grid& g, const HullCandidates& candidates, std::span<const Point> chunk);
 };
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -12,7 +12,7 @@
 
 #include <tbb/task_group.h>
 
-namespace peel::stream {
+namespace peel::detail::stream {
 namespace {
 
 // Points per page: at most 4096 points of 20 bytes (80 KiB), at least 64.
@@ -201,4 +201,4 @@ void PageStore::read(std::size_t k, std::size_t first, std::size_t last,
     }
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

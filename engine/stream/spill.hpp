@@ -13,7 +13,7 @@
 
 #include "peel/types.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // A read-write file with no name in folder (O_TMPFILE, else a name unlinked at
 // once): the system removes it when it is closed, even after a kill.
@@ -128,4 +128,4 @@ private:
     std::vector<std::vector<std::uint64_t>> pages_;
 };
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -21,7 +21,7 @@
 #include "engine/tile/grid.hpp"
 
 namespace peel {
-namespace stream {
+namespace detail::stream {
 namespace {
 
 constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of the spill together
@@ -265,14 +265,14 @@ void finish_outputs(RunOutputs& outputs, const Sinks& sinks, const StreamOptions
     laps.lap("write");
 }
 
-}  // namespace stream
+}  // namespace detail::stream
 
 StreamStats reconstruct_streaming(const PointScan& scan, const StreamOptions& options, const EdgeSink& sink) {
-    return run_in_arena(options.threads, [&] { return stream::run(scan, options, {&sink, nullptr}); });
+    return detail::run_in_arena(options.threads, [&] { return detail::stream::run(scan, options, {&sink, nullptr}); });
 }
 
 StreamStats reconstruct_streaming_curves(const PointScan& scan, const StreamOptions& options, const CurvesSink& sink) {
-    return run_in_arena(options.threads, [&] { return stream::run(scan, options, {nullptr, &sink}); });
+    return detail::run_in_arena(options.threads, [&] { return detail::stream::run(scan, options, {nullptr, &sink}); });
 }
 
 }  // namespace peel

@@ -17,7 +17,7 @@
 #include "engine/stream/edge_runs.hpp"
 #include "peel/stream.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // Where a streaming run's results go: edges in order, or curves.
 struct Sinks {
@@ -64,4 +64,4 @@ struct RunOutputs {
 void finish_outputs(RunOutputs& outputs, const Sinks& sinks, const StreamOptions& options, StreamStats& stats,
                     StageClock& laps);
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -17,7 +17,7 @@
 #include "engine/triangulate/certified_tile.hpp"
 #include "engine/triangulate/hull.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 namespace {
 
 // The window's input ids, block flags and check flags by bin position, in one
@@ -269,4 +269,4 @@ WindowOutcome peel_window(const Window& window, const Occupancy& occupancy, cons
     return out;
 }
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -10,7 +10,7 @@
 #include "engine/tile/grid.hpp"
 #include "peel/types.hpp"
 
-namespace peel::stream {
+namespace peel::detail::stream {
 
 // A rectangle of occupancy cells [x0, x1) x [y0, y1).
 struct CellRange {
@@ -104,4 +104,4 @@ struct WindowOutcome {
 WindowOutcome peel_window(const Window& window, const Occupancy& occupancy, const GlobalHull& hull,
                           double tile_points, bool with_coordinates = false);
 
-}  // namespace peel::stream
+}  // namespace peel::detail::stream

@@ -12,7 +12,7 @@
 
 #include "engine/geometry/orientation.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // The bounds of the points and whether every coordinate is in_filter_range.
@@ -253,4 +253,4 @@ CellBins bin_points(std::span<const Point> points, double points_per_cell) {
     return bins;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

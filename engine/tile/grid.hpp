@@ -10,7 +10,7 @@
 
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // Raised when the input cannot be tiled (collinear, or extents that overflow);
 // the pipeline then runs the global path, which is exact for any input.
@@ -88,4 +88,4 @@ std::uint64_t hilbert_index(std::uint32_t n, std::uint32_t x, std::uint32_t y);
 // Bins points into about points/points_per_cell cells. Throws NotTileable.
 CellBins bin_points(std::span<const Point> points, double points_per_cell);
 
-}  // namespace peel
+}  // namespace peel::detail

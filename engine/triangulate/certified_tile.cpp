@@ -22,7 +22,7 @@
 #include "engine/geometry/orientation.hpp"
 #include "engine/geometry/edge_order.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 using Face = TileTriangulation::FaceIndex;
@@ -549,4 +549,4 @@ TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, TileRect tile,
     return TilePeeler(bins, hull, tile, scratch, check).run(shortest, summary);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

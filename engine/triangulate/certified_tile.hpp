@@ -15,7 +15,7 @@
 #include "engine/triangulate/star_summary.hpp"
 #include "engine/triangulate/tile_triangulation.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // A block of cells [x0, x1) x [y0, y1); the tile owns the points in them.
 struct TileRect {
@@ -94,4 +94,4 @@ public:
 TileCounts peel_tile(const CellBins& bins, const HullEdges& hull, TileRect tile, TileScratch& scratch,
                      ShortestTwo& shortest, StarSummary& summary, const StarCheck* check = nullptr);
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -13,7 +13,7 @@
 #include "engine/triangulate/star_summary.hpp"
 #include "engine/geometry/edge_order.hpp"
 
-namespace peel::cgal {
+namespace peel::detail::cgal {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 
@@ -59,4 +59,4 @@ inline StarScan scan_star(const Delaunay& dt, Delaunay::Vertex_handle v, std::sp
     return scan;
 }
 
-}  // namespace peel::cgal
+}  // namespace peel::detail::cgal

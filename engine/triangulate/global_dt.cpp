@@ -8,7 +8,7 @@
 #include "engine/triangulate/cgal_types.hpp"
 #include "engine/triangulate/insert_points.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 using cgal::Delaunay;
@@ -74,4 +74,4 @@ std::vector<Edge> triangulate_edges(std::span<const Point> points, std::span<con
     return edges;
 }
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -8,7 +8,7 @@
 #include "engine/triangulate/star_summary.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // Delaunay edge count and the graph G left by Step 1.
 struct PeeledTriangulation {
@@ -29,4 +29,4 @@ PeeledTriangulation triangulate_and_peel(std::span<const Point> points, std::spa
 // All finite Delaunay edges of the given distinct vertices, sorted.
 std::vector<Edge> triangulate_edges(std::span<const Point> points, std::span<const PointId> vertices);
 
-}  // namespace peel
+}  // namespace peel::detail

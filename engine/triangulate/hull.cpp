@@ -14,7 +14,7 @@
 #include "engine/triangulate/cgal_types.hpp"
 #include "engine/triangulate/insert_points.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 // Extreme points in the 8 directions, in counter-clockwise order of their normals.
@@ -188,4 +188,4 @@ std::vector<Edge> hull_edges_of(std::span<const Point> xy) {
 
 HullEdges global_hull(const CellBins& bins) { return HullEdges(hull_edges_of(bins.xy)); }
 
-}  // namespace peel
+}  // namespace peel::detail

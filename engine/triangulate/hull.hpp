@@ -8,7 +8,7 @@
 
 #include "engine/tile/grid.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // The edges of the global convex hull, between positions in the cell bins,
 // searchable by edge and by vertex.
@@ -75,4 +75,4 @@ struct InnerBox {
 // not inside, on its vertices' mean); empty when none is found.
 InnerBox inner_box(std::span<const Point> ring);
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -9,7 +9,7 @@
 
 #include "engine/triangulate/cgal_types.hpp"
 
-namespace peel::cgal {
+namespace peel::detail::cgal {
 
 // A point and the id it carries into the triangulation.
 using IdPoint = std::pair<Kernel::Point_2, PointId>;
@@ -74,4 +74,4 @@ inline void insert_distinct(Delaunay& dt, std::vector<IdPoint>& points) {
     dt.insert(points.begin() + static_cast<std::ptrdiff_t>(first), points.end());
 }
 
-}  // namespace peel::cgal
+}  // namespace peel::detail::cgal

@@ -14,7 +14,7 @@
 #include "engine/geometry/edge_order.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // Which per-vertex facts a run collects (the flower count is always collected).
 struct StarNeeds {
@@ -207,4 +207,4 @@ private:
     NearestTwo nearest_;
 };
 
-}  // namespace peel
+}  // namespace peel::detail

@@ -18,7 +18,7 @@
 
 #include "engine/geometry/orientation.hpp"
 
-namespace peel {
+namespace peel::detail {
 namespace {
 
 using CgalPoint = CGAL::Epick::Point_2;
@@ -163,7 +163,7 @@ void TileTriangulation::link(FaceIndex f, int i, Across g) {
 }
 
 int TileTriangulation::orientation(VertexIndex a, VertexIndex b, const Point& p) const {
-    return peel::orientation(point_[a], point_[b], p);
+    return detail::orientation(point_[a], point_[b], p);
 }
 
 // Walks from face hint to the face holding p (a ghost face when p is outside
@@ -192,14 +192,14 @@ TileTriangulation::Location TileTriangulation::walk(const Point& p, FaceIndex f,
         const VertexIndex apex = vertex(g, j);
         if (apex == kInfinite) return Location{g, Where::kOutside, 0};
         const Point* a = &point_[apex];
-        const int beyond_x_apex = peel::orientation(*x, *a, p);  // the edge opposite ccw(j): from x to the apex
+        const int beyond_x_apex = detail::orientation(*x, *a, p);  // the edge opposite ccw(j): from x to the apex
         if (beyond_x_apex < 0) {
             f = g;
             i = ccw(j);
             y = a;
             continue;
         }
-        const int beyond_apex_y = peel::orientation(*a, *y, p);  // the edge opposite cw(j): from the apex to y
+        const int beyond_apex_y = detail::orientation(*a, *y, p);  // the edge opposite cw(j): from the apex to y
         if (beyond_apex_y < 0) {
             f = g;
             i = cw(j);
@@ -345,4 +345,4 @@ void TileTriangulation::verify() const {
             fail("vertex without its face", face_[v]);
 }
 
-}  // namespace peel
+}  // namespace peel::detail

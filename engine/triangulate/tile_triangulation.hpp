@@ -15,7 +15,7 @@
 
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 class TileTriangulation {
 public:
@@ -126,4 +126,4 @@ private:
     bool safe_range_ = false;                  // see assume_safe_range
 };
 
-}  // namespace peel
+}  // namespace peel::detail

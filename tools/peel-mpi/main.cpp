@@ -26,6 +26,7 @@
 namespace {
 
 using namespace peel;
+namespace mpi = peel::detail::mpi;  // the engine's rank layer (engine/mpi)
 
 constexpr int kExitOk = 0;
 constexpr int kExitIo = 1;
@@ -223,23 +224,23 @@ int run(const std::vector<std::string_view>& args) {
 
 // Prints a failure once (rank 0), as peel prints it.
 int fail(const char* message, int code) {
-    if (peel::mpi::this_rank() == 0) std::cerr << "peel-mpi: " << message << "\n";
+    if (mpi::this_rank() == 0) std::cerr << "peel-mpi: " << message << "\n";
     return code;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    const peel::mpi::Session session(argc, argv);
+    const mpi::Session session(argc, argv);
     try {
         return run(std::vector<std::string_view>(argv + 1, argv + argc));
-    } catch (const peel::mpi::RanksFailed& e) {
+    } catch (const mpi::RanksFailed& e) {
         return fail(e.what(), e.usage ? kExitUsage : kExitIo);
     } catch (const peel::InvalidOption& e) {  // cli::UsageError among them: the same arguments on every rank
         return fail(e.what(), kExitUsage);
     } catch (const std::exception& e) {
         // A rank-local failure outside the agreed steps: no other rank can be told in turn.
-        std::cerr << "peel-mpi: rank " << peel::mpi::this_rank() << ": " << e.what() << "\n";
-        peel::mpi::abort_ranks(kExitIo);
+        std::cerr << "peel-mpi: rank " << mpi::this_rank() << ": " << e.what() << "\n";
+        mpi::abort_ranks(kExitIo);
     }
 }
