@@ -29,10 +29,10 @@
 #include "engine/tile/grid.hpp"
 #include "engine/triangulate/hull.hpp"
 
-namespace peel::mpi {
+namespace peel::detail::mpi {
 namespace {
 
-using namespace peel::stream;
+using namespace peel::detail::stream;
 
 constexpr int kTagBlock = 21;
 constexpr std::size_t kPageBufferBytes = std::size_t{64} << 20;  // all page buffers of a rank together
@@ -65,7 +65,7 @@ void guarded(Failure& f, Step step) {
         step();
     } catch (const NotTileable&) {
         f.degenerate = true;
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidOption& e) {  // a usage error (the CLI's UsageError is one)
         f = Failure{true, true, false, e.what()};
     } catch (const std::bad_alloc&) {
         f = Failure{true, false, false, "out of memory"};
@@ -973,4 +973,4 @@ void abort_ranks(int code) {
     std::abort();
 }
 
-}  // namespace peel::mpi
+}  // namespace peel::detail::mpi

@@ -16,7 +16,7 @@
 #include "peel/stream.hpp"
 #include "peel/types.hpp"
 
-namespace peel::mpi {
+namespace peel::detail::mpi {
 
 // One rank's part of inputs split by bytes (io::InputPart: text and ascii
 // PLY in line-aligned byte ranges), placed after the counts of the parts before it.
@@ -103,11 +103,11 @@ StreamStats reconstruct_streaming_ranks(const ShareInput& input, const StreamOpt
                                         const CurvesSink* curves, RanksReport& report);
 
 // Runs step on rank 0 only, then throws RanksFailed on every rank when it
-// threw (std::invalid_argument: a usage error): for checks before the run.
+// threw (InvalidOption: a usage error): for checks before the run.
 void on_rank_0_then_agree(const std::function<void()>& step);
 
 // Ends every rank at once with the exit code (MPI_Abort): for a failure no
 // other rank can be told about in turn.
 [[noreturn]] void abort_ranks(int code);
 
-}  // namespace peel::mpi
+}  // namespace peel::detail::mpi

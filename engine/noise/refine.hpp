@@ -16,7 +16,7 @@
 #include "peel/reconstruct.hpp"
 #include "peel/types.hpp"
 
-namespace peel {
+namespace peel::detail {
 
 // Vertices each coarse edge becomes at least.
 constexpr std::size_t kRefineSubdivision = 2;
@@ -30,4 +30,4 @@ constexpr std::size_t kRefineSubdivision = 2;
 RefinedCurves refine_curves(std::span<const Point> points, std::span<const PointId> vertices, const Curves& coarse,
                             double mu, double spacing);
 
-}  // namespace peel
+}  // namespace peel::detail
