@@ -539,7 +539,8 @@ InputPart::InputPart(std::vector<std::string> paths, int k, int n, std::size_t p
         sizes.push_back(detail::regular_file_size(path));
         total += sizes.back();
     }
-    const auto [lo, hi] = byte_part(total, k, n);
+    const auto range = byte_part(total, k, n);  // a pair, not a structured binding: clang 14 captures none
+    const std::uint64_t lo = range.first, hi = range.second;
     const auto holds = [&](std::uint64_t at) { return (lo <= at && at < hi) || (at == total && k == n - 1); };
     std::uint64_t start = 0;
     for (std::size_t f = 0; f < paths.size(); ++f) {
