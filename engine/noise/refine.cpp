@@ -77,7 +77,7 @@ std::vector<Point> resampled(std::span<const Point> points, std::span<const Poin
 // (0, 0) where those vertices coincide.
 Point normal_at(std::span<const Point> curve, std::size_t i, bool closed) {
     const std::size_t n = curve.size(), k = std::min(kRefineSubdivision, (n - 1) / 2 + 1);
-    const Point& before = closed ? curve[(i + n - k % n) % n] : curve[i < k ? 0 : i - k];
+    const Point& before = closed ? curve[(i + n - k) % n] : curve[i < k ? 0 : i - k];
     const Point& after = closed ? curve[(i + k) % n] : curve[std::min(n - 1, i + k)];
     const double tx = after.x - before.x, ty = after.y - before.y, length = std::hypot(tx, ty);
     if (!(length > 0.0) || !std::isfinite(length)) return {0.0, 0.0};

@@ -158,7 +158,9 @@ Selection select(std::span<const Point> points, const Stars& stars, double mu, R
     Selection s;
     s.mu = mu;
     // The net's greedy pass takes the flowers first, so its flower centres are the centres'.
-    s.centres = select_centres(points, retain == Retain::net ? stars.net_order : stars.flowers_by_priority, mu);
+    s.centres = select_centres(points, retain == Retain::net ? std::span<const PointId>(stars.by_priority)
+                                                             : stars.flowers_by_priority(),
+                               mu);
     if (retain == Retain::net)
         for (PointId c : s.centres) s.net_centres += !stars.summary.flower[c];
     if (retain != Retain::uncovered) {
@@ -206,18 +208,18 @@ Stars stars_with_spacing(std::span<const Point> points, const Options& options) 
     if (!stars.summary.nearest.empty())
         stars.base.stats.noise.median_spacing = median_spacing(points, stars.vertices, stars.summary.nearest);
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<PointId> flowers;
-    for (PointId p : stars.vertices)
-        if (stars.summary.flower[p]) flowers.push_back(p);
-    stars.flowers_by_priority = in_priority_order(points, flowers);
-    if (retain_of(options) == Retain::net) {
-        std::vector<PointId> others;
-        for (PointId p : stars.vertices)
-            if (!stars.summary.flower[p]) others.push_back(p);
-        stars.net_order = stars.flowers_by_priority;
-        const std::vector<PointId> rest = in_priority_order(points, others);
-        stars.net_order.insert(stars.net_order.end(), rest.begin(), rest.end());
+    const bool net = retain_of(options) == Retain::net;
+    std::vector<PointId> flowers, others;
+    for (PointId p : stars.vertices) {
+        if (stars.summary.flower[p])
+            flowers.push_back(p);
+        else if (net)
+            others.push_back(p);
     }
+    stars.by_priority = in_priority_order(points, flowers);
+    stars.flowers = stars.by_priority.size();
+    const std::vector<PointId> rest = in_priority_order(points, others);  // empty without the net
+    stars.by_priority.insert(stars.by_priority.end(), rest.begin(), rest.end());
     stars.base.stats.stages.push_back({"mu-order", seconds_since(t0)});
     return stars;
 }

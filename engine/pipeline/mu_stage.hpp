@@ -17,8 +17,13 @@ struct Stars {
     Reconstruction base;   // duplicates, vertex and flower counts, stage times
     StarSummary summary;   // by id
     std::vector<PointId> vertices;
-    std::vector<PointId> flowers_by_priority;  // the flower vertices in greedy order (in_priority_order)
-    std::vector<PointId> net_order;  // for the net: flowers_by_priority, then the other vertices in greedy order
+    // The flower vertices in greedy order (in_priority_order), then, for the
+    // net, every other vertex in greedy order: the net's pass is the whole list.
+    std::vector<PointId> by_priority;
+    std::size_t flowers = 0;  // the flower vertices at the front of by_priority
+
+    // The flower vertices in greedy order: the centres' candidates.
+    std::span<const PointId> flowers_by_priority() const { return std::span(by_priority).first(flowers); }
 };
 
 // The selected centres and the vertices they cover, for one μ.
